@@ -1,0 +1,134 @@
+//! The backstepping law (11)–(19): errors `e1..e4`, desired thrust `Td` (14), thrust direction
+//! `r3d` (15), thrust `T` (17) and angular acceleration `τ` (19).
+
+use glam::{DMat3, DVec3};
+
+use super::gains::{Gains, Timing};
+use super::saturation::sigma_and_rate;
+use super::timing::{desired_speed, gamma_ddot};
+use crate::jet::{JVec3, Jet};
+use crate::math::{GRAVITY, U3};
+use crate::path::{Path, PathJets, TimingLaw};
+
+/// The signals one pass takes, each a jet in time.
+#[derive(Clone, Copy, Debug)]
+pub struct Signals<const N: usize> {
+    /// `p(t)`, inertial position.
+    pub position: JVec3<N>,
+    /// `ṗ(t)`, inertial velocity.
+    pub velocity: JVec3<N>,
+    /// `γ(t)`.
+    pub gamma: Jet<N>,
+    /// `γ̇(t)`.
+    pub gamma_dot: Jet<N>,
+}
+
+/// What one pass computes, each a jet in time.
+#[derive(Clone, Copy, Debug)]
+pub struct PassOutput<const N: usize> {
+    /// The path at `γ`.
+    pub path: PathJets<N>,
+    /// `e1 = p − p_d(γ)` (11).
+    pub e1: JVec3<N>,
+    /// `e2 = σ(e1) + ė1/k1` (13).
+    pub e2: JVec3<N>,
+    /// `γ̇_d` (33).
+    pub gamma_dot_d: Jet<N>,
+    /// `γ̈` from the timing law.
+    pub gamma_ddot: Jet<N>,
+    /// `Td = m‖a‖` (14).
+    pub td: Jet<N>,
+    /// `r3d = a/‖a‖` (15).
+    pub r3d: JVec3<N>,
+}
+
+/// `‖a‖` below this (m/s²) leaves `r3d` undefined.
+pub const THRUST_UNDEFINED: f64 = 1e-9;
+
+/// One pass of the controller on jets of order `N`; `None` when `a = 0` (r3d undefined).
+///
+/// `a = k1²k2 e2 + k1 σ̇(e1) + g u3 − p̈_d`, `p̈_d = γ̇² p_d'' + γ̈ p_d'`.
+pub fn pass<const N: usize, P: Path>(
+    path: &P,
+    law: TimingLaw,
+    gains: &Gains,
+    timing: &Timing,
+    mass: f64,
+    s: &Signals<N>,
+) -> Option<PassOutput<N>> {
+    let pj = path.eval(s.gamma);
+    let e1 = s.position - pj.pd;
+    let e1_dot = s.velocity - pj.pd1 * s.gamma_dot;
+    let (sigma, sigma_dot) = sigma_and_rate(gains.saturation, gains.pmax, e1, e1_dot);
+    let e2 = sigma + e1_dot / gains.k1;
+    let w = e2 * (gains.k1 * gains.k1 * gains.k2) + sigma_dot * gains.k1
+        - pj.pd2 * s.gamma_dot.square();
+    let gamma_dot_d = desired_speed(timing, e1);
+    let gamma_ddot = gamma_ddot(law, gains, &pj, w, s.gamma_dot, gamma_dot_d);
+    let a = w + GRAVITY * U3 - pj.pd1 * gamma_ddot;
+    let norm = a.length();
+    if !(norm.value() > THRUST_UNDEFINED) {
+        return None;
+    }
+    Some(PassOutput {
+        path: pj,
+        e1,
+        e2,
+        gamma_dot_d,
+        gamma_ddot,
+        td: norm * mass,
+        r3d: a * norm.recip(),
+    })
+}
+
+/// `S(u3) x = u3 × x = [−x2, x1, 0]`.
+#[inline]
+pub fn s_u3(x: DVec3) -> DVec3 {
+    DVec3::new(-x.y, x.x, 0.0)
+}
+
+/// `S(u3)² x = [−x1, −x2, 0]`.
+#[inline]
+pub fn s_u3_sq(x: DVec3) -> DVec3 {
+    DVec3::new(-x.x, -x.y, 0.0)
+}
+
+/// The quantities (18)–(19) need, at one instant.
+#[derive(Clone, Copy, Debug)]
+pub struct AttitudeInputs {
+    /// `R`.
+    pub world_from_body: DMat3,
+    /// `ω`.
+    pub omega_body: DVec3,
+    /// `r3d`, `ṙ3d`, `r̈3d`.
+    pub r3d: [DVec3; 3],
+    /// `Td`, `Ṫd`.
+    pub td: [f64; 2],
+    /// `e2`, `ė2`.
+    pub e2: [DVec3; 2],
+}
+
+/// `e4` (18) and the first two components of `τ` (19); `τ3` is left 0 for the yaw law.
+///
+/// `ω_d = r3d × ṙ3d`, `ω̇_d = r3d × r̈3d` (the desired frame that does not spin about r3d).
+pub fn e4_and_tau(gains: &Gains, mass: f64, x: &AttitudeInputs) -> (DVec3, DVec3) {
+    let rt = x.world_from_body.transpose();
+    let w = x.omega_body;
+    let [r3d, r3d_dot, r3d_ddot] = x.r3d;
+    let [td, td_dot] = x.td;
+    let [e2, e2_dot] = x.e2;
+    // Ṙᵀ y = −S(ω) Rᵀ y.
+    let rt_dot = |y: DVec3| -w.cross(rt * y);
+    let omega_d = r3d.cross(r3d_dot);
+    let omega_d_dot = r3d.cross(r3d_ddot);
+    let c = 1.0 / (mass * gains.k1);
+    let rt_r3d = rt * r3d;
+    let rt_e2 = rt * e2;
+    let e4 = -gains.k3 * s_u3_sq(rt_r3d) + s_u3(w - rt * omega_d) - (td * c) * s_u3_sq(rt_e2);
+    let inner = -gains.k4 * e4 - rt_r3d
+        + gains.k3 * s_u3_sq(rt_dot(r3d) + rt * r3d_dot)
+        + c * s_u3_sq(td_dot * rt_e2 + td * rt_dot(e2) + td * (rt * e2_dot));
+    let mut tau = -s_u3(inner) + rt_dot(omega_d) + rt * omega_d_dot;
+    tau.z = 0.0;
+    (e4, tau)
+}

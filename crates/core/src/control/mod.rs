@@ -1,0 +1,283 @@
+//! The path-following controller: one generic pass evaluated on jets of rising order.
+//!
+//! controller.md, "Derivatives": pass 0 (plain numbers) gives `γ̈, Td, r3d, T` and so `p̈`;
+//! pass 1 (first-order jets of `p, ṗ, γ, γ̇`) gives `Ṫ`, `γ⃛` and so `p⃛`; pass 2 (second-order
+//! jets) gives `ṙ3d, r̈3d, Ṫd, ė2` and the yaw frame's derivatives. Nothing depends on `τ`, so
+//! there is no loop.
+
+pub mod backstepping;
+pub mod gains;
+pub mod saturation;
+pub mod timing;
+pub mod yaw;
+
+use glam::{DMat3, DVec3};
+use thiserror::Error;
+
+pub use gains::{Gains, Saturation, Timing, YawLaw};
+pub use timing::TimingConditions;
+
+use crate::jet::{JVec3, Jet};
+use crate::math::{GRAVITY, U3};
+use crate::path::{Path, TimingLaw};
+use backstepping::{AttitudeInputs, Signals, e4_and_tau, pass};
+use saturation::sigma;
+
+/// The controller's inputs at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControlInput {
+    /// `p`, m.
+    pub position_world: DVec3,
+    /// `ṗ = R v`, m/s.
+    pub velocity_world: DVec3,
+    /// `R`.
+    pub world_from_body: DMat3,
+    /// `ω`, rad/s.
+    pub omega_body: DVec3,
+    /// `γ`.
+    pub gamma: f64,
+    /// `γ̇`, 1/s.
+    pub gamma_dot: f64,
+}
+
+/// Why the controller has no output.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Error)]
+pub enum ControlError {
+    /// `a = 0`: the desired thrust direction r3d (15) is undefined.
+    #[error("desired thrust undefined: the desired acceleration a of (14) is zero")]
+    ThrustUndefined,
+    /// A non-finite number appeared.
+    #[error("the controller produced a non-finite value")]
+    NonFinite,
+}
+
+/// Thrust, angular acceleration and path acceleration: what the simulator integrates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Command {
+    /// `T` (17), N; negative when r3 points away from r3d.
+    pub thrust: f64,
+    /// `τ = ω̇` (19) with τ3 from the yaw law, rad/s².
+    pub tau: DVec3,
+    /// `γ̈` from the timing law, 1/s².
+    pub gamma_ddot: f64,
+}
+
+/// Everything one evaluation computes, for plots, logs and tests.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControlOutput {
+    /// What the simulator applies.
+    pub command: Command,
+    /// `Td` (14), N.
+    pub td: f64,
+    /// `Ṫd`, N/s.
+    pub td_dot: f64,
+    /// `Ṫ`, N/s.
+    pub thrust_dot: f64,
+    /// `r3d` (15) and its first two time derivatives.
+    pub r3d: [DVec3; 3],
+    /// `e1 = p − p_d(γ)` (11), m.
+    pub e1: DVec3,
+    /// `e2` (13) and `ė2`.
+    pub e2: [DVec3; 2],
+    /// `e3 = r3 − r3d`.
+    pub e3: DVec3,
+    /// `e4` (18), body frame (third component 0).
+    pub e4: DVec3,
+    /// `γ⃛`, 1/s³.
+    pub gamma_dddot: f64,
+    /// `γ̇_d` (33), 1/s.
+    pub gamma_dot_d: f64,
+    /// `p_d(γ)`, the reference point, m.
+    pub reference: DVec3,
+    /// `p̈` from the model, m/s².
+    pub acceleration_world: DVec3,
+    /// `p⃛` from the model, m/s³.
+    pub jerk_world: DVec3,
+    /// `V4 = ½(‖e1‖² + ‖e2‖² + ‖e3‖² + ‖e4‖²)`.
+    pub v4: f64,
+    /// `V̇4` from (20).
+    pub v4_dot: f64,
+}
+
+/// The paper's controller for one path, with its gains.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Controller<P: Path> {
+    /// The desired path.
+    pub path: P,
+    /// Gains.
+    pub gains: Gains,
+    /// The desired speed law (33).
+    pub timing: Timing,
+    /// Vehicle mass `m`, kg.
+    pub mass: f64,
+    law: TimingLaw,
+}
+
+impl<P: Path> Controller<P> {
+    /// A controller for `path`.
+    pub fn new(path: P, gains: Gains, timing: Timing, mass: f64) -> Self {
+        let law = path.timing_law();
+        Self {
+            path,
+            gains,
+            timing,
+            mass,
+            law,
+        }
+    }
+
+    /// The timing law in use.
+    pub fn timing_law(&self) -> TimingLaw {
+        self.law
+    }
+
+    /// α and whether the timing law's condition holds for the current gains.
+    pub fn timing_conditions(&self) -> TimingConditions {
+        TimingConditions::compute(&self.path, &self.gains)
+    }
+
+    fn pass<const N: usize>(
+        &self,
+        s: &Signals<N>,
+    ) -> Result<backstepping::PassOutput<N>, ControlError> {
+        pass(
+            &self.path,
+            self.law,
+            &self.gains,
+            &self.timing,
+            self.mass,
+            s,
+        )
+        .ok_or(ControlError::ThrustUndefined)
+    }
+
+    /// The full evaluation: three passes, the torque law and the yaw law.
+    pub fn evaluate(&self, x: &ControlInput) -> Result<ControlOutput, ControlError> {
+        let m = self.mass;
+        let r = x.world_from_body;
+        let r3 = r.z_axis;
+        let r3_dot = r * x.omega_body.cross(U3);
+
+        // Pass 0: γ̈, Td, r3d, T → p̈.
+        let p0 = self.pass::<1>(&Signals {
+            position: JVec3::constant(x.position_world),
+            velocity: JVec3::constant(x.velocity_world),
+            gamma: Jet::constant(x.gamma),
+            gamma_dot: Jet::constant(x.gamma_dot),
+        })?;
+        let gamma_ddot = p0.gamma_ddot.value();
+        let thrust = p0.td.value() * p0.r3d.value().dot(r3);
+        let accel = GRAVITY * U3 - (thrust / m) * r3;
+
+        // Pass 1: Ṫ (with ṙ3 = R S(ω) u3) and γ⃛ → p⃛.
+        let p1 = self.pass::<2>(&Signals {
+            position: JVec3::from_derivatives(&[x.position_world, x.velocity_world]),
+            velocity: JVec3::from_derivatives(&[x.velocity_world, accel]),
+            gamma: Jet::from_derivatives(&[x.gamma, x.gamma_dot]),
+            gamma_dot: Jet::from_derivatives(&[x.gamma_dot, gamma_ddot]),
+        })?;
+        let r3_jet = JVec3::<2>::from_derivatives(&[r3, r3_dot]);
+        let thrust_jet = p1.td * p1.r3d.dot(r3_jet);
+        let thrust_dot = thrust_jet.derivative(1);
+        let gamma_dddot = p1.gamma_ddot.derivative(1);
+        let jerk = -(thrust_dot / m) * r3 - (thrust / m) * r3_dot;
+
+        // Pass 2: ṙ3d, r̈3d, Ṫd, ė2 and the yaw frame.
+        let p2 = self.pass::<3>(&Signals {
+            position: JVec3::from_derivatives(&[x.position_world, x.velocity_world, accel]),
+            velocity: JVec3::from_derivatives(&[x.velocity_world, accel, jerk]),
+            gamma: Jet::from_derivatives(&[x.gamma, x.gamma_dot, gamma_ddot]),
+            gamma_dot: Jet::from_derivatives(&[x.gamma_dot, gamma_ddot, gamma_dddot]),
+        })?;
+        let r3d = [p2.r3d.value(), p2.r3d.derivative(1), p2.r3d.derivative(2)];
+        let td = [p2.td.value(), p2.td.derivative(1)];
+        let e2 = [p2.e2.value(), p2.e2.derivative(1)];
+        let (e4, mut tau) = e4_and_tau(
+            &self.gains,
+            m,
+            &AttitudeInputs {
+                world_from_body: r,
+                omega_body: x.omega_body,
+                r3d,
+                td,
+                e2,
+            },
+        );
+        tau.z = yaw::tau3(&self.gains, r, x.omega_body, p2.r3d, p2.path.pd1);
+
+        let e1 = p2.e1.value();
+        let e3 = r3 - r3d[0];
+        let g = &self.gains;
+        let v4 = 0.5
+            * (e1.length_squared()
+                + e2[0].length_squared()
+                + e3.length_squared()
+                + e4.length_squared());
+        // (20)
+        let v4_dot = -g.k1 * e1.dot(sigma(g.saturation, g.pmax, e1)) + g.k1 * e1.dot(e2[0])
+            - g.k1 * g.k2 * e2[0].length_squared()
+            - g.k3 * r3.cross(r3d[0]).length_squared()
+            - g.k4 * e4.length_squared();
+        let out = ControlOutput {
+            command: Command {
+                thrust,
+                tau,
+                gamma_ddot,
+            },
+            td: td[0],
+            td_dot: td[1],
+            thrust_dot,
+            r3d,
+            e1,
+            e2,
+            e3,
+            e4,
+            gamma_dddot,
+            gamma_dot_d: p0.gamma_dot_d.value(),
+            reference: p0.path.pd.value(),
+            acceleration_world: accel,
+            jerk_world: jerk,
+            v4,
+            v4_dot,
+        };
+        if out.is_finite() {
+            Ok(out)
+        } else {
+            Err(ControlError::NonFinite)
+        }
+    }
+
+    /// Only what the simulator integrates. Same three passes (τ needs all of them).
+    pub fn command(&self, x: &ControlInput) -> Result<Command, ControlError> {
+        self.evaluate(x).map(|o| o.command)
+    }
+}
+
+impl ControlOutput {
+    fn is_finite(&self) -> bool {
+        let vs = [
+            self.command.tau,
+            self.r3d[0],
+            self.r3d[1],
+            self.r3d[2],
+            self.e1,
+            self.e2[0],
+            self.e2[1],
+            self.e4,
+            self.jerk_world,
+        ];
+        vs.iter().all(|v| v.is_finite())
+            && [
+                self.command.thrust,
+                self.command.gamma_ddot,
+                self.td,
+                self.td_dot,
+                self.thrust_dot,
+                self.gamma_dddot,
+                self.v4,
+                self.v4_dot,
+            ]
+            .iter()
+            .all(|x| x.is_finite())
+    }
+}

@@ -1,0 +1,558 @@
+//! Truncated Taylor series in time ("jets"): the forward-mode automatic differentiation number
+//! the controller is evaluated on.
+//!
+//! A `Jet<N>` holds the first `N` normalised Taylor coefficients of a signal `f(t)` at one
+//! instant: `c[k] = f⁽ᵏ⁾(t) / k!`. Arithmetic on jets is arithmetic on truncated power series, so
+//! evaluating a function on jets of its inputs yields the function's value and its first `N − 1`
+//! time derivatives, exactly up to rounding (no finite differences, no hand-expanded chains).
+//! `Jet<1>` is a plain number; `Jet<2>` a dual number; `Jet<3>` carries second derivatives.
+//!
+//! [`JVec3`] is a 3-vector of jets with the vector operations the controller needs.
+
+use core::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
+
+use glam::{DMat3, DVec3};
+
+/// A truncated Taylor series `Σ c[k] tᵏ`, `c[k] = f⁽ᵏ⁾ / k!`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Jet<const N: usize> {
+    /// Normalised Taylor coefficients: `c[k]` is the k-th time derivative divided by `k!`.
+    pub c: [f64; N],
+}
+
+/// `k!` for the small orders jets use.
+const FACTORIAL: [f64; 8] = [1.0, 1.0, 2.0, 6.0, 24.0, 120.0, 720.0, 5040.0];
+
+impl<const N: usize> Jet<N> {
+    /// A constant: its derivatives are zero.
+    #[inline]
+    pub fn constant(value: f64) -> Self {
+        let mut c = [0.0; N];
+        c[0] = value;
+        Self { c }
+    }
+
+    /// A signal given by its value and time derivatives `[f, ḟ, f̈, …]`; entries past `N` are
+    /// ignored, missing ones are zero.
+    #[inline]
+    pub fn from_derivatives(derivatives: &[f64]) -> Self {
+        let mut c = [0.0; N];
+        for (k, (ck, d)) in c.iter_mut().zip(derivatives).enumerate() {
+            *ck = d / FACTORIAL[k];
+        }
+        Self { c }
+    }
+
+    /// The value `f(t)`.
+    #[inline]
+    pub fn value(&self) -> f64 {
+        self.c[0]
+    }
+
+    /// The k-th time derivative `f⁽ᵏ⁾(t)`; zero beyond the jet's order.
+    #[inline]
+    pub fn derivative(&self, k: usize) -> f64 {
+        if k < N { self.c[k] * FACTORIAL[k] } else { 0.0 }
+    }
+
+    /// Whether every coefficient is finite.
+    #[inline]
+    pub fn is_finite(&self) -> bool {
+        self.c.iter().all(|x| x.is_finite())
+    }
+
+    /// `1 / self`.
+    #[inline]
+    pub fn recip(self) -> Self {
+        Self::constant(1.0) / self
+    }
+
+    /// Square root; the caller keeps the value away from zero.
+    #[inline]
+    pub fn sqrt(self) -> Self {
+        let mut s = [0.0; N];
+        s[0] = self.c[0].sqrt();
+        let inv = 0.5 / s[0];
+        for k in 1..N {
+            let mut acc = self.c[k];
+            for i in 1..k {
+                acc -= s[i] * s[k - i];
+            }
+            s[k] = acc * inv;
+        }
+        Self { c: s }
+    }
+
+    /// Exponential.
+    #[inline]
+    pub fn exp(self) -> Self {
+        let mut e = [0.0; N];
+        e[0] = self.c[0].exp();
+        for k in 1..N {
+            let mut acc = 0.0;
+            for i in 1..=k {
+                acc += i as f64 * self.c[i] * e[k - i];
+            }
+            e[k] = acc / k as f64;
+        }
+        Self { c: e }
+    }
+
+    /// `(sin, cos)` together (their recurrences feed each other).
+    #[inline]
+    pub fn sin_cos(self) -> (Self, Self) {
+        let mut s = [0.0; N];
+        let mut c = [0.0; N];
+        (s[0], c[0]) = self.c[0].sin_cos();
+        for k in 1..N {
+            let mut acc_s = 0.0;
+            let mut acc_c = 0.0;
+            for i in 1..=k {
+                let w = i as f64 * self.c[i];
+                acc_s += w * c[k - i];
+                acc_c -= w * s[k - i];
+            }
+            s[k] = acc_s / k as f64;
+            c[k] = acc_c / k as f64;
+        }
+        (Self { c: s }, Self { c })
+    }
+
+    /// `|self|`, taking the sign of the value (not differentiable where the value is zero).
+    #[inline]
+    pub fn abs(self) -> Self {
+        if self.c[0] < 0.0 { -self } else { self }
+    }
+
+    /// `self²`.
+    #[inline]
+    pub fn square(self) -> Self {
+        self * self
+    }
+}
+
+impl<const N: usize> Default for Jet<N> {
+    fn default() -> Self {
+        Self::constant(0.0)
+    }
+}
+
+impl<const N: usize> From<f64> for Jet<N> {
+    fn from(value: f64) -> Self {
+        Self::constant(value)
+    }
+}
+
+impl<const N: usize> Add for Jet<N> {
+    type Output = Self;
+    #[inline]
+    fn add(mut self, rhs: Self) -> Self {
+        for k in 0..N {
+            self.c[k] += rhs.c[k];
+        }
+        self
+    }
+}
+
+impl<const N: usize> AddAssign for Jet<N> {
+    #[inline]
+    fn add_assign(&mut self, rhs: Self) {
+        *self = *self + rhs;
+    }
+}
+
+impl<const N: usize> Sub for Jet<N> {
+    type Output = Self;
+    #[inline]
+    fn sub(mut self, rhs: Self) -> Self {
+        for k in 0..N {
+            self.c[k] -= rhs.c[k];
+        }
+        self
+    }
+}
+
+impl<const N: usize> Neg for Jet<N> {
+    type Output = Self;
+    #[inline]
+    fn neg(mut self) -> Self {
+        for k in 0..N {
+            self.c[k] = -self.c[k];
+        }
+        self
+    }
+}
+
+impl<const N: usize> Mul for Jet<N> {
+    type Output = Self;
+    /// Cauchy product, truncated.
+    #[inline]
+    fn mul(self, rhs: Self) -> Self {
+        let mut c = [0.0; N];
+        for k in 0..N {
+            let mut acc = 0.0;
+            for i in 0..=k {
+                acc += self.c[i] * rhs.c[k - i];
+            }
+            c[k] = acc;
+        }
+        Self { c }
+    }
+}
+
+impl<const N: usize> Div for Jet<N> {
+    type Output = Self;
+    #[inline]
+    fn div(self, rhs: Self) -> Self {
+        let mut q = [0.0; N];
+        let inv = 1.0 / rhs.c[0];
+        for k in 0..N {
+            let mut acc = self.c[k];
+            for i in 1..=k {
+                acc -= rhs.c[i] * q[k - i];
+            }
+            q[k] = acc * inv;
+        }
+        Self { c: q }
+    }
+}
+
+impl<const N: usize> Add<f64> for Jet<N> {
+    type Output = Self;
+    #[inline]
+    fn add(mut self, rhs: f64) -> Self {
+        self.c[0] += rhs;
+        self
+    }
+}
+
+impl<const N: usize> Sub<f64> for Jet<N> {
+    type Output = Self;
+    #[inline]
+    fn sub(mut self, rhs: f64) -> Self {
+        self.c[0] -= rhs;
+        self
+    }
+}
+
+impl<const N: usize> Mul<f64> for Jet<N> {
+    type Output = Self;
+    #[inline]
+    fn mul(mut self, rhs: f64) -> Self {
+        for k in 0..N {
+            self.c[k] *= rhs;
+        }
+        self
+    }
+}
+
+impl<const N: usize> Div<f64> for Jet<N> {
+    type Output = Self;
+    #[inline]
+    fn div(self, rhs: f64) -> Self {
+        self * (1.0 / rhs)
+    }
+}
+
+impl<const N: usize> Mul<Jet<N>> for f64 {
+    type Output = Jet<N>;
+    #[inline]
+    fn mul(self, rhs: Jet<N>) -> Jet<N> {
+        rhs * self
+    }
+}
+
+impl<const N: usize> Sub<Jet<N>> for f64 {
+    type Output = Jet<N>;
+    #[inline]
+    fn sub(self, rhs: Jet<N>) -> Jet<N> {
+        -rhs + self
+    }
+}
+
+/// A 3-vector of jets: a vector signal and its time derivatives.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct JVec3<const N: usize> {
+    /// First component.
+    pub x: Jet<N>,
+    /// Second component.
+    pub y: Jet<N>,
+    /// Third component.
+    pub z: Jet<N>,
+}
+
+impl<const N: usize> JVec3<N> {
+    /// From three component jets.
+    #[inline]
+    pub fn new(x: Jet<N>, y: Jet<N>, z: Jet<N>) -> Self {
+        Self { x, y, z }
+    }
+
+    /// A constant vector.
+    #[inline]
+    pub fn constant(v: DVec3) -> Self {
+        Self::new(v.x.into(), v.y.into(), v.z.into())
+    }
+
+    /// A vector signal from its value and time derivatives `[v, v̇, v̈, …]`.
+    #[inline]
+    pub fn from_derivatives(derivatives: &[DVec3]) -> Self {
+        let mut out = Self::default();
+        for (k, d) in derivatives.iter().enumerate().take(N) {
+            let f = 1.0 / FACTORIAL[k];
+            out.x.c[k] = d.x * f;
+            out.y.c[k] = d.y * f;
+            out.z.c[k] = d.z * f;
+        }
+        out
+    }
+
+    /// The value.
+    #[inline]
+    pub fn value(&self) -> DVec3 {
+        DVec3::new(self.x.c[0], self.y.c[0], self.z.c[0])
+    }
+
+    /// The k-th time derivative; zero beyond the jet's order.
+    #[inline]
+    pub fn derivative(&self, k: usize) -> DVec3 {
+        DVec3::new(
+            self.x.derivative(k),
+            self.y.derivative(k),
+            self.z.derivative(k),
+        )
+    }
+
+    /// Whether every coefficient is finite.
+    #[inline]
+    pub fn is_finite(&self) -> bool {
+        self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
+    }
+
+    /// Dot product.
+    #[inline]
+    pub fn dot(self, rhs: Self) -> Jet<N> {
+        self.x * rhs.x + self.y * rhs.y + self.z * rhs.z
+    }
+
+    /// Dot product with a constant vector.
+    #[inline]
+    pub fn dot_const(self, rhs: DVec3) -> Jet<N> {
+        self.x * rhs.x + self.y * rhs.y + self.z * rhs.z
+    }
+
+    /// Cross product.
+    #[inline]
+    pub fn cross(self, rhs: Self) -> Self {
+        Self::new(
+            self.y * rhs.z - self.z * rhs.y,
+            self.z * rhs.x - self.x * rhs.z,
+            self.x * rhs.y - self.y * rhs.x,
+        )
+    }
+
+    /// `‖self‖²`.
+    #[inline]
+    pub fn length_squared(self) -> Jet<N> {
+        self.dot(self)
+    }
+
+    /// `‖self‖`; the caller keeps the vector away from zero.
+    #[inline]
+    pub fn length(self) -> Jet<N> {
+        self.length_squared().sqrt()
+    }
+
+    /// `self / ‖self‖`; the caller keeps the vector away from zero.
+    #[inline]
+    pub fn normalize(self) -> Self {
+        self * self.length().recip()
+    }
+
+    /// `m · self` for a constant matrix.
+    #[inline]
+    pub fn transform(self, m: DMat3) -> Self {
+        Self::new(
+            self.x * m.x_axis.x + self.y * m.y_axis.x + self.z * m.z_axis.x,
+            self.x * m.x_axis.y + self.y * m.y_axis.y + self.z * m.z_axis.y,
+            self.x * m.x_axis.z + self.y * m.y_axis.z + self.z * m.z_axis.z,
+        )
+    }
+}
+
+impl<const N: usize> Add for JVec3<N> {
+    type Output = Self;
+    #[inline]
+    fn add(self, rhs: Self) -> Self {
+        Self::new(self.x + rhs.x, self.y + rhs.y, self.z + rhs.z)
+    }
+}
+
+impl<const N: usize> Add<DVec3> for JVec3<N> {
+    type Output = Self;
+    #[inline]
+    fn add(self, rhs: DVec3) -> Self {
+        Self::new(self.x + rhs.x, self.y + rhs.y, self.z + rhs.z)
+    }
+}
+
+impl<const N: usize> Sub for JVec3<N> {
+    type Output = Self;
+    #[inline]
+    fn sub(self, rhs: Self) -> Self {
+        Self::new(self.x - rhs.x, self.y - rhs.y, self.z - rhs.z)
+    }
+}
+
+impl<const N: usize> Neg for JVec3<N> {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        Self::new(-self.x, -self.y, -self.z)
+    }
+}
+
+impl<const N: usize> Mul<Jet<N>> for JVec3<N> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, s: Jet<N>) -> Self {
+        Self::new(self.x * s, self.y * s, self.z * s)
+    }
+}
+
+impl<const N: usize> Mul<f64> for JVec3<N> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, s: f64) -> Self {
+        Self::new(self.x * s, self.y * s, self.z * s)
+    }
+}
+
+impl<const N: usize> Div<f64> for JVec3<N> {
+    type Output = Self;
+    #[inline]
+    fn div(self, s: f64) -> Self {
+        self * (1.0 / s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Op-by-op checks of the jet arithmetic against central finite differences of the same
+    //! functions on plain numbers.
+    use super::*;
+
+    /// f(t) on plain numbers and on a jet of t, compared at order 3.
+    fn check(name: &str, t0: f64, f: impl Fn(f64) -> f64, fj: impl Fn(Jet<3>) -> Jet<3>) {
+        let t = Jet::<3>::from_derivatives(&[t0, 1.0]);
+        let out = fj(t);
+        let h = 1e-4;
+        let d1 = (f(t0 + h) - f(t0 - h)) / (2.0 * h);
+        let d2 = (f(t0 + h) - 2.0 * f(t0) + f(t0 - h)) / (h * h);
+        assert!(
+            (out.value() - f(t0)).abs() < 1e-12,
+            "{name}: value {} vs {}",
+            out.value(),
+            f(t0)
+        );
+        assert!(
+            (out.derivative(1) - d1).abs() < 1e-6 * (1.0 + d1.abs()),
+            "{name}: first derivative {} vs finite difference {d1}",
+            out.derivative(1)
+        );
+        assert!(
+            (out.derivative(2) - d2).abs() < 1e-4 * (1.0 + d2.abs()),
+            "{name}: second derivative {} vs finite difference {d2}",
+            out.derivative(2)
+        );
+    }
+
+    #[test]
+    fn scalar_ops_match_finite_differences() {
+        let t0 = 0.7;
+        check("mul", t0, |t| t.sin() * t * t, |t| t.sin_cos().0 * t * t);
+        check(
+            "div",
+            t0,
+            |t| (t + 2.0) / (t * t + 1.0),
+            |t| (t + 2.0) / (t * t + 1.0),
+        );
+        check(
+            "sqrt",
+            t0,
+            |t| (t * t + 0.3).sqrt(),
+            |t| (t * t + 0.3).sqrt(),
+        );
+        check("exp", t0, |t| (-t * t).exp(), |t| (-(t * t)).exp());
+        check("sin", t0, |t| (3.0 * t).sin(), |t| (t * 3.0).sin_cos().0);
+        check("cos", t0, |t| (3.0 * t).cos(), |t| (t * 3.0).sin_cos().1);
+        check("recip", t0, |t| 1.0 / (t + 0.1), |t| (t + 0.1).recip());
+        check("abs", -t0, |t| (t * t * t).abs(), |t| (t * t * t).abs());
+        check("sub_scalar", t0, |t| 2.0 - t * t, |t| 2.0 - t * t);
+    }
+
+    #[test]
+    fn vector_ops_match_finite_differences() {
+        let curve = |t: f64| DVec3::new(t.sin(), t * t, (0.5 * t).cos());
+        let other = |t: f64| DVec3::new(1.0 + t, -t * t * t, 2.0);
+        let jcurve = |t: Jet<3>| JVec3::new(t.sin_cos().0, t * t, (t * 0.5).sin_cos().1);
+        let jother = |t: Jet<3>| JVec3::new(t + 1.0, -(t * t * t), Jet::constant(2.0));
+        let m = DMat3::from_cols_array(&[1.0, 2.0, 0.5, -1.0, 0.0, 3.0, 0.2, 0.1, -2.0]);
+        type Case = (
+            &'static str,
+            Box<dyn Fn(f64) -> DVec3>,
+            Box<dyn Fn(Jet<3>) -> JVec3<3>>,
+        );
+        let cases: Vec<Case> = vec![
+            (
+                "cross",
+                Box::new(move |t| curve(t).cross(other(t))),
+                Box::new(move |t| jcurve(t).cross(jother(t))),
+            ),
+            (
+                "normalize",
+                Box::new(move |t| curve(t).normalize()),
+                Box::new(move |t| jcurve(t).normalize()),
+            ),
+            (
+                "transform",
+                Box::new(move |t| m * curve(t)),
+                Box::new(move |t| jcurve(t).transform(m)),
+            ),
+        ];
+        let t0 = 0.9;
+        let h = 1e-4;
+        for (name, f, fj) in cases {
+            let out = fj(Jet::from_derivatives(&[t0, 1.0]));
+            let d1 = (f(t0 + h) - f(t0 - h)) / (2.0 * h);
+            let d2 = (f(t0 + h) - 2.0 * f(t0) + f(t0 - h)) / (h * h);
+            assert!((out.value() - f(t0)).length() < 1e-12, "{name}: value");
+            assert!(
+                (out.derivative(1) - d1).length() < 1e-6,
+                "{name}: first derivative {:?} vs {d1:?}",
+                out.derivative(1)
+            );
+            assert!(
+                (out.derivative(2) - d2).length() < 1e-4,
+                "{name}: second derivative {:?} vs {d2:?}",
+                out.derivative(2)
+            );
+        }
+        let dot = jcurve(Jet::from_derivatives(&[t0, 1.0]))
+            .dot(jother(Jet::from_derivatives(&[t0, 1.0])));
+        let fd = (curve(t0 + h).dot(other(t0 + h)) - curve(t0 - h).dot(other(t0 - h))) / (2.0 * h);
+        assert!(
+            (dot.derivative(1) - fd).abs() < 1e-6,
+            "dot: {} vs {fd}",
+            dot.derivative(1)
+        );
+    }
+
+    #[test]
+    fn derivative_accessors_round_trip() {
+        let j = Jet::<3>::from_derivatives(&[1.0, 2.0, 6.0]);
+        assert_eq!(j.c, [1.0, 2.0, 3.0]);
+        assert_eq!(j.derivative(2), 6.0);
+        assert_eq!(j.derivative(5), 0.0);
+    }
+}

@@ -1,0 +1,34 @@
+//! # rotorpath-core
+//!
+//! The quadrotor path-following controller of Cabecinhas, Cunha & Silvestre, "Rotorcraft path
+//! following control for extended flight envelope coverage" (IEEE CDC 2009): a backstepping
+//! controller on SO(3) with a saturated position error, thrust that may go negative, and a timing
+//! law for the path parameter that keeps the controller defined from any start.
+//!
+//! Conventions (see `shared/design/controller.md`; equation numbers are the paper's):
+//! - The inertial frame is north-east-down: `u3 = [0, 0, 1]` points down, gravity is `+g u3`,
+//!   altitude is `−z`.
+//! - `R` (`world_from_body`) rotates body to inertial; `r_i = R u_i`; thrust pushes along `−r3`.
+//! - `v` and `ω` are body-frame velocities; `p` is the inertial position; `γ` the path parameter,
+//!   `'` is d/dγ and a dot d/dt.
+//! - Units are SI: m, s, kg, N, rad; degrees appear only in scenario files (`attitude_rpy_deg`).
+//!
+//! Modules: [`jet`] (automatic differentiation in time), [`math`], [`model`] (1)–(9),
+//! [`path`], [`control`] (11)–(33), [`sim`] (RK4), [`scenario`] (TOML files).
+
+pub mod control;
+pub mod jet;
+pub mod math;
+pub mod model;
+pub mod path;
+pub mod scenario;
+pub mod sim;
+
+pub use control::{
+    Command, ControlError, ControlInput, ControlOutput, Controller, Gains, Saturation, Timing,
+    TimingConditions, YawLaw,
+};
+pub use model::{RigidBody, Vehicle};
+pub use path::{Path, PathSpec, TimingLaw};
+pub use scenario::{Initial, Scenario, ScenarioError};
+pub use sim::{Sample, SimState, Simulation, StopReason};

@@ -1,0 +1,167 @@
+//! Small rotation helpers: skew matrices, roll–pitch–yaw, re-orthonormalisation, and a
+//! deterministic random generator (the same numbers natively and in wasm).
+
+use glam::{DMat3, DVec3};
+
+/// The unit axes `u1, u2, u3` of the paper; `U3` points down in the NED frame.
+pub const U1: DVec3 = DVec3::X;
+/// Second unit axis.
+pub const U2: DVec3 = DVec3::Y;
+/// Third unit axis (down in NED).
+pub const U3: DVec3 = DVec3::Z;
+
+/// Standard gravity, m/s².
+pub const GRAVITY: f64 = 9.81;
+
+/// `S(x)`, the skew matrix with `S(x) y = x × y`.
+pub fn skew(x: DVec3) -> DMat3 {
+    DMat3::from_cols(
+        DVec3::new(0.0, x.z, -x.y),
+        DVec3::new(-x.z, 0.0, x.x),
+        DVec3::new(x.y, -x.x, 0.0),
+    )
+}
+
+/// `world_from_body = Rz(yaw) Ry(pitch) Rx(roll)`, angles in radians.
+pub fn world_from_body_rpy(roll: f64, pitch: f64, yaw: f64) -> DMat3 {
+    DMat3::from_rotation_z(yaw) * DMat3::from_rotation_y(pitch) * DMat3::from_rotation_x(roll)
+}
+
+/// The closest rotation to a nearly orthonormal `m`: one Newton step of the polar decomposition,
+/// `m (3 I − mᵀm) / 2`, repeated while it still moves (twice at most for an RK4 step's drift).
+pub fn orthonormalize(mut m: DMat3) -> DMat3 {
+    for _ in 0..3 {
+        let e = m.transpose() * m - DMat3::IDENTITY;
+        let err = e.x_axis.length_squared() + e.y_axis.length_squared() + e.z_axis.length_squared();
+        if err < 1e-30 {
+            break;
+        }
+        m = m * (DMat3::IDENTITY * 1.5 - (m.transpose() * m) * 0.5);
+    }
+    m
+}
+
+/// `‖RᵀR − I‖` (Frobenius): how far a matrix is from a rotation.
+pub fn orthonormality_error(m: DMat3) -> f64 {
+    let e = m.transpose() * m - DMat3::IDENTITY;
+    (e.x_axis.length_squared() + e.y_axis.length_squared() + e.z_axis.length_squared()).sqrt()
+}
+
+/// SplitMix64: a tiny, fast, well-mixed deterministic generator. The sweep and the random-start
+/// tests use it so that a seed names the same start on every platform.
+#[derive(Clone, Debug)]
+pub struct SplitMix64 {
+    state: u64,
+}
+
+impl SplitMix64 {
+    /// A generator from a seed.
+    pub fn new(seed: u64) -> Self {
+        Self { state: seed }
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[0, 1)`.
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Uniform in `[lo, hi)`.
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.uniform()
+    }
+
+    /// Uniform on the unit sphere.
+    pub fn unit_vector(&mut self) -> DVec3 {
+        let z = self.range(-1.0, 1.0);
+        let phi = self.range(0.0, core::f64::consts::TAU);
+        let r = (1.0 - z * z).max(0.0).sqrt();
+        DVec3::new(r * phi.cos(), r * phi.sin(), z)
+    }
+
+    /// Uniform in the ball of the given radius.
+    pub fn in_ball(&mut self, radius: f64) -> DVec3 {
+        self.unit_vector() * radius * self.uniform().cbrt()
+    }
+
+    /// A rotation uniform over SO(3) (Shoemake's unit-quaternion method).
+    pub fn rotation(&mut self) -> DMat3 {
+        let (u1, u2, u3) = (self.uniform(), self.uniform(), self.uniform());
+        let tau = core::f64::consts::TAU;
+        let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
+        let q = glam::DQuat::from_xyzw(
+            a * (tau * u2).sin(),
+            a * (tau * u2).cos(),
+            b * (tau * u3).sin(),
+            b * (tau * u3).cos(),
+        );
+        DMat3::from_quat(q.normalize())
+    }
+}
+
+/// Roll, pitch, yaw (radians) of `world_from_body = Rz(yaw) Ry(pitch) Rx(roll)`.
+pub fn rpy_from_world_from_body(m: DMat3) -> (f64, f64, f64) {
+    // m = [[cψcθ, ...], ...]; row 3 is [−sθ, cθ sφ, cθ cφ].
+    let pitch = (-m.x_axis.z).clamp(-1.0, 1.0).asin();
+    let roll = m.y_axis.z.atan2(m.z_axis.z);
+    let yaw = m.x_axis.y.atan2(m.x_axis.x);
+    (roll, pitch, yaw)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn skew_is_the_cross_product() {
+        let (a, b) = (DVec3::new(1.0, -2.0, 0.5), DVec3::new(0.3, 4.0, -1.0));
+        assert!((skew(a) * b - a.cross(b)).length() < 1e-15);
+    }
+
+    #[test]
+    fn rpy_round_trips_and_roll_180_is_the_papers_start() {
+        let m = world_from_body_rpy(0.3, -0.4, 1.2);
+        let (r, p, y) = rpy_from_world_from_body(m);
+        assert!((r - 0.3).abs() < 1e-12 && (p + 0.4).abs() < 1e-12 && (y - 1.2).abs() < 1e-12);
+        let flipped = world_from_body_rpy(core::f64::consts::PI, 0.0, 0.0);
+        let expected = DMat3::from_diagonal(DVec3::new(1.0, -1.0, -1.0));
+        assert!(
+            orthonormality_error(flipped) < 1e-12
+                && (flipped.z_axis - expected.z_axis).length() < 1e-12
+                && (flipped.y_axis - expected.y_axis).length() < 1e-12,
+            "roll 180° must give R(0) = diag(1, −1, −1), got {flipped:?}"
+        );
+    }
+
+    #[test]
+    fn orthonormalize_restores_a_rotation() {
+        let m =
+            world_from_body_rpy(0.1, 0.2, 0.3) * 1.001 + DMat3::from_diagonal(DVec3::splat(1e-4));
+        let r = orthonormalize(m);
+        assert!(
+            orthonormality_error(r) < 1e-12,
+            "error {}",
+            orthonormality_error(r)
+        );
+        assert!(r.determinant() > 0.0);
+    }
+
+    #[test]
+    fn random_rotations_are_rotations_and_deterministic() {
+        let mut a = SplitMix64::new(7);
+        let mut b = SplitMix64::new(7);
+        for _ in 0..100 {
+            let r = a.rotation();
+            assert!(orthonormality_error(r) < 1e-12);
+            assert_eq!(r, b.rotation());
+        }
+    }
+}

@@ -1,0 +1,153 @@
+//! Desired paths `p_d(γ)`. A path evaluates `p_d, p_d', p_d''` (`'` = d/dγ) on a jet of `γ(t)`,
+//! so the controller gets every time derivative it needs by composition; nothing else about a
+//! path is needed except which timing law suits it.
+
+mod circle;
+mod helix;
+mod lemniscate;
+mod line;
+mod paper;
+
+pub use circle::Circle;
+pub use helix::Helix;
+pub use lemniscate::Lemniscate;
+pub use line::Line;
+pub use paper::PaperPath;
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use crate::jet::{JVec3, Jet};
+
+/// `p_d, p_d', p_d''` evaluated on a jet of `γ`.
+#[derive(Clone, Copy, Debug)]
+pub struct PathJets<const N: usize> {
+    /// `p_d(γ)`.
+    pub pd: JVec3<N>,
+    /// `p_d'(γ) = dp_d/dγ`.
+    pub pd1: JVec3<N>,
+    /// `p_d''(γ)`.
+    pub pd2: JVec3<N>,
+}
+
+/// Which timing law drives `γ̈` (Section IV).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum TimingLaw {
+    /// (28): paths whose binormal never goes horizontal, `|b_z| > α` (23).
+    BinormalVertical,
+    /// (29): unit-speed paths whose tangent never goes horizontal, `|t_z| > α` (24).
+    TangentVertical,
+}
+
+/// A desired path.
+pub trait Path {
+    /// `p_d, p_d', p_d''` on a jet of `γ`.
+    fn eval<const N: usize>(&self, gamma: Jet<N>) -> PathJets<N>;
+
+    /// The timing law this path uses (controller.md: lines steeper than 45° use (29)).
+    fn timing_law(&self) -> TimingLaw {
+        TimingLaw::BinormalVertical
+    }
+
+    /// The γ-interval over which the path's tangent frame repeats, or `None` where the frame is
+    /// constant; used to compute α.
+    fn frame_period(&self) -> Option<f64>;
+
+    /// `p_d(γ)` alone, for drawing.
+    fn position(&self, gamma: f64) -> DVec3 {
+        self.eval::<1>(Jet::constant(gamma)).pd.value()
+    }
+}
+
+/// A path as a scenario file names it (`kind = "..."` and its keys).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum PathSpec {
+    /// The paper's Section V path `[20cos(0.1γ), 10sin(0.2γ), 0.1γ]`.
+    Paper,
+    /// `center + radius·[cos γ, sin γ, 0]`.
+    Circle {
+        /// Centre, m (NED).
+        center: [f64; 3],
+        /// Radius, m.
+        radius: f64,
+    },
+    /// `center + [radius·cos γ, radius·sin γ, climb·γ]`.
+    Helix {
+        /// Centre, m (NED).
+        center: [f64; 3],
+        /// Radius, m.
+        radius: f64,
+        /// z change per radian of γ, m (negative climbs: z is down).
+        climb: f64,
+    },
+    /// `origin + γ·direction/‖direction‖`.
+    Line {
+        /// A point of the line, m.
+        origin: [f64; 3],
+        /// Direction (normalised by the path).
+        direction: [f64; 3],
+    },
+    /// `center + a·[cos γ, sin γ cos γ, 0]`.
+    Lemniscate {
+        /// Centre, m.
+        center: [f64; 3],
+        /// Half width, m.
+        a: f64,
+    },
+}
+
+impl PathSpec {
+    /// The path's kind as written in scenario files.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            PathSpec::Paper => "paper",
+            PathSpec::Circle { .. } => "circle",
+            PathSpec::Helix { .. } => "helix",
+            PathSpec::Line { .. } => "line",
+            PathSpec::Lemniscate { .. } => "lemniscate",
+        }
+    }
+}
+
+impl Path for PathSpec {
+    fn eval<const N: usize>(&self, gamma: Jet<N>) -> PathJets<N> {
+        match *self {
+            PathSpec::Paper => PaperPath.eval(gamma),
+            PathSpec::Circle { center, radius } => Circle::new(center, radius).eval(gamma),
+            PathSpec::Helix {
+                center,
+                radius,
+                climb,
+            } => Helix::new(center, radius, climb).eval(gamma),
+            PathSpec::Line { origin, direction } => Line::new(origin, direction).eval(gamma),
+            PathSpec::Lemniscate { center, a } => Lemniscate::new(center, a).eval(gamma),
+        }
+    }
+
+    fn timing_law(&self) -> TimingLaw {
+        match *self {
+            PathSpec::Line { origin, direction } => Line::new(origin, direction).timing_law(),
+            _ => TimingLaw::BinormalVertical,
+        }
+    }
+
+    fn frame_period(&self) -> Option<f64> {
+        match *self {
+            PathSpec::Paper => PaperPath.frame_period(),
+            PathSpec::Circle { center, radius } => Circle::new(center, radius).frame_period(),
+            PathSpec::Helix {
+                center,
+                radius,
+                climb,
+            } => Helix::new(center, radius, climb).frame_period(),
+            PathSpec::Line { origin, direction } => Line::new(origin, direction).frame_period(),
+            PathSpec::Lemniscate { center, a } => Lemniscate::new(center, a).frame_period(),
+        }
+    }
+}
+
+/// `[cos γ, sin γ]` and the derivatives the paths need, on a jet of `k γ`.
+pub(crate) fn trig<const N: usize>(gamma: Jet<N>, k: f64) -> (Jet<N>, Jet<N>) {
+    (gamma * k).sin_cos()
+}

@@ -1,0 +1,534 @@
+//! Fixed-step RK4 of `(p, v, R, ω, γ, γ̇)` under the controller, with typed stop reasons.
+//!
+//! Deterministic (same numbers natively and in wasm), no allocation per step. `R` is integrated
+//! as a matrix and projected back onto SO(3) after every step. The controller's first RK4 stage
+//! at a state is also what [`Simulation::sample`] reports there, so it is computed once.
+
+use core::fmt;
+
+use glam::{DMat3, DVec3};
+use serde::{Deserialize, Serialize};
+
+use crate::control::{
+    Command, ControlError, ControlInput, ControlOutput, Controller, Gains, Timing, TimingConditions,
+};
+use crate::math::{orthonormalize, world_from_body_rpy};
+use crate::model::{RigidBody, Vehicle, torque_for_angular_acceleration};
+use crate::path::{Path, PathSpec};
+use crate::scenario::{Scenario, ScenarioError};
+
+/// Position error (m), speed (m/s) or rate (rad/s) beyond which a run counts as diverged.
+pub const DIVERGED_POSITION_ERROR: f64 = 1e7;
+/// See [`DIVERGED_POSITION_ERROR`].
+pub const DIVERGED_SPEED: f64 = 1e5;
+/// See [`DIVERGED_POSITION_ERROR`].
+pub const DIVERGED_RATE: f64 = 1e5;
+
+/// Why a simulation stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    /// The scenario's duration was reached.
+    Completed,
+    /// A state or controller value became non-finite (the last finite state is kept).
+    NonFinite,
+    /// The vehicle ran away (position error, speed or rate beyond the divergence limits).
+    Diverged,
+    /// The desired acceleration `a` of (14) vanished, so `r3d` (15) is undefined.
+    ThrustUndefined,
+}
+
+impl StopReason {
+    /// A short identifier (`completed`, `non_finite`, `diverged`, `thrust_undefined`).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            StopReason::Completed => "completed",
+            StopReason::NonFinite => "non_finite",
+            StopReason::Diverged => "diverged",
+            StopReason::ThrustUndefined => "thrust_undefined",
+        }
+    }
+}
+
+impl fmt::Display for StopReason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            StopReason::Completed => "completed",
+            StopReason::NonFinite => "stopped: a non-finite value appeared",
+            StopReason::Diverged => "stopped: the vehicle diverged",
+            StopReason::ThrustUndefined => "stopped: desired thrust undefined (a = 0 in (14))",
+        })
+    }
+}
+
+impl From<ControlError> for StopReason {
+    fn from(e: ControlError) -> Self {
+        match e {
+            ControlError::ThrustUndefined => StopReason::ThrustUndefined,
+            ControlError::NonFinite => StopReason::NonFinite,
+        }
+    }
+}
+
+/// The integrated state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimState {
+    /// The rigid body.
+    pub body: RigidBody,
+    /// `γ`.
+    pub gamma: f64,
+    /// `γ̇`, 1/s.
+    pub gamma_dot: f64,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Rate {
+    body: RigidBody,
+    gamma: f64,
+    gamma_dot: f64,
+}
+
+impl SimState {
+    fn advanced(&self, rate: &Rate, h: f64) -> SimState {
+        SimState {
+            body: self.body.advanced(&rate.body, h),
+            gamma: self.gamma + rate.gamma * h,
+            gamma_dot: self.gamma_dot + rate.gamma_dot * h,
+        }
+    }
+
+    fn control_input(&self) -> ControlInput {
+        ControlInput {
+            position_world: self.body.position_world,
+            velocity_world: self.body.velocity_world(),
+            world_from_body: self.body.world_from_body,
+            omega_body: self.body.omega_body,
+            gamma: self.gamma,
+            gamma_dot: self.gamma_dot,
+        }
+    }
+
+    /// The start a scenario describes.
+    pub fn from_scenario(s: &Scenario) -> SimState {
+        let [roll, pitch, yaw] = s.initial.attitude_rpy_deg.map(f64::to_radians);
+        SimState {
+            body: RigidBody {
+                position_world: DVec3::from_array(s.initial.position),
+                velocity_body: DVec3::from_array(s.initial.velocity_body),
+                world_from_body: world_from_body_rpy(roll, pitch, yaw),
+                omega_body: DVec3::from_array(s.initial.omega_body),
+            },
+            gamma: s.initial.gamma,
+            gamma_dot: s.initial.gamma_dot,
+        }
+    }
+}
+
+/// One record of a run: the state and what the controller computed there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Simulated time, s.
+    pub t: f64,
+    /// `p`, m (NED).
+    pub position: DVec3,
+    /// `ṗ`, m/s (inertial).
+    pub velocity_world: DVec3,
+    /// `R`.
+    pub world_from_body: DMat3,
+    /// `ω`, rad/s.
+    pub omega_body: DVec3,
+    /// `r3 = R u3`.
+    pub r3: DVec3,
+    /// `r3d` (15).
+    pub r3d: DVec3,
+    /// `γ`.
+    pub gamma: f64,
+    /// `γ̇`.
+    pub gamma_dot: f64,
+    /// `γ̈`.
+    pub gamma_ddot: f64,
+    /// `γ̇_d` (33).
+    pub gamma_dot_d: f64,
+    /// `T` (17), N, as applied (after rotor limits if any).
+    pub thrust: f64,
+    /// `Td` (14), N.
+    pub thrust_desired: f64,
+    /// `e1..e4` ((11), (13), `r3 − r3d`, (18) in the body frame).
+    pub e1: DVec3,
+    /// See `e1`.
+    pub e2: DVec3,
+    /// See `e1`.
+    pub e3: DVec3,
+    /// See `e1`.
+    pub e4: DVec3,
+    /// `V4`.
+    pub v4: f64,
+    /// `V̇4` by (20).
+    pub v4_dot: f64,
+    /// `τ`, commanded angular acceleration, rad/s².
+    pub tau: DVec3,
+    /// `n`, applied torque, N m.
+    pub torque: DVec3,
+    /// `F1..F4`, N.
+    pub rotor_forces: [f64; 4],
+    /// `p_d(γ)`, m.
+    pub reference: DVec3,
+}
+
+/// A running simulation of one scenario.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    scenario: Scenario,
+    controller: Controller<PathSpec>,
+    state: SimState,
+    /// Controller output at `state`, or why there is none.
+    current: Result<ControlOutput, ControlError>,
+    /// The latest successful output (what samples report after a stop).
+    last_good: Option<ControlOutput>,
+    step_index: u64,
+    total_steps: u64,
+    steps_per_output: u64,
+    stop: Option<StopReason>,
+}
+
+impl Simulation {
+    /// A simulation of a scenario, validated first.
+    pub fn new(scenario: &Scenario) -> Result<Simulation, ScenarioError> {
+        scenario.validate()?;
+        let controller = Controller::new(
+            scenario.path,
+            scenario.gains,
+            scenario.timing,
+            scenario.vehicle.mass,
+        );
+        let state = SimState::from_scenario(scenario);
+        let mut sim = Simulation {
+            scenario: scenario.clone(),
+            controller,
+            state,
+            current: Err(ControlError::NonFinite),
+            last_good: None,
+            step_index: 0,
+            total_steps: 0,
+            steps_per_output: 1,
+            stop: None,
+        };
+        sim.update_step_counts();
+        sim.refresh();
+        Ok(sim)
+    }
+
+    fn update_step_counts(&mut self) {
+        let s = &self.scenario;
+        self.total_steps = (s.duration_secs / s.dt_secs).round().max(1.0) as u64;
+        self.steps_per_output = (s.output_every_secs / s.dt_secs).round().max(1.0) as u64;
+    }
+
+    /// Re-evaluate the controller at the current state (after a state or gain change).
+    fn refresh(&mut self) {
+        self.current = self.controller.evaluate(&self.state.control_input());
+        match self.current {
+            Ok(out) => self.last_good = Some(out),
+            Err(e) => {
+                if self.stop.is_none() {
+                    self.stop = Some(e.into());
+                }
+            }
+        }
+    }
+
+    /// The scenario as currently set (gains and timing follow live changes).
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The controller.
+    pub fn controller(&self) -> &Controller<PathSpec> {
+        &self.controller
+    }
+
+    /// The integrated state.
+    pub fn state(&self) -> &SimState {
+        &self.state
+    }
+
+    /// Simulated time, s.
+    pub fn time_secs(&self) -> f64 {
+        self.step_index as f64 * self.scenario.dt_secs
+    }
+
+    /// Steps taken.
+    pub fn step_index(&self) -> u64 {
+        self.step_index
+    }
+
+    /// Steps between two output samples.
+    pub fn steps_per_output(&self) -> u64 {
+        self.steps_per_output
+    }
+
+    /// Why the run stopped, if it has.
+    pub fn stop_reason(&self) -> Option<StopReason> {
+        self.stop
+    }
+
+    /// The path at `γ`, for drawing.
+    pub fn path_position(&self, gamma: f64) -> DVec3 {
+        self.scenario.path.position(gamma)
+    }
+
+    /// α and the timing law's condition for the current path and gains.
+    pub fn timing_conditions(&self) -> TimingConditions {
+        self.controller.timing_conditions()
+    }
+
+    /// Change the gains mid-flight (validated; nothing changes on error).
+    pub fn set_gains(&mut self, gains: Gains) -> Result<(), ScenarioError> {
+        let mut s = self.scenario.clone();
+        s.gains = gains;
+        s.validate()?;
+        self.scenario.gains = gains;
+        self.controller.gains = gains;
+        self.resume_after_change();
+        Ok(())
+    }
+
+    /// Change the desired-speed law (33) mid-flight (validated; nothing changes on error).
+    pub fn set_timing(&mut self, timing: Timing) -> Result<(), ScenarioError> {
+        let mut s = self.scenario.clone();
+        s.timing = timing;
+        s.validate()?;
+        self.scenario.timing = timing;
+        self.controller.timing = timing;
+        self.resume_after_change();
+        Ok(())
+    }
+
+    /// Change the run's length (a finished run may go on).
+    pub fn set_duration_secs(&mut self, duration_secs: f64) -> Result<(), ScenarioError> {
+        let mut s = self.scenario.clone();
+        s.duration_secs = duration_secs;
+        s.validate()?;
+        self.scenario.duration_secs = duration_secs;
+        self.update_step_counts();
+        if self.stop == Some(StopReason::Completed) && self.step_index < self.total_steps {
+            self.stop = None;
+        }
+        Ok(())
+    }
+
+    fn resume_after_change(&mut self) {
+        if matches!(
+            self.stop,
+            Some(StopReason::ThrustUndefined | StopReason::NonFinite)
+        ) {
+            self.stop = None;
+        }
+        self.refresh();
+    }
+
+    fn rate(&self, x: &SimState, command: &Command) -> (Rate, f64, DVec3, [f64; 4]) {
+        let vehicle: &Vehicle = &self.scenario.vehicle;
+        let torque = torque_for_angular_acceleration(vehicle, x.body.omega_body, command.tau);
+        let (thrust, torque, forces) = vehicle.actuate(command.thrust, torque);
+        (
+            Rate {
+                body: x.body.rate(vehicle, thrust, torque),
+                gamma: x.gamma_dot,
+                gamma_dot: command.gamma_ddot,
+            },
+            thrust,
+            torque,
+            forces,
+        )
+    }
+
+    fn stage(&self, x: &SimState) -> Result<Rate, StopReason> {
+        let command = self.controller.command(&x.control_input())?;
+        Ok(self.rate(x, &command).0)
+    }
+
+    /// Advance one `dt` by RK4. Returns the stop reason once the run has stopped; after that,
+    /// further calls change nothing.
+    pub fn step(&mut self) -> Option<StopReason> {
+        if self.stop.is_some() {
+            return self.stop;
+        }
+        let out0 = match self.current {
+            Ok(o) => o,
+            Err(e) => {
+                self.stop = Some(e.into());
+                return self.stop;
+            }
+        };
+        match self.rk4(&out0.command) {
+            Ok(next) => {
+                self.state = next;
+                self.step_index += 1;
+            }
+            Err(reason) => {
+                self.stop = Some(reason);
+                return self.stop;
+            }
+        }
+        self.refresh();
+        if self.stop.is_none() {
+            self.stop = self.check_limits();
+        }
+        self.stop
+    }
+
+    fn rk4(&self, command0: &Command) -> Result<SimState, StopReason> {
+        let h = self.scenario.dt_secs;
+        let x = self.state;
+        let k1 = self.rate(&x, command0).0;
+        let k2 = self.stage(&x.advanced(&k1, 0.5 * h))?;
+        let k3 = self.stage(&x.advanced(&k2, 0.5 * h))?;
+        let k4 = self.stage(&x.advanced(&k3, h))?;
+        let combine = |a: f64, b: f64, c: f64, d: f64| (a + 2.0 * b + 2.0 * c + d) / 6.0;
+        let mut next = SimState {
+            body: RigidBody {
+                position_world: x.body.position_world
+                    + h * (k1.body.position_world
+                        + 2.0 * k2.body.position_world
+                        + 2.0 * k3.body.position_world
+                        + k4.body.position_world)
+                        / 6.0,
+                velocity_body: x.body.velocity_body
+                    + h * (k1.body.velocity_body
+                        + 2.0 * k2.body.velocity_body
+                        + 2.0 * k3.body.velocity_body
+                        + k4.body.velocity_body)
+                        / 6.0,
+                world_from_body: x.body.world_from_body
+                    + (k1.body.world_from_body
+                        + (k2.body.world_from_body + k3.body.world_from_body) * 2.0
+                        + k4.body.world_from_body)
+                        * (h / 6.0),
+                omega_body: x.body.omega_body
+                    + h * (k1.body.omega_body
+                        + 2.0 * k2.body.omega_body
+                        + 2.0 * k3.body.omega_body
+                        + k4.body.omega_body)
+                        / 6.0,
+            },
+            gamma: x.gamma + h * combine(k1.gamma, k2.gamma, k3.gamma, k4.gamma),
+            gamma_dot: x.gamma_dot
+                + h * combine(k1.gamma_dot, k2.gamma_dot, k3.gamma_dot, k4.gamma_dot),
+        };
+        next.body.world_from_body = orthonormalize(next.body.world_from_body);
+        if next.body.is_finite() && next.gamma.is_finite() && next.gamma_dot.is_finite() {
+            Ok(next)
+        } else {
+            Err(StopReason::NonFinite)
+        }
+    }
+
+    fn check_limits(&self) -> Option<StopReason> {
+        let b = &self.state.body;
+        let e1 = self.last_good.map(|o| o.e1.length()).unwrap_or(0.0);
+        if e1 > DIVERGED_POSITION_ERROR
+            || b.velocity_body.length() > DIVERGED_SPEED
+            || b.omega_body.length() > DIVERGED_RATE
+        {
+            return Some(StopReason::Diverged);
+        }
+        if self.step_index >= self.total_steps {
+            return Some(StopReason::Completed);
+        }
+        None
+    }
+
+    /// The record at the current state. After a stop where the controller has no output, the
+    /// controller's fields repeat the last instant it had one (never NaN).
+    pub fn sample(&self) -> Sample {
+        let x = &self.state;
+        let out = match (self.current, self.last_good) {
+            (Ok(o), _) | (Err(_), Some(o)) => o,
+            (Err(_), None) => ControlOutput::zero(),
+        };
+        let (_, thrust, torque, rotor_forces) = self.rate(x, &out.command);
+        Sample {
+            t: self.time_secs(),
+            position: x.body.position_world,
+            velocity_world: x.body.velocity_world(),
+            world_from_body: x.body.world_from_body,
+            omega_body: x.body.omega_body,
+            r3: x.body.r3(),
+            r3d: out.r3d[0],
+            gamma: x.gamma,
+            gamma_dot: x.gamma_dot,
+            gamma_ddot: out.command.gamma_ddot,
+            gamma_dot_d: out.gamma_dot_d,
+            thrust,
+            thrust_desired: out.td,
+            e1: out.e1,
+            e2: out.e2[0],
+            e3: out.e3,
+            e4: out.e4,
+            v4: out.v4,
+            v4_dot: out.v4_dot,
+            tau: out.command.tau,
+            torque,
+            rotor_forces,
+            reference: out.reference,
+        }
+    }
+
+    /// The controller output at the current state, or why there is none.
+    pub fn control_output(&self) -> Result<ControlOutput, ControlError> {
+        self.current
+    }
+
+    /// Run to the end, calling `on_sample` at `t = 0`, every `output_every`, and at an early
+    /// stop. Returns why the run ended.
+    pub fn run(&mut self, mut on_sample: impl FnMut(&Sample)) -> StopReason {
+        let mut last_emitted = None;
+        let mut emit = |sim: &Simulation, on_sample: &mut dyn FnMut(&Sample)| {
+            if last_emitted != Some(sim.step_index) {
+                last_emitted = Some(sim.step_index);
+                on_sample(&sim.sample());
+            }
+        };
+        if self.step_index % self.steps_per_output == 0 {
+            emit(self, &mut on_sample);
+        }
+        loop {
+            let stopped = self.step();
+            if stopped.is_some() || self.step_index % self.steps_per_output == 0 {
+                emit(self, &mut on_sample);
+            }
+            if let Some(reason) = stopped {
+                return reason;
+            }
+        }
+    }
+}
+
+impl ControlOutput {
+    /// All zeros (only for a run whose very first evaluation failed).
+    fn zero() -> Self {
+        ControlOutput {
+            command: Command {
+                thrust: 0.0,
+                tau: DVec3::ZERO,
+                gamma_ddot: 0.0,
+            },
+            td: 0.0,
+            td_dot: 0.0,
+            thrust_dot: 0.0,
+            r3d: [DVec3::ZERO; 3],
+            e1: DVec3::ZERO,
+            e2: [DVec3::ZERO; 2],
+            e3: DVec3::ZERO,
+            e4: DVec3::ZERO,
+            gamma_dddot: 0.0,
+            gamma_dot_d: 0.0,
+            reference: DVec3::ZERO,
+            acceleration_world: DVec3::ZERO,
+            jerk_world: DVec3::ZERO,
+            v4: 0.0,
+            v4_dot: 0.0,
+        }
+    }
+}
