@@ -1,1 +1,44 @@
-fn main() {}
+//! `rotorpath`: simulate scenarios to CSV, draw the paper's figures, sweep many starts.
+
+mod csv;
+mod figures;
+mod load;
+mod sweep;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// The Cabecinhas–Cunha–Silvestre (CDC 2009) quadrotor path-following controller.
+#[derive(Debug, Parser)]
+#[command(name = "rotorpath", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Simulate a scenario and write one CSV row per `output_every`.
+    Simulate(csv::SimulateArgs),
+    /// Draw the paper's Figs. 2–4 (and V4) for a scenario, as PNG and SVG.
+    Figures(figures::FiguresArgs),
+    /// Simulate many random starts around a scenario and summarise convergence.
+    Sweep(sweep::SweepArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Simulate(args) => csv::run(args),
+        Command::Figures(args) => figures::run(args),
+        Command::Sweep(args) => sweep::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("rotorpath: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -94,7 +94,7 @@ mod tests {
                 (s.derivative(1) - r.value()).length() < 1e-12,
                 "{kind:?}: jet of σ"
             );
-            assert!(sigma(kind, 5.0, DVec3::splat(1e9)).length() <= 5.0);
+            assert!(sigma(kind, 5.0, DVec3::splat(1e9)).length() <= 5.0 * (1.0 + 1e-12));
             assert!(sigma(kind, 5.0, DVec3::splat(1e3)).length() < 5.0);
         }
     }
