@@ -97,7 +97,8 @@ impl SimState {
         }
     }
 
-    fn control_input(&self) -> ControlInput {
+    /// What the controller reads of this state.
+    pub fn control_input(&self) -> ControlInput {
         ControlInput {
             position_world: self.body.position_world,
             velocity_world: self.body.velocity_world(),
