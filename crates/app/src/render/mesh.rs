@@ -1,0 +1,323 @@
+//! CPU-side geometry: the scene is rebuilt each frame as two small vertex lists (a few
+//! thousand vertices), which is far cheaper than keeping GPU meshes in sync with edits.
+
+use glam::{Mat3, Vec3};
+
+use super::uniforms::{LineVertex, MeshVertex};
+
+/// RGBA colour in the target's (egui gamma) space.
+pub type Rgba = [f32; 4];
+
+/// Build an [`Rgba`] from 8-bit channels.
+#[must_use]
+pub const fn rgb(r: u8, g: u8, b: u8) -> Rgba {
+    [r as f32 / 255.0, g as f32 / 255.0, b as f32 / 255.0, 1.0]
+}
+
+/// Vertex lists for one frame.
+#[derive(Clone, Debug, Default)]
+pub struct Geometry {
+    /// Line list: pairs of vertices.
+    pub lines: Vec<LineVertex>,
+    /// Triangle list.
+    pub triangles: Vec<MeshVertex>,
+}
+
+fn finite(v: Vec3) -> bool {
+    v.is_finite()
+}
+
+/// Any unit vector perpendicular to `d` (which need not be unit).
+fn perpendicular(d: Vec3) -> Vec3 {
+    let other = if d.x.abs() < 0.9 { Vec3::X } else { Vec3::Y };
+    d.cross(other).normalize_or_zero()
+}
+
+impl Geometry {
+    /// A line segment.
+    pub fn line(&mut self, a: Vec3, b: Vec3, color: Rgba) {
+        if finite(a) && finite(b) {
+            self.lines.push(LineVertex {
+                position: a.into(),
+                color,
+            });
+            self.lines.push(LineVertex {
+                position: b.into(),
+                color,
+            });
+        }
+    }
+
+    fn tri(&mut self, a: Vec3, b: Vec3, c: Vec3, normal: Vec3, color: Rgba) {
+        if !(finite(a) && finite(b) && finite(c)) {
+            return;
+        }
+        for p in [a, b, c] {
+            self.triangles.push(MeshVertex {
+                position: p.into(),
+                normal: normal.into(),
+                color,
+            });
+        }
+    }
+
+    /// A closed prism (tube) of `sides` faces from `a` to `b`.
+    pub fn tube(&mut self, a: Vec3, b: Vec3, radius: f32, sides: u32, color: Rgba) {
+        let axis = b - a;
+        if axis.length_squared() < 1e-12 {
+            return;
+        }
+        let u = perpendicular(axis);
+        let v = axis.normalize().cross(u);
+        let ring = |i: u32| {
+            let t = i as f32 / sides as f32 * std::f32::consts::TAU;
+            u * t.cos() + v * t.sin()
+        };
+        for i in 0..sides {
+            let (n0, n1) = (ring(i), ring(i + 1));
+            let n = (n0 + n1).normalize_or_zero();
+            let (a0, a1, b0, b1) = (
+                a + n0 * radius,
+                a + n1 * radius,
+                b + n0 * radius,
+                b + n1 * radius,
+            );
+            self.tri(a0, b0, b1, n, color);
+            self.tri(a0, b1, a1, n, color);
+        }
+    }
+
+    /// A cone with its base disc centred at `base` and apex at `tip`.
+    pub fn cone(&mut self, base: Vec3, tip: Vec3, radius: f32, sides: u32, color: Rgba) {
+        let axis = tip - base;
+        if axis.length_squared() < 1e-12 {
+            return;
+        }
+        let u = perpendicular(axis);
+        let v = axis.normalize().cross(u);
+        for i in 0..sides {
+            let t0 = i as f32 / sides as f32 * std::f32::consts::TAU;
+            let t1 = (i + 1) as f32 / sides as f32 * std::f32::consts::TAU;
+            let p0 = base + (u * t0.cos() + v * t0.sin()) * radius;
+            let p1 = base + (u * t1.cos() + v * t1.sin()) * radius;
+            let side_normal = (p0 + p1 - base * 2.0).normalize_or_zero();
+            self.tri(p0, p1, tip, side_normal, color);
+            self.tri(p1, p0, base, -axis.normalize(), color);
+        }
+    }
+
+    /// A flat cylinder (rotor disc) with axis `normal`.
+    pub fn disc(&mut self, center: Vec3, normal: Vec3, radius: f32, thickness: f32, color: Rgba) {
+        let n = normal.normalize_or_zero();
+        if n == Vec3::ZERO {
+            return;
+        }
+        let u = perpendicular(n);
+        let v = n.cross(u);
+        let (top, bottom) = (center + n * thickness * 0.5, center - n * thickness * 0.5);
+        let sides = 20;
+        for i in 0..sides {
+            let t0 = i as f32 / sides as f32 * std::f32::consts::TAU;
+            let t1 = (i + 1) as f32 / sides as f32 * std::f32::consts::TAU;
+            let (r0, r1) = (u * t0.cos() + v * t0.sin(), u * t1.cos() + v * t1.sin());
+            self.tri(top, top + r0 * radius, top + r1 * radius, n, color);
+            self.tri(
+                bottom,
+                bottom + r1 * radius,
+                bottom + r0 * radius,
+                -n,
+                color,
+            );
+            let side = (r0 + r1).normalize_or_zero();
+            self.tri(
+                top + r0 * radius,
+                bottom + r0 * radius,
+                bottom + r1 * radius,
+                side,
+                color,
+            );
+            self.tri(
+                top + r0 * radius,
+                bottom + r1 * radius,
+                top + r1 * radius,
+                side,
+                color,
+            );
+        }
+    }
+
+    /// An octahedron marker.
+    pub fn octahedron(&mut self, center: Vec3, size: f32, color: Rgba) {
+        let axes = [Vec3::X, Vec3::Y, Vec3::Z];
+        for sx in [-1.0f32, 1.0] {
+            for sy in [-1.0f32, 1.0] {
+                for sz in [-1.0f32, 1.0] {
+                    let a = center + axes[0] * sx * size;
+                    let b = center + axes[1] * sy * size;
+                    let c = center + axes[2] * sz * size;
+                    let n = Vec3::new(sx, sy, sz).normalize();
+                    self.tri(a, b, c, n, color);
+                }
+            }
+        }
+    }
+
+    /// A polyline drawn as a flat ribbon of `width` metres that faces the eye at `eye`.
+    pub fn ribbon(&mut self, points: &[Vec3], eye: Vec3, width: f32, color: Rgba) {
+        for pair in points.windows(2) {
+            let (a, b) = (pair[0], pair[1]);
+            let dir = b - a;
+            let to_eye = eye - (a + b) * 0.5;
+            let side = dir.cross(to_eye).normalize_or_zero() * (width * 0.5);
+            if side == Vec3::ZERO {
+                continue;
+            }
+            self.tri(a - side, a + side, b + side, Vec3::ZERO, color);
+            self.tri(a - side, b + side, b - side, Vec3::ZERO, color);
+        }
+    }
+
+    /// An arrow from `from` along `vector`.
+    pub fn arrow(&mut self, from: Vec3, vector: Vec3, radius: f32, color: Rgba) {
+        let len = vector.length();
+        if !(len.is_finite() && len > 1e-4) {
+            return;
+        }
+        let head = (radius * 5.0).min(len * 0.5);
+        let shaft_end = from + vector * ((len - head) / len);
+        self.tube(from, shaft_end, radius, 8, color);
+        self.cone(shaft_end, from + vector, radius * 2.5, 12, color);
+    }
+}
+
+/// Colours of the quadrotor model, also looked for by the end-to-end test's pixel check.
+pub mod colors {
+    use super::{Rgba, rgb};
+    /// Front rotor pair.
+    pub const FRONT_ROTOR: Rgba = rgb(255, 110, 20);
+    /// Rear rotor pair.
+    pub const REAR_ROTOR: Rgba = rgb(70, 80, 100);
+    /// Arms and hub.
+    pub const BODY: Rgba = rgb(190, 190, 200);
+    /// Body x axis (forward).
+    pub const AXIS_X: Rgba = rgb(230, 40, 40);
+    /// Body y axis (right).
+    pub const AXIS_Y: Rgba = rgb(40, 200, 60);
+    /// Body z axis (down).
+    pub const AXIS_Z: Rgba = rgb(50, 90, 240);
+    /// The desired path.
+    pub const PATH: Rgba = rgb(255, 215, 0);
+    /// The reference point p_d(γ).
+    pub const REFERENCE: Rgba = rgb(255, 255, 255);
+    /// The trail of past positions.
+    pub const TRAIL: Rgba = rgb(0, 200, 255);
+    /// Thrust arrow, T ≥ 0.
+    pub const THRUST: Rgba = rgb(120, 255, 160);
+    /// Thrust arrow, T < 0.
+    pub const THRUST_NEGATIVE: Rgba = rgb(255, 0, 60);
+    /// Ground grid.
+    pub const GRID: Rgba = [0.32, 0.34, 0.38, 1.0];
+    /// Grid axes through the origin.
+    pub const GRID_AXIS: Rgba = [0.5, 0.52, 0.58, 1.0];
+}
+
+/// The quadrotor: X-configuration arms of length `arm`, rotors at ±45° off the nose.
+///
+/// `world_from_body` maps body axes to render space, `scale` enlarges the model so that it
+/// stays visible next to a path tens of metres long.
+pub fn quadrotor(g: &mut Geometry, center: Vec3, world_from_body: Mat3, arm: f32, scale: f32) {
+    let arm = arm * scale;
+    let bx = world_from_body.x_axis;
+    let by = world_from_body.y_axis;
+    let bz = world_from_body.z_axis; // body z points "down" through the belly
+    let up = -bz;
+    let hub = arm * 0.22;
+    g.tube(
+        center - up * hub * 0.3,
+        center + up * hub * 0.3,
+        hub,
+        10,
+        colors::BODY,
+    );
+    let diag = std::f32::consts::FRAC_1_SQRT_2;
+    // (forward, right) signs: front-right, rear-right, rear-left, front-left.
+    for (sx, sy) in [(1.0f32, 1.0f32), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)] {
+        let dir = (bx * sx + by * sy) * diag;
+        let tip = center + dir * arm;
+        g.tube(center, tip, arm * 0.05, 6, colors::BODY);
+        let color = if sx > 0.0 {
+            colors::FRONT_ROTOR
+        } else {
+            colors::REAR_ROTOR
+        };
+        g.disc(tip + up * arm * 0.08, up, arm * 0.42, arm * 0.04, color);
+    }
+    let axis_len = arm * 1.5;
+    let r = arm * 0.035;
+    g.arrow(center, bx * axis_len, r, colors::AXIS_X);
+    g.arrow(center, by * axis_len, r, colors::AXIS_Y);
+    g.arrow(center, bz * axis_len, r, colors::AXIS_Z);
+}
+
+/// A square grid of `half_cells` cells each side of `center`, `cell` metres apart, at height `y`.
+pub fn ground_grid(g: &mut Geometry, center: Vec3, y: f32, cell: f32, half_cells: i32) {
+    let cx = (center.x / cell).round() * cell;
+    let cz = (center.z / cell).round() * cell;
+    let extent = cell * half_cells as f32;
+    for i in -half_cells..=half_cells {
+        let o = i as f32 * cell;
+        let (x, z) = (cx + o, cz + o);
+        let color_x = if x.abs() < cell * 0.5 {
+            colors::GRID_AXIS
+        } else {
+            colors::GRID
+        };
+        let color_z = if z.abs() < cell * 0.5 {
+            colors::GRID_AXIS
+        } else {
+            colors::GRID
+        };
+        g.line(
+            Vec3::new(x, y, cz - extent),
+            Vec3::new(x, y, cz + extent),
+            color_x,
+        );
+        g.line(
+            Vec3::new(cx - extent, y, z),
+            Vec3::new(cx + extent, y, z),
+            color_z,
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn quad_has_triangles_and_no_nan() {
+        let mut g = Geometry::default();
+        quadrotor(&mut g, Vec3::ONE, Mat3::IDENTITY, 0.3, 3.0);
+        assert!(
+            g.triangles.len() > 300,
+            "only {} vertices",
+            g.triangles.len()
+        );
+        assert!(
+            g.triangles
+                .iter()
+                .all(|v| v.position.iter().all(|c| c.is_finite()))
+        );
+    }
+
+    #[test]
+    fn nan_points_are_dropped() {
+        let mut g = Geometry::default();
+        g.line(Vec3::NAN, Vec3::ONE, colors::GRID);
+        g.tube(Vec3::ZERO, Vec3::splat(f32::NAN), 0.1, 6, colors::GRID);
+        g.ribbon(&[Vec3::ZERO, Vec3::NAN], Vec3::Z, 0.1, colors::PATH);
+        assert!(g.lines.is_empty() && g.triangles.is_empty());
+    }
+}

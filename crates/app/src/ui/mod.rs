@@ -1,0 +1,28 @@
+//! The panels: controls (left), status (top), plots (bottom).
+
+pub mod controls;
+pub mod path;
+pub mod plots;
+pub mod status;
+
+/// A number for the screen: never "NaN" or "inf".
+#[must_use]
+pub fn num(x: f64, decimals: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.decimals$}")
+    } else {
+        "—".to_owned()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+    #[test]
+    fn never_nan_on_screen() {
+        assert_eq!(super::num(f64::NAN, 2), "—");
+        assert_eq!(super::num(f64::INFINITY, 2), "—");
+        assert_eq!(super::num(1.234, 2), "1.23");
+    }
+}

@@ -1,0 +1,164 @@
+//! Live plots (egui_plot): the paper's Figs. 2–4 as the flight goes, plus V4 on a log axis.
+
+use egui::Color32;
+use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints};
+use rotorpath_core::Sample;
+
+use crate::app::RotorApp;
+
+/// Component colours (x, y, z).
+const XYZ: [Color32; 3] = [
+    Color32::from_rgb(235, 85, 85),
+    Color32::from_rgb(90, 205, 90),
+    Color32::from_rgb(90, 150, 255),
+];
+/// V4's colour; the end-to-end test looks for it to tell the plots are drawn.
+pub const V4_COLOR: Color32 = Color32::from_rgb(230, 60, 230);
+const T_COLOR: Color32 = Color32::from_rgb(235, 235, 235);
+const TD_COLOR: Color32 = Color32::from_rgb(255, 170, 0);
+
+/// Points per line: more than a plot is wide gains nothing.
+const MAX_POINTS: usize = 700;
+
+fn series(app: &RotorApp, f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
+    app.flight
+        .telemetry()
+        .decimated(MAX_POINTS)
+        .filter_map(|s| {
+            let y = f(s);
+            (y.is_finite() && s.t.is_finite()).then_some([s.t, y])
+        })
+        .collect()
+}
+
+fn plot(id: &str, title: &str, height: f32) -> Plot<'static> {
+    Plot::new(id.to_owned())
+        .height(height)
+        .legend(Legend::default().position(egui_plot::Corner::RightTop))
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .allow_boxed_zoom(false)
+        .allow_double_click_reset(false)
+        .x_axis_label(format!("{title} · t [s]"))
+        .show_axes([true, true])
+}
+
+fn vector_plot(
+    app: &RotorApp,
+    ui: &mut egui::Ui,
+    id: &str,
+    title: &str,
+    height: f32,
+    get: fn(&Sample) -> glam::DVec3,
+) {
+    let lines: Vec<Line<'static>> = ["x", "y", "z"]
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            Line::new(format!("{id}{c}"), series(app, move |s| get(s)[i]))
+                .color(XYZ[i])
+                .width(1.5)
+        })
+        .collect();
+    plot(id, title, height).show(ui, |p| {
+        for l in lines {
+            p.line(l);
+        }
+    });
+}
+
+fn thrust_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
+    let t = Line::new("T", series(app, |s| s.thrust))
+        .color(T_COLOR)
+        .width(2.0);
+    let td = Line::new("Td", series(app, |s| s.thrust_desired))
+        .color(TD_COLOR)
+        .style(LineStyle::dashed_loose());
+    let n: Vec<Line<'static>> = (0..3)
+        .map(|i| {
+            Line::new(format!("n{}", i + 1), series(app, move |s| s.torque[i]))
+                .color(XYZ[i])
+                .width(1.0)
+        })
+        .collect();
+    plot("thrust", "Fig. 3: T, Td [N], n1–n3 [N m]", height).show(ui, |p| {
+        p.line(t);
+        p.line(td);
+        for l in n {
+            p.line(l);
+        }
+    });
+}
+
+fn gamma_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
+    let g = Line::new("γ", series(app, |s| s.gamma))
+        .color(T_COLOR)
+        .width(1.5);
+    let gd = Line::new("γ̇", series(app, |s| s.gamma_dot))
+        .color(TD_COLOR)
+        .width(1.5);
+    plot("gamma", "Fig. 4: γ, γ̇", height).show(ui, |p| {
+        p.line(g);
+        p.line(gd);
+    });
+}
+
+fn v4_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
+    // log10 on the data, powers of ten on the axis: egui_plot has no log scale.
+    let v4 = Line::new("V4", series(app, |s| s.v4.max(1e-12).log10()))
+        .color(V4_COLOR)
+        .width(2.0);
+    plot("v4", "V4, eq. (20), log axis", height)
+        .y_axis_formatter(|mark, _range| format!("1e{:.0}", mark.value))
+        .label_formatter(|hover| {
+            let p = match hover {
+                egui_plot::HoverPosition::NearDataPoint { position, .. }
+                | egui_plot::HoverPosition::Elsewhere { position } => position,
+            };
+            Some(format!("t = {:.2} s\nV4 = {:.3e}", p.x, 10f64.powf(p.y)))
+        })
+        .show(ui, |p| p.line(v4));
+}
+
+fn rotor_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
+    // Not the front-rotor orange of the scene: the e2e test counts that colour as the quad.
+    let colors = [
+        Color32::from_rgb(255, 140, 100),
+        Color32::from_rgb(255, 200, 120),
+        Color32::GRAY,
+        Color32::LIGHT_BLUE,
+    ];
+    let lines: Vec<Line<'static>> = (0..4)
+        .map(|i| {
+            Line::new(
+                format!("F{}", i + 1),
+                series(app, move |s| s.rotor_forces[i]),
+            )
+            .color(colors[i])
+            .width(1.0)
+        })
+        .collect();
+    plot("rotors", "Rotor forces F1–F4 [N], eqs. (4)–(7)", height).show(ui, |p| {
+        for l in lines {
+            p.line(l);
+        }
+    });
+}
+
+/// Draw the plots panel: errors e1–e4 on the top row, thrust, γ, V4 and rotors below.
+pub fn show(app: &RotorApp, ui: &mut egui::Ui) {
+    let height = ((ui.available_height() - 12.0) * 0.5).max(60.0);
+    ui.columns(4, |cols| {
+        vector_plot(app, &mut cols[0], "e1", "Fig. 2: e1 [m]", height, |s| s.e1);
+        vector_plot(app, &mut cols[1], "e2", "e2", height, |s| s.e2);
+        vector_plot(app, &mut cols[2], "e3", "e3", height, |s| s.e3);
+        vector_plot(app, &mut cols[3], "e4", "e4", height, |s| s.e4);
+    });
+    ui.columns(4, |cols| {
+        thrust_plot(app, &mut cols[0], height);
+        gamma_plot(app, &mut cols[1], height);
+        v4_plot(app, &mut cols[2], height);
+        rotor_plot(app, &mut cols[3], height);
+    });
+}

@@ -1,0 +1,241 @@
+//! The page's entry point: [`WebHandle`] (egui_demo_app's pattern) plus the methods behind
+//! `window.rotorpath` (web/loader.js wraps them). No method throws or panics: failures come
+//! back as strings (or `null` for success).
+
+use eframe::wasm_bindgen::{self, JsValue, prelude::wasm_bindgen};
+
+use crate::app::{RotorApp, web_options};
+use crate::flight::PARAM_NAMES;
+
+/// The running app, owned by the page.
+#[wasm_bindgen]
+pub struct WebHandle {
+    runner: eframe::WebRunner,
+}
+
+impl std::fmt::Debug for WebHandle {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("WebHandle")
+            .field("has_panicked", &self.runner.has_panicked())
+            .finish_non_exhaustive()
+    }
+}
+
+fn set_field(obj: &js_sys::Object, key: &str, value: &JsValue) {
+    // Reflect::set only fails on frozen objects or proxies; this one is fresh.
+    let _ = js_sys::Reflect::set(obj, &JsValue::from_str(key), value);
+}
+
+fn number(x: f64) -> JsValue {
+    // Never NaN to a script: non-finite values read as null.
+    if x.is_finite() {
+        JsValue::from_f64(x)
+    } else {
+        JsValue::NULL
+    }
+}
+
+const NOT_RUNNING: &str = "rotorpath is not running (not started, destroyed, or panicked)";
+
+#[wasm_bindgen]
+impl WebHandle {
+    /// Install eframe's panic handler and the console logger.
+    #[wasm_bindgen(constructor)]
+    #[expect(
+        clippy::new_without_default,
+        reason = "wasm_bindgen constructors take no Default"
+    )]
+    pub fn new() -> Self {
+        // A second logger (a second handle) is harmless: keep the first.
+        let _ = eframe::WebLogger::init(log::LevelFilter::Info);
+        Self {
+            runner: eframe::WebRunner::new(),
+        }
+    }
+
+    /// Start the app on `canvas`.
+    ///
+    /// # Errors
+    /// eframe's start-up error (no graphics backend, …).
+    pub async fn start(&self, canvas: web_sys::HtmlCanvasElement) -> Result<(), JsValue> {
+        self.runner
+            .start(
+                canvas,
+                web_options(),
+                Box::new(|cc| Ok(Box::new(RotorApp::new(cc)))),
+            )
+            .await
+    }
+
+    /// Shut the app down and release the canvas.
+    pub fn destroy(&self) {
+        self.runner.destroy();
+    }
+
+    /// Has the app panicked?
+    #[must_use]
+    pub fn has_panicked(&self) -> bool {
+        self.runner.has_panicked()
+    }
+
+    /// The panic message, if the app panicked.
+    #[must_use]
+    pub fn panic_message(&self) -> Option<String> {
+        self.runner.panic_summary().map(|s| s.message())
+    }
+
+    /// The panic's call stack, if the app panicked.
+    #[must_use]
+    pub fn panic_callstack(&self) -> Option<String> {
+        self.runner.panic_summary().map(|s| s.callstack())
+    }
+
+    fn with_app<R>(&self, f: impl FnOnce(&mut RotorApp) -> R) -> Option<R> {
+        let mut app = self.runner.app_mut::<RotorApp>()?;
+        let r = f(&mut app);
+        app.request_repaint();
+        Some(r)
+    }
+
+    /// `{t, px, py, pz, vx, vy, vz, gamma, gamma_dot, T, Td, e1_norm, V4, status, fps, …}`,
+    /// or `null` when not running.
+    #[must_use]
+    pub fn state(&self) -> JsValue {
+        self.with_app(|app| {
+            let st = app.flight.state();
+            let s = &st.sample;
+            let obj = js_sys::Object::new();
+            let fields = [
+                ("t", s.t),
+                ("px", s.position.x),
+                ("py", s.position.y),
+                ("pz", s.position.z),
+                ("vx", s.velocity_world.x),
+                ("vy", s.velocity_world.y),
+                ("vz", s.velocity_world.z),
+                ("gamma", s.gamma),
+                ("gamma_dot", s.gamma_dot),
+                ("T", s.thrust),
+                ("Td", s.thrust_desired),
+                ("e1_norm", st.e1_norm),
+                ("V4", s.v4),
+                ("fps", app.stats.fps),
+                ("frame_ms", app.stats.ui_ms),
+                ("real_time_factor", app.stats.real_time_factor),
+                ("speed", st.speed),
+                ("dt", app.flight.scenario().dt_secs),
+            ];
+            for (k, v) in fields {
+                set_field(&obj, k, &number(v));
+            }
+            set_field(&obj, "steps", &JsValue::from_f64(st.steps as f64));
+            set_field(&obj, "frames", &JsValue::from_f64(app.stats.frames as f64));
+            set_field(&obj, "status", &JsValue::from_str(&st.status));
+            set_field(
+                &obj,
+                "running",
+                &JsValue::from_bool(app.flight.is_running()),
+            );
+            set_field(
+                &obj,
+                "telemetry_len",
+                &JsValue::from_f64(app.flight.telemetry().len() as f64),
+            );
+            set_field(
+                &obj,
+                "scenario",
+                &JsValue::from_str(&app.flight.scenario().name),
+            );
+            set_field(&obj, "backend", &JsValue::from_str(&app.backend));
+            JsValue::from(obj)
+        })
+        .unwrap_or(JsValue::NULL)
+    }
+
+    /// Set a parameter (`k1 k2 k3 k4 pmax kgamma epsilon l1 l2 cruise wait_radius roll_deg
+    /// pitch_deg yaw_deg speed`) to a number (or a numeric string). Returns `null`, or an
+    /// error message.
+    #[must_use]
+    pub fn set(&self, name: JsValue, value: JsValue) -> JsValue {
+        let Some(name) = name.as_string() else {
+            return JsValue::from_str(&format!(
+                "parameter name must be a string; known: {}",
+                PARAM_NAMES.join(" ")
+            ));
+        };
+        let number = value
+            .as_f64()
+            .or_else(|| value.as_string().and_then(|s| s.trim().parse::<f64>().ok()));
+        let Some(number) = number else {
+            return JsValue::from_str(&format!("{name}: value must be a number"));
+        };
+        match self.with_app(|app| app.flight.set_param(&name, number)) {
+            Some(Ok(())) => JsValue::NULL,
+            Some(Err(e)) => JsValue::from_str(&e),
+            None => JsValue::from_str(NOT_RUNNING),
+        }
+    }
+
+    /// The value of a parameter by its `set` name, or `null` for an unknown name.
+    #[must_use]
+    pub fn get(&self, name: JsValue) -> JsValue {
+        let Some(name) = name.as_string() else {
+            return JsValue::NULL;
+        };
+        self.with_app(|app| app.flight.param(&name))
+            .flatten()
+            .map_or(JsValue::NULL, number)
+    }
+
+    /// Let the wall clock drive the simulation.
+    pub fn play(&self) {
+        self.with_app(|app| app.flight.play());
+    }
+
+    /// Stop the wall clock.
+    pub fn pause(&self) {
+        self.with_app(|app| app.flight.pause());
+    }
+
+    /// Restart from the scenario's initial state.
+    pub fn reset(&self) {
+        self.with_app(|app| app.flight.reset());
+    }
+
+    /// Take `n` physics steps now (whatever play/pause says; 0 to 10⁷).
+    pub fn step(&self, n: JsValue) {
+        let n = n
+            .as_f64()
+            .filter(|n| n.is_finite())
+            .unwrap_or(1.0)
+            .clamp(0.0, 1e7) as u64;
+        self.with_app(|app| app.flight.step_n(n));
+    }
+
+    /// Load a scenario in the core's TOML format. Returns `null`, or the error message (the
+    /// current flight goes on then).
+    #[must_use]
+    pub fn load_scenario(&self, toml: JsValue) -> JsValue {
+        let Some(text) = toml.as_string() else {
+            return JsValue::from_str("load_scenario takes the scenario's TOML text");
+        };
+        match self.with_app(|app| {
+            let r = app.flight.load_toml(&text);
+            if r.is_ok() {
+                app.frame_camera();
+            }
+            r
+        }) {
+            Some(Ok(())) => JsValue::NULL,
+            Some(Err(e)) => JsValue::from_str(&e),
+            None => JsValue::from_str(NOT_RUNNING),
+        }
+    }
+
+    /// The current scenario in TOML (what `load_scenario` takes), or `null`.
+    #[must_use]
+    pub fn scenario_toml(&self) -> JsValue {
+        self.with_app(|app| app.flight.scenario().to_toml_string())
+            .map_or(JsValue::NULL, |s| JsValue::from_str(&s))
+    }
+}

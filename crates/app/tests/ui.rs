@@ -1,0 +1,103 @@
+//! Native UI test of the whole app (egui_kittest on wgpu; llvmpipe/lavapipe without a GPU).
+//!
+//! The app is built exactly as eframe builds it, minus the depth attachment kittest's render
+//! pass lacks; it must fly, answer its buttons, and draw the quad, the path and the plots.
+#![cfg(not(target_arch = "wasm32"))]
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use rotorpath_app::RotorApp;
+
+fn harness() -> Harness<'static, RotorApp> {
+    Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .wgpu()
+        .build_eframe(|cc| RotorApp::with_depth(cc, None))
+}
+
+fn count(image: &image::RgbaImage, pred: impl Fn(u8, u8, u8) -> bool) -> usize {
+    image.pixels().filter(|p| pred(p[0], p[1], p[2])).count()
+}
+
+#[test]
+fn app_flies_and_draws_scene_and_plots() {
+    let mut h = harness();
+    // Each kittest step is 0.25 s of input time; the app takes at most 0.1 s of it per frame.
+    h.run_steps(20);
+    let t = h.state().flight.sim().time_secs();
+    assert!(t > 1.0, "the flight should have advanced, t = {t}");
+    assert!(h.state().flight.is_running());
+
+    let image = h.render().expect("kittest renders with wgpu");
+    let (w, hgt) = image.dimensions();
+    assert!(w >= 1280 && hgt >= 800, "render is {w}×{hgt}");
+    let rotor = count(&image, |r, g, b| {
+        let (r, g, b) = (f32::from(r), f32::from(g), f32::from(b));
+        r > 100.0 && g > 0.33 * r && g < 0.55 * r && b < 0.2 * r
+    });
+    let path = count(&image, |r, g, b| {
+        r > 235 && (195..235).contains(&g) && b < 40
+    });
+    let v4 = count(&image, |r, g, b| {
+        r.abs_diff(230) < 30 && g.abs_diff(60) < 35 && b.abs_diff(230) < 30
+    });
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+    image
+        .save(dir.join("rotorpath-app-kittest.png"))
+        .expect("save render");
+    assert!(rotor > 15, "front rotors should be visible: {rotor} px");
+    assert!(path > 200, "path should be visible: {path} px");
+    assert!(v4 > 50, "the V4 plot line should be visible: {v4} px");
+}
+
+#[test]
+fn buttons_pause_step_and_reset() {
+    let mut h = harness();
+    h.run_steps(4);
+    h.get_by_label("⏸ pause").click();
+    h.run_steps(2);
+    assert!(
+        !h.state().flight.is_running(),
+        "pause button should stop the clock"
+    );
+    let t = h.state().flight.sim().time_secs();
+    h.run_steps(3);
+    assert_eq!(
+        h.state().flight.sim().time_secs(),
+        t,
+        "paused flight must not advance"
+    );
+
+    h.get_by_label("⏭ step").click();
+    h.run_steps(1);
+    let dt = h.state().flight.scenario().dt_secs;
+    let stepped = h.state().flight.sim().time_secs();
+    assert!(
+        (stepped - (t + dt)).abs() < 1e-9,
+        "step button: {t} + {dt} ≠ {stepped}"
+    );
+
+    h.get_by_label("⟲ reset").click();
+    h.run_steps(1);
+    assert_eq!(
+        h.state().flight.sim().time_secs(),
+        0.0,
+        "reset returns to t = 0"
+    );
+}
+
+#[test]
+fn bad_edits_are_messages_not_panics() {
+    let mut h = harness();
+    h.run_steps(2);
+    let app = h.state_mut();
+    assert!(app.flight.set_param("k1", f64::NAN).is_err());
+    assert!(app.flight.set_param("nope", 1.0).is_err());
+    assert!(app.flight.load_toml("= nonsense").is_err());
+    app.message = Some("shown in the status bar".to_owned());
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("shown in the status bar")
+            .is_some()
+    );
+}

@@ -1,0 +1,107 @@
+//! The app in headless Chrome (`wasm-pack test --headless --chrome crates/app`): the flight
+//! logic gives the same numbers as natively, and the WebHandle starts eframe on a canvas,
+//! flies, and answers bad script input with messages.
+#![cfg(target_arch = "wasm32")]
+
+use rotorpath_app::Flight;
+use rotorpath_app::web::WebHandle;
+use rotorpath_core::Scenario;
+use wasm_bindgen::{JsCast, JsValue};
+use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
+
+wasm_bindgen_test_configure!(run_in_browser);
+
+async fn sleep_ms(ms: i32) {
+    let promise = js_sys::Promise::new(&mut |resolve, _reject| {
+        let window = web_sys::window().expect("window");
+        window
+            .set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, ms)
+            .expect("setTimeout");
+    });
+    wasm_bindgen_futures::JsFuture::from(promise)
+        .await
+        .expect("timer");
+}
+
+fn field(obj: &JsValue, key: &str) -> JsValue {
+    js_sys::Reflect::get(obj, &JsValue::from_str(key)).expect("field")
+}
+
+#[wasm_bindgen_test]
+fn flight_steps_whole_dt_and_rejects_bad_params() {
+    let mut flight = Flight::new(Scenario::paper()).expect("paper scenario");
+    let dt = flight.scenario().dt_secs;
+    flight.step_n(1000);
+    let t = flight.sim().time_secs();
+    assert!(
+        (t - 1000.0 * dt).abs() < 1e-9,
+        "1000 steps of {dt} s gave t = {t}"
+    );
+    let s = flight.state();
+    assert!(
+        s.sample.position.is_finite() && s.e1_norm.is_finite(),
+        "state must be finite: {s:?}"
+    );
+    assert!(flight.set_param("bogus", 1.0).is_err());
+    assert!(flight.set_param("k1", f64::NAN).is_err());
+    assert!(flight.set_param("speed", 100.0).is_err());
+    assert!(flight.set_param("k1", 2.0).is_ok());
+    assert_eq!(flight.param("k1"), Some(2.0));
+}
+
+#[wasm_bindgen_test]
+async fn web_handle_runs_on_a_canvas() {
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .expect("document");
+    let canvas: web_sys::HtmlCanvasElement = document
+        .create_element("canvas")
+        .expect("canvas")
+        .dyn_into()
+        .expect("a canvas element");
+    canvas
+        .style()
+        .set_property("width", "800px")
+        .expect("style");
+    canvas
+        .style()
+        .set_property("height", "600px")
+        .expect("style");
+    document
+        .body()
+        .expect("body")
+        .append_child(&canvas)
+        .expect("append");
+
+    let handle = WebHandle::new();
+    handle.start(canvas).await.expect("eframe starts");
+    sleep_ms(1500).await;
+    assert!(
+        !handle.has_panicked(),
+        "panicked: {:?}",
+        handle.panic_message()
+    );
+    let state = handle.state();
+    let t = field(&state, "t").as_f64().expect("t is a number");
+    let frames = field(&state, "frames")
+        .as_f64()
+        .expect("frames is a number");
+    assert!(frames >= 1.0, "no frame drawn");
+    assert!(t > 0.0, "the flight should run, t = {t}");
+
+    assert!(handle.set("bogus".into(), 1.0.into()).is_string());
+    assert!(handle.set("k1".into(), "abc".into()).is_string());
+    assert!(handle.set("k1".into(), 2.0.into()).is_null());
+    assert!(handle.load_scenario("[[nonsense".into()).is_string());
+    handle.pause();
+    let before = field(&handle.state(), "t").as_f64().expect("t");
+    handle.step(100.0.into());
+    let after = field(&handle.state(), "t").as_f64().expect("t");
+    let dt = field(&handle.state(), "dt").as_f64().expect("dt");
+    assert!(
+        (after - before - 100.0 * dt).abs() < 1e-9,
+        "step(100): {before} → {after}"
+    );
+    assert!(!handle.has_panicked());
+    handle.destroy();
+}

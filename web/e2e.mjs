@@ -1,0 +1,284 @@
+// End-to-end test of the page in Debian's headless Chromium (playwright-core, no browser
+// download), once on WebGL2 and once on WebGPU (SwiftShader). Checks: the canvas shows the
+// quad, the path and a plot (pixels, not just "no panic"); state().t advances near real time;
+// set("k1", …) changes the flight; load_scenario(paper) matches the native CSV; bad input gives
+// error strings, never a panic; no request leaves the origin. Saves web/screenshot.png and
+// writes measurements to out/e2e-<backend>.json.
+//
+// Env: ROTORPATH_NATIVE_CSV (CSV of `rotorpath simulate assets/scenarios/paper.toml`),
+//      ROTORPATH_E2E_BACKENDS (default "webgl2,webgpu"), ROTORPATH_E2E_PORT (default 8123),
+//      CHROMIUM (default /usr/bin/chromium).
+import { chromium } from "playwright-core";
+import { spawn } from "node:child_process";
+import fs from "node:fs";
+import os from "node:os";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
+const PORT = Number(process.env.ROTORPATH_E2E_PORT || 8123);
+const ORIGIN = `http://127.0.0.1:${PORT}`;
+const CSV = process.env.ROTORPATH_NATIVE_CSV || path.join(ROOT, "out", "paper-native.csv");
+const BACKENDS = (process.env.ROTORPATH_E2E_BACKENDS || "webgl2,webgpu").split(",").filter(Boolean);
+const CHROMIUM = process.env.CHROMIUM || "/usr/bin/chromium";
+const OUT = path.join(ROOT, "out");
+
+const BASE_ARGS = [
+  "--no-sandbox",
+  "--no-first-run",
+  "--disable-background-networking",
+  "--disable-component-update",
+  "--disable-sync",
+  "--window-size=1280,800",
+];
+// Without all of these the WebGPU adapter exists but the canvas stays blank (web-stack.md).
+const WEBGPU_ARGS = [
+  "--enable-unsafe-webgpu",
+  "--enable-unsafe-swiftshader",
+  "--use-angle=swiftshader",
+  "--enable-features=Vulkan",
+  "--use-vulkan=swiftshader",
+];
+
+let passed = 0;
+let failed = 0;
+function check(name, ok, detail = "") {
+  if (ok) {
+    passed++;
+    console.log(`ok - ${name}${detail ? " (" + detail + ")" : ""}`);
+  } else {
+    failed++;
+    console.log(`FAIL - ${name}${detail ? " (" + detail + ")" : ""}`);
+  }
+}
+
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+async function startServer() {
+  const server = spawn("python3", [path.join(ROOT, "web", "server.py"), String(PORT), ROOT], {
+    stdio: ["ignore", "pipe", "inherit"],
+  });
+  await new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error("server did not start")), 10000);
+    server.stdout.on("data", (d) => {
+      if (String(d).includes("serving")) {
+        clearTimeout(timer);
+        resolve();
+      }
+    });
+    server.on("exit", (code) => reject(new Error(`server exited with ${code}`)));
+  });
+  return server;
+}
+
+function readCsv(file) {
+  const lines = fs.readFileSync(file, "utf8").trim().split("\n");
+  const header = lines[0].split(",");
+  return lines.slice(1).map((l) => {
+    const cells = l.split(",").map(Number);
+    return Object.fromEntries(header.map((h, i) => [h, cells[i]]));
+  });
+}
+
+// Count pixels of the colours the scene and plots use (render/mesh.rs colors, ui/plots.rs).
+async function pixelCounts(page, png) {
+  return page.evaluate(async (b64) => {
+    const img = new Image();
+    img.src = "data:image/png;base64," + b64;
+    await img.decode();
+    const c = document.createElement("canvas");
+    c.width = img.width;
+    c.height = img.height;
+    const g = c.getContext("2d");
+    g.drawImage(img, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    let rotor = 0, pathPx = 0, v4 = 0, lit = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      const r = d[i], gg = d[i + 1], b = d[i + 2];
+      // Front rotors (255,110,20), shaded 45–100 %.
+      if (r > 100 && gg > 0.33 * r && gg < 0.55 * r && b < 0.2 * r) rotor++;
+      // Path ribbon (255,215,0), unlit.
+      if (r > 235 && gg > 195 && gg < 235 && b < 40) pathPx++;
+      // V4 line (230,60,230).
+      if (Math.abs(r - 230) < 30 && Math.abs(gg - 60) < 35 && Math.abs(b - 230) < 30) v4++;
+      if (r + gg + b > 60) lit++;
+    }
+    return { rotor, path: pathPx, v4, lit, total: d.length / 4 };
+  }, png.toString("base64"));
+}
+
+async function runBackend(backend, server) {
+  console.log(`# backend ${backend}`);
+  const userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), "rotorpath-e2e-"));
+  const args = [...BASE_ARGS, ...(backend === "webgpu" ? WEBGPU_ARGS : [])];
+  const context = await chromium.launchPersistentContext(userDataDir, {
+    executablePath: CHROMIUM,
+    headless: true,
+    args,
+    viewport: { width: 1280, height: 800 },
+  });
+  const page = context.pages()[0] ?? (await context.newPage());
+  const foreign = [];
+  const consoleErrors = [];
+  page.on("request", (req) => {
+    const url = req.url();
+    if (!url.startsWith(ORIGIN + "/") && !url.startsWith("data:") && !url.startsWith("blob:")) foreign.push(url);
+  });
+  page.on("console", (msg) => {
+    if (msg.type() === "error") consoleErrors.push(msg.text());
+  });
+  page.on("pageerror", (err) => consoleErrors.push(String(err)));
+  const results = { backend };
+  try {
+    await page.goto(ORIGIN + "/", { waitUntil: "load" });
+    await page.waitForFunction(() => window.rotorpath || window.rotorpathError, null, { timeout: 60000 });
+    const startError = await page.evaluate(() => window.rotorpathError ?? null);
+    check(`${backend}: app starts`, startError === null, startError ?? "");
+    if (startError) return results;
+    await page.waitForFunction(() => window.rotorpathFirstFrameMs !== undefined, null, { timeout: 30000 });
+    results.first_frame_ms = await page.evaluate(() => window.rotorpathFirstFrameMs);
+    const s0 = await page.evaluate(() => window.rotorpath.state());
+    results.wgpu_backend = s0.backend;
+    const wantBackend = backend === "webgpu" ? /webgpu/i : /gl/i;
+    check(`${backend}: eframe runs on ${backend}`, wantBackend.test(String(s0.backend)), `wgpu backend ${s0.backend}`);
+
+    // Real time: the wall clock drives the simulation at speed 1.
+    await page.evaluate(() => { window.rotorpath.set("speed", 1); window.rotorpath.play(); });
+    await sleep(1000);
+    const a = await page.evaluate(() => [window.rotorpath.state().t, performance.now()]);
+    await sleep(4000);
+    const b = await page.evaluate(() => [window.rotorpath.state().t, performance.now()]);
+    const rtf = (b[0] - a[0]) / ((b[1] - a[1]) / 1000);
+    results.real_time_factor = rtf;
+    check(`${backend}: state().t advances near real time`, rtf > 0.7 && rtf < 1.15, `×${rtf.toFixed(3)}`);
+
+    // Frame cost while flying at 1 kHz physics with all plots open.
+    const frame = await page.evaluate(async () => {
+      const ms = [];
+      const intervals = [];
+      let last = performance.now();
+      await new Promise((resolve) => {
+        const tick = () => {
+          const now = performance.now();
+          intervals.push(now - last);
+          last = now;
+          ms.push(window.rotorpath.state().frame_ms);
+          if (intervals.length < 120) requestAnimationFrame(tick); else resolve();
+        };
+        requestAnimationFrame(tick);
+      });
+      const mean = (xs) => xs.reduce((p, x) => p + x, 0) / xs.length;
+      return { app_ms: mean(ms), frame_interval_ms: mean(intervals.slice(5)), fps: window.rotorpath.state().fps };
+    });
+    Object.assign(results, frame);
+    console.log(`# ${backend}: app ${frame.app_ms.toFixed(2)} ms/frame, frame interval ${frame.frame_interval_ms.toFixed(1)} ms`);
+
+    // Pixels: quad (front rotors), path, and a plot (V4) are on the canvas.
+    await page.evaluate(() => window.rotorpath.pause());
+    await sleep(300);
+    const shot = path.join(backend === "webgpu" ? path.join(ROOT, "web") : OUT, backend === "webgpu" ? "screenshot.png" : `screenshot-${backend}.png`);
+    const png = await page.screenshot({ path: shot });
+    const px = await pixelCounts(page, png);
+    results.pixels = px;
+    check(`${backend}: quad on the canvas`, px.rotor > 15, `${px.rotor} front-rotor px`);
+    check(`${backend}: path on the canvas`, px.path > 200, `${px.path} path px`);
+    check(`${backend}: plot on the canvas`, px.v4 > 50, `${px.v4} V4 px`);
+
+    // Bad input: error strings, never a throw or a panic.
+    const bad = await page.evaluate(() => {
+      const r = window.rotorpath;
+      return [
+        r.set("bogus", 1),
+        r.set("k1", "abc"),
+        r.set("k1", NaN),
+        r.set("k1", -1),
+        r.set("speed", 1000),
+        r.set(42, 1),
+        r.load_scenario("this is = not [ toml"),
+        r.load_scenario(42),
+      ];
+    });
+    check(`${backend}: bad input gives error strings`, bad.every((x) => typeof x === "string" && x.length > 0), JSON.stringify(bad.map((x) => String(x).slice(0, 40))));
+    check(`${backend}: still alive after bad input`, !(await page.evaluate(() => window.rotorpath.has_panicked())));
+
+    // load_scenario(paper) then whole steps: the same trajectory as `rotorpath simulate`.
+    const toml = fs.readFileSync(path.join(ROOT, "assets", "scenarios", "paper.toml"), "utf8");
+    const loaded = await page.evaluate((t) => window.rotorpath.load_scenario(t), toml);
+    check(`${backend}: load_scenario(paper.toml) accepted`, loaded === null, String(loaded));
+    if (fs.existsSync(CSV)) {
+      const rows = readCsv(CSV);
+      const dt = await page.evaluate(() => window.rotorpath.state().dt);
+      const states = await page.evaluate(({ dt, n }) => {
+        const out = [];
+        for (let k = 1; k <= n; k++) {
+          window.rotorpath.step(Math.round(1 / dt));
+          out.push(window.rotorpath.state());
+        }
+        return out;
+      }, { dt, n: 10 });
+      let worst = 0;
+      let compared = 0;
+      for (const s of states) {
+        const row = rows.find((r) => Math.abs(r.t - s.t) < dt / 2);
+        if (!row) continue;
+        compared++;
+        for (const [k, c] of [["px", "px"], ["py", "py"], ["pz", "pz"], ["gamma", "gamma"], ["T", "T"]]) {
+          const err = Math.abs(s[k] - row[c]) / (1 + Math.abs(row[c]));
+          worst = Math.max(worst, err);
+        }
+      }
+      results.native_max_rel_error = worst;
+      check(`${backend}: page trajectory matches native CSV at t = 1..10 s`, compared === 10 && worst < 1e-9, `${compared} rows, worst relative error ${worst.toExponential(2)}`);
+    } else {
+      check(`${backend}: native CSV present for comparison`, false, CSV);
+    }
+
+    // set("k1", …) changes what happens next.
+    const effect = await page.evaluate(() => {
+      const r = window.rotorpath;
+      r.pause();
+      r.reset();
+      r.step(3000);
+      const before = r.state();
+      r.reset();
+      const err = r.set("k1", 2.5);
+      r.step(3000);
+      const after = r.state();
+      r.set("k1", 1);
+      r.reset();
+      return { err, before, after };
+    });
+    const moved = Math.hypot(effect.after.px - effect.before.px, effect.after.py - effect.before.py, effect.after.pz - effect.before.pz);
+    check(`${backend}: set("k1", 2.5) changes the flight`, effect.err === null && moved > 1e-3, `err ${effect.err}, Δp at 3 s = ${moved.toExponential(2)} m`);
+
+    check(`${backend}: no panic`, !(await page.evaluate(() => window.rotorpath.has_panicked())));
+    check(`${backend}: no request left the origin`, foreign.length === 0, foreign.slice(0, 3).join(" "));
+    if (consoleErrors.length) console.log(`# ${backend} console errors: ${consoleErrors.slice(0, 5).join(" | ")}`);
+  } catch (e) {
+    check(`${backend}: run without exceptions`, false, String(e).split("\n")[0]);
+  } finally {
+    await context.close();
+    fs.rmSync(userDataDir, { recursive: true, force: true });
+  }
+  return results;
+}
+
+async function main() {
+  fs.mkdirSync(OUT, { recursive: true });
+  const server = await startServer();
+  try {
+    for (const backend of BACKENDS) {
+      const results = await runBackend(backend, server);
+      fs.writeFileSync(path.join(OUT, `e2e-${backend}.json`), JSON.stringify(results, null, 2));
+    }
+  } finally {
+    server.kill();
+  }
+  console.log(`e2e: ${passed} passed, ${failed} failed`);
+  process.exit(failed === 0 && passed > 0 ? 0 : 1);
+}
+
+main().catch((e) => {
+  console.error(e);
+  process.exit(1);
+});

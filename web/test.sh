@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Browser tests: the core's and the app's tests in headless Chromium (wasm-pack), then the
+# end-to-end test of the served page on WebGL2 and WebGPU (web/e2e.mjs). Installs what it
+# needs first (web/setup.sh --test). Fails if a wasm suite ran no test.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+"$ROOT/web/setup.sh" --test
+mkdir -p "$ROOT/out"
+
+export WASM_BINDGEN_TEST_WEBDRIVER_JSON="$ROOT/web/webdriver.json"
+export WASM_BINDGEN_TEST_TIMEOUT="${WASM_BINDGEN_TEST_TIMEOUT:-300}"
+# Without run_in_browser (or this) wasm-pack skips the suite and still exits 0.
+export WASM_BINDGEN_USE_BROWSER=1
+
+total=0
+for crate in crates/core crates/app; do
+  log="$ROOT/out/wasm-test-$(basename "$crate").log"
+  echo "test.sh: wasm tests of $crate in headless Chromium" >&2
+  status=0
+  wasm-pack --log-level warn test --headless --chrome --chromedriver "$(command -v chromedriver)" --release "$crate" >"$log" 2>&1 || status=$?
+  grep -E "^test result:|^running [0-9]+ tests|FAILED|panicked" "$log" || true
+  if [[ $status -ne 0 ]]; then
+    echo "test.sh: wasm tests of $crate failed (log: $log)" >&2
+    tail -n 40 "$log" >&2
+    exit 1
+  fi
+  n=$(grep -Eo "test result: ok\. [0-9]+ passed" "$log" | awk '{s += $4} END {print s + 0}')
+  if [[ "$n" -eq 0 ]]; then
+    echo "test.sh: no wasm test ran for $crate (log: $log)" >&2
+    exit 1
+  fi
+  total=$((total + n))
+done
+echo "test.sh: $total wasm tests passed in Chromium" >&2
+
+echo "test.sh: native CSV of the paper scenario" >&2
+cargo run --quiet --release -p rotorpath -- simulate assets/scenarios/paper.toml --out "$ROOT/out/paper-native.csv" >/dev/null
+
+"$ROOT/web/build.sh"
+ROTORPATH_NATIVE_CSV="$ROOT/out/paper-native.csv" node "$ROOT/web/e2e.mjs"
