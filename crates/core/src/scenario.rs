@@ -306,10 +306,24 @@ fn parse_error(text: &str, e: &toml::de::Error) -> ScenarioError {
     } else {
         None
     };
+    let mut message = message;
     let key = match (own_key, section, header) {
         (Some(k), Some(s), _) => Some(format!("{s}.{k}")),
         (Some(k), None, _) => Some(k),
-        (None, _, Some(h)) => Some(h),
+        (None, _, Some(h)) => {
+            // Errors of a whole table (e.g. [path]) that start with the key they are about.
+            match message.split_once(": ") {
+                Some((k, rest))
+                    if !k.is_empty()
+                        && k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') =>
+                {
+                    let key = format!("{h}.{k}");
+                    message = rest.to_string();
+                    Some(key)
+                }
+                _ => Some(h),
+            }
+        }
         (None, s, None) => s,
     };
     let message = match &key {

@@ -60,8 +60,10 @@ pub trait Path {
 }
 
 /// A path as a scenario file names it (`kind = "..."` and its keys).
+///
+/// Read through [`RawPath`] so that a wrong key or type is reported with its own name.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+#[serde(tag = "kind", rename_all = "lowercase", try_from = "RawPath")]
 pub enum PathSpec {
     /// The paper's Section V path `[20cos(0.1γ), 10sin(0.2γ), 0.1γ]`.
     Paper,
@@ -95,6 +97,86 @@ pub enum PathSpec {
         /// Half width, m.
         a: f64,
     },
+}
+
+/// The `[path]` table as written: every key any kind uses, checked against `kind` afterwards.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawPath {
+    kind: String,
+    center: Option<[f64; 3]>,
+    radius: Option<f64>,
+    climb: Option<f64>,
+    origin: Option<[f64; 3]>,
+    direction: Option<[f64; 3]>,
+    a: Option<f64>,
+}
+
+impl TryFrom<RawPath> for PathSpec {
+    type Error = String;
+
+    fn try_from(raw: RawPath) -> Result<Self, String> {
+        let kind = raw.kind.as_str();
+        let needs: &[&str] = match kind {
+            "paper" => &[],
+            "circle" => &["center", "radius"],
+            "helix" => &["center", "radius", "climb"],
+            "line" => &["origin", "direction"],
+            "lemniscate" => &["center", "a"],
+            other => {
+                return Err(format!(
+                    "kind: unknown path kind `{other}` (expected one of paper, circle, helix, line, lemniscate)"
+                ));
+            }
+        };
+        let present = [
+            ("center", raw.center.is_some()),
+            ("radius", raw.radius.is_some()),
+            ("climb", raw.climb.is_some()),
+            ("origin", raw.origin.is_some()),
+            ("direction", raw.direction.is_some()),
+            ("a", raw.a.is_some()),
+        ];
+        for (key, is_set) in present {
+            if is_set && !needs.contains(&key) {
+                return Err(format!(
+                    "{key}: not a key of kind = \"{kind}\" (it takes: {})",
+                    if needs.is_empty() {
+                        "no keys".to_string()
+                    } else {
+                        needs.join(", ")
+                    }
+                ));
+            }
+            if !is_set && needs.contains(&key) {
+                return Err(format!(
+                    "{key}: missing (kind = \"{kind}\" needs {})",
+                    needs.join(", ")
+                ));
+            }
+        }
+        let missing = |k: &str| format!("{k}: missing");
+        Ok(match kind {
+            "paper" => PathSpec::Paper,
+            "circle" => PathSpec::Circle {
+                center: raw.center.ok_or_else(|| missing("center"))?,
+                radius: raw.radius.ok_or_else(|| missing("radius"))?,
+            },
+            "helix" => PathSpec::Helix {
+                center: raw.center.ok_or_else(|| missing("center"))?,
+                radius: raw.radius.ok_or_else(|| missing("radius"))?,
+                climb: raw.climb.ok_or_else(|| missing("climb"))?,
+            },
+            "line" => PathSpec::Line {
+                origin: raw.origin.ok_or_else(|| missing("origin"))?,
+                direction: raw.direction.ok_or_else(|| missing("direction"))?,
+            },
+            _ => PathSpec::Lemniscate {
+                center: raw.center.ok_or_else(|| missing("center"))?,
+                a: raw.a.ok_or_else(|| missing("a"))?,
+            },
+        })
+    }
 }
 
 impl PathSpec {

@@ -1,0 +1,144 @@
+//! The integrator and the edge cases of the math.
+//!
+//! - RK4 is fourth order: halving dt divides the error at a fixed time by about 16.
+//! - R stays a rotation (it is re-projected after each step).
+//! - e1 = 0 exactly (σ's linear limit) gives finite outputs.
+//! - Rotor forces round-trip through (4)–(7).
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
+mod common;
+
+use glam::DVec3;
+use rotorpath_core::math::orthonormality_error;
+use rotorpath_core::{Path, Scenario, Simulation, StopReason, Vehicle};
+
+fn state_after(dt: f64, duration: f64) -> (DVec3, DVec3, f64) {
+    let mut s = Scenario::paper();
+    s.dt_secs = dt;
+    s.output_every_secs = dt;
+    s.duration_secs = duration;
+    let mut sim = Simulation::new(&s).expect("valid");
+    while sim.step().is_none() {}
+    assert_eq!(sim.stop_reason(), Some(StopReason::Completed));
+    let st = sim.state();
+    (st.body.position_world, st.body.velocity_body, st.gamma)
+}
+
+#[test]
+fn rk4_error_falls_as_dt_to_the_fourth() {
+    let t = 1.0;
+    let (p_ref, v_ref, _) = state_after(0.000_625, t);
+    let mut errors = Vec::new();
+    for dt in [0.02, 0.01, 0.005] {
+        let (p, v, _) = state_after(dt, t);
+        errors.push(((p - p_ref).length() + (v - v_ref).length(), dt));
+    }
+    for pair in errors.windows(2) {
+        let ratio = pair[0].0 / pair[1].0;
+        assert!(
+            (11.0..24.0).contains(&ratio),
+            "halving dt from {} to {} divided the error by {ratio} (expected ≈ 16): errors {errors:?}",
+            pair[0].1,
+            pair[1].1
+        );
+    }
+}
+
+#[test]
+fn attitude_stays_a_rotation() {
+    let mut s = Scenario::paper();
+    s.duration_secs = 30.0;
+    s.dt_secs = 0.01;
+    let mut sim = Simulation::new(&s).expect("valid");
+    let mut worst = 0.0f64;
+    while sim.step().is_none() {
+        worst = worst.max(orthonormality_error(sim.state().body.world_from_body));
+    }
+    assert!(worst < 1e-12, "‖RᵀR − I‖ reached {worst}");
+    assert!(sim.state().body.world_from_body.determinant() > 0.0);
+}
+
+#[test]
+fn zero_position_error_gives_no_nan() {
+    let mut s = Scenario::paper();
+    let on_path = s.path.position(s.initial.gamma);
+    s.initial.position = on_path.to_array();
+    s.initial.velocity_body = [0.0; 3];
+    s.initial.attitude_rpy_deg = [0.0; 3];
+    s.duration_secs = 1.0;
+    let mut sim = Simulation::new(&s).expect("valid");
+    let first = sim.control_output().expect("controller defined at e1 = 0");
+    assert_eq!(
+        first.e1,
+        DVec3::ZERO,
+        "the start must be exactly on the path"
+    );
+    assert!(first.command.tau.is_finite() && first.command.thrust.is_finite());
+    assert_eq!(
+        sim.run(|x| assert!(x.e4.is_finite() && x.tau.is_finite(), "NaN at t = {}", x.t)),
+        StopReason::Completed
+    );
+}
+
+#[test]
+fn rotor_forces_round_trip() {
+    let v = Vehicle::paper();
+    let mut sim = Simulation::new(&Scenario::paper()).expect("valid");
+    for _ in 0..200 {
+        let s = sim.sample();
+        let (t, n) = v.thrust_and_torque(s.rotor_forces);
+        assert!(
+            (t - s.thrust).abs() < 1e-9 * s.thrust.abs().max(1.0),
+            "T {} vs ΣF {t}",
+            s.thrust
+        );
+        assert!(
+            (n - s.torque).length() < 1e-9 * s.torque.length().max(1.0),
+            "n {:?} vs {n:?}",
+            s.torque
+        );
+        for _ in 0..10 {
+            sim.step();
+        }
+    }
+}
+
+#[test]
+fn runs_are_deterministic() {
+    let run = || {
+        let mut sim = Simulation::new(&Scenario::paper()).expect("valid");
+        let mut digest = 0u64;
+        sim.run(|s| {
+            for x in [s.position.x, s.position.y, s.position.z, s.thrust, s.gamma] {
+                digest = digest.rotate_left(7) ^ x.to_bits();
+            }
+        });
+        digest
+    };
+    assert_eq!(run(), run());
+}
+
+#[test]
+fn rotor_limits_stop_negative_thrust() {
+    let mut s = Scenario::paper();
+    s.vehicle.thrust_limits = Some([0.0, 40.0]);
+    s.duration_secs = 2.0;
+    let mut sim = Simulation::new(&s).expect("valid");
+    sim.run(|x| {
+        assert!(
+            x.thrust >= -1e-12,
+            "T = {} < 0 with rotor limits [0, 40] at t = {}",
+            x.thrust,
+            x.t
+        );
+        assert!(
+            x.rotor_forces
+                .iter()
+                .all(|f| (-1e-12..=40.0 + 1e-12).contains(f))
+        );
+    });
+}
