@@ -146,11 +146,12 @@ impl<const N: usize> From<f64> for Jet<N> {
 impl<const N: usize> Add for Jet<N> {
     type Output = Self;
     #[inline]
-    fn add(mut self, rhs: Self) -> Self {
+    fn add(self, rhs: Self) -> Self {
+        let mut c = self.c;
         for k in 0..N {
-            self.c[k] += rhs.c[k];
+            c[k] += rhs.c[k];
         }
-        self
+        Self { c }
     }
 }
 
@@ -164,22 +165,24 @@ impl<const N: usize> AddAssign for Jet<N> {
 impl<const N: usize> Sub for Jet<N> {
     type Output = Self;
     #[inline]
-    fn sub(mut self, rhs: Self) -> Self {
+    fn sub(self, rhs: Self) -> Self {
+        let mut c = self.c;
         for k in 0..N {
-            self.c[k] -= rhs.c[k];
+            c[k] -= rhs.c[k];
         }
-        self
+        Self { c }
     }
 }
 
 impl<const N: usize> Neg for Jet<N> {
     type Output = Self;
     #[inline]
-    fn neg(mut self) -> Self {
+    fn neg(self) -> Self {
+        let mut c = self.c;
         for k in 0..N {
-            self.c[k] = -self.c[k];
+            c[k] = -c[k];
         }
-        self
+        Self { c }
     }
 }
 
@@ -220,29 +223,32 @@ impl<const N: usize> Div for Jet<N> {
 impl<const N: usize> Add<f64> for Jet<N> {
     type Output = Self;
     #[inline]
-    fn add(mut self, rhs: f64) -> Self {
-        self.c[0] += rhs;
-        self
+    fn add(self, rhs: f64) -> Self {
+        let mut c = self.c;
+        c[0] += rhs;
+        Self { c }
     }
 }
 
 impl<const N: usize> Sub<f64> for Jet<N> {
     type Output = Self;
     #[inline]
-    fn sub(mut self, rhs: f64) -> Self {
-        self.c[0] -= rhs;
-        self
+    fn sub(self, rhs: f64) -> Self {
+        let mut c = self.c;
+        c[0] -= rhs;
+        Self { c }
     }
 }
 
 impl<const N: usize> Mul<f64> for Jet<N> {
     type Output = Self;
     #[inline]
-    fn mul(mut self, rhs: f64) -> Self {
+    fn mul(self, rhs: f64) -> Self {
+        let mut c = self.c;
         for k in 0..N {
-            self.c[k] *= rhs;
+            c[k] *= rhs;
         }
-        self
+        Self { c }
     }
 }
 
@@ -526,7 +532,12 @@ mod tests {
             let out = fj(Jet::from_derivatives(&[t0, 1.0]));
             let d1 = (f(t0 + h) - f(t0 - h)) / (2.0 * h);
             let d2 = (f(t0 + h) - 2.0 * f(t0) + f(t0 - h)) / (h * h);
-            assert!((out.value() - f(t0)).length() < 1e-12, "{name}: value");
+            assert!(
+                (out.value() - f(t0)).length() < 1e-12,
+                "{name}: value {:?} vs {:?}",
+                out.value(),
+                f(t0)
+            );
             assert!(
                 (out.derivative(1) - d1).length() < 1e-6,
                 "{name}: first derivative {:?} vs {d1:?}",
@@ -546,6 +557,31 @@ mod tests {
             "dot: {} vs {fd}",
             dot.derivative(1)
         );
+    }
+
+    /// rustc 1.95 at opt-level ≥ 1 miscompiled `fn mul(mut self, rhs: f64)` on these Copy
+    /// types: a closure's by-value argument was scaled in place, so the caller's copy changed.
+    /// The operators now build new values; this pins the behaviour.
+    #[test]
+    fn operators_leave_their_operands_alone() {
+        let t0 = Jet::<3>::from_derivatives(&[0.9, 1.0]);
+        let scaled_then_used = |t: Jet<3>| {
+            (
+                (t * 0.5).value(),
+                (t + 1.0).value(),
+                (t - 1.0).value(),
+                (-t).value(),
+            )
+        };
+        let (half, plus, minus, neg) = scaled_then_used(t0);
+        assert_eq!(
+            (half, plus, minus, neg),
+            (0.45, 1.9, 0.9 - 1.0, -0.9),
+            "an operator modified its operand"
+        );
+        let v = JVec3::new(t0, t0 * 2.0, t0 * 3.0);
+        let f = |v: JVec3<3>| ((v * 0.5).value(), v.value());
+        assert_eq!(f(v).1, v.value(), "a vector operator modified its operand");
     }
 
     #[test]
