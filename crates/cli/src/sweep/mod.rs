@@ -1,0 +1,409 @@
+//! `rotorpath sweep`: many random starts around a scenario, simulated in parallel until each
+//! converges, with a CSV row per run, a summary line and a plot.
+//!
+//! Two modes share one engine:
+//! - the convergence sweep (default): positions in a ball around the scenario's start, attitude
+//!   uniform over SO(3) (a fraction near-antipodal on purpose), random speed, rate and `γ(0)`;
+//! - the distance scan (`--distances 1,10,…`): each draw is placed at every listed distance
+//!   from the path's reference point, to measure peak |T| and ‖τ‖ against distance.
+//!
+//! Any run can be written out as a scenario file with `--replay INDEX --write-scenario FILE`
+//! (same scenario, same flags, same `--seed`): the sweep simulates exactly that scenario.
+
+mod plot;
+mod run;
+mod start;
+
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+
+use run::{Convergence, Ending, Outcome};
+use start::{Bounds, Timing};
+
+/// Arguments of `rotorpath sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// The scenario file the starts are drawn around.
+    pub scenario: PathBuf,
+    /// Number of runs.
+    #[arg(long, default_value_t = 1000)]
+    pub runs: u64,
+    /// Seed of the sweep; run i's seed is derived from it and i.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Write one CSV row per run here.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Draw convergence time against initial tilt and distance (or, with --distances, peak
+    /// actuation against distance) to this PNG or SVG file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Positions uniform in a ball of this radius around the scenario's start, m.
+    #[arg(long, default_value_t = 20.0)]
+    pub radius: f64,
+    /// Initial inertial speed uniform in a ball of this radius, m/s.
+    #[arg(long, default_value_t = 5.0)]
+    pub speed: f64,
+    /// Initial body rate uniform in a ball of this radius, rad/s.
+    #[arg(long, default_value_t = 3.0)]
+    pub rate: f64,
+    /// γ(0) uniform in the scenario's γ(0) ± this.
+    #[arg(long, default_value_t = 10.0)]
+    pub gamma_span: f64,
+    /// γ̇(0) uniform in ± this, 1/s.
+    #[arg(long, default_value_t = 0.5)]
+    pub gamma_dot_max: f64,
+    /// Fraction of runs started near-antipodal (r3 ≈ −r3d(0), the set the proof's LaSalle
+    /// argument leaves out).
+    #[arg(long, default_value_t = 0.05)]
+    pub antipodal_fraction: f64,
+    /// Near-antipodal means r3 within this angle of −r3d(0), degrees (0 = exactly opposite).
+    #[arg(long, default_value_t = 1.0)]
+    pub antipodal_deg: f64,
+    /// Converged when ‖e1‖ stays below this, m ...
+    #[arg(long, default_value_t = 0.01)]
+    pub tolerance: f64,
+    /// ... for this long, s.
+    #[arg(long, default_value_t = 1.0)]
+    pub hold: f64,
+    /// Give up on a run after this much simulated time, s.
+    #[arg(long, default_value_t = 60.0)]
+    pub time_limit: f64,
+    /// RK4 step, s. 5 ms keeps k3·dt = 0.05 (paper gains) well inside RK4's stability region
+    /// and costs a fifth of the scenario's 1 ms.
+    #[arg(long, default_value_t = 0.005)]
+    pub dt: f64,
+    /// Distance scan: place each draw at exactly these distances from p_d(γ(0)), m
+    /// (comma-separated); run i is draw i / len at distance i % len.
+    #[arg(long, value_delimiter = ',')]
+    pub distances: Vec<f64>,
+    /// Distance scan: extra time limit per metre of initial distance, s/m (the approach speed
+    /// is at most k1·pmax).
+    #[arg(long, default_value_t = 0.3)]
+    pub secs_per_metre: f64,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Do not draw the progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Replay this run only: print its CSV row (and write its scenario with --write-scenario).
+    #[arg(long)]
+    pub replay: Option<u64>,
+    /// With --replay: write the run's scenario TOML here.
+    #[arg(long, requires = "replay")]
+    pub write_scenario: Option<PathBuf>,
+}
+
+impl SweepArgs {
+    fn bounds(&self) -> Bounds {
+        Bounds {
+            radius_m: self.radius,
+            speed_mps: self.speed,
+            rate_radps: self.rate,
+            gamma_span: self.gamma_span,
+            gamma_dot_max: self.gamma_dot_max,
+            antipodal_fraction: self.antipodal_fraction,
+            antipodal_cone_rad: self.antipodal_deg.to_radians(),
+            distances_m: self.distances.clone(),
+        }
+    }
+
+    fn check(&self) -> Result<(), String> {
+        for (flag, x) in [
+            ("--tolerance", self.tolerance),
+            ("--time-limit", self.time_limit),
+            ("--dt", self.dt),
+        ] {
+            if !(x.is_finite() && x > 0.0) {
+                return Err(format!("{flag}: must be a finite number > 0 (got {x})"));
+            }
+        }
+        for (flag, x) in [
+            ("--hold", self.hold),
+            ("--secs-per-metre", self.secs_per_metre),
+        ] {
+            if !(x.is_finite() && x >= 0.0) {
+                return Err(format!("{flag}: must be a finite number ≥ 0 (got {x})"));
+            }
+        }
+        if self.runs == 0 && self.replay.is_none() {
+            return Err("--runs: must be at least 1".into());
+        }
+        self.bounds().validate()
+    }
+}
+
+/// The CSV header, one column per [`Outcome`] field.
+pub const HEADER: &str = "index,seed,antipodal,tilt_deg,r3_r3d_deg,distance_m,speed_mps,rate_radps,convergence_secs,peak_thrust_n,peak_tau_radps2,peak_torque_nm,thrust_went_negative,stop,end_secs,final_e1_m";
+
+fn row(o: &Outcome) -> String {
+    let conv = o
+        .convergence_secs
+        .map(|t| t.to_string())
+        .unwrap_or_default();
+    format!(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+        o.index,
+        o.seed,
+        o.antipodal,
+        o.tilt_deg,
+        o.r3_r3d_deg,
+        o.distance_m,
+        o.speed_mps,
+        o.rate_radps,
+        conv,
+        o.peak_thrust_n,
+        o.peak_tau_radps2,
+        o.peak_torque_nm,
+        o.thrust_went_negative,
+        o.ending.as_str(),
+        o.end_secs,
+        o.final_e1_m,
+    )
+}
+
+/// `rotorpath sweep`.
+pub fn run(args: &SweepArgs) -> Result<(), String> {
+    args.check()?;
+    let base = crate::load::scenario(&args.scenario, None, None)?;
+    let bounds = args.bounds();
+    let timing = Timing {
+        dt_secs: args.dt,
+        time_limit_secs: args.time_limit,
+        secs_per_metre: args.secs_per_metre,
+    };
+    let convergence = Convergence {
+        tolerance_m: args.tolerance,
+        hold_secs: args.hold,
+    };
+
+    if let Some(index) = args.replay {
+        let start = start::draw(&base, &bounds, &timing, args.seed, index)?;
+        if let Some(path) = &args.write_scenario {
+            std::fs::write(path, start.scenario.to_toml_string())
+                .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+        }
+        let outcome = run::simulate(&start, &convergence)?;
+        println!("{HEADER}\n{}", row(&outcome));
+        return Ok(());
+    }
+
+    let pool = {
+        let mut b = rayon::ThreadPoolBuilder::new();
+        if let Some(n) = args.threads {
+            b = b.num_threads(n);
+        }
+        b.build().map_err(|e| format!("--threads: {e}"))?
+    };
+    let bar = progress_bar(args.runs, args.quiet);
+    let converged = AtomicU64::new(0);
+    let started = Instant::now();
+    let results: Vec<Result<Outcome, String>> = pool.install(|| {
+        (0..args.runs)
+            .into_par_iter()
+            .map(|i| {
+                let outcome = start::draw(&base, &bounds, &timing, args.seed, i)
+                    .and_then(|s| run::simulate(&s, &convergence));
+                if matches!(&outcome, Ok(o) if o.ending == Ending::Converged) {
+                    converged.fetch_add(1, Ordering::Relaxed);
+                }
+                bar.set_message(format!("{} converged", converged.load(Ordering::Relaxed)));
+                bar.inc(1);
+                outcome
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    let elapsed = started.elapsed().as_secs_f64();
+    let outcomes = results.into_iter().collect::<Result<Vec<_>, String>>()?;
+
+    if let Some(path) = &args.out {
+        write_csv(path, &outcomes)?;
+    }
+    if let Some(path) = &args.plot {
+        if bounds.distances_m.is_empty() {
+            plot::convergence(path, &outcomes, args.time_limit)?;
+        } else {
+            plot::actuation(path, &outcomes)?;
+        }
+    }
+    println!(
+        "{}",
+        summary(&outcomes, args.seed, elapsed, pool.current_num_threads())
+    );
+    Ok(())
+}
+
+fn progress_bar(len: u64, quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::hidden());
+    }
+    let bar = ProgressBar::new(len);
+    if let Ok(style) = ProgressStyle::with_template(
+        "{elapsed_precise} [{bar:40}] {pos}/{len} runs, {msg}, {eta} left",
+    ) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+
+fn write_csv(path: &Path, outcomes: &[Outcome]) -> Result<(), String> {
+    let file = std::fs::File::create(path)
+        .map_err(|e| format!("{}: cannot create: {e}", path.display()))?;
+    let mut w = BufWriter::new(file);
+    let mut write = || -> std::io::Result<()> {
+        writeln!(w, "{HEADER}")?;
+        for o in outcomes {
+            writeln!(w, "{}", row(o))?;
+        }
+        w.flush()
+    };
+    write().map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Nearest-rank percentile of sorted values.
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let rank = ((p / 100.0) * sorted.len() as f64).ceil() as usize;
+    sorted[rank.clamp(1, sorted.len()) - 1]
+}
+
+/// The summary line: converged fraction, median / p99 / worst convergence time, the slowest
+/// runs and every failure with index and seed, how the near-antipodal starts did, and speed.
+pub fn summary(outcomes: &[Outcome], seed: u64, elapsed_secs: f64, threads: usize) -> String {
+    let n = outcomes.len();
+    let mut conv: Vec<&Outcome> = outcomes
+        .iter()
+        .filter(|o| o.ending == Ending::Converged)
+        .collect();
+    conv.sort_by(|a, b| {
+        b.convergence_secs
+            .partial_cmp(&a.convergence_secs)
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    let mut times: Vec<f64> = conv.iter().filter_map(|o| o.convergence_secs).collect();
+    times.sort_by(f64::total_cmp);
+    let failures: Vec<&Outcome> = outcomes
+        .iter()
+        .filter(|o| o.ending != Ending::Converged)
+        .collect();
+    let name = |o: &Outcome| format!("#{} (seed {})", o.index, o.seed);
+    let slowest = conv
+        .iter()
+        .take(3)
+        .map(|o| {
+            format!(
+                "{} {:.2} s",
+                name(o),
+                o.convergence_secs.unwrap_or(f64::NAN)
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    let mut line = format!(
+        "converged {}/{} ({:.2}%); convergence time median {:.2} s, p99 {:.2} s, worst {:.2} s; slowest: {}",
+        conv.len(),
+        n,
+        100.0 * conv.len() as f64 / n.max(1) as f64,
+        percentile(&times, 50.0),
+        percentile(&times, 99.0),
+        times.last().copied().unwrap_or(f64::NAN),
+        if slowest.is_empty() {
+            "none".into()
+        } else {
+            slowest
+        },
+    );
+    if failures.is_empty() {
+        line.push_str("; failures: none");
+    } else {
+        let shown = failures
+            .iter()
+            .take(10)
+            .map(|o| format!("{} {}", name(o), o.ending.as_str()))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let more = failures.len().saturating_sub(10);
+        line.push_str(&format!("; failures: {shown}"));
+        if more > 0 {
+            line.push_str(&format!(" and {more} more"));
+        }
+    }
+    let anti: Vec<&Outcome> = outcomes.iter().filter(|o| o.antipodal).collect();
+    if !anti.is_empty() {
+        let mut t: Vec<f64> = anti.iter().filter_map(|o| o.convergence_secs).collect();
+        t.sort_by(f64::total_cmp);
+        line.push_str(&format!(
+            "; near-antipodal: {}/{} converged, median {:.2} s, worst {:.2} s",
+            t.len(),
+            anti.len(),
+            percentile(&t, 50.0),
+            t.last().copied().unwrap_or(f64::NAN)
+        ));
+    }
+    let peak = |f: fn(&Outcome) -> f64| outcomes.iter().map(f).fold(0.0, f64::max);
+    line.push_str(&format!(
+        "; peak |T| {:.1} N, peak ‖τ‖ {:.1} rad/s², peak ‖n‖ {:.2} N m; thrust went negative in {} runs",
+        peak(|o| o.peak_thrust_n),
+        peak(|o| o.peak_tau_radps2),
+        peak(|o| o.peak_torque_nm),
+        outcomes.iter().filter(|o| o.thrust_went_negative).count()
+    ));
+    line.push_str(&format!(
+        "; {n} runs in {elapsed_secs:.1} s on {threads} threads ({:.0} runs/s); replay: --seed {seed} --replay INDEX",
+        n as f64 / elapsed_secs.max(1e-9)
+    ));
+    line
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percentile_is_nearest_rank() {
+        let v: Vec<f64> = (1..=100).map(f64::from).collect();
+        assert_eq!(percentile(&v, 50.0), 50.0);
+        assert_eq!(percentile(&v, 99.0), 99.0);
+        assert_eq!(percentile(&v, 100.0), 100.0);
+        assert_eq!(percentile(&[3.0], 99.0), 3.0);
+        assert!(percentile(&[], 50.0).is_nan());
+    }
+
+    #[test]
+    fn header_and_row_have_the_same_columns() {
+        let o = Outcome {
+            index: 1,
+            seed: 2,
+            antipodal: false,
+            tilt_deg: 3.0,
+            r3_r3d_deg: 4.0,
+            distance_m: 5.0,
+            speed_mps: 6.0,
+            rate_radps: 7.0,
+            convergence_secs: None,
+            end_secs: 8.0,
+            final_e1_m: 9.0,
+            peak_thrust_n: 10.0,
+            peak_tau_radps2: 11.0,
+            peak_torque_nm: 12.0,
+            thrust_went_negative: true,
+            ending: Ending::TimeLimit,
+        };
+        assert_eq!(
+            row(&o).split(',').count(),
+            HEADER.split(',').count(),
+            "row: {}",
+            row(&o)
+        );
+    }
+}

@@ -1,0 +1,157 @@
+//! Simulating one run of a sweep until it has converged, stopped, or run out of time.
+
+use rotorpath_core::{Sample, Simulation, StopReason};
+
+use super::start::Start;
+
+/// When a run counts as converged.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Convergence {
+    /// `‖e1‖` must stay below this, m.
+    pub tolerance_m: f64,
+    /// ... for this long, s.
+    pub hold_secs: f64,
+}
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ending {
+    /// `‖e1‖` stayed below the tolerance for the hold time.
+    Converged,
+    /// The time limit came first.
+    TimeLimit,
+    /// The simulator stopped early (diverged, non-finite, thrust undefined).
+    Stopped(StopReason),
+}
+
+impl Ending {
+    /// The CSV's `stop` column.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Ending::Converged => "converged",
+            Ending::TimeLimit => "time_limit",
+            Ending::Stopped(r) => r.as_str(),
+        }
+    }
+}
+
+/// What one run measured.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// Index in the sweep.
+    pub index: u64,
+    /// Seed of the run's random numbers.
+    pub seed: u64,
+    /// Drawn near-antipodal.
+    pub antipodal: bool,
+    /// Angle of `r3(0)` from `+u3` (hover: `r3 = +u3` in NED), degrees.
+    pub tilt_deg: f64,
+    /// Angle between `r3(0)` and `r3d(0)`, degrees (180 = antipodal).
+    pub r3_r3d_deg: f64,
+    /// `‖e1(0)‖ = ‖p(0) − p_d(γ(0))‖`, m: distance to the reference point the controller
+    /// steers on.
+    pub distance_m: f64,
+    /// `‖ṗ(0)‖`, m/s.
+    pub speed_mps: f64,
+    /// `‖ω(0)‖`, rad/s.
+    pub rate_radps: f64,
+    /// Time `‖e1‖` went below the tolerance for good, s.
+    pub convergence_secs: Option<f64>,
+    /// Simulated time at the end, s.
+    pub end_secs: f64,
+    /// `‖e1‖` at the end, m.
+    pub final_e1_m: f64,
+    /// Peak `|T|`, N.
+    pub peak_thrust_n: f64,
+    /// Peak `‖τ‖` (commanded angular acceleration), rad/s².
+    pub peak_tau_radps2: f64,
+    /// Peak `‖n‖` (applied torque), N m.
+    pub peak_torque_nm: f64,
+    /// Whether `T < 0` at some step.
+    pub thrust_went_negative: bool,
+    /// Why the run ended.
+    pub ending: Ending,
+}
+
+struct Peaks {
+    thrust: f64,
+    tau: f64,
+    torque: f64,
+    negative: bool,
+}
+
+impl Peaks {
+    fn update(&mut self, s: &Sample) {
+        self.thrust = self.thrust.max(s.thrust.abs());
+        self.tau = self.tau.max(s.tau.length());
+        self.torque = self.torque.max(s.torque.length());
+        self.negative |= s.thrust < 0.0;
+    }
+}
+
+/// Simulate one start: every step's sample feeds the peaks; the run ends when `‖e1‖` has stayed
+/// below the tolerance for the hold time, when the scenario's duration (the time limit) is
+/// reached, or when the simulator stops.
+pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, String> {
+    let mut sim =
+        Simulation::new(&start.scenario).map_err(|e| format!("run {}: {e}", start.index))?;
+    let s0 = sim.sample();
+    let r3d0 = sim.control_output().map(|o| o.r3d[0]).ok();
+    let dt = start.scenario.dt_secs;
+    let hold_steps = (convergence.hold_secs / dt).round() as u64;
+    let mut peaks = Peaks {
+        thrust: 0.0,
+        tau: 0.0,
+        torque: 0.0,
+        negative: false,
+    };
+    peaks.update(&s0);
+    let mut below_since: Option<u64> = None;
+    let mut e1 = s0.e1.length();
+    let ending = loop {
+        // The controller's e1 at the current state (absent only once the run has stopped).
+        if let Ok(out) = sim.control_output() {
+            e1 = out.e1.length();
+            if e1 < convergence.tolerance_m {
+                let since = *below_since.get_or_insert(sim.step_index());
+                if sim.step_index() - since >= hold_steps {
+                    break Ending::Converged;
+                }
+            } else {
+                below_since = None;
+            }
+        }
+        match sim.step() {
+            None => peaks.update(&sim.sample()),
+            Some(StopReason::Completed) => {
+                peaks.update(&sim.sample());
+                break Ending::TimeLimit;
+            }
+            Some(reason) => break Ending::Stopped(reason),
+        }
+    };
+    let convergence_secs = match ending {
+        Ending::Converged => below_since.map(|i| i as f64 * dt),
+        _ => None,
+    };
+    Ok(Outcome {
+        index: start.index,
+        seed: start.seed,
+        antipodal: start.antipodal,
+        tilt_deg: s0.r3.z.clamp(-1.0, 1.0).acos().to_degrees(),
+        r3_r3d_deg: r3d0
+            .map(|r3d| s0.r3.angle_between(r3d).to_degrees())
+            .unwrap_or(f64::NAN),
+        distance_m: s0.e1.length(),
+        speed_mps: s0.velocity_world.length(),
+        rate_radps: s0.omega_body.length(),
+        convergence_secs,
+        end_secs: sim.time_secs(),
+        final_e1_m: e1,
+        peak_thrust_n: peaks.thrust,
+        peak_tau_radps2: peaks.tau,
+        peak_torque_nm: peaks.torque,
+        thrust_went_negative: peaks.negative,
+        ending,
+    })
+}
