@@ -170,10 +170,10 @@ fn range(panel: &Panel) -> (f64, f64, f64, f64) {
         y0 = y0.min(y);
         y1 = y1.max(y);
     }
-    if !(x1 > x0) {
+    if x1 <= x0 {
         (x0, x1) = (0.0, 1.0);
     }
-    if !(y1 > y0) {
+    if y1 <= y0 {
         let c = if y0.is_finite() { y0 } else { 1.0 };
         (y0, y1) = if panel.log_y {
             (c / 10.0, c * 10.0)

@@ -9,6 +9,9 @@
 //!
 //! [`JVec3`] is a 3-vector of jets with the vector operations the controller needs.
 
+// Series arithmetic reads best as index loops over the coefficients.
+#![allow(clippy::needless_range_loop)]
+
 use core::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
 
 use glam::{DMat3, DVec3};

@@ -233,7 +233,7 @@ impl Scenario {
                 vec3("path.origin", origin)?;
                 vec3("path.direction", direction)?;
                 let n = direction.iter().map(|x| x * x).sum::<f64>().sqrt();
-                if !(n > 1e-12) || !n.is_finite() {
+                if n.is_nan() || n <= 1e-12 || !n.is_finite() {
                     return Err(ScenarioError::invalid(
                         "path.direction",
                         "must be a non-zero vector",

@@ -491,12 +491,12 @@ impl Simulation {
                 on_sample(&sim.sample());
             }
         };
-        if self.step_index % self.steps_per_output == 0 {
+        if self.step_index.is_multiple_of(self.steps_per_output) {
             emit(self, &mut on_sample);
         }
         loop {
             let stopped = self.step();
-            if stopped.is_some() || self.step_index % self.steps_per_output == 0 {
+            if stopped.is_some() || self.step_index.is_multiple_of(self.steps_per_output) {
                 emit(self, &mut on_sample);
             }
             if let Some(reason) = stopped {

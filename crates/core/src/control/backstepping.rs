@@ -67,7 +67,7 @@ pub fn pass<const N: usize, P: Path>(
     let gamma_ddot = gamma_ddot(law, gains, &pj, w, s.gamma_dot, gamma_dot_d);
     let a = w + GRAVITY * U3 - pj.pd1 * gamma_ddot;
     let norm = a.length();
-    if !(norm.value() > THRUST_UNDEFINED) {
+    if norm.value().is_nan() || norm.value() <= THRUST_UNDEFINED {
         return None;
     }
     Some(PassOutput {

@@ -26,7 +26,7 @@ pub fn tau3(
         return damping;
     }
     let sine = r3d.value().cross(pd1.value().normalize()).length();
-    if !(sine > HEADING_UNDEFINED) {
+    if sine.is_nan() || sine <= HEADING_UNDEFINED {
         return damping;
     }
     // (30): r1d ∝ −S(r3d)² p_d' = p_d' − (r3dᵀp_d') r3d, r2d ∝ S(r3d) p_d'.
