@@ -28,7 +28,7 @@ const FACTORIAL: [f64; 8] = [1.0, 1.0, 2.0, 6.0, 24.0, 120.0, 720.0, 5040.0];
 
 impl<const N: usize> Jet<N> {
     /// A constant: its derivatives are zero.
-    #[inline]
+    #[inline(always)]
     pub fn constant(value: f64) -> Self {
         let mut c = [0.0; N];
         c[0] = value;
@@ -37,7 +37,7 @@ impl<const N: usize> Jet<N> {
 
     /// A signal given by its value and time derivatives `[f, ḟ, f̈, …]`; entries past `N` are
     /// ignored, missing ones are zero.
-    #[inline]
+    #[inline(always)]
     pub fn from_derivatives(derivatives: &[f64]) -> Self {
         let mut c = [0.0; N];
         for (k, (ck, d)) in c.iter_mut().zip(derivatives).enumerate() {
@@ -47,31 +47,31 @@ impl<const N: usize> Jet<N> {
     }
 
     /// The value `f(t)`.
-    #[inline]
+    #[inline(always)]
     pub fn value(&self) -> f64 {
         self.c[0]
     }
 
     /// The k-th time derivative `f⁽ᵏ⁾(t)`; zero beyond the jet's order.
-    #[inline]
+    #[inline(always)]
     pub fn derivative(&self, k: usize) -> f64 {
         if k < N { self.c[k] * FACTORIAL[k] } else { 0.0 }
     }
 
     /// Whether every coefficient is finite.
-    #[inline]
+    #[inline(always)]
     pub fn is_finite(&self) -> bool {
         self.c.iter().all(|x| x.is_finite())
     }
 
     /// `1 / self`.
-    #[inline]
+    #[inline(always)]
     pub fn recip(self) -> Self {
         Self::constant(1.0) / self
     }
 
     /// Square root; the caller keeps the value away from zero.
-    #[inline]
+    #[inline(always)]
     pub fn sqrt(self) -> Self {
         let mut s = [0.0; N];
         s[0] = self.c[0].sqrt();
@@ -87,7 +87,7 @@ impl<const N: usize> Jet<N> {
     }
 
     /// Exponential.
-    #[inline]
+    #[inline(always)]
     pub fn exp(self) -> Self {
         let mut e = [0.0; N];
         e[0] = self.c[0].exp();
@@ -102,7 +102,7 @@ impl<const N: usize> Jet<N> {
     }
 
     /// `(sin, cos)` together (their recurrences feed each other).
-    #[inline]
+    #[inline(always)]
     pub fn sin_cos(self) -> (Self, Self) {
         let mut s = [0.0; N];
         let mut c = [0.0; N];
@@ -122,13 +122,13 @@ impl<const N: usize> Jet<N> {
     }
 
     /// `|self|`, taking the sign of the value (not differentiable where the value is zero).
-    #[inline]
+    #[inline(always)]
     pub fn abs(self) -> Self {
         if self.c[0] < 0.0 { -self } else { self }
     }
 
     /// `self²`.
-    #[inline]
+    #[inline(always)]
     pub fn square(self) -> Self {
         self * self
     }
@@ -148,7 +148,7 @@ impl<const N: usize> From<f64> for Jet<N> {
 
 impl<const N: usize> Add for Jet<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn add(self, rhs: Self) -> Self {
         let mut c = self.c;
         for k in 0..N {
@@ -159,7 +159,7 @@ impl<const N: usize> Add for Jet<N> {
 }
 
 impl<const N: usize> AddAssign for Jet<N> {
-    #[inline]
+    #[inline(always)]
     fn add_assign(&mut self, rhs: Self) {
         *self = *self + rhs;
     }
@@ -167,7 +167,7 @@ impl<const N: usize> AddAssign for Jet<N> {
 
 impl<const N: usize> Sub for Jet<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn sub(self, rhs: Self) -> Self {
         let mut c = self.c;
         for k in 0..N {
@@ -179,7 +179,7 @@ impl<const N: usize> Sub for Jet<N> {
 
 impl<const N: usize> Neg for Jet<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn neg(self) -> Self {
         let mut c = self.c;
         for k in 0..N {
@@ -192,7 +192,7 @@ impl<const N: usize> Neg for Jet<N> {
 impl<const N: usize> Mul for Jet<N> {
     type Output = Self;
     /// Cauchy product, truncated.
-    #[inline]
+    #[inline(always)]
     fn mul(self, rhs: Self) -> Self {
         let mut c = [0.0; N];
         for k in 0..N {
@@ -208,7 +208,7 @@ impl<const N: usize> Mul for Jet<N> {
 
 impl<const N: usize> Div for Jet<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn div(self, rhs: Self) -> Self {
         let mut q = [0.0; N];
         let inv = 1.0 / rhs.c[0];
@@ -225,7 +225,7 @@ impl<const N: usize> Div for Jet<N> {
 
 impl<const N: usize> Add<f64> for Jet<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn add(self, rhs: f64) -> Self {
         let mut c = self.c;
         c[0] += rhs;
@@ -235,7 +235,7 @@ impl<const N: usize> Add<f64> for Jet<N> {
 
 impl<const N: usize> Sub<f64> for Jet<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn sub(self, rhs: f64) -> Self {
         let mut c = self.c;
         c[0] -= rhs;
@@ -245,7 +245,7 @@ impl<const N: usize> Sub<f64> for Jet<N> {
 
 impl<const N: usize> Mul<f64> for Jet<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn mul(self, rhs: f64) -> Self {
         let mut c = self.c;
         for k in 0..N {
@@ -257,7 +257,7 @@ impl<const N: usize> Mul<f64> for Jet<N> {
 
 impl<const N: usize> Div<f64> for Jet<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn div(self, rhs: f64) -> Self {
         self * (1.0 / rhs)
     }
@@ -265,7 +265,7 @@ impl<const N: usize> Div<f64> for Jet<N> {
 
 impl<const N: usize> Mul<Jet<N>> for f64 {
     type Output = Jet<N>;
-    #[inline]
+    #[inline(always)]
     fn mul(self, rhs: Jet<N>) -> Jet<N> {
         rhs * self
     }
@@ -273,7 +273,7 @@ impl<const N: usize> Mul<Jet<N>> for f64 {
 
 impl<const N: usize> Sub<Jet<N>> for f64 {
     type Output = Jet<N>;
-    #[inline]
+    #[inline(always)]
     fn sub(self, rhs: Jet<N>) -> Jet<N> {
         -rhs + self
     }
@@ -292,19 +292,19 @@ pub struct JVec3<const N: usize> {
 
 impl<const N: usize> JVec3<N> {
     /// From three component jets.
-    #[inline]
+    #[inline(always)]
     pub fn new(x: Jet<N>, y: Jet<N>, z: Jet<N>) -> Self {
         Self { x, y, z }
     }
 
     /// A constant vector.
-    #[inline]
+    #[inline(always)]
     pub fn constant(v: DVec3) -> Self {
         Self::new(v.x.into(), v.y.into(), v.z.into())
     }
 
     /// A vector signal from its value and time derivatives `[v, v̇, v̈, …]`.
-    #[inline]
+    #[inline(always)]
     pub fn from_derivatives(derivatives: &[DVec3]) -> Self {
         let mut out = Self::default();
         for (k, d) in derivatives.iter().enumerate().take(N) {
@@ -317,13 +317,13 @@ impl<const N: usize> JVec3<N> {
     }
 
     /// The value.
-    #[inline]
+    #[inline(always)]
     pub fn value(&self) -> DVec3 {
         DVec3::new(self.x.c[0], self.y.c[0], self.z.c[0])
     }
 
     /// The k-th time derivative; zero beyond the jet's order.
-    #[inline]
+    #[inline(always)]
     pub fn derivative(&self, k: usize) -> DVec3 {
         DVec3::new(
             self.x.derivative(k),
@@ -333,25 +333,25 @@ impl<const N: usize> JVec3<N> {
     }
 
     /// Whether every coefficient is finite.
-    #[inline]
+    #[inline(always)]
     pub fn is_finite(&self) -> bool {
         self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
     }
 
     /// Dot product.
-    #[inline]
+    #[inline(always)]
     pub fn dot(self, rhs: Self) -> Jet<N> {
         self.x * rhs.x + self.y * rhs.y + self.z * rhs.z
     }
 
     /// Dot product with a constant vector.
-    #[inline]
+    #[inline(always)]
     pub fn dot_const(self, rhs: DVec3) -> Jet<N> {
         self.x * rhs.x + self.y * rhs.y + self.z * rhs.z
     }
 
     /// Cross product.
-    #[inline]
+    #[inline(always)]
     pub fn cross(self, rhs: Self) -> Self {
         Self::new(
             self.y * rhs.z - self.z * rhs.y,
@@ -361,25 +361,25 @@ impl<const N: usize> JVec3<N> {
     }
 
     /// `‖self‖²`.
-    #[inline]
+    #[inline(always)]
     pub fn length_squared(self) -> Jet<N> {
         self.dot(self)
     }
 
     /// `‖self‖`; the caller keeps the vector away from zero.
-    #[inline]
+    #[inline(always)]
     pub fn length(self) -> Jet<N> {
         self.length_squared().sqrt()
     }
 
     /// `self / ‖self‖`; the caller keeps the vector away from zero.
-    #[inline]
+    #[inline(always)]
     pub fn normalize(self) -> Self {
         self * self.length().recip()
     }
 
     /// `m · self` for a constant matrix.
-    #[inline]
+    #[inline(always)]
     pub fn transform(self, m: DMat3) -> Self {
         Self::new(
             self.x * m.x_axis.x + self.y * m.y_axis.x + self.z * m.z_axis.x,
@@ -391,7 +391,7 @@ impl<const N: usize> JVec3<N> {
 
 impl<const N: usize> Add for JVec3<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn add(self, rhs: Self) -> Self {
         Self::new(self.x + rhs.x, self.y + rhs.y, self.z + rhs.z)
     }
@@ -399,7 +399,7 @@ impl<const N: usize> Add for JVec3<N> {
 
 impl<const N: usize> Add<DVec3> for JVec3<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn add(self, rhs: DVec3) -> Self {
         Self::new(self.x + rhs.x, self.y + rhs.y, self.z + rhs.z)
     }
@@ -407,7 +407,7 @@ impl<const N: usize> Add<DVec3> for JVec3<N> {
 
 impl<const N: usize> Sub for JVec3<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn sub(self, rhs: Self) -> Self {
         Self::new(self.x - rhs.x, self.y - rhs.y, self.z - rhs.z)
     }
@@ -415,7 +415,7 @@ impl<const N: usize> Sub for JVec3<N> {
 
 impl<const N: usize> Neg for JVec3<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn neg(self) -> Self {
         Self::new(-self.x, -self.y, -self.z)
     }
@@ -423,7 +423,7 @@ impl<const N: usize> Neg for JVec3<N> {
 
 impl<const N: usize> Mul<Jet<N>> for JVec3<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn mul(self, s: Jet<N>) -> Self {
         Self::new(self.x * s, self.y * s, self.z * s)
     }
@@ -431,7 +431,7 @@ impl<const N: usize> Mul<Jet<N>> for JVec3<N> {
 
 impl<const N: usize> Mul<f64> for JVec3<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn mul(self, s: f64) -> Self {
         Self::new(self.x * s, self.y * s, self.z * s)
     }
@@ -439,7 +439,7 @@ impl<const N: usize> Mul<f64> for JVec3<N> {
 
 impl<const N: usize> Div<f64> for JVec3<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn div(self, s: f64) -> Self {
         self * (1.0 / s)
     }

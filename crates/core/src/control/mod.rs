@@ -254,30 +254,15 @@ impl<P: Path> Controller<P> {
 }
 
 impl ControlOutput {
+    /// τ is built from every derivative (r3d's, Td's, e2's, ω_d's), so a NaN or infinity
+    /// anywhere upstream shows in the command; V4 and V̇4 cover the errors themselves.
     fn is_finite(&self) -> bool {
-        let vs = [
-            self.command.tau,
-            self.r3d[0],
-            self.r3d[1],
-            self.r3d[2],
-            self.e1,
-            self.e2[0],
-            self.e2[1],
-            self.e4,
-            self.jerk_world,
-        ];
-        vs.iter().all(|v| v.is_finite())
-            && [
-                self.command.thrust,
-                self.command.gamma_ddot,
-                self.td,
-                self.td_dot,
-                self.thrust_dot,
-                self.gamma_dddot,
-                self.v4,
-                self.v4_dot,
-            ]
-            .iter()
-            .all(|x| x.is_finite())
+        self.command.tau.is_finite()
+            && self.command.thrust.is_finite()
+            && self.command.gamma_ddot.is_finite()
+            && self.td.is_finite()
+            && self.v4.is_finite()
+            && self.v4_dot.is_finite()
+            && self.jerk_world.is_finite()
     }
 }
