@@ -125,6 +125,13 @@ impl SweepArgs {
                 return Err(format!("{flag}: must be a finite number > 0 (got {x})"));
             }
         }
+        if self.dt > rotorpath_core::scenario::MAX_DT_SECS {
+            return Err(format!(
+                "--dt: must be at most {} s (got {})",
+                rotorpath_core::scenario::MAX_DT_SECS,
+                self.dt
+            ));
+        }
         for (flag, x) in [
             ("--hold", self.hold),
             ("--secs-per-metre", self.secs_per_metre),
@@ -186,11 +193,20 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
 
     if let Some(index) = args.replay {
         let start = start::draw(&base, &bounds, &timing, args.seed, index)?;
+        let text = start.scenario.to_toml_string();
         if let Some(path) = &args.write_scenario {
-            std::fs::write(path, start.scenario.to_toml_string())
+            std::fs::write(path, &text)
                 .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
         }
-        let outcome = run::simulate(&start, &convergence)?;
+        // Simulate what the file says, so the row printed is the written file's run.
+        let scenario = rotorpath_core::Scenario::from_toml_str(&text)
+            .map_err(|e| format!("run {index}: the written scenario does not read back: {e}"))?;
+        if scenario != start.scenario {
+            return Err(format!(
+                "run {index}: the scenario changed in its TOML round trip"
+            ));
+        }
+        let outcome = run::simulate(&start::Start { scenario, ..start }, &convergence)?;
         println!("{HEADER}\n{}", row(&outcome));
         return Ok(());
     }

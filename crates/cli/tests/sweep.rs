@@ -1,0 +1,308 @@
+//! `rotorpath sweep` as a user runs it.
+//!
+//! - 500 random starts of the paper scenario (the budget for the default test run) all
+//!   converge to ‖e1‖ < 1 cm, held for 1 s, within 60 s; the CSV has a row per run with every
+//!   column, and the plot is written.
+//! - `--replay INDEX --write-scenario FILE` writes a scenario that reproduces the run exactly:
+//!   the row printed from the re-read file equals the sweep's row for that index, digit for
+//!   digit, and the file simulates to the same convergence time with the core directly.
+//! - The distance scan places each start at each distance, and peak |T| stays bounded as the
+//!   distance grows by 100×.
+//! - Bad flags fail with one line naming the flag.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use rotorpath_core::{Scenario, Simulation};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_rotorpath"))
+}
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!(
+        "rotorpath-sweep-test-{}-{name}",
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+fn sweep(args: &[&str]) -> Output {
+    bin()
+        .args(["sweep", "assets/scenarios/paper.toml", "--quiet"])
+        .args(args)
+        .current_dir(repo())
+        .output()
+        .expect("run rotorpath sweep")
+}
+
+fn stdout_of(out: &Output) -> String {
+    assert!(
+        out.status.success(),
+        "rotorpath sweep failed ({}): {}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// The CSV as a header and rows of cells.
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).expect("CSV written");
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .expect("a header")
+        .split(',')
+        .map(String::from)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+fn col(header: &[String], name: &str) -> usize {
+    header
+        .iter()
+        .position(|c| c == name)
+        .unwrap_or_else(|| panic!("column {name} missing from {header:?}"))
+}
+
+#[test]
+fn five_hundred_random_starts_all_converge() {
+    let dir = scratch("500");
+    let (csv, png) = (dir.join("runs.csv"), dir.join("runs.png"));
+    let out = sweep(&[
+        "--runs",
+        "500",
+        "--seed",
+        "4",
+        "--dt",
+        "0.01",
+        "--out",
+        csv.to_str().expect("utf-8 path"),
+        "--plot",
+        png.to_str().expect("utf-8 path"),
+    ]);
+    let summary = stdout_of(&out);
+    assert!(
+        summary.starts_with("converged 500/500 (100.00%)"),
+        "not every run converged: {summary}"
+    );
+    assert!(
+        summary.contains("failures: none"),
+        "summary lists failures: {summary}"
+    );
+    let (header, rows) = read_csv(&csv);
+    for name in [
+        "index",
+        "seed",
+        "tilt_deg",
+        "distance_m",
+        "speed_mps",
+        "rate_radps",
+        "convergence_secs",
+        "peak_thrust_n",
+        "peak_tau_radps2",
+        "peak_torque_nm",
+        "thrust_went_negative",
+        "stop",
+    ] {
+        col(&header, name);
+    }
+    assert_eq!(rows.len(), 500, "one row per run");
+    let (stop, tilt, conv, anti) = (
+        col(&header, "stop"),
+        col(&header, "tilt_deg"),
+        col(&header, "convergence_secs"),
+        col(&header, "antipodal"),
+    );
+    let mut max_tilt = 0.0f64;
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(r.len(), header.len(), "row {i} has {} cells", r.len());
+        assert_eq!(r[0], i.to_string(), "rows must be in index order");
+        assert_eq!(r[stop], "converged", "run {i} did not converge: {r:?}");
+        let t: f64 = r[conv].parse().expect("convergence time");
+        assert!((0.0..=60.0).contains(&t), "run {i}: convergence time {t}");
+        max_tilt = max_tilt.max(r[tilt].parse().expect("tilt"));
+    }
+    assert!(
+        max_tilt > 170.0,
+        "uniform attitudes must include nearly inverted starts (max tilt {max_tilt}°)"
+    );
+    let antipodal = rows.iter().filter(|r| r[anti] == "true").count();
+    assert!(
+        (10..=45).contains(&antipodal),
+        "about 5% of 500 runs should start near-antipodal, got {antipodal}"
+    );
+    let png_len = std::fs::metadata(&png).map(|m| m.len()).unwrap_or(0);
+    assert!(png_len > 10_000, "plot missing or empty ({png_len} bytes)");
+}
+
+#[test]
+fn replay_writes_a_scenario_that_reproduces_the_run_exactly() {
+    let dir = scratch("replay");
+    let csv = dir.join("runs.csv");
+    let common = ["--seed", "9", "--antipodal-fraction", "0.3"];
+    let out = sweep(
+        &[
+            &common[..],
+            &["--runs", "12", "--out", csv.to_str().expect("utf-8 path")],
+        ]
+        .concat(),
+    );
+    stdout_of(&out);
+    let (header, rows) = read_csv(&csv);
+    let conv = col(&header, "convergence_secs");
+    // The slowest run, and an antipodal one if there is one.
+    let slowest = rows
+        .iter()
+        .max_by(|a, b| {
+            let t = |r: &Vec<String>| r[conv].parse::<f64>().unwrap_or(f64::INFINITY);
+            t(a).total_cmp(&t(b))
+        })
+        .expect("rows");
+    let anti = col(&header, "antipodal");
+    let mut picks = vec![slowest.clone()];
+    picks.extend(rows.iter().find(|r| r[anti] == "true").cloned());
+    for row in picks {
+        let index = &row[0];
+        let file = dir.join(format!("run-{index}.toml"));
+        let replay = sweep(
+            &[
+                &common[..],
+                &[
+                    "--replay",
+                    index,
+                    "--write-scenario",
+                    file.to_str().expect("utf-8 path"),
+                ],
+            ]
+            .concat(),
+        );
+        let text = stdout_of(&replay);
+        let replayed = text.lines().nth(1).expect("a row after the header");
+        assert_eq!(
+            replayed,
+            row.join(","),
+            "the replayed run {index} differs from the sweep's row"
+        );
+        // The file alone, simulated by the core, converges at the same instant.
+        let scenario = Scenario::from_toml_str(&std::fs::read_to_string(&file).expect("written"))
+            .expect("the written scenario parses");
+        let mut sim = Simulation::new(&scenario).expect("valid");
+        let mut below_since = None;
+        let t = loop {
+            let e1 = sim.control_output().expect("defined").e1.length();
+            if e1 < 0.01 {
+                let since = *below_since.get_or_insert(sim.step_index());
+                if sim.step_index() - since >= (1.0 / scenario.dt_secs).round() as u64 {
+                    break since as f64 * scenario.dt_secs;
+                }
+            } else {
+                below_since = None;
+            }
+            assert_eq!(sim.step(), None, "run {index} stopped early");
+        };
+        assert_eq!(
+            t.to_string(),
+            row[conv],
+            "run {index}: the file converges at {t} s, the sweep said {}",
+            row[conv]
+        );
+    }
+}
+
+#[test]
+fn distance_scan_keeps_peak_thrust_bounded() {
+    let dir = scratch("scan");
+    let csv = dir.join("scan.csv");
+    let png = dir.join("scan.png");
+    let out = sweep(&[
+        "--distances",
+        "1,10,100",
+        "--runs",
+        "9",
+        "--dt",
+        "0.01",
+        "--out",
+        csv.to_str().expect("utf-8 path"),
+        "--plot",
+        png.to_str().expect("utf-8 path"),
+    ]);
+    stdout_of(&out);
+    let (header, rows) = read_csv(&csv);
+    let (dist, thrust, seed, stop) = (
+        col(&header, "distance_m"),
+        col(&header, "peak_thrust_n"),
+        col(&header, "seed"),
+        col(&header, "stop"),
+    );
+    assert_eq!(rows.len(), 9);
+    for draw in rows.chunks(3) {
+        assert!(
+            draw.iter().all(|r| r[seed] == draw[0][seed]),
+            "each draw must be seen at each distance"
+        );
+        let peaks: Vec<f64> = draw
+            .iter()
+            .map(|r| r[thrust].parse().expect("peak"))
+            .collect();
+        for (r, want) in draw.iter().zip([1.0, 10.0, 100.0]) {
+            let d: f64 = r[dist].parse().expect("distance");
+            assert!((d - want).abs() < 1e-6 * want, "distance {d}, want {want}");
+            assert_eq!(r[stop], "converged", "scan run did not converge: {r:?}");
+        }
+        // Bounded actuation: 100× the distance must not mean much more thrust. (The bound
+        // m‖a‖ does not grow with ‖e1‖ since σ saturates; 2× leaves room for the different
+        // approach transients.)
+        assert!(
+            peaks[2] < 2.0 * peaks[0].max(peaks[1]),
+            "peak |T| grew with distance: {peaks:?} N at 1, 10, 100 m"
+        );
+    }
+    assert!(png.exists(), "scan plot missing");
+}
+
+#[test]
+fn bad_flags_fail_with_one_line_naming_the_flag() {
+    for (args, flag) in [
+        (&["--antipodal-fraction", "2"][..], "--antipodal-fraction"),
+        (&["--dt", "0.5"][..], "--dt"),
+        (&["--tolerance", "0"][..], "--tolerance"),
+        (&["--distances", "1,-3"][..], "--distances"),
+        (&["--runs", "0"][..], "--runs"),
+    ] {
+        let out = sweep(args);
+        assert!(!out.status.success(), "{args:?} must fail");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            err.trim_end().lines().count(),
+            1,
+            "{args:?}: error is not one line: {err}"
+        );
+        assert!(
+            err.contains(flag),
+            "{args:?}: error does not name {flag}: {err}"
+        );
+    }
+}
+
+#[test]
+fn a_run_out_of_time_is_reported_as_time_limit() {
+    // A time limit too short to converge: the run is reported as such, not as converged.
+    let out = sweep(&["--replay", "0", "--time-limit", "0.5"]);
+    let text = stdout_of(&out);
+    let row = text.lines().nth(1).expect("a row");
+    assert!(
+        row.contains(",time_limit,"),
+        "a 0.5 s run cannot converge: {row}"
+    );
+}
