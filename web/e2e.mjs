@@ -155,6 +155,7 @@ async function runBackend(backend, server) {
     // Frame cost while flying at 1 kHz physics with all plots open.
     const frame = await page.evaluate(async () => {
       const ms = [];
+      const stepMs = [];
       const intervals = [];
       let last = performance.now();
       await new Promise((resolve) => {
@@ -162,16 +163,35 @@ async function runBackend(backend, server) {
           const now = performance.now();
           intervals.push(now - last);
           last = now;
-          ms.push(window.rotorpath.state().frame_ms);
+          const st = window.rotorpath.state();
+          ms.push(st.frame_ms);
+          stepMs.push(st.step_ms);
           if (intervals.length < 120) requestAnimationFrame(tick); else resolve();
         };
         requestAnimationFrame(tick);
       });
       const mean = (xs) => xs.reduce((p, x) => p + x, 0) / xs.length;
-      return { app_ms: mean(ms), frame_interval_ms: mean(intervals.slice(5)), fps: window.rotorpath.state().fps };
+      // Cost of one physics step, timed over 2000 steps of the running flight.
+      const t0 = performance.now();
+      window.rotorpath.step(2000);
+      const perStep = (performance.now() - t0) / 2000;
+      return {
+        app_ms: mean(ms),
+        app_step_ms: mean(stepMs),
+        app_ui_ms: mean(ms) - mean(stepMs),
+        frame_interval_ms: mean(intervals.slice(5)),
+        fps: window.rotorpath.state().fps,
+        step_cost_ms: perStep,
+        // At 60 frames/s and 1 kHz physics a frame steps 16.7 times.
+        sim_plus_plots_ms_at_60fps: mean(ms) - mean(stepMs) + perStep * 1000 / 60,
+      };
     });
     Object.assign(results, frame);
-    console.log(`# ${backend}: app ${frame.app_ms.toFixed(2)} ms/frame, frame interval ${frame.frame_interval_ms.toFixed(1)} ms`);
+    console.log(
+      `# ${backend}: app ${frame.app_ms.toFixed(2)} ms/frame (stepping ${frame.app_step_ms.toFixed(2)}, ui+plots+scene ${frame.app_ui_ms.toFixed(2)}), ` +
+        `frame interval ${frame.frame_interval_ms.toFixed(1)} ms, ${(frame.step_cost_ms * 1000).toFixed(1)} µs/step, ` +
+        `sim+plots at 60 fps ${frame.sim_plus_plots_ms_at_60fps.toFixed(2)} ms`,
+    );
 
     // Pixels: quad (front rotors), path, and a plot (V4) are on the canvas.
     await page.evaluate(() => window.rotorpath.pause());

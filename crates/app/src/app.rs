@@ -22,12 +22,14 @@ pub struct FrameStats {
     pub fps: f64,
     /// Milliseconds spent in [`eframe::App::ui`] (stepping, plots, scene building), smoothed.
     pub ui_ms: f64,
+    /// Of which stepping the simulation, smoothed.
+    pub step_ms: f64,
     /// Simulated seconds per wall-clock second, smoothed.
     pub real_time_factor: f64,
 }
 
 impl FrameStats {
-    fn update(&mut self, wall_dt: f64, sim_dt: f64, ui_ms: f64) {
+    fn update(&mut self, wall_dt: f64, sim_dt: f64, ui_ms: f64, step_ms: f64) {
         self.frames += 1;
         let a = 0.05;
         if wall_dt > 0.0 {
@@ -44,6 +46,11 @@ impl FrameStats {
             ui_ms
         } else {
             self.ui_ms + a * (ui_ms - self.ui_ms)
+        };
+        self.step_ms = if self.frames == 1 {
+            step_ms
+        } else {
+            self.step_ms + a * (step_ms - self.step_ms)
         };
     }
 }
@@ -342,6 +349,7 @@ impl eframe::App for RotorApp {
         self.last_time = Some(now);
         let t_before = self.flight.sim().time_secs();
         self.flight.advance(wall_dt);
+        let step_ms = started.elapsed().as_secs_f64() * 1e3;
         let sim_dt = self.flight.sim().time_secs() - t_before;
 
         egui::Panel::top("status").show(ui, |ui| ui::status::show(self, ui));
@@ -352,9 +360,10 @@ impl eframe::App for RotorApp {
                 egui::ScrollArea::vertical().show(ui, |ui| ui::controls::show(self, ui));
             });
         if self.view.show_plots {
+            // Sized from the window, not from the content, so the plots cannot shrink the panel.
+            let height = (ui.available_height() * 0.40).clamp(180.0, 600.0);
             egui::Panel::bottom("plots")
-                .resizable(true)
-                .default_size(ui.available_height() * 0.42)
+                .exact_size(height)
                 .show(ui, |ui| ui::plots::show(self, ui));
         }
         egui::CentralPanel::default()
@@ -365,8 +374,12 @@ impl eframe::App for RotorApp {
         if self.flight.is_running() && !self.flight.is_stopped() {
             ui.ctx().request_repaint();
         }
-        self.stats
-            .update(wall_dt, sim_dt, started.elapsed().as_secs_f64() * 1e3);
+        self.stats.update(
+            wall_dt,
+            sim_dt,
+            started.elapsed().as_secs_f64() * 1e3,
+            step_ms,
+        );
     }
 
     #[cfg(target_arch = "wasm32")]

@@ -29,18 +29,25 @@ pub const PARAM_NAMES: [&str; 15] = [
 /// Slowest and fastest speed factors (simulated seconds per wall-clock second).
 pub const SPEED_RANGE: (f64, f64) = (0.1, 10.0);
 
+/// Longest wall-clock frame the simulation catches up on (slower frames lose time rather than
+/// stall the page).
+pub const MAX_FRAME_SECS: f64 = 1.0;
+
 /// At most this many physics steps per frame, so one slow frame cannot snowball.
-const MAX_STEPS_PER_FRAME: u64 = 20_000;
+const MAX_STEPS_PER_FRAME: u64 = 50_000;
+
+/// How long the page flies on past a scenario's own duration (a day) unless told to stop.
+pub const FLY_ON_SECS: f64 = 86_400.0;
 
 /// Wall-clock seconds a frame may spend stepping before it gives up the rest of its debt.
-const STEP_BUDGET_SECS: f64 = 0.030;
+const STEP_BUDGET_SECS: f64 = 0.050;
 
 /// A snapshot for the status line and `window.rotorpath.state()`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FlightState {
     /// Latest sample (what the simulation is at now).
     pub sample: Sample,
-    /// `‖e1‖`, metres.
+    /// `|e1|`, metres.
     pub e1_norm: f64,
     /// `running`, `paused`, `completed`, or `stopped: <reason>`.
     pub status: String,
@@ -64,6 +71,11 @@ pub struct Flight {
     accumulator: f64,
     steps: u64,
     record_every: u64,
+    /// Keep flying past the scenario's duration (the page's default).
+    fly_on: bool,
+    /// The timing law's conditions: the core samples the whole path for them, so they are
+    /// computed when the path or gains change, not every frame.
+    timing_conditions: TimingConditions,
 }
 
 fn record_every(sim: &Simulation) -> u64 {
@@ -98,7 +110,9 @@ impl Flight {
     /// The scenario's validation message.
     pub fn new(scenario: Scenario) -> Result<Self, String> {
         let sim = Simulation::new(&scenario).map_err(|e| e.to_string())?;
+        let timing_conditions = sim.timing_conditions();
         let mut flight = Self {
+            timing_conditions,
             record_every: record_every(&sim),
             scenario,
             sim,
@@ -107,7 +121,9 @@ impl Flight {
             speed: 1.0,
             accumulator: 0.0,
             steps: 0,
+            fly_on: true,
         };
+        flight.apply_fly_on();
         flight.telemetry.push(flight.sim.sample());
         Ok(flight)
     }
@@ -122,6 +138,35 @@ impl Flight {
     #[must_use]
     pub fn sim(&self) -> &Simulation {
         &self.sim
+    }
+
+    fn apply_fly_on(&mut self) {
+        let duration = if self.fly_on {
+            FLY_ON_SECS.max(self.scenario.duration_secs)
+        } else {
+            self.scenario.duration_secs
+        };
+        if let Err(e) = self.sim.set_duration_secs(duration) {
+            log::warn!("rotorpath: cannot set the duration to {duration} s: {e}");
+        }
+    }
+
+    /// Does the flight go on past the scenario's duration?
+    #[must_use]
+    pub fn fly_on(&self) -> bool {
+        self.fly_on
+    }
+
+    /// Fly on past the scenario's duration (`true`, the default) or stop there.
+    pub fn set_fly_on(&mut self, fly_on: bool) {
+        self.fly_on = fly_on;
+        self.apply_fly_on();
+    }
+
+    /// The timing law's conditions for the current path and gains (cached).
+    #[must_use]
+    pub fn timing_conditions(&self) -> &TimingConditions {
+        &self.timing_conditions
     }
 
     /// Recorded history.
@@ -166,6 +211,7 @@ impl Flight {
         match Simulation::new(&self.scenario) {
             Ok(sim) => {
                 self.sim = sim;
+                self.apply_fly_on();
                 self.telemetry.clear();
                 self.telemetry.push(self.sim.sample());
                 self.accumulator = 0.0;
@@ -184,6 +230,8 @@ impl Flight {
         self.record_every = record_every(&sim);
         self.scenario = scenario;
         self.sim = sim;
+        self.timing_conditions = self.sim.timing_conditions();
+        self.apply_fly_on();
         self.telemetry.clear();
         self.telemetry.push(self.sim.sample());
         self.accumulator = 0.0;
@@ -247,7 +295,7 @@ impl Flight {
             return;
         }
         let wall_dt = if wall_dt.is_finite() {
-            wall_dt.clamp(0.0, 0.1)
+            wall_dt.clamp(0.0, MAX_FRAME_SECS)
         } else {
             0.0
         };
@@ -318,6 +366,7 @@ impl Flight {
                 *slot = value;
                 self.sim.set_gains(gains).map_err(|e| e.to_string())?;
                 self.scenario.gains = gains;
+                self.timing_conditions = self.sim.timing_conditions();
                 Ok(())
             }
             "cruise" | "wait_radius" => {

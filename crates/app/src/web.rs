@@ -121,6 +121,7 @@ impl WebHandle {
                 ("V4", s.v4),
                 ("fps", app.stats.fps),
                 ("frame_ms", app.stats.ui_ms),
+                ("step_ms", app.stats.step_ms),
                 ("real_time_factor", app.stats.real_time_factor),
                 ("speed", st.speed),
                 ("dt", app.flight.scenario().dt_secs),

@@ -27,6 +27,11 @@ fn app_flies_and_draws_scene_and_plots() {
     let t = h.state().flight.sim().time_secs();
     assert!(t > 1.0, "the flight should have advanced, t = {t}");
     assert!(h.state().flight.is_running());
+    let stats = h.state().stats;
+    println!(
+        "native frame: {:.2} ms in ui(), of which {:.2} ms stepping",
+        stats.ui_ms, stats.step_ms
+    );
 
     let image = h.render().expect("kittest renders with wgpu");
     let (w, hgt) = image.dimensions();
@@ -54,7 +59,7 @@ fn app_flies_and_draws_scene_and_plots() {
 fn buttons_pause_step_and_reset() {
     let mut h = harness();
     h.run_steps(4);
-    h.get_by_label("⏸ pause").click();
+    h.get_by_label("Pause").click();
     h.run_steps(2);
     assert!(
         !h.state().flight.is_running(),
@@ -68,7 +73,7 @@ fn buttons_pause_step_and_reset() {
         "paused flight must not advance"
     );
 
-    h.get_by_label("⏭ step").click();
+    h.get_by_label("Step").click();
     h.run_steps(1);
     let dt = h.state().flight.scenario().dt_secs;
     let stepped = h.state().flight.sim().time_secs();
@@ -77,7 +82,7 @@ fn buttons_pause_step_and_reset() {
         "step button: {t} + {dt} ≠ {stepped}"
     );
 
-    h.get_by_label("⟲ reset").click();
+    h.get_by_label("Reset").click();
     h.run_steps(1);
     assert_eq!(
         h.state().flight.sim().time_secs(),

@@ -18,31 +18,31 @@ const GAINS: &[Param] = &[
         name: "k1",
         label: "k1",
         range: 0.1..=5.0,
-        hover: "Position gain k1: e2 = σ(e1) + ė1/k1 and a = k1²k2 e2 + k1 σ̇(e1) + g u3 − p̈d, eqs. (13)–(14)",
+        hover: "Position gain k1: e2 = σ(e1) + (de1/dt)/k1 and a = k1²k2 e2 + k1 dσ(e1)/dt + g u3 − d²p_d/dt², eqs. (13)–(14)",
     },
     Param {
         name: "k2",
         label: "k2",
         range: 0.1..=5.0,
-        hover: "Velocity-error gain k2 in a = k1²k2 e2 + …, eq. (14); gives −k1k2‖e2‖² in V̇4, eq. (20)",
+        hover: "Velocity-error gain k2 in a = k1²k2 e2 + …, eq. (14); gives −k1k2|e2|² in dV4/dt, eq. (20)",
     },
     Param {
         name: "k3",
         label: "k3",
         range: 0.5..=30.0,
-        hover: "Attitude gain k3: weight of the thrust-direction error in e4, eq. (18); −k3‖r3×r3d‖² in (20)",
+        hover: "Attitude gain k3: weight of the thrust-direction error in e4, eq. (18); −k3|r3 × r3d|² in (20)",
     },
     Param {
         name: "k4",
         label: "k4",
         range: 0.1..=10.0,
-        hover: "Angular-velocity error gain k4: ė4 = −k4 e4 − Rᵀr3d, torque law (19)",
+        hover: "Angular-velocity error gain k4: de4/dt = −k4 e4 − R^T r3d, torque law (19)",
     },
     Param {
         name: "pmax",
         label: "pmax",
         range: 0.5..=20.0,
-        hover: "Saturation bound pmax of σ(x) = pmax·x/(1+‖x‖), eq. (12): caps the position correction",
+        hover: "Saturation bound pmax of σ(x) = pmax·x/(1+|x|), eq. (12): caps the position correction",
     },
 ];
 
@@ -51,7 +51,7 @@ const TIMING: &[Param] = &[
         name: "kgamma",
         label: "kγ",
         range: 0.05..=5.0,
-        hover: "Timing-law gain kγ on the speed error γ̇ − γ̇d, eqs. (28)–(29); (29) needs kγ < g·α",
+        hover: "Timing-law gain kγ on the speed error dγ/dt − dγ_d/dt, eqs. (28)–(29); (29) needs kγ < g·α",
     },
     Param {
         name: "epsilon",
@@ -63,13 +63,13 @@ const TIMING: &[Param] = &[
         name: "cruise",
         label: "cruise c",
         range: 0.0..=3.0,
-        hover: "Cruise speed c of the desired rate γ̇d = c·Ψρ(‖e1‖), eq. (33)",
+        hover: "Cruise speed c of the desired rate dγ_d/dt = c·Ψρ(|e1|), eq. (33)",
     },
     Param {
         name: "wait_radius",
         label: "wait radius ρ",
         range: 0.5..=20.0,
-        hover: "Wait radius ρ of eq. (33): the reference waits while ‖e1‖ ≥ ρ, then moves at c",
+        hover: "Wait radius ρ of eq. (33): the reference waits while |e1| ≥ ρ, then moves at c",
     },
 ];
 
@@ -78,7 +78,7 @@ const YAW: &[Param] = &[
         name: "l1",
         label: "l1",
         range: 0.0..=5.0,
-        hover: "Yaw-law gain l1 on the heading error r2dᵀr1, eq. (31)",
+        hover: "Yaw-law gain l1 on the heading error r2d^T r1, eq. (31)",
     },
     Param {
         name: "l2",
@@ -148,10 +148,7 @@ fn vec3_edit(ui: &mut egui::Ui, label: &str, hover: &str, v: &mut [f64; 3], spee
 fn flight_buttons(app: &mut RotorApp, ui: &mut egui::Ui) {
     ui.horizontal(|ui| {
         let running = app.flight.is_running();
-        if ui
-            .button(if running { "⏸ pause" } else { "▶ play" })
-            .clicked()
-        {
+        if ui.button(if running { "Pause" } else { "Play" }).clicked() {
             if running {
                 app.flight.pause()
             } else {
@@ -159,7 +156,7 @@ fn flight_buttons(app: &mut RotorApp, ui: &mut egui::Ui) {
             }
         }
         if ui
-            .button("⏭ step")
+            .button("Step")
             .on_hover_text("One physics step of dt (pauses)")
             .clicked()
         {
@@ -167,7 +164,7 @@ fn flight_buttons(app: &mut RotorApp, ui: &mut egui::Ui) {
             app.flight.step_n(1);
         }
         if ui
-            .button("⟲ reset")
+            .button("Reset")
             .on_hover_text("Restart from the initial state")
             .clicked()
         {
@@ -267,6 +264,14 @@ fn view(app: &mut RotorApp, ui: &mut egui::Ui) {
                     "Enlarge the quadrotor so it stays visible next to a path tens of metres long",
                 );
             ui.checkbox(&mut app.view.show_plots, "plots");
+        let mut fly_on = app.flight.fly_on();
+        if ui
+            .checkbox(&mut fly_on, "fly on past the scenario's duration")
+            .on_hover_text("Off: stop (\"completed\") at the scenario's duration, as `rotorpath simulate` does")
+            .changed()
+        {
+            app.flight.set_fly_on(fly_on);
+        }
             if ui.button("frame the path").clicked() {
                 app.frame_camera();
             }

@@ -18,7 +18,7 @@ const T_COLOR: Color32 = Color32::from_rgb(235, 235, 235);
 const TD_COLOR: Color32 = Color32::from_rgb(255, 170, 0);
 
 /// Points per line: more than a plot is wide gains nothing.
-const MAX_POINTS: usize = 700;
+const MAX_POINTS: usize = 400;
 
 fn series(app: &RotorApp, f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
     app.flight
@@ -95,10 +95,10 @@ fn gamma_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
     let g = Line::new("γ", series(app, |s| s.gamma))
         .color(T_COLOR)
         .width(1.5);
-    let gd = Line::new("γ̇", series(app, |s| s.gamma_dot))
+    let gd = Line::new("dγ/dt", series(app, |s| s.gamma_dot))
         .color(TD_COLOR)
         .width(1.5);
-    plot("gamma", "Fig. 4: γ, γ̇", height).show(ui, |p| {
+    plot("gamma", "Fig. 4: γ, dγ/dt", height).show(ui, |p| {
         p.line(g);
         p.line(gd);
     });

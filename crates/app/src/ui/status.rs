@@ -1,4 +1,4 @@
-//! The status bar: time, speed, frame rate, ‖e1‖, stop reason, timing-law conditions.
+//! The status bar: time, speed, frame rate, |e1|, stop reason, timing-law conditions.
 
 use super::num;
 use crate::app::RotorApp;
@@ -15,13 +15,13 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
         ui.label(format!("×{} real time", num(app.stats.real_time_factor, 2)))
             .on_hover_text("Simulated seconds per wall-clock second (the speed factor when it keeps up)");
         ui.label(format!("{} fps", num(app.stats.fps, 0)));
-        ui.label(format!("{} ms/frame", num(app.stats.ui_ms, 2)))
+        ui.label(format!("{} ms/frame ({} sim)", num(app.stats.ui_ms, 2), num(app.stats.step_ms, 2)))
             .on_hover_text("Time the app spends per frame stepping the simulation and laying out the UI and plots");
         ui.separator();
-        ui.label(format!("‖e1‖ = {} m", num(state.e1_norm, 4)))
+        ui.label(format!("|e1| = {} m", num(state.e1_norm, 4)))
             .on_hover_text("Position error e1 = p − p_d(γ), eq. (11)");
         ui.label(format!("T = {} N", num(s.thrust, 2))).on_hover_text("Applied thrust T, eq. (17)");
-        ui.label(format!("γ̇ = {}", num(s.gamma_dot, 3))).on_hover_text("Path parameter rate, timing law (28)/(29)");
+        ui.label(format!("dγ/dt = {}", num(s.gamma_dot, 3))).on_hover_text("Path parameter rate, timing law (28)/(29)");
         ui.separator();
         let status = egui::RichText::new(&state.status);
         if app.flight.is_stopped() {
@@ -31,10 +31,10 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
         } else {
             ui.label(status);
         }
-        let tc = app.flight.sim().timing_conditions();
+        let tc = app.flight.timing_conditions();
         if !tc.holds {
-            let text = crate::flight::timing_warning(&tc);
-            ui.label(egui::RichText::new(format!("⚠ {text}")).color(ui.visuals().warn_fg_color))
+            let text = tc.message().unwrap_or_else(|| crate::flight::timing_warning(tc));
+            ui.label(egui::RichText::new(format!("! {text}")).color(ui.visuals().warn_fg_color))
                 .on_hover_text("Conditions of the timing law: (28) needs ε < g·α, (29) needs kγ < g·α (Lemma 3)");
         }
         if let Some(msg) = &app.message {
