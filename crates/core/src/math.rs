@@ -27,16 +27,36 @@ pub fn world_from_body_rpy(roll: f64, pitch: f64, yaw: f64) -> DMat3 {
     DMat3::from_rotation_z(yaw) * DMat3::from_rotation_y(pitch) * DMat3::from_rotation_x(roll)
 }
 
-/// The closest rotation to a nearly orthonormal `m`: one Newton step of the polar decomposition,
-/// `m (3 I − mᵀm) / 2`, repeated while it still moves (twice at most for an RK4 step's drift).
+/// The closest rotation to a nearly orthonormal `m`: Newton–Schulz steps of the polar
+/// decomposition, `m (3 I − mᵀm) / 2`, while it still moves (twice at most for an RK4 step's
+/// drift). Far from SO(3), where that iteration can diverge, the globally convergent
+/// `m ← (m + m⁻ᵀ) / 2` is used instead. A singular `m` gives a non-finite result.
 pub fn orthonormalize(mut m: DMat3) -> DMat3 {
     for _ in 0..3 {
-        let e = m.transpose() * m - DMat3::IDENTITY;
-        let err = e.x_axis.length_squared() + e.y_axis.length_squared() + e.z_axis.length_squared();
-        if err < 1e-30 {
+        let err = orthonormality_error(m);
+        if err < 1e-15 {
             break;
         }
+        if err > 0.25 {
+            return polar_factor(m);
+        }
         m = m * (DMat3::IDENTITY * 1.5 - (m.transpose() * m) * 0.5);
+    }
+    m
+}
+
+/// The orthogonal polar factor by Newton's iteration `m ← (m + m⁻ᵀ)/2`.
+fn polar_factor(mut m: DMat3) -> DMat3 {
+    for _ in 0..60 {
+        let next = (m + m.inverse().transpose()) * 0.5;
+        if !next.is_finite() {
+            return next;
+        }
+        let moved = orthonormality_error(next) < 1e-15;
+        m = next;
+        if moved {
+            break;
+        }
     }
     m
 }
@@ -152,6 +172,13 @@ mod tests {
             orthonormality_error(r)
         );
         assert!(r.determinant() > 0.0);
+        let far = DMat3::from_cols_array(&[30.0, 1.0, -2.0, 0.5, 12.0, 3.0, 1.0, -4.0, 25.0]);
+        let r = orthonormalize(far);
+        assert!(
+            orthonormality_error(r) < 1e-12,
+            "far from SO(3): error {}",
+            orthonormality_error(r)
+        );
     }
 
     #[test]

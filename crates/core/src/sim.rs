@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::control::{
     Command, ControlError, ControlInput, ControlOutput, Controller, Gains, Timing, TimingConditions,
 };
-use crate::math::{orthonormalize, world_from_body_rpy};
+use crate::math::{orthonormality_error, orthonormalize, world_from_body_rpy};
 use crate::model::{RigidBody, Vehicle, torque_for_angular_acceleration};
 use crate::path::{Path, PathSpec};
 use crate::scenario::{Scenario, ScenarioError};
@@ -24,6 +24,10 @@ pub const DIVERGED_SPEED: f64 = 1e5;
 /// See [`DIVERGED_POSITION_ERROR`].
 pub const DIVERGED_RATE: f64 = 1e5;
 
+/// `‖RᵀR − I‖` one RK4 step may leave before the step counts as diverged (RK4's own drift at
+/// sane steps is below 1e-8).
+pub const MAX_STEP_ATTITUDE_DRIFT: f64 = 1e-2;
+
 /// Why a simulation stopped.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -32,7 +36,8 @@ pub enum StopReason {
     Completed,
     /// A state or controller value became non-finite (the last finite state is kept).
     NonFinite,
-    /// The vehicle ran away (position error, speed or rate beyond the divergence limits).
+    /// The vehicle ran away (position error, speed or rate beyond the divergence limits), or the
+    /// integration did (one step moved R far off SO(3): dt too coarse for the rates reached).
     Diverged,
     /// The desired acceleration `a` of (14) vanished, so `r3d` (15) is undefined.
     ThrustUndefined,
@@ -417,12 +422,20 @@ impl Simulation {
             gamma_dot: x.gamma_dot
                 + h * combine(k1.gamma_dot, k2.gamma_dot, k3.gamma_dot, k4.gamma_dot),
         };
-        next.body.world_from_body = orthonormalize(next.body.world_from_body);
-        if next.body.is_finite() && next.gamma.is_finite() && next.gamma_dot.is_finite() {
-            Ok(next)
-        } else {
-            Err(StopReason::NonFinite)
+        if !(next.body.is_finite() && next.gamma.is_finite() && next.gamma_dot.is_finite()) {
+            return Err(StopReason::NonFinite);
         }
+        // One step that moves R this far off SO(3) means dt is far too coarse for the rates
+        // reached: the integration itself has diverged, so stop rather than carry on.
+        if orthonormality_error(next.body.world_from_body) > MAX_STEP_ATTITUDE_DRIFT {
+            return Err(StopReason::Diverged);
+        }
+        next.body.world_from_body = orthonormalize(next.body.world_from_body);
+        let r = next.body.world_from_body;
+        if !(orthonormality_error(r) < 1e-9 && r.determinant() > 0.0) {
+            return Err(StopReason::Diverged);
+        }
+        Ok(next)
     }
 
     fn check_limits(&self) -> Option<StopReason> {
