@@ -450,6 +450,8 @@ mod tests {
     //! Op-by-op checks of the jet arithmetic against central finite differences of the same
     //! functions on plain numbers.
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     /// f(t) on plain numbers and on a jet of t, compared at order 3.
     fn check(name: &str, t0: f64, f: impl Fn(f64) -> f64, fj: impl Fn(Jet<3>) -> Jet<3>) {

@@ -32,3 +32,7 @@ pub use model::{RigidBody, Vehicle};
 pub use path::{Path, PathSpec, TimingLaw};
 pub use scenario::{Initial, Scenario, ScenarioError};
 pub use sim::{Sample, SimState, Simulation, StopReason};
+
+// The unit tests run in headless Chromium too (`wasm-pack test --chrome`).
+#[cfg(all(test, target_arch = "wasm32"))]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);

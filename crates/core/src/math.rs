@@ -139,6 +139,8 @@ pub fn rpy_from_world_from_body(m: DMat3) -> (f64, f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn skew_is_the_cross_product() {

@@ -178,6 +178,8 @@ pub fn torque_for_angular_acceleration(vehicle: &Vehicle, omega_body: DVec3, tau
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn rotor_forces_round_trip_through_the_mixing() {

@@ -24,6 +24,8 @@
 //! Ranges: position within ±10 km, velocity ±100 m/s, any attitude (uniform over SO(3)), body
 //! rate ±50 rad/s, γ ±1000, γ̇ ±10; gains k1, k2 in [0.05, 20], k3, k4 in [0.05, 200], pmax in
 //! [0.01, 50], kγ, ε, l1, l2, kω in [0.01, 20]; every path kind with sizes 0.1 m … 1 km.
+// Native only: proptest is a native-only dev-dependency.
+#![cfg(not(target_arch = "wasm32"))]
 
 use glam::{DMat3, DVec3};
 use proptest::prelude::*;

@@ -11,6 +11,8 @@
 //!   at rounding level and `det R = 1`), `‖e1‖` stays below 1 mm once converged, `γ̇` stays at
 //!   the cruise speed, and stepping allocates nothing (a per-thread counting allocator), so
 //!   memory cannot grow with flight time.
+// Native only: an hour of flight and a counting global allocator are for native runs.
+#![cfg(not(target_arch = "wasm32"))]
 #![allow(unsafe_code)] // Only for the counting allocator below, which forwards to `System`.
 
 use std::alloc::{GlobalAlloc, Layout, System};

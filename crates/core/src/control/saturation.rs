@@ -69,6 +69,8 @@ pub fn bump_of_square<const N: usize>(q: Jet<N>, epsilon_squared: f64) -> Jet<N>
 mod tests {
     use super::*;
     use glam::DVec3;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn sigma_is_bounded_and_its_rate_matches_finite_differences() {
