@@ -86,6 +86,22 @@ impl<const N: usize> Jet<N> {
         Self { c: s }
     }
 
+    /// `1 / sqrt(self)` in one recurrence (for `y = x^α`: `k x0 y_k = Σ_{j=1..k} (α j − (k − j)) x_j y_{k−j}`).
+    #[inline(always)]
+    pub fn rsqrt(self) -> Self {
+        let mut y = [0.0; N];
+        y[0] = 1.0 / self.c[0].sqrt();
+        let inv = 1.0 / self.c[0];
+        for k in 1..N {
+            let mut acc = 0.0;
+            for j in 1..=k {
+                acc += (-0.5 * j as f64 - (k - j) as f64) * self.c[j] * y[k - j];
+            }
+            y[k] = acc * inv / k as f64;
+        }
+        Self { c: y }
+    }
+
     /// Exponential.
     #[inline(always)]
     pub fn exp(self) -> Self {
@@ -375,7 +391,7 @@ impl<const N: usize> JVec3<N> {
     /// `self / ‖self‖`; the caller keeps the vector away from zero.
     #[inline(always)]
     pub fn normalize(self) -> Self {
-        self * self.length().recip()
+        self * self.length_squared().rsqrt()
     }
 
     /// `m · self` for a constant matrix.
@@ -498,6 +514,12 @@ mod tests {
         check("sin", t0, |t| (3.0 * t).sin(), |t| (t * 3.0).sin_cos().0);
         check("cos", t0, |t| (3.0 * t).cos(), |t| (t * 3.0).sin_cos().1);
         check("recip", t0, |t| 1.0 / (t + 0.1), |t| (t + 0.1).recip());
+        check(
+            "rsqrt",
+            t0,
+            |t| 1.0 / (t * t + 0.3).sqrt(),
+            |t| (t * t + 0.3).rsqrt(),
+        );
         check("abs", -t0, |t| (t * t * t).abs(), |t| (t * t * t).abs());
         check("sub_scalar", t0, |t| 2.0 - t * t, |t| 2.0 - t * t);
     }

@@ -66,10 +66,13 @@ pub fn pass<const N: usize, P: Path>(
     let gamma_dot_d = desired_speed(timing, e1);
     let gamma_ddot = gamma_ddot(law, gains, &pj, w, s.gamma_dot, gamma_dot_d);
     let a = w + GRAVITY * U3 - pj.pd1 * gamma_ddot;
-    let norm = a.length();
-    if norm.value().is_nan() || norm.value() <= THRUST_UNDEFINED {
+    let norm_squared = a.length_squared();
+    let v = norm_squared.value();
+    if v.is_nan() || v <= THRUST_UNDEFINED * THRUST_UNDEFINED {
         return None;
     }
+    let inv_norm = norm_squared.rsqrt();
+    let norm = norm_squared * inv_norm;
     Some(PassOutput {
         path: pj,
         e1,
@@ -77,7 +80,7 @@ pub fn pass<const N: usize, P: Path>(
         gamma_dot_d,
         gamma_ddot,
         td: norm * mass,
-        r3d: a * norm.recip(),
+        r3d: a * inv_norm,
     })
 }
 

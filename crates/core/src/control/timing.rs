@@ -13,7 +13,18 @@ const STRAIGHT: f64 = 1e-9;
 /// (controller.md's stateless choice for the paper's sign function ξ). Where `p_d' × p_d''`
 /// vanishes, `b ∝ u3 − t_z t`.
 pub fn tangent_binormal<const N: usize>(pd1: JVec3<N>, pd2: JVec3<N>) -> (JVec3<N>, JVec3<N>) {
-    let t = pd1.normalize();
+    let (t, _) = tangent_and_inverse_speed(pd1);
+    (t, binormal(pd1, pd2, t))
+}
+
+/// `t = p_d'/‖p_d'‖` and `1/‖p_d'‖`.
+fn tangent_and_inverse_speed<const N: usize>(pd1: JVec3<N>) -> (JVec3<N>, Jet<N>) {
+    let inv_speed = pd1.length_squared().rsqrt();
+    (pd1 * inv_speed, inv_speed)
+}
+
+/// `b` of [`tangent_binormal`], given `t`.
+fn binormal<const N: usize>(pd1: JVec3<N>, pd2: JVec3<N>, t: JVec3<N>) -> JVec3<N> {
     let c = pd1.cross(pd2);
     let scale = pd1.value().length() * pd2.value().length();
     let mut b = if c.value().length() > STRAIGHT * scale && scale > 0.0 {
@@ -24,7 +35,7 @@ pub fn tangent_binormal<const N: usize>(pd1: JVec3<N>, pd2: JVec3<N>) -> (JVec3<
     if b.z.value() < 0.0 {
         b = -b;
     }
-    (t, b)
+    b
 }
 
 /// `γ̇_d = c · Ψρ(‖e1‖)` (33), on `‖e1‖²`.
@@ -45,13 +56,14 @@ pub fn gamma_ddot<const N: usize>(
     match law {
         TimingLaw::BinormalVertical => {
             // (28)
-            let (t, b) = tangent_binormal(path.pd1, path.pd2);
+            let (t, inv_speed) = tangent_and_inverse_speed(path.pd1);
+            let b = binormal(path.pd1, path.pd2, t);
             let v1 = t.dot(w);
             let v3 = b.dot(w);
             let x = v3 + b.z * GRAVITY;
             let psi = bump(x, gains.epsilon);
             let phi = 1.0 - psi;
-            -(phi * speed_error) + psi * (v1 + v3 + t.z * GRAVITY) / path.pd1.length()
+            -(phi * speed_error) + psi * (v1 + v3 + t.z * GRAVITY) * inv_speed
         }
         TimingLaw::TangentVertical => {
             // (29), unit-speed path: ‖p_d'‖ = 1 so t = p_d'.

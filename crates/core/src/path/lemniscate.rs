@@ -26,7 +26,8 @@ impl Path for Lemniscate {
     fn eval<const N: usize>(&self, gamma: Jet<N>) -> PathJets<N> {
         // sin γ cos γ = sin(2γ)/2.
         let (s, c) = trig(gamma, 1.0);
-        let (s2, c2) = trig(gamma, 2.0);
+        let s2 = s * c * 2.0;
+        let c2 = 1.0 - s.square() * 2.0;
         let a = self.a;
         let zero = Jet::constant(0.0);
         PathJets {

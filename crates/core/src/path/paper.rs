@@ -9,8 +9,10 @@ pub struct PaperPath;
 
 impl Path for PaperPath {
     fn eval<const N: usize>(&self, gamma: Jet<N>) -> PathJets<N> {
+        // One sin/cos pair; the double angle follows: sin 2x = 2 sin x cos x, cos 2x = 1 − 2 sin²x.
         let (s1, c1) = trig(gamma, 0.1);
-        let (s2, c2) = trig(gamma, 0.2);
+        let s2 = s1 * c1 * 2.0;
+        let c2 = 1.0 - s1.square() * 2.0;
         let zero = Jet::constant(0.0);
         PathJets {
             pd: JVec3::new(c1 * 20.0, s2 * 10.0, gamma * 0.1),
