@@ -10,12 +10,8 @@
 //!   satisfies the algebra of (14)–(17) (`‖r3d‖ = 1`, `T = Td r3dᵀr3`, `e3 = r3 − r3d`,
 //!   `e1 = p − p_d(γ)`, `V4 ≥ 0`), or a typed [`ControlError`];
 //! - a [`Simulation`] of a random valid scenario steps without panicking, stops only with a
-//!   typed [`StopReason`] within its duration, and its samples are finite even after a stop.
-//!   (That R stays a rotation is *not* checked over these ranges: weak gains, tiny masses and
-//!   coarse steps let one RK4 step turn the body by radians, and then the core's
-//!   re-projection fails — a known issue pinned in robustness.rs,
-//!   `attitude_is_a_rotation_even_when_dt_is_too_coarse`. The one-hour run there checks it
-//!   under the paper's settings.);
+//!   typed [`StopReason`] within its duration, keeps R a rotation while it runs, and its samples
+//!   are finite even after a stop;
 //! - the scenario parser never panics on arbitrary bytes or on mangled scenario files, its errors
 //!   are one line, and whatever it accepts is valid and survives a TOML round trip;
 //! - every valid scenario round-trips through `to_toml_string` exactly (the sweep's replay
@@ -29,7 +25,7 @@
 
 use glam::{DMat3, DVec3};
 use proptest::prelude::*;
-use rotorpath_core::math::{SplitMix64, rpy_from_world_from_body};
+use rotorpath_core::math::{SplitMix64, orthonormality_error, rpy_from_world_from_body};
 use rotorpath_core::scenario::SHIPPED;
 use rotorpath_core::{
     ControlError, ControlInput, Controller, Gains, Initial, Path, PathSpec, Saturation, Scenario,
@@ -226,6 +222,13 @@ proptest! {
                     && sample.thrust.is_finite() && sample.torque.is_finite()
                     && finite_mat(sample.world_from_body),
                 "non-finite sample at step {steps}: {sample:?}"
+            );
+            // Found by this test (tests/regressions/so3-coarse-step.toml): a step too coarse for
+            // the rates reached must stop the run (as diverged), not hand out a non-rotation.
+            let drift = orthonormality_error(sample.world_from_body);
+            prop_assert!(
+                drift < 1e-9 && sample.world_from_body.determinant() > 0.0,
+                "R is not a rotation at step {steps} (‖RᵀR − I‖ = {drift})"
             );
             if let Some(r) = sim.step() {
                 break r;

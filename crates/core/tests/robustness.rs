@@ -296,25 +296,35 @@ fn one_hour_of_flight_stays_a_rotation_on_the_path_without_allocating() {
 /// Found by `properties.rs` (`simulation_steps_to_a_typed_stop_with_finite_samples`), kept in
 /// `tests/regressions/so3-coarse-step.toml`: tiny mass and weak gains at dt ≈ 32 ms spin the
 /// vehicle up to 54 rad/s in two steps; the third RK4 step moves R so far off SO(3) that
-/// `orthonormalize`'s three Newton steps diverge (‖RᵀR − I‖ ≈ 7·10³, det R ≈ 4900), and the
-/// simulator carries that non-rotation for one step before stopping as non-finite.
+/// `orthonormalize`'s three Newton steps diverged (‖RᵀR − I‖ ≈ 7·10³, det R ≈ 4900), and the
+/// simulator carried that non-rotation for a step before stopping as non-finite. Fixed in the
+/// core (12968e4): such a step now stops the run as diverged, and the state stays a rotation.
 #[test]
-#[ignore = "core issue: a non-rotation R survives one step (see the report's proposed fix in sim.rs)"]
 fn attitude_is_a_rotation_even_when_dt_is_too_coarse() {
     let s = Scenario::from_toml_str(include_str!(
         "../../../tests/regressions/so3-coarse-step.toml"
     ))
     .expect("the regression scenario parses");
     let mut sim = Simulation::new(&s).expect("valid");
-    loop {
+    let reason = loop {
         let err = orthonormality_error(sim.state().body.world_from_body);
         assert!(
-            err < 1e-9 || sim.stop_reason().is_some(),
-            "R is not a rotation (‖RᵀR − I‖ = {err}) at t = {} and the run has not stopped",
+            err < 1e-9,
+            "R is not a rotation (‖RᵀR − I‖ = {err}) at t = {}",
             sim.time_secs()
         );
-        if sim.step().is_some() {
-            break;
+        if let Some(r) = sim.step() {
+            break r;
         }
-    }
+    };
+    let err = orthonormality_error(sim.state().body.world_from_body);
+    assert!(
+        err < 1e-9,
+        "the state kept after the stop is not a rotation: {err}"
+    );
+    assert_ne!(
+        reason,
+        StopReason::Completed,
+        "this start spins up far too fast for its dt and cannot complete"
+    );
 }

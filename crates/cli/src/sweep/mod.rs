@@ -22,6 +22,7 @@ use std::time::Instant;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
+use rotorpath_core::StopReason;
 
 use run::{Convergence, Ending, Outcome};
 use start::{Bounds, Timing};
@@ -76,7 +77,8 @@ pub struct SweepArgs {
     #[arg(long, default_value_t = 60.0)]
     pub time_limit: f64,
     /// RK4 step, s. 5 ms keeps k3·dt = 0.05 (paper gains) well inside RK4's stability region
-    /// and costs a fifth of the scenario's 1 ms.
+    /// and costs a fifth of the scenario's 1 ms; the rare start that spins up too fast for it
+    /// is refined (--refine).
     #[arg(long, default_value_t = 0.005)]
     pub dt: f64,
     /// Distance scan: place each draw at exactly these distances from p_d(γ(0)), m
@@ -87,6 +89,10 @@ pub struct SweepArgs {
     /// is at most k1·pmax).
     #[arg(long, default_value_t = 0.3)]
     pub secs_per_metre: f64,
+    /// When the integration diverges (a step throws R off SO(3), or a value turns non-finite),
+    /// re-run the same start with dt / 5, up to this many times.
+    #[arg(long, default_value_t = 2)]
+    pub refine: u32,
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -148,7 +154,7 @@ impl SweepArgs {
 }
 
 /// The CSV header, one column per [`Outcome`] field.
-pub const HEADER: &str = "index,seed,antipodal,tilt_deg,r3_r3d_deg,distance_m,speed_mps,rate_radps,convergence_secs,peak_thrust_n,peak_tau_radps2,peak_torque_nm,thrust_went_negative,stop,end_secs,final_e1_m";
+pub const HEADER: &str = "index,seed,antipodal,tilt_deg,r3_r3d_deg,distance_m,speed_mps,rate_radps,convergence_secs,peak_thrust_n,peak_tau_radps2,peak_torque_nm,thrust_went_negative,stop,end_secs,final_e1_m,dt_secs,peak_rate_radps";
 
 fn row(o: &Outcome) -> String {
     let conv = o
@@ -156,7 +162,7 @@ fn row(o: &Outcome) -> String {
         .map(|t| t.to_string())
         .unwrap_or_default();
     format!(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
         o.index,
         o.seed,
         o.antipodal,
@@ -173,6 +179,8 @@ fn row(o: &Outcome) -> String {
         o.ending.as_str(),
         o.end_secs,
         o.final_e1_m,
+        o.dt_secs,
+        o.peak_rate_radps,
     )
 }
 
@@ -191,8 +199,17 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
         hold_secs: args.hold,
     };
 
+    let sweep = Sweep {
+        base: &base,
+        bounds: &bounds,
+        timing,
+        convergence,
+        seed: args.seed,
+        refine: args.refine,
+    };
+
     if let Some(index) = args.replay {
-        let start = start::draw(&base, &bounds, &timing, args.seed, index)?;
+        let (start, _) = sweep.run_one(index)?;
         let text = start.scenario.to_toml_string();
         if let Some(path) = &args.write_scenario {
             std::fs::write(path, &text)
@@ -225,8 +242,7 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
         (0..args.runs)
             .into_par_iter()
             .map(|i| {
-                let outcome = start::draw(&base, &bounds, &timing, args.seed, i)
-                    .and_then(|s| run::simulate(&s, &convergence));
+                let outcome = sweep.run_one(i).map(|(_, o)| o);
                 if matches!(&outcome, Ok(o) if o.ending == Ending::Converged) {
                     converged.fetch_add(1, Ordering::Relaxed);
                 }
@@ -257,13 +273,47 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
     Ok(())
 }
 
+/// What every run of a sweep shares.
+struct Sweep<'a> {
+    base: &'a rotorpath_core::Scenario,
+    bounds: &'a Bounds,
+    timing: Timing,
+    convergence: Convergence,
+    seed: u64,
+    refine: u32,
+}
+
+impl Sweep<'_> {
+    /// Draw and simulate run `index`. A run whose integration diverges (R thrown off SO(3) in
+    /// one step, or a non-finite value: dt too coarse for the rates the start reaches) is
+    /// simulated again from the same start with dt / 5, up to `refine` times; the start and
+    /// outcome returned are the last attempt's, so a replay writes the dt that was used.
+    fn run_one(&self, index: u64) -> Result<(start::Start, Outcome), String> {
+        let mut timing = self.timing;
+        let mut attempt = 0;
+        loop {
+            let start = start::draw(self.base, self.bounds, &timing, self.seed, index)?;
+            let outcome = run::simulate(&start, &self.convergence)?;
+            let integration_failed = matches!(
+                outcome.ending,
+                Ending::Stopped(StopReason::Diverged | StopReason::NonFinite)
+            );
+            if !integration_failed || attempt >= self.refine {
+                return Ok((start, outcome));
+            }
+            attempt += 1;
+            timing.dt_secs /= 5.0;
+        }
+    }
+}
+
 fn progress_bar(len: u64, quiet: bool) -> ProgressBar {
     if quiet {
         return ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::hidden());
     }
     let bar = ProgressBar::new(len);
     if let Ok(style) = ProgressStyle::with_template(
-        "{elapsed_precise} [{bar:40}] {pos}/{len} runs, {msg}, {eta} left",
+        "{elapsed_precise} [{bar:24}] {pos}/{len} runs, {msg}, {eta} left",
     ) {
         bar.set_style(style.progress_chars("=> "));
     }
@@ -354,6 +404,24 @@ pub fn summary(outcomes: &[Outcome], seed: u64, elapsed_secs: f64, threads: usiz
             line.push_str(&format!(" and {more} more"));
         }
     }
+    let coarsest = outcomes.iter().map(|o| o.dt_secs).fold(0.0, f64::max);
+    let refined: Vec<&Outcome> = outcomes
+        .iter()
+        .filter(|o| o.dt_secs < coarsest * (1.0 - 1e-9))
+        .collect();
+    if !refined.is_empty() {
+        let shown = refined
+            .iter()
+            .take(10)
+            .map(|o| format!("#{} at dt = {} s", o.index, o.dt_secs))
+            .collect::<Vec<_>>()
+            .join(", ");
+        line.push_str(&format!(
+            "; {} runs re-run at a finer dt after the integration diverged at {coarsest} s: {shown}{}",
+            refined.len(),
+            if refined.len() > 10 { ", …" } else { "" }
+        ));
+    }
     let anti: Vec<&Outcome> = outcomes.iter().filter(|o| o.antipodal).collect();
     if !anti.is_empty() {
         let mut t: Vec<f64> = anti.iter().filter_map(|o| o.convergence_secs).collect();
@@ -368,7 +436,8 @@ pub fn summary(outcomes: &[Outcome], seed: u64, elapsed_secs: f64, threads: usiz
     }
     let peak = |f: fn(&Outcome) -> f64| outcomes.iter().map(f).fold(0.0, f64::max);
     line.push_str(&format!(
-        "; peak |T| {:.1} N, peak ‖τ‖ {:.1} rad/s², peak ‖n‖ {:.2} N m; thrust went negative in {} runs",
+        "; peak ‖ω‖ {:.1} rad/s, peak |T| {:.1} N, peak ‖τ‖ {:.1} rad/s², peak ‖n‖ {:.2} N m; thrust went negative in {} runs",
+        peak(|o| o.peak_rate_radps),
         peak(|o| o.peak_thrust_n),
         peak(|o| o.peak_tau_radps2),
         peak(|o| o.peak_torque_nm),
@@ -409,6 +478,8 @@ mod tests {
             convergence_secs: None,
             end_secs: 8.0,
             final_e1_m: 9.0,
+            dt_secs: 0.005,
+            peak_rate_radps: 1.0,
             peak_thrust_n: 10.0,
             peak_tau_radps2: 11.0,
             peak_torque_nm: 12.0,

@@ -61,6 +61,10 @@ pub struct Outcome {
     pub end_secs: f64,
     /// `‖e1‖` at the end, m.
     pub final_e1_m: f64,
+    /// RK4 step the run used, s (finer than `--dt` after a refinement).
+    pub dt_secs: f64,
+    /// Peak `‖ω‖`, rad/s.
+    pub peak_rate_radps: f64,
     /// Peak `|T|`, N.
     pub peak_thrust_n: f64,
     /// Peak `‖τ‖` (commanded angular acceleration), rad/s².
@@ -74,6 +78,7 @@ pub struct Outcome {
 }
 
 struct Peaks {
+    rate: f64,
     thrust: f64,
     tau: f64,
     torque: f64,
@@ -82,6 +87,7 @@ struct Peaks {
 
 impl Peaks {
     fn update(&mut self, s: &Sample) {
+        self.rate = self.rate.max(s.omega_body.length());
         self.thrust = self.thrust.max(s.thrust.abs());
         self.tau = self.tau.max(s.tau.length());
         self.torque = self.torque.max(s.torque.length());
@@ -100,6 +106,7 @@ pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, Str
     let dt = start.scenario.dt_secs;
     let hold_steps = (convergence.hold_secs / dt).round() as u64;
     let mut peaks = Peaks {
+        rate: 0.0,
         thrust: 0.0,
         tau: 0.0,
         torque: 0.0,
@@ -148,6 +155,8 @@ pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, Str
         convergence_secs,
         end_secs: sim.time_secs(),
         final_e1_m: e1,
+        dt_secs: dt,
+        peak_rate_radps: peaks.rate,
         peak_thrust_n: peaks.thrust,
         peak_tau_radps2: peaks.tau,
         peak_torque_nm: peaks.torque,
