@@ -93,6 +93,17 @@ struct Rate {
     gamma_dot: f64,
 }
 
+impl Rate {
+    /// `self + w · other`.
+    fn plus(&self, other: &Rate, w: f64) -> Rate {
+        Rate {
+            body: self.body.advanced(&other.body, w),
+            gamma: self.gamma + w * other.gamma,
+            gamma_dot: self.gamma_dot + w * other.gamma_dot,
+        }
+    }
+}
+
 impl SimState {
     fn advanced(&self, rate: &Rate, h: f64) -> SimState {
         SimState {
@@ -391,37 +402,9 @@ impl Simulation {
         let k2 = self.stage(&x.advanced(&k1, 0.5 * h))?;
         let k3 = self.stage(&x.advanced(&k2, 0.5 * h))?;
         let k4 = self.stage(&x.advanced(&k3, h))?;
-        let combine = |a: f64, b: f64, c: f64, d: f64| (a + 2.0 * b + 2.0 * c + d) / 6.0;
-        let mut next = SimState {
-            body: RigidBody {
-                position_world: x.body.position_world
-                    + h * (k1.body.position_world
-                        + 2.0 * k2.body.position_world
-                        + 2.0 * k3.body.position_world
-                        + k4.body.position_world)
-                        / 6.0,
-                velocity_body: x.body.velocity_body
-                    + h * (k1.body.velocity_body
-                        + 2.0 * k2.body.velocity_body
-                        + 2.0 * k3.body.velocity_body
-                        + k4.body.velocity_body)
-                        / 6.0,
-                world_from_body: x.body.world_from_body
-                    + (k1.body.world_from_body
-                        + (k2.body.world_from_body + k3.body.world_from_body) * 2.0
-                        + k4.body.world_from_body)
-                        * (h / 6.0),
-                omega_body: x.body.omega_body
-                    + h * (k1.body.omega_body
-                        + 2.0 * k2.body.omega_body
-                        + 2.0 * k3.body.omega_body
-                        + k4.body.omega_body)
-                        / 6.0,
-            },
-            gamma: x.gamma + h * combine(k1.gamma, k2.gamma, k3.gamma, k4.gamma),
-            gamma_dot: x.gamma_dot
-                + h * combine(k1.gamma_dot, k2.gamma_dot, k3.gamma_dot, k4.gamma_dot),
-        };
+        // x + h/6 (k1 + 2 k2 + 2 k3 + k4)
+        let slope = k1.plus(&k2, 2.0).plus(&k3, 2.0).plus(&k4, 1.0);
+        let mut next = x.advanced(&slope, h / 6.0);
         if !(next.body.is_finite() && next.gamma.is_finite() && next.gamma_dot.is_finite()) {
             return Err(StopReason::NonFinite);
         }
