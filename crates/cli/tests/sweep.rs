@@ -306,3 +306,35 @@ fn a_run_out_of_time_is_reported_as_time_limit() {
         "a 0.5 s run cannot converge: {row}"
     );
 }
+
+#[test]
+fn a_start_that_spins_up_too_fast_is_refined_not_failed() {
+    // Run 26 of seed 1 (tests/regressions/paper-sweep-run26-fast-spin.toml) reaches ≈ 220 rad/s:
+    // at dt = 5 ms the integration diverges, and --refine re-runs it at 1 ms.
+    let stop_and_dt = |args: &[&str]| {
+        let out = sweep(&[&["--replay", "26", "--seed", "1"][..], args].concat());
+        let text = stdout_of(&out);
+        let mut lines = text.lines();
+        let header: Vec<String> = lines
+            .next()
+            .expect("header")
+            .split(',')
+            .map(String::from)
+            .collect();
+        let row: Vec<&str> = lines.next().expect("a row").split(',').collect();
+        (
+            row[col(&header, "stop")].to_string(),
+            row[col(&header, "dt_secs")].to_string(),
+        )
+    };
+    assert_eq!(
+        stop_and_dt(&["--refine", "0"]),
+        ("diverged".to_string(), "0.005".to_string()),
+        "without refinement run 26 should stop as diverged at dt = 5 ms"
+    );
+    assert_eq!(
+        stop_and_dt(&[]),
+        ("converged".to_string(), "0.001".to_string()),
+        "with refinement run 26 should converge at dt = 1 ms"
+    );
+}

@@ -328,3 +328,46 @@ fn attitude_is_a_rotation_even_when_dt_is_too_coarse() {
         "this start spins up far too fast for its dt and cannot complete"
     );
 }
+
+/// Found by the sweep (`tests/regressions/paper-sweep-run26-fast-spin.toml`): the attitude
+/// reference spins the body up to about 220 rad/s within 50 ms. At the file's dt = 5 ms that is a
+/// radian per step, which the simulator must report as a typed stop (diverged), not integrate
+/// into garbage; at 1 ms the same start converges, at those rates.
+#[test]
+fn fast_spin_up_needs_a_finer_step() {
+    let coarse = Scenario::from_toml_str(include_str!(
+        "../../../tests/regressions/paper-sweep-run26-fast-spin.toml"
+    ))
+    .expect("the regression scenario parses");
+    let (reason, t) = run_to_stop("run 26 at dt = 5 ms", &coarse);
+    assert_eq!(
+        reason,
+        StopReason::Diverged,
+        "run 26 at dt = 5 ms: expected the integration to be stopped as diverged, got {reason} at t = {t}"
+    );
+    assert!(
+        t < 0.2,
+        "run 26 at dt = 5 ms should stop in the spin-up, stopped at t = {t}"
+    );
+
+    let mut fine = coarse.clone();
+    fine.dt_secs = 0.001;
+    fine.output_every_secs = 0.001;
+    fine.duration_secs = 10.0;
+    let mut sim = Simulation::new(&fine).expect("valid");
+    let mut peak_rate = 0.0f64;
+    while sim.step().is_none() {
+        peak_rate = peak_rate.max(sim.state().body.omega_body.length());
+    }
+    let e1 = sim.sample().e1.length();
+    assert_eq!(
+        sim.stop_reason(),
+        Some(StopReason::Completed),
+        "run 26 at dt = 1 ms"
+    );
+    assert!(e1 < 0.01, "run 26 at dt = 1 ms: ‖e1‖ = {e1} m after 10 s");
+    assert!(
+        (150.0..300.0).contains(&peak_rate),
+        "run 26 at dt = 1 ms: peak ‖ω‖ = {peak_rate} rad/s (the finding is ≈ 220 rad/s)"
+    );
+}

@@ -170,7 +170,14 @@ fn draw_actuation<DB: DrawingBackend>(
         ),
     ];
     for (area, caption, y_desc, y_of) in panels {
-        let y_max = outcomes.iter().map(y_of).fold(1.0, f64::max) * 1.1;
+        // Log axes: the τ peaks span two decades, and a flat line is flat on either scale.
+        let y_max = outcomes.iter().map(y_of).fold(1e-3, f64::max) * 1.3;
+        let y_min = outcomes
+            .iter()
+            .map(y_of)
+            .filter(|y| *y > 0.0)
+            .fold(y_max, f64::min)
+            * 0.7;
         let mut chart = ChartBuilder::on(area)
             .caption(
                 format!(
@@ -183,7 +190,7 @@ fn draw_actuation<DB: DrawingBackend>(
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(60)
-            .build_cartesian_2d((d_min..d_max).log_scale(), 0.0..y_max)?;
+            .build_cartesian_2d((d_min..d_max).log_scale(), (y_min..y_max).log_scale())?;
         chart
             .configure_mesh()
             .x_desc("initial distance ‖e1(0)‖ (m)")
@@ -205,21 +212,35 @@ fn draw_actuation<DB: DrawingBackend>(
             )?
             .label("one start at each distance")
             .legend(move |(x, y)| Circle::new((x + 10, y), 4, blue.filled()));
+        let at = |d: f64| -> Vec<f64> {
+            let mut v: Vec<f64> = outcomes
+                .iter()
+                .filter(|o| (o.distance_m - d).abs() <= 1e-6 * d.max(1.0))
+                .map(y_of)
+                .collect();
+            v.sort_by(f64::total_cmp);
+            v
+        };
         let worst: Vec<(f64, f64)> = distances
             .iter()
+            .map(|&d| (d, at(d).last().copied().unwrap_or(0.0)))
+            .collect();
+        let median: Vec<(f64, f64)> = distances
+            .iter()
             .map(|&d| {
-                let m = outcomes
-                    .iter()
-                    .filter(|o| (o.distance_m - d).abs() <= 1e-6 * d.max(1.0))
-                    .map(y_of)
-                    .fold(0.0, f64::max);
-                (d, m)
+                let v = at(d);
+                (d, v.get(v.len() / 2).copied().unwrap_or(0.0))
             })
             .collect();
         chart
             .draw_series(LineSeries::new(worst, BLACK.stroke_width(3)))?
             .label("maximum over starts")
             .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.stroke_width(3)));
+        let grey = RGBColor(90, 90, 90);
+        chart
+            .draw_series(LineSeries::new(median, grey.stroke_width(2)))?
+            .label("median over starts")
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], grey.stroke_width(2)));
         chart
             .draw_series(
                 outcomes
