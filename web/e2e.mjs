@@ -137,6 +137,7 @@ async function runBackend(backend, server) {
     if (startError) return results;
     await page.waitForFunction(() => window.rotorpathFirstFrameMs !== undefined, null, { timeout: 30000 });
     results.first_frame_ms = await page.evaluate(() => window.rotorpathFirstFrameMs);
+    console.log(`# ${backend}: first frame ${results.first_frame_ms.toFixed(0)} ms after navigation`);
     const s0 = await page.evaluate(() => window.rotorpath.state());
     results.wgpu_backend = s0.backend;
     const wantBackend = backend === "webgpu" ? /webgpu/i : /gl/i;
@@ -152,10 +153,11 @@ async function runBackend(backend, server) {
     results.real_time_factor = rtf;
     check(`${backend}: state().t advances near real time`, rtf > 0.7 && rtf < 1.15, `×${rtf.toFixed(3)}`);
 
-    // Frame cost while flying at 1 kHz physics with all plots open.
+    // Frame cost while flying at 1 kHz physics with all plots open. Wall-clock timings on a
+    // busy 2-core machine include preemption, so medians and minima are reported too.
     const frame = await page.evaluate(async () => {
-      const ms = [];
-      const stepMs = [];
+      const ui = [];
+      const step = [];
       const intervals = [];
       let last = performance.now();
       await new Promise((resolve) => {
@@ -164,33 +166,37 @@ async function runBackend(backend, server) {
           intervals.push(now - last);
           last = now;
           const st = window.rotorpath.state();
-          ms.push(st.frame_ms);
-          stepMs.push(st.step_ms);
-          if (intervals.length < 120) requestAnimationFrame(tick); else resolve();
+          ui.push(st.last_frame_ms - st.last_step_ms);
+          step.push(st.last_step_ms);
+          if (intervals.length < 60) requestAnimationFrame(tick); else resolve();
         };
         requestAnimationFrame(tick);
       });
-      const mean = (xs) => xs.reduce((p, x) => p + x, 0) / xs.length;
-      // Cost of one physics step, timed over 2000 steps of the running flight.
-      const t0 = performance.now();
-      window.rotorpath.step(2000);
-      const perStep = (performance.now() - t0) / 2000;
+      const sorted = (xs) => [...xs].sort((a, b) => a - b);
+      const median = (xs) => sorted(xs)[Math.floor(xs.length / 2)];
+      const min = (xs) => sorted(xs)[0];
+      // Cost of one physics step, best of 5 runs of 500 steps of the running flight.
+      let perStep = Infinity;
+      for (let k = 0; k < 5; k++) {
+        const t0 = performance.now();
+        window.rotorpath.step(500);
+        perStep = Math.min(perStep, (performance.now() - t0) / 500);
+      }
       return {
-        app_ms: mean(ms),
-        app_step_ms: mean(stepMs),
-        app_ui_ms: mean(ms) - mean(stepMs),
-        frame_interval_ms: mean(intervals.slice(5)),
-        fps: window.rotorpath.state().fps,
+        ui_plots_scene_ms_median: median(ui.slice(2)),
+        ui_plots_scene_ms_min: min(ui.slice(2)),
+        step_ms_per_frame_median: median(step.slice(2)),
+        frame_interval_ms_median: median(intervals.slice(2)),
         step_cost_ms: perStep,
-        // At 60 frames/s and 1 kHz physics a frame steps 16.7 times.
-        sim_plus_plots_ms_at_60fps: mean(ms) - mean(stepMs) + perStep * 1000 / 60,
+        // At 60 frames/s and 1 kHz physics a frame takes 16.7 steps.
+        sim_plus_plots_ms_at_60fps: median(ui.slice(2)) + (perStep * 1000) / 60,
       };
     });
     Object.assign(results, frame);
     console.log(
-      `# ${backend}: app ${frame.app_ms.toFixed(2)} ms/frame (stepping ${frame.app_step_ms.toFixed(2)}, ui+plots+scene ${frame.app_ui_ms.toFixed(2)}), ` +
-        `frame interval ${frame.frame_interval_ms.toFixed(1)} ms, ${(frame.step_cost_ms * 1000).toFixed(1)} µs/step, ` +
-        `sim+plots at 60 fps ${frame.sim_plus_plots_ms_at_60fps.toFixed(2)} ms`,
+      `# ${backend}: ui+plots+scene ${frame.ui_plots_scene_ms_median.toFixed(2)} ms/frame median ` +
+        `(min ${frame.ui_plots_scene_ms_min.toFixed(2)}), ${(frame.step_cost_ms * 1000).toFixed(1)} µs/step, ` +
+        `sim+plots at 60 fps ${frame.sim_plus_plots_ms_at_60fps.toFixed(2)} ms; frame interval ${frame.frame_interval_ms_median.toFixed(1)} ms`,
     );
 
     // Pixels: quad (front rotors), path, and a plot (V4) are on the canvas.

@@ -24,6 +24,10 @@ pub struct FrameStats {
     pub ui_ms: f64,
     /// Of which stepping the simulation, smoothed.
     pub step_ms: f64,
+    /// [`Self::ui_ms`] of the last frame alone.
+    pub last_ui_ms: f64,
+    /// [`Self::step_ms`] of the last frame alone.
+    pub last_step_ms: f64,
     /// Simulated seconds per wall-clock second, smoothed.
     pub real_time_factor: f64,
 }
@@ -31,6 +35,8 @@ pub struct FrameStats {
 impl FrameStats {
     fn update(&mut self, wall_dt: f64, sim_dt: f64, ui_ms: f64, step_ms: f64) {
         self.frames += 1;
+        self.last_ui_ms = ui_ms;
+        self.last_step_ms = step_ms;
         let a = 0.05;
         if wall_dt > 0.0 {
             let fps = 1.0 / wall_dt;
@@ -270,6 +276,9 @@ impl RotorApp {
             );
             return;
         }
+        // The scene's own background: egui's clear colour differs between hosts.
+        ui.painter()
+            .rect_filled(rect, 0.0, egui::Color32::from_rgb(14, 16, 20));
         let eye = self.camera.eye();
         let clip_from_world = self.camera.clip_from_world(rect.aspect_ratio());
         let light = glam::Vec3::new(0.4, 1.0, 0.3).normalize();

@@ -73,11 +73,40 @@ impl Telemetry {
     pub fn decimated(&self, max_points: usize) -> impl Iterator<Item = &Sample> {
         let n = self.samples.len();
         let stride = n.div_ceil(max_points.max(1)).max(1);
-        let last = n.saturating_sub(1);
-        self.samples
-            .iter()
-            .enumerate()
-            .filter(move |(i, _)| i % stride == 0 || *i == last)
-            .map(|(_, s)| s)
+        // The newest sample is always included; the others by index, so no pass over the rest.
+        let tail = if n > 0 && !(n - 1).is_multiple_of(stride) {
+            Some(n - 1)
+        } else {
+            None
+        };
+        (0..n)
+            .step_by(stride)
+            .chain(tail)
+            .filter_map(|i| self.samples.get(i))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn decimation_keeps_ends_and_bounds_count() {
+        let idx = |n: usize, max: usize| {
+            let stride = n.div_ceil(max.max(1)).max(1);
+            let tail = if n > 0 && !(n - 1).is_multiple_of(stride) {
+                Some(n - 1)
+            } else {
+                None
+            };
+            (0..n).step_by(stride).chain(tail).collect::<Vec<_>>()
+        };
+        let v = idx(6000, 400);
+        assert_eq!(v.first(), Some(&0));
+        assert_eq!(v.last(), Some(&5999));
+        assert!(v.len() <= 402, "{} points", v.len());
+        assert_eq!(idx(3, 400), vec![0, 1, 2]);
+        assert!(idx(0, 400).is_empty());
     }
 }

@@ -122,6 +122,8 @@ impl WebHandle {
                 ("fps", app.stats.fps),
                 ("frame_ms", app.stats.ui_ms),
                 ("step_ms", app.stats.step_ms),
+                ("last_frame_ms", app.stats.last_ui_ms),
+                ("last_step_ms", app.stats.last_step_ms),
                 ("real_time_factor", app.stats.real_time_factor),
                 ("speed", st.speed),
                 ("dt", app.flight.scenario().dt_secs),
@@ -154,8 +156,8 @@ impl WebHandle {
     }
 
     /// Set a parameter (`k1 k2 k3 k4 pmax kgamma epsilon l1 l2 cruise wait_radius roll_deg
-    /// pitch_deg yaw_deg speed`) to a number (or a numeric string). Returns `null`, or an
-    /// error message.
+    /// pitch_deg yaw_deg speed`, and the view switches `plots`, `follow` as 0/1) to a number
+    /// (or a numeric string). Returns `null`, or an error message.
     #[must_use]
     pub fn set(&self, name: JsValue, value: JsValue) -> JsValue {
         let Some(name) = name.as_string() else {
@@ -170,7 +172,18 @@ impl WebHandle {
         let Some(number) = number else {
             return JsValue::from_str(&format!("{name}: value must be a number"));
         };
-        match self.with_app(|app| app.flight.set_param(&name, number)) {
+        match self.with_app(|app| match name.as_str() {
+            // View switches (not flight parameters): 0 is off, anything else on.
+            "plots" => {
+                app.view.show_plots = number != 0.0;
+                Ok(())
+            }
+            "follow" => {
+                app.view.follow = number != 0.0;
+                Ok(())
+            }
+            _ => app.flight.set_param(&name, number),
+        }) {
             Some(Ok(())) => JsValue::NULL,
             Some(Err(e)) => JsValue::from_str(&e),
             None => JsValue::from_str(NOT_RUNNING),

@@ -106,7 +106,7 @@ fn gamma_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
 
 fn v4_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
     // log10 on the data, powers of ten on the axis: egui_plot has no log scale.
-    let v4 = Line::new("V4", series(app, |s| s.v4.max(1e-12).log10()))
+    let v4 = Line::new("V4", series(app, |s| s.v4.max(1e-30).log10()))
         .color(V4_COLOR)
         .width(2.0);
     plot("v4", "V4, eq. (20), log axis", height)
