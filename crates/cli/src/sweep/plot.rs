@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use plotters::coord::Shift;
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 
 use super::run::{Ending, Outcome};
@@ -46,6 +47,116 @@ pub fn actuation(path: &Path, outcomes: &[Outcome]) -> Result<(), String> {
 
 /// A panel: where, two labels or a bound, and the value it plots.
 type Panel<'a, DB, L> = (&'a DrawingArea<DB, Shift>, &'a str, L, fn(&Outcome) -> f64);
+
+/// What both panels of the actuation plot draw from.
+struct ActuationData<'a> {
+    outcomes: &'a [Outcome],
+    /// Runs grouped by draw, each ordered by distance.
+    draws: &'a [Vec<&'a Outcome>],
+    /// The distinct distances, ascending.
+    distances: &'a [f64],
+    x_range: (f64, f64),
+}
+
+/// One panel of the actuation plot: a faint line per draw, the median and the maximum over
+/// draws at each distance, runs that did not converge as red crosses.
+fn actuation_panel<DB: DrawingBackend, Y>(
+    area: &DrawingArea<DB, Shift>,
+    data: &ActuationData,
+    caption: &str,
+    y_desc: &str,
+    y_of: fn(&Outcome) -> f64,
+    y_range: Y,
+) -> DrawResult<DB>
+where
+    Y: AsRangedCoord<Value = f64>,
+    Y::CoordDescType: ValueFormatter<f64>,
+{
+    let (d_min, d_max) = data.x_range;
+    let mut chart = ChartBuilder::on(area)
+        .caption(
+            format!(
+                "{caption}, {} starts × {} distances",
+                data.draws.len(),
+                data.distances.len()
+            ),
+            (FONT, 20),
+        )
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d((d_min..d_max).log_scale(), y_range)?;
+    chart
+        .configure_mesh()
+        .x_desc("initial distance ‖e1(0)‖ (m)")
+        .y_desc(y_desc)
+        .label_style((FONT, 14))
+        .draw()?;
+    let blue = RGBColor(31, 119, 180);
+    for d in data.draws {
+        chart.draw_series(LineSeries::new(
+            d.iter().map(|o| (o.distance_m, y_of(o))),
+            blue.mix(0.35).stroke_width(1),
+        ))?;
+    }
+    chart
+        .draw_series(
+            data.outcomes
+                .iter()
+                .map(|o| Circle::new((o.distance_m, y_of(o)), 2, blue.mix(0.6).filled())),
+        )?
+        .label("one start at each distance")
+        .legend(move |(x, y)| Circle::new((x + 10, y), 4, blue.filled()));
+    let at = |d: f64| -> Vec<f64> {
+        let mut v: Vec<f64> = data
+            .outcomes
+            .iter()
+            .filter(|o| (o.distance_m - d).abs() <= 1e-6 * d.max(1.0))
+            .map(y_of)
+            .collect();
+        v.sort_by(f64::total_cmp);
+        v
+    };
+    let worst: Vec<(f64, f64)> = data
+        .distances
+        .iter()
+        .map(|&d| (d, at(d).last().copied().unwrap_or(0.0)))
+        .collect();
+    let median: Vec<(f64, f64)> = data
+        .distances
+        .iter()
+        .map(|&d| {
+            let v = at(d);
+            (d, v.get(v.len() / 2).copied().unwrap_or(0.0))
+        })
+        .collect();
+    chart
+        .draw_series(LineSeries::new(worst, BLACK.stroke_width(3)))?
+        .label("maximum over starts")
+        .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.stroke_width(3)));
+    let grey = RGBColor(90, 90, 90);
+    chart
+        .draw_series(LineSeries::new(median, grey.stroke_width(2)))?
+        .label("median over starts")
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], grey.stroke_width(2)));
+    chart
+        .draw_series(
+            data.outcomes
+                .iter()
+                .filter(|o| o.ending != Ending::Converged)
+                .map(|o| Cross::new((o.distance_m, y_of(o)), 6, RED.stroke_width(2))),
+        )?
+        .label("did not converge")
+        .legend(|(x, y)| Cross::new((x + 10, y), 5, RED.stroke_width(2)));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .label_font((FONT, 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
@@ -158,105 +269,36 @@ fn draw_actuation<DB: DrawingBackend>(
     distances.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * b.abs().max(1.0));
     let d_min = distances.first().copied().unwrap_or(1.0) * 0.8;
     let d_max = distances.last().copied().unwrap_or(10.0) * 1.25;
-    let panels: [Panel<DB, &str>; 2] = [
-        (&left, "peak |T| over the run", "peak |T| (N)", |o| {
-            o.peak_thrust_n
-        }),
-        (
-            &right,
-            "peak ‖τ‖ over the run",
-            "peak ‖τ‖ (rad/s²)",
-            |o| o.peak_tau_radps2,
-        ),
-    ];
-    for (area, caption, y_desc, y_of) in panels {
-        // Log axes: the τ peaks span two decades, and a flat line is flat on either scale.
-        let y_max = outcomes.iter().map(y_of).fold(1e-3, f64::max) * 1.3;
-        let y_min = outcomes
-            .iter()
-            .map(y_of)
-            .filter(|y| *y > 0.0)
-            .fold(y_max, f64::min)
-            * 0.7;
-        let mut chart = ChartBuilder::on(area)
-            .caption(
-                format!(
-                    "{caption}, {} starts × {} distances",
-                    draws.len(),
-                    distances.len()
-                ),
-                (FONT, 20),
-            )
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(60)
-            .build_cartesian_2d((d_min..d_max).log_scale(), (y_min..y_max).log_scale())?;
-        chart
-            .configure_mesh()
-            .x_desc("initial distance ‖e1(0)‖ (m)")
-            .y_desc(y_desc)
-            .label_style((FONT, 14))
-            .draw()?;
-        let blue = RGBColor(31, 119, 180);
-        for d in &draws {
-            chart.draw_series(LineSeries::new(
-                d.iter().map(|o| (o.distance_m, y_of(o))),
-                blue.mix(0.35).stroke_width(1),
-            ))?;
-        }
-        chart
-            .draw_series(
-                outcomes
-                    .iter()
-                    .map(|o| Circle::new((o.distance_m, y_of(o)), 2, blue.mix(0.6).filled())),
-            )?
-            .label("one start at each distance")
-            .legend(move |(x, y)| Circle::new((x + 10, y), 4, blue.filled()));
-        let at = |d: f64| -> Vec<f64> {
-            let mut v: Vec<f64> = outcomes
-                .iter()
-                .filter(|o| (o.distance_m - d).abs() <= 1e-6 * d.max(1.0))
-                .map(y_of)
-                .collect();
-            v.sort_by(f64::total_cmp);
-            v
-        };
-        let worst: Vec<(f64, f64)> = distances
-            .iter()
-            .map(|&d| (d, at(d).last().copied().unwrap_or(0.0)))
-            .collect();
-        let median: Vec<(f64, f64)> = distances
-            .iter()
-            .map(|&d| {
-                let v = at(d);
-                (d, v.get(v.len() / 2).copied().unwrap_or(0.0))
-            })
-            .collect();
-        chart
-            .draw_series(LineSeries::new(worst, BLACK.stroke_width(3)))?
-            .label("maximum over starts")
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.stroke_width(3)));
-        let grey = RGBColor(90, 90, 90);
-        chart
-            .draw_series(LineSeries::new(median, grey.stroke_width(2)))?
-            .label("median over starts")
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], grey.stroke_width(2)));
-        chart
-            .draw_series(
-                outcomes
-                    .iter()
-                    .filter(|o| o.ending != Ending::Converged)
-                    .map(|o| Cross::new((o.distance_m, y_of(o)), 6, RED.stroke_width(2))),
-            )?
-            .label("did not converge")
-            .legend(|(x, y)| Cross::new((x + 10, y), 5, RED.stroke_width(2)));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .label_font((FONT, 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()?;
-    }
+    // |T| on a linear axis (it stays within a factor of two); ‖τ‖ on a log axis (its peaks span
+    // two decades). A flat line is flat on either.
+    let y_max = |y_of: fn(&Outcome) -> f64| outcomes.iter().map(y_of).fold(1e-3, f64::max);
+    let tau_of: fn(&Outcome) -> f64 = |o| o.peak_tau_radps2;
+    let tau_min = outcomes
+        .iter()
+        .map(tau_of)
+        .filter(|y| *y > 0.0)
+        .fold(y_max(tau_of), f64::min);
+    let data = ActuationData {
+        outcomes,
+        draws: &draws,
+        distances: &distances,
+        x_range: (d_min, d_max),
+    };
+    actuation_panel(
+        &left,
+        &data,
+        "peak |T| over the run",
+        "peak |T| (N)",
+        |o| o.peak_thrust_n,
+        0.0..y_max(|o| o.peak_thrust_n) * 1.15,
+    )?;
+    actuation_panel(
+        &right,
+        &data,
+        "peak ‖τ‖ over the run",
+        "peak ‖τ‖ (rad/s², log axis)",
+        tau_of,
+        (tau_min * 0.7..y_max(tau_of) * 1.5).log_scale(),
+    )?;
     root.present()
 }
