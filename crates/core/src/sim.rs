@@ -299,12 +299,18 @@ impl Simulation {
         self.controller.timing_conditions()
     }
 
+    /// Apply an edit of the scenario if the edited scenario validates; nothing changes on error.
+    fn edit_scenario(&mut self, edit: impl FnOnce(&mut Scenario)) -> Result<(), ScenarioError> {
+        let mut s = self.scenario.clone();
+        edit(&mut s);
+        s.validate()?;
+        self.scenario = s;
+        Ok(())
+    }
+
     /// Change the gains mid-flight (validated; nothing changes on error).
     pub fn set_gains(&mut self, gains: Gains) -> Result<(), ScenarioError> {
-        let mut s = self.scenario.clone();
-        s.gains = gains;
-        s.validate()?;
-        self.scenario.gains = gains;
+        self.edit_scenario(|s| s.gains = gains)?;
         self.controller.gains = gains;
         self.resume_after_change();
         Ok(())
@@ -312,10 +318,7 @@ impl Simulation {
 
     /// Change the desired-speed law (33) mid-flight (validated; nothing changes on error).
     pub fn set_timing(&mut self, timing: Timing) -> Result<(), ScenarioError> {
-        let mut s = self.scenario.clone();
-        s.timing = timing;
-        s.validate()?;
-        self.scenario.timing = timing;
+        self.edit_scenario(|s| s.timing = timing)?;
         self.controller.timing = timing;
         self.resume_after_change();
         Ok(())
@@ -323,10 +326,7 @@ impl Simulation {
 
     /// Change the run's length (a finished run may go on).
     pub fn set_duration_secs(&mut self, duration_secs: f64) -> Result<(), ScenarioError> {
-        let mut s = self.scenario.clone();
-        s.duration_secs = duration_secs;
-        s.validate()?;
-        self.scenario.duration_secs = duration_secs;
+        self.edit_scenario(|s| s.duration_secs = duration_secs)?;
         self.update_step_counts();
         if self.stop == Some(StopReason::Completed) && self.step_index < self.total_steps {
             self.stop = None;
