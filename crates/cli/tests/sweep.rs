@@ -329,8 +329,8 @@ fn a_start_that_spins_up_too_fast_is_refined_not_failed() {
     };
     assert_eq!(
         stop_and_dt(&["--refine", "0"]),
-        ("diverged".to_string(), "0.005".to_string()),
-        "without refinement run 26 should stop as diverged at dt = 5 ms"
+        ("step_too_coarse".to_string(), "0.005".to_string()),
+        "without refinement run 26 should stop as step_too_coarse at dt = 5 ms"
     );
     assert_eq!(
         stop_and_dt(&[]),

@@ -24,7 +24,7 @@ pub const DIVERGED_SPEED: f64 = 1e5;
 /// See [`DIVERGED_POSITION_ERROR`].
 pub const DIVERGED_RATE: f64 = 1e5;
 
-/// `‖RᵀR − I‖` one RK4 step may leave before the step counts as diverged (RK4's own drift at
+/// `‖RᵀR − I‖` one RK4 step may leave before the run stops as [`StopReason::StepTooCoarse`] (RK4's own drift at
 /// sane steps is below 1e-8).
 pub const MAX_STEP_ATTITUDE_DRIFT: f64 = 1e-2;
 
@@ -36,20 +36,23 @@ pub enum StopReason {
     Completed,
     /// A state or controller value became non-finite (the last finite state is kept).
     NonFinite,
-    /// The vehicle ran away (position error, speed or rate beyond the divergence limits), or the
-    /// integration did (one step moved R far off SO(3): dt too coarse for the rates reached).
+    /// The vehicle ran away (position error, speed or rate beyond the divergence limits).
     Diverged,
+    /// The integration broke down: one RK4 step moved R far off SO(3), so dt is too coarse
+    /// for the rates reached (the same start at a finer dt may well converge).
+    StepTooCoarse,
     /// The desired acceleration `a` of (14) vanished, so `r3d` (15) is undefined.
     ThrustUndefined,
 }
 
 impl StopReason {
-    /// A short identifier (`completed`, `non_finite`, `diverged`, `thrust_undefined`).
+    /// A short identifier (`completed`, `non_finite`, `diverged`, `step_too_coarse`, `thrust_undefined`).
     pub fn as_str(&self) -> &'static str {
         match self {
             StopReason::Completed => "completed",
             StopReason::NonFinite => "non_finite",
             StopReason::Diverged => "diverged",
+            StopReason::StepTooCoarse => "step_too_coarse",
             StopReason::ThrustUndefined => "thrust_undefined",
         }
     }
@@ -61,6 +64,9 @@ impl fmt::Display for StopReason {
             StopReason::Completed => "completed",
             StopReason::NonFinite => "stopped: a non-finite value appeared",
             StopReason::Diverged => "stopped: the vehicle diverged",
+            StopReason::StepTooCoarse => {
+                "stopped: dt too coarse for the rates reached (one step threw R off SO(3))"
+            }
             StopReason::ThrustUndefined => "stopped: desired thrust undefined (a = 0 in (14))",
         })
     }
@@ -411,12 +417,12 @@ impl Simulation {
         // One step that moves R this far off SO(3) means dt is far too coarse for the rates
         // reached: the integration itself has diverged, so stop rather than carry on.
         if orthonormality_error(next.body.world_from_body) > MAX_STEP_ATTITUDE_DRIFT {
-            return Err(StopReason::Diverged);
+            return Err(StopReason::StepTooCoarse);
         }
         next.body.world_from_body = orthonormalize(next.body.world_from_body);
         let r = next.body.world_from_body;
         if !(orthonormality_error(r) < 1e-9 && r.determinant() > 0.0) {
-            return Err(StopReason::Diverged);
+            return Err(StopReason::StepTooCoarse);
         }
         Ok(next)
     }

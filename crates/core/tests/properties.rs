@@ -257,7 +257,7 @@ proptest! {
         };
         prop_assert!(matches!(
             reason,
-            StopReason::Completed | StopReason::NonFinite | StopReason::Diverged
+            StopReason::Completed | StopReason::NonFinite | StopReason::Diverged | StopReason::StepTooCoarse
                 | StopReason::ThrustUndefined
         ));
         prop_assert_eq!(sim.step(), Some(reason), "a stopped run must stay stopped");

@@ -162,8 +162,11 @@ fn huge_k3_at_a_coarse_step_ends_with_a_typed_stop() {
     // k3·dt = 10 is far outside RK4's stability region (|λ h| < 2.78 on the real axis): the
     // attitude loop blows up, and the simulator has to say so rather than complete.
     assert!(
-        matches!(reason, StopReason::NonFinite | StopReason::Diverged),
-        "k3 = 1000 at dt = 10 ms should blow up and stop as non-finite or diverged, got {reason} at t = {t}"
+        matches!(
+            reason,
+            StopReason::NonFinite | StopReason::Diverged | StopReason::StepTooCoarse
+        ),
+        "k3 = 1000 at dt = 10 ms should blow up and stop as non-finite, diverged or step_too_coarse, got {reason} at t = {t}"
     );
 }
 
@@ -298,7 +301,7 @@ fn one_hour_of_flight_stays_a_rotation_on_the_path_without_allocating() {
 /// vehicle up to 54 rad/s in two steps; the third RK4 step moves R so far off SO(3) that
 /// `orthonormalize`'s three Newton steps diverged (‖RᵀR − I‖ ≈ 7·10³, det R ≈ 4900), and the
 /// simulator carried that non-rotation for a step before stopping as non-finite. Fixed in the
-/// core (12968e4): such a step now stops the run as diverged, and the state stays a rotation.
+/// core: such a step now stops the run as step_too_coarse, and the state stays a rotation.
 #[test]
 fn attitude_is_a_rotation_even_when_dt_is_too_coarse() {
     let s = Scenario::from_toml_str(include_str!(
@@ -331,7 +334,7 @@ fn attitude_is_a_rotation_even_when_dt_is_too_coarse() {
 
 /// Found by the sweep (`tests/regressions/paper-sweep-run26-fast-spin.toml`): the attitude
 /// reference spins the body up to about 220 rad/s within 50 ms. At the file's dt = 5 ms that is a
-/// radian per step, which the simulator must report as a typed stop (diverged), not integrate
+/// radian per step, which the simulator must report as a typed stop (step_too_coarse), not integrate
 /// into garbage; at 1 ms the same start converges, at those rates.
 #[test]
 fn fast_spin_up_needs_a_finer_step() {
@@ -342,8 +345,8 @@ fn fast_spin_up_needs_a_finer_step() {
     let (reason, t) = run_to_stop("run 26 at dt = 5 ms", &coarse);
     assert_eq!(
         reason,
-        StopReason::Diverged,
-        "run 26 at dt = 5 ms: expected the integration to be stopped as diverged, got {reason} at t = {t}"
+        StopReason::StepTooCoarse,
+        "run 26 at dt = 5 ms: expected the integration to be stopped as step_too_coarse, got {reason} at t = {t}"
     );
     assert!(
         t < 0.2,

@@ -296,7 +296,7 @@ impl Sweep<'_> {
             let outcome = run::simulate(&start, &self.convergence)?;
             let integration_failed = matches!(
                 outcome.ending,
-                Ending::Stopped(StopReason::Diverged | StopReason::NonFinite)
+                Ending::Stopped(StopReason::StepTooCoarse | StopReason::NonFinite)
             );
             if !integration_failed || attempt >= self.refine {
                 return Ok((start, outcome));
@@ -417,7 +417,7 @@ pub fn summary(outcomes: &[Outcome], seed: u64, elapsed_secs: f64, threads: usiz
             .collect::<Vec<_>>()
             .join(", ");
         line.push_str(&format!(
-            "; {} runs re-run at a finer dt after the integration diverged at {coarsest} s: {shown}{}",
+            "; {} runs re-run at a finer dt after the step proved too coarse at {coarsest} s: {shown}{}",
             refined.len(),
             if refined.len() > 10 { ", …" } else { "" }
         ));

@@ -20,7 +20,7 @@ pub enum Ending {
     Converged,
     /// The time limit came first.
     TimeLimit,
-    /// The simulator stopped early (diverged, non-finite, thrust undefined).
+    /// The simulator stopped early (diverged, step too coarse, non-finite, thrust undefined).
     Stopped(StopReason),
 }
 
