@@ -6,7 +6,7 @@
 // writes measurements to out/e2e-<backend>.json.
 //
 // Env: ROTORPATH_NATIVE_CSV (CSV of `rotorpath simulate assets/scenarios/paper.toml`),
-//      ROTORPATH_E2E_BACKENDS (default "webgl2,webgpu"), ROTORPATH_E2E_PORT (default 8123),
+//      ROTORPATH_E2E_BACKENDS (default "webgl2,webgpu"), ROTORPATH_E2E_PORT (default: any free port),
 //      CHROMIUM (default /usr/bin/chromium).
 import { chromium } from "playwright-core";
 import { spawn } from "node:child_process";
@@ -16,8 +16,9 @@ import path from "node:path";
 import { fileURLToPath } from "node:url";
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
-const PORT = Number(process.env.ROTORPATH_E2E_PORT || 8123);
-const ORIGIN = `http://127.0.0.1:${PORT}`;
+// Port 0: the server takes any free port (several runs may share a machine).
+const PORT = Number(process.env.ROTORPATH_E2E_PORT || 0);
+let ORIGIN = "";
 const CSV = process.env.ROTORPATH_NATIVE_CSV || path.join(ROOT, "out", "paper-native.csv");
 const BACKENDS = (process.env.ROTORPATH_E2E_BACKENDS || "webgl2,webgpu").split(",").filter(Boolean);
 const CHROMIUM = process.env.CHROMIUM || "/usr/bin/chromium";
@@ -61,7 +62,9 @@ async function startServer() {
   await new Promise((resolve, reject) => {
     const timer = setTimeout(() => reject(new Error("server did not start")), 10000);
     server.stdout.on("data", (d) => {
-      if (String(d).includes("serving")) {
+      const m = /serving rotorpath on (http:\/\/127\.0\.0\.1:\d+)\//.exec(String(d));
+      if (m) {
+        ORIGIN = m[1];
         clearTimeout(timer);
         resolve();
       }
@@ -258,6 +261,24 @@ async function runBackend(backend, server) {
     } else {
       check(`${backend}: native CSV present for comparison`, false, CSV);
     }
+
+    // A run the core stops (here: non-finite at once) is shown as such; the page goes on.
+    const stopped = await page.evaluate((t) => {
+      const r = window.rotorpath;
+      const bad = t.replace(/^velocity_body = .*$/m, "velocity_body = [200000.0, 0.0, 0.0]");
+      const loadErr = r.load_scenario(bad);
+      r.step(10);
+      const s = r.state();
+      const noNaN = Object.values(s).every((v) => typeof v !== "number" || Number.isFinite(v));
+      const again = r.load_scenario(t);
+      r.step(100);
+      return { loadErr, status: s.status, noNaN, again, after: r.state().status };
+    }, toml);
+    check(
+      `${backend}: a stopped run is shown as such and the page goes on`,
+      stopped.loadErr === null && /^stopped/.test(stopped.status) && stopped.noNaN && stopped.again === null && !/^stopped/.test(stopped.after),
+      `${stopped.status}; then ${stopped.after}`,
+    );
 
     // set("k1", …) changes what happens next.
     const effect = await page.evaluate(() => {

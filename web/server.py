@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Serve the repository root on 127.0.0.1 (a secure context, as WebGPU needs).
 
-Usage: server.py [PORT] [ROOT]. Prints the address once listening. No caching, so a rebuild
+Usage: server.py [PORT] [ROOT] (PORT 0: any free port). Prints the address once listening. No caching, so a rebuild
 shows at once; .wasm served as application/wasm (needed for streaming compilation).
 """
 import functools
@@ -32,6 +32,7 @@ def main():
     root = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(__file__), "..")
     handler = functools.partial(Handler, directory=os.path.abspath(root))
     with http.server.ThreadingHTTPServer(("127.0.0.1", port), handler) as httpd:
+        port = httpd.server_address[1]  # the one the OS chose when asked for port 0
         print(f"serving rotorpath on http://127.0.0.1:{port}/", flush=True)
         httpd.serve_forever()
 

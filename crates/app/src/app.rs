@@ -194,7 +194,7 @@ impl RotorApp {
         let trail: Vec<glam::Vec3> = self
             .flight
             .telemetry()
-            .decimated(3000)
+            .decimated(1500)
             .map(|x| render_from_ned(x.position))
             .collect();
         g.ribbon(&trail, eye, ribbon_width * 0.6, colors::TRAIL);
@@ -304,7 +304,7 @@ impl RotorApp {
 
 /// Sample `path` from a little behind `gamma` to well ahead of it, every ~0.25 m of length.
 fn path_polyline(path: impl Fn(f64) -> glam::Vec3, gamma: f64) -> Vec<glam::Vec3> {
-    const STEP_M: f32 = 0.25;
+    const STEP_M: f32 = 0.5;
     let walk = |direction: f64, max_len: f32, max_points: usize| {
         let mut out = Vec::new();
         let (mut g, mut dg) = (gamma, 0.05 * direction);
@@ -331,10 +331,10 @@ fn path_polyline(path: impl Fn(f64) -> glam::Vec3, gamma: f64) -> Vec<glam::Vec3
         }
         out
     };
-    let mut back = walk(-1.0, 60.0, 600);
+    let mut back = walk(-1.0, 60.0, 300);
     back.reverse();
     back.pop();
-    back.extend(walk(1.0, 260.0, 2000));
+    back.extend(walk(1.0, 220.0, 1000));
     back
 }
 

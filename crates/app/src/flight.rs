@@ -39,8 +39,13 @@ const MAX_STEPS_PER_FRAME: u64 = 50_000;
 /// How long the page flies on past a scenario's own duration (a day) unless told to stop.
 pub const FLY_ON_SECS: f64 = 86_400.0;
 
-/// Wall-clock seconds a frame may spend stepping before it gives up the rest of its debt.
-const STEP_BUDGET_SECS: f64 = 0.050;
+/// Share of the last frame's wall-clock time that stepping may take before the frame gives up
+/// the rest of its debt (so a slow renderer or a high speed factor cannot snowball), within
+/// [`STEP_BUDGET_SECS`].
+const STEP_BUDGET_SHARE: f64 = 0.5;
+
+/// Least and most wall-clock seconds one frame may spend stepping.
+const STEP_BUDGET_SECS: (f64, f64) = (0.030, 0.5);
 
 /// A snapshot for the status line and `window.rotorpath.state()`.
 #[derive(Clone, Debug, PartialEq)]
@@ -307,7 +312,8 @@ impl Flight {
         } else {
             0
         };
-        let done = self.step_within(n, Some(STEP_BUDGET_SECS));
+        let budget = (wall_dt * STEP_BUDGET_SHARE).clamp(STEP_BUDGET_SECS.0, STEP_BUDGET_SECS.1);
+        let done = self.step_within(n, Some(budget));
         if done < n {
             // Too slow to keep up: drop the debt instead of piling it up.
             self.accumulator = 0.0;

@@ -18,7 +18,7 @@ const T_COLOR: Color32 = Color32::from_rgb(235, 235, 235);
 const TD_COLOR: Color32 = Color32::from_rgb(255, 170, 0);
 
 /// Points per line: more than a plot is wide gains nothing.
-const MAX_POINTS: usize = 400;
+const MAX_POINTS: usize = 300;
 
 fn series(app: &RotorApp, f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
     app.flight
