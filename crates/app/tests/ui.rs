@@ -106,3 +106,20 @@ fn bad_edits_are_messages_not_panics() {
             .is_some()
     );
 }
+
+#[test]
+fn hovering_a_gain_names_its_role_and_equation() {
+    let mut h = harness();
+    h.run_steps(2);
+    // The slider is the node with a value; egui shows tooltips after a short rest.
+    let slider = h
+        .get_all_by_label("k1")
+        .find(|n| n.value().is_some())
+        .expect("the k1 slider");
+    slider.hover();
+    h.run_steps(8);
+    assert!(
+        h.query_by_label_contains("eqs. (13)").is_some(),
+        "hovering k1 should show its role with the equation number"
+    );
+}

@@ -104,13 +104,22 @@ fn gamma_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
     });
 }
 
+/// Axis label for a log10 value: `1e-3` on whole decades, `2.5e-3` between them.
+fn log_label(log10: f64) -> String {
+    if (log10 - log10.round()).abs() < 1e-9 {
+        format!("1e{:.0}", log10.round())
+    } else {
+        format!("{:.1e}", 10f64.powf(log10))
+    }
+}
+
 fn v4_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
     // log10 on the data, powers of ten on the axis: egui_plot has no log scale.
     let v4 = Line::new("V4", series(app, |s| s.v4.max(1e-30).log10()))
         .color(V4_COLOR)
         .width(2.0);
     plot("v4", "V4, eq. (20), log axis", height)
-        .y_axis_formatter(|mark, _range| format!("1e{:.0}", mark.value))
+        .y_axis_formatter(|mark, _range| log_label(mark.value))
         .label_formatter(|hover| {
             let p = match hover {
                 egui_plot::HoverPosition::NearDataPoint { position, .. }
@@ -161,4 +170,17 @@ pub fn show(app: &RotorApp, ui: &mut egui::Ui) {
         v4_plot(app, &mut cols[2], height);
         rotor_plot(app, &mut cols[3], height);
     });
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn log_labels_tell_decades_from_between() {
+        assert_eq!(super::log_label(3.0), "1e3");
+        assert_eq!(super::log_label(-12.0), "1e-12");
+        assert_eq!(super::log_label(3.5), "3.2e3");
+    }
 }
