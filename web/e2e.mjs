@@ -2,7 +2,8 @@
 // download), once on WebGL2 and once on WebGPU (SwiftShader). Checks: the canvas shows the
 // quad, the path and a plot (pixels, not just "no panic"); state().t advances near real time;
 // set("k1", …) changes the flight; load_scenario(paper) matches the native CSV; bad input gives
-// error strings, never a panic; no request leaves the origin. Saves web/screenshot.png and
+// error strings, never a panic; no request leaves the origin. Saves out/screenshot-<backend>.png
+// (web/screenshot.png with ROTORPATH_UPDATE_SCREENSHOT=1) and
 // writes measurements to out/e2e-<backend>.json.
 //
 // Env: ROTORPATH_NATIVE_CSV (CSV of `rotorpath simulate assets/scenarios/paper.toml`),
@@ -205,7 +206,9 @@ async function runBackend(backend, server) {
     // Pixels: quad (front rotors), path, and a plot (V4) are on the canvas.
     await page.evaluate(() => window.rotorpath.pause());
     await sleep(300);
-    const shot = path.join(backend === "webgpu" ? path.join(ROOT, "web") : OUT, backend === "webgpu" ? "screenshot.png" : `screenshot-${backend}.png`);
+    // Tests write only to out/; ROTORPATH_UPDATE_SCREENSHOT=1 refreshes the README's picture.
+    const keep = backend === "webgpu" && process.env.ROTORPATH_UPDATE_SCREENSHOT === "1";
+    const shot = keep ? path.join(ROOT, "web", "screenshot.png") : path.join(OUT, `screenshot-${backend}.png`);
     const png = await page.screenshot({ path: shot });
     const px = await pixelCounts(page, png);
     results.pixels = px;
