@@ -15,6 +15,7 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 mod common;
 
 use common::{outputs, rel, shipped};
+use glam::DVec3;
 use rotorpath_core::Simulation;
 
 fn check_scenario(stem: &str, times: &[f64]) {
@@ -32,55 +33,43 @@ fn check_scenario(stem: &str, times: &[f64]) {
         }
         let o = outputs(&mut sim, 2);
         let (prev, mid, next) = (&o[0].1, &o[1].1, &o[2].1);
-        let d1 = |a: glam::DVec3, b: glam::DVec3| (b - a) / (2.0 * h);
-        let d2 = |a: glam::DVec3, m: glam::DVec3, b: glam::DVec3| (a - 2.0 * m + b) / (h * h);
+        // A vector derivative against the difference of its signal, relative with a floor.
+        let vector = |name: &str, ad: DVec3, fd: DVec3, floor: f64, tol: f64| {
+            let e = rel(ad, fd, floor);
+            assert!(
+                e < tol,
+                "{stem} t={t}: {name} {ad:?} vs finite difference {fd:?} (rel {e:e})"
+            );
+        };
+        let scalar = |name: &str, ad: f64, fd: f64, floor: f64, tol: f64| {
+            let e = (ad - fd).abs() / fd.abs().max(floor);
+            assert!(
+                e < tol,
+                "{stem} t={t}: {name} {ad} vs finite difference {fd} (rel {e:e})"
+            );
+        };
+        let d1 = |a: DVec3, b: DVec3| (b - a) / (2.0 * h);
+        let d2 = |a: DVec3, m: DVec3, b: DVec3| (a - 2.0 * m + b) / (h * h);
+        let s1 = |a: f64, b: f64| (b - a) / (2.0 * h);
 
-        let fd_r3d = d1(prev.r3d[0], next.r3d[0]);
-        let e = rel(mid.r3d[1], fd_r3d, 1e-2);
-        assert!(
-            e < 1e-5,
-            "{stem} t={t}: ṙ3d {:?} vs finite difference {fd_r3d:?} (rel {e:e})",
-            mid.r3d[1]
+        vector("ṙ3d", mid.r3d[1], d1(prev.r3d[0], next.r3d[0]), 1e-2, 1e-5);
+        vector(
+            "r̈3d",
+            mid.r3d[2],
+            d2(prev.r3d[0], mid.r3d[0], next.r3d[0]),
+            1e-1,
+            1e-3,
         );
-
-        let fd2_r3d = d2(prev.r3d[0], mid.r3d[0], next.r3d[0]);
-        let e = rel(mid.r3d[2], fd2_r3d, 1e-1);
-        assert!(
-            e < 1e-3,
-            "{stem} t={t}: r̈3d {:?} vs finite difference {fd2_r3d:?} (rel {e:e})",
-            mid.r3d[2]
-        );
-
-        let fd_td = (next.td - prev.td) / (2.0 * h);
-        let e = (mid.td_dot - fd_td).abs() / fd_td.abs().max(1e-1);
-        assert!(
-            e < 1e-5,
-            "{stem} t={t}: Ṫd {} vs finite difference {fd_td} (rel {e:e})",
-            mid.td_dot
-        );
-
-        let fd_e2 = d1(prev.e2[0], next.e2[0]);
-        let e = rel(mid.e2[1], fd_e2, 1e-2);
-        assert!(
-            e < 1e-5,
-            "{stem} t={t}: ė2 {:?} vs finite difference {fd_e2:?} (rel {e:e})",
-            mid.e2[1]
-        );
-
-        let fd_gamma = (next.command.gamma_ddot - prev.command.gamma_ddot) / (2.0 * h);
-        let e = (mid.gamma_dddot - fd_gamma).abs() / fd_gamma.abs().max(1e-3);
-        assert!(
-            e < 1e-4,
-            "{stem} t={t}: γ⃛ {} vs finite difference {fd_gamma} (rel {e:e})",
-            mid.gamma_dddot
-        );
-
-        let fd_t = (next.command.thrust - prev.command.thrust) / (2.0 * h);
-        let e = (mid.thrust_dot - fd_t).abs() / fd_t.abs().max(1e-1);
-        assert!(
-            e < 1e-5,
-            "{stem} t={t}: Ṫ {} vs finite difference {fd_t} (rel {e:e})",
-            mid.thrust_dot
+        scalar("Ṫd", mid.td_dot, s1(prev.td, next.td), 1e-1, 1e-5);
+        vector("ė2", mid.e2[1], d1(prev.e2[0], next.e2[0]), 1e-2, 1e-5);
+        let fd_gamma = s1(prev.command.gamma_ddot, next.command.gamma_ddot);
+        scalar("γ⃛", mid.gamma_dddot, fd_gamma, 1e-3, 1e-4);
+        scalar(
+            "Ṫ",
+            mid.thrust_dot,
+            s1(prev.command.thrust, next.command.thrust),
+            1e-1,
+            1e-5,
         );
     }
 }
