@@ -13,7 +13,7 @@ use crate::control::{
     Command, ControlError, ControlInput, ControlOutput, Controller, Gains, Timing, TimingConditions,
 };
 use crate::math::{orthonormality_error, orthonormalize, world_from_body_rpy};
-use crate::model::{RigidBody, Vehicle, torque_for_angular_acceleration};
+use crate::model::{RigidBody, torque_for_angular_acceleration};
 use crate::path::{Path, PathSpec};
 use crate::scenario::{Scenario, ScenarioError};
 
@@ -350,25 +350,26 @@ impl Simulation {
         self.refresh();
     }
 
-    fn rate(&self, x: &SimState, command: &Command) -> (Rate, f64, DVec3, [f64; 4]) {
-        let vehicle: &Vehicle = &self.scenario.vehicle;
+    /// What the rotors deliver for a command at state `x`: thrust `T`, torque `n` (9) and the
+    /// rotor forces, after the rotor limits if any.
+    fn actuation(&self, x: &SimState, command: &Command) -> (f64, DVec3, [f64; 4]) {
+        let vehicle = &self.scenario.vehicle;
         let torque = torque_for_angular_acceleration(vehicle, x.body.omega_body, command.tau);
-        let (thrust, torque, forces) = vehicle.actuate(command.thrust, torque);
-        (
-            Rate {
-                body: x.body.rate(vehicle, thrust, torque),
-                gamma: x.gamma_dot,
-                gamma_dot: command.gamma_ddot,
-            },
-            thrust,
-            torque,
-            forces,
-        )
+        vehicle.actuate(command.thrust, torque)
+    }
+
+    fn rate(&self, x: &SimState, command: &Command) -> Rate {
+        let (thrust, torque, _) = self.actuation(x, command);
+        Rate {
+            body: x.body.rate(&self.scenario.vehicle, thrust, torque),
+            gamma: x.gamma_dot,
+            gamma_dot: command.gamma_ddot,
+        }
     }
 
     fn stage(&self, x: &SimState) -> Result<Rate, StopReason> {
         let command = self.controller.command(&x.control_input())?;
-        Ok(self.rate(x, &command).0)
+        Ok(self.rate(x, &command))
     }
 
     /// Advance one `dt` by RK4. Returns the stop reason once the run has stopped; after that,
@@ -404,7 +405,7 @@ impl Simulation {
     fn rk4(&self, command0: &Command) -> Result<SimState, StopReason> {
         let h = self.scenario.dt_secs;
         let x = self.state;
-        let k1 = self.rate(&x, command0).0;
+        let k1 = self.rate(&x, command0);
         let k2 = self.stage(&x.advanced(&k1, 0.5 * h))?;
         let k3 = self.stage(&x.advanced(&k2, 0.5 * h))?;
         let k4 = self.stage(&x.advanced(&k3, h))?;
@@ -448,9 +449,10 @@ impl Simulation {
         let x = &self.state;
         let out = match (self.current, self.last_good) {
             (Ok(o), _) | (Err(_), Some(o)) => o,
-            (Err(_), None) => ControlOutput::zero(),
+            // Only a run whose very first evaluation failed: all zeros, never NaN.
+            (Err(_), None) => ControlOutput::default(),
         };
-        let (_, thrust, torque, rotor_forces) = self.rate(x, &out.command);
+        let (thrust, torque, rotor_forces) = self.actuation(x, &out.command);
         Sample {
             t: self.time_secs(),
             position: x.body.position_world,
@@ -504,34 +506,6 @@ impl Simulation {
             if let Some(reason) = stopped {
                 return reason;
             }
-        }
-    }
-}
-
-impl ControlOutput {
-    /// All zeros (only for a run whose very first evaluation failed).
-    fn zero() -> Self {
-        ControlOutput {
-            command: Command {
-                thrust: 0.0,
-                tau: DVec3::ZERO,
-                gamma_ddot: 0.0,
-            },
-            td: 0.0,
-            td_dot: 0.0,
-            thrust_dot: 0.0,
-            r3d: [DVec3::ZERO; 3],
-            e1: DVec3::ZERO,
-            e2: [DVec3::ZERO; 2],
-            e3: DVec3::ZERO,
-            e4: DVec3::ZERO,
-            gamma_dddot: 0.0,
-            gamma_dot_d: 0.0,
-            reference: DVec3::ZERO,
-            acceleration_world: DVec3::ZERO,
-            jerk_world: DVec3::ZERO,
-            v4: 0.0,
-            v4_dot: 0.0,
         }
     }
 }

@@ -52,7 +52,7 @@ pub enum ControlError {
 }
 
 /// Thrust, angular acceleration and path acceleration: what the simulator integrates.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Command {
     /// `T` (17), N; negative when r3 points away from r3d.
     pub thrust: f64,
@@ -63,7 +63,7 @@ pub struct Command {
 }
 
 /// Everything one evaluation computes, for plots, logs and tests.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ControlOutput {
     /// What the simulator applies.
     pub command: Command,
