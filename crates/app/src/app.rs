@@ -166,7 +166,9 @@ impl RotorApp {
         let gamma = sim.sample().gamma;
         let points: Vec<glam::Vec3> = (0..64)
             .map(|i| render_from_ned(sim.path_position(gamma + f64::from(i) * 1.0)))
-            .chain(std::iter::once(render_from_ned(sim.sample().position)))
+            .chain(std::iter::once(render_from_ned(
+                sim.sample().position_world,
+            )))
             .collect();
         let (mut lo, mut hi) = (glam::Vec3::splat(f32::MAX), glam::Vec3::splat(f32::MIN));
         for p in &points {
@@ -184,7 +186,7 @@ impl RotorApp {
         let mut g = Geometry::default();
         let sim = self.flight.sim();
         let s = sim.sample();
-        let pos = render_from_ned(s.position);
+        let pos = render_from_ned(s.position_world);
         let ribbon_width = (self.camera.distance * 0.0035).clamp(0.03, 2.0);
 
         // The path around the reference, sampled evenly in length.
@@ -195,7 +197,7 @@ impl RotorApp {
             .flight
             .telemetry()
             .decimated(1500)
-            .map(|x| render_from_ned(x.position))
+            .map(|x| render_from_ned(x.position_world))
             .collect();
         g.ribbon(&trail, eye, ribbon_width * 0.6, colors::TRAIL);
 
@@ -264,7 +266,7 @@ impl RotorApp {
             self.frame_camera();
         }
         if self.view.follow {
-            self.camera.target = render_from_ned(self.flight.sim().sample().position);
+            self.camera.target = render_from_ned(self.flight.sim().sample().position_world);
         }
         if !self.has_scene {
             ui.painter().text(

@@ -107,9 +107,9 @@ impl WebHandle {
             let obj = js_sys::Object::new();
             let fields = [
                 ("t", s.t),
-                ("px", s.position.x),
-                ("py", s.position.y),
-                ("pz", s.position.z),
+                ("px", s.position_world.x),
+                ("py", s.position_world.y),
+                ("pz", s.position_world.z),
                 ("vx", s.velocity_world.x),
                 ("vy", s.velocity_world.y),
                 ("vz", s.velocity_world.z),

@@ -39,7 +39,7 @@ fn flight_steps_whole_dt_and_rejects_bad_params() {
     );
     let s = flight.state();
     assert!(
-        s.sample.position.is_finite() && s.e1_norm.is_finite(),
+        s.sample.position_world.is_finite() && s.e1_norm.is_finite(),
         "state must be finite: {s:?}"
     );
     assert!(flight.set_param("bogus", 1.0).is_err());

@@ -1,8 +1,8 @@
 //! `rotorpath`: simulate scenarios to CSV, draw the paper's figures, sweep many starts.
 
-mod csv;
 mod figures;
 mod load;
+mod simulate;
 mod sweep;
 
 use std::process::ExitCode;
@@ -20,7 +20,7 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Simulate a scenario and write one CSV row per `output_every`.
-    Simulate(csv::SimulateArgs),
+    Simulate(simulate::SimulateArgs),
     /// Draw the paper's Figs. 2–4 (and V4) for a scenario, as PNG and SVG.
     Figures(figures::FiguresArgs),
     /// Simulate many random starts around a scenario and summarise convergence.
@@ -30,7 +30,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
-        Command::Simulate(args) => csv::run(args),
+        Command::Simulate(args) => simulate::run(args),
         Command::Figures(args) => figures::run(args),
         Command::Sweep(args) => sweep::run(args),
     };

@@ -58,7 +58,7 @@ fn simulate_writes_the_papers_run_as_csv() {
     // The same numbers as the core, bit for bit (shortest round-trip formatting).
     let mut sim = Simulation::new(&Scenario::paper()).expect("valid");
     let mut expected = Vec::new();
-    sim.run(|s| expected.push((s.t, s.position.x, s.thrust, s.v4)));
+    sim.run(|s| expected.push((s.t, s.position_world.x, s.thrust, s.v4)));
     for (row, (t, px, thrust, v4)) in rows.iter().zip(&expected) {
         assert_eq!(
             (row[0], row[1], row[12], row[26]),

@@ -14,9 +14,11 @@
 //! - Units are SI: m, s, kg, N, rad; degrees appear only in scenario files (`attitude_rpy_deg`).
 //!
 //! Modules: [`jet`] (automatic differentiation in time), [`math`], [`model`] (1)–(9),
-//! [`path`], [`control`] (11)–(33), [`sim`] (RK4), [`scenario`] (TOML files).
+//! [`path`], [`control`] (11)–(33), [`sim`] (RK4), [`scenario`] (TOML files), [`csv`] (the
+//! flight CSV every front end writes).
 
 pub mod control;
+pub mod csv;
 pub mod jet;
 pub mod math;
 pub mod model;

@@ -5,6 +5,7 @@
 //! at a state is also what [`Simulation::sample`] reports there, so it is computed once.
 
 use core::fmt;
+use core::ops::ControlFlow;
 
 use glam::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
@@ -153,7 +154,7 @@ pub struct Sample {
     /// Simulated time, s.
     pub t: f64,
     /// `p`, m (NED).
-    pub position: DVec3,
+    pub position_world: DVec3,
     /// `ṗ`, m/s (inertial).
     pub velocity_world: DVec3,
     /// `R`.
@@ -455,7 +456,7 @@ impl Simulation {
         let (thrust, torque, rotor_forces) = self.actuation(x, &out.command);
         Sample {
             t: self.time_secs(),
-            position: x.body.position_world,
+            position_world: x.body.position_world,
             velocity_world: x.body.velocity_world(),
             world_from_body: x.body.world_from_body,
             omega_body: x.body.omega_body,
@@ -488,23 +489,39 @@ impl Simulation {
     /// Run to the end, calling `on_sample` at `t = 0`, every `output_every`, and at an early
     /// stop. Returns why the run ended.
     pub fn run(&mut self, mut on_sample: impl FnMut(&Sample)) -> StopReason {
+        match self.run_with(|s| -> ControlFlow<core::convert::Infallible> {
+            on_sample(s);
+            ControlFlow::Continue(())
+        }) {
+            ControlFlow::Continue(reason) => reason,
+        }
+    }
+
+    /// [`Simulation::run`] whose callback may stop the run: `on_sample` returning
+    /// `ControlFlow::Break(b)` stops at once (the simulation stays where it is) and returns it;
+    /// otherwise the run goes to its end and returns why it ended.
+    pub fn run_with<B>(
+        &mut self,
+        mut on_sample: impl FnMut(&Sample) -> ControlFlow<B>,
+    ) -> ControlFlow<B, StopReason> {
         let mut last_emitted = None;
-        let mut emit = |sim: &Simulation, on_sample: &mut dyn FnMut(&Sample)| {
-            if last_emitted != Some(sim.step_index) {
-                last_emitted = Some(sim.step_index);
-                on_sample(&sim.sample());
+        let mut emit = |sim: &Simulation| {
+            if last_emitted == Some(sim.step_index) {
+                return ControlFlow::Continue(());
             }
+            last_emitted = Some(sim.step_index);
+            on_sample(&sim.sample())
         };
         if self.step_index.is_multiple_of(self.steps_per_output) {
-            emit(self, &mut on_sample);
+            emit(self)?;
         }
         loop {
             let stopped = self.step();
             if stopped.is_some() || self.step_index.is_multiple_of(self.steps_per_output) {
-                emit(self, &mut on_sample);
+                emit(self)?;
             }
             if let Some(reason) = stopped {
-                return reason;
+                return ControlFlow::Continue(reason);
             }
         }
     }

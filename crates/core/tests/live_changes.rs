@@ -12,7 +12,7 @@ fn after(steps: usize, sim: &mut Simulation) -> f64 {
     for _ in 0..steps {
         sim.step();
     }
-    sim.sample().position.x
+    sim.sample().position_world.x
 }
 
 #[test]

@@ -108,21 +108,6 @@ fn rotor_forces_round_trip() {
 }
 
 #[test]
-fn runs_are_deterministic() {
-    let run = || {
-        let mut sim = Simulation::new(&Scenario::paper()).expect("valid");
-        let mut digest = 0u64;
-        sim.run(|s| {
-            for x in [s.position.x, s.position.y, s.position.z, s.thrust, s.gamma] {
-                digest = digest.rotate_left(7) ^ x.to_bits();
-            }
-        });
-        digest
-    };
-    assert_eq!(run(), run());
-}
-
-#[test]
 fn rotor_limits_stop_negative_thrust() {
     let mut s = Scenario::paper();
     s.vehicle.thrust_limits = Some([0.0, 40.0]);

@@ -237,7 +237,7 @@ proptest! {
         let reason = loop {
             let sample = sim.sample();
             prop_assert!(
-                sample.position.is_finite() && sample.e1.is_finite() && sample.tau.is_finite()
+                sample.position_world.is_finite() && sample.e1.is_finite() && sample.tau.is_finite()
                     && sample.thrust.is_finite() && sample.torque.is_finite()
                     && finite_mat(sample.world_from_body),
                 "non-finite sample at step {steps}: {sample:?}"

@@ -59,7 +59,7 @@ fn allocations() -> u64 {
 fn sample_is_finite(s: &Sample) -> bool {
     let m = s.world_from_body;
     [
-        s.position,
+        s.position_world,
         s.velocity_world,
         s.omega_body,
         s.r3,

@@ -1,10 +1,12 @@
 //! `rotorpath simulate`: one CSV row per output sample.
 
 use std::io::{BufWriter, Write};
+use std::ops::ControlFlow;
 use std::path::PathBuf;
 
 use clap::Args;
-use rotorpath_core::{Sample, Simulation, StopReason};
+use rotorpath_core::csv::{HEADER, push_row};
+use rotorpath_core::{Simulation, StopReason};
 
 /// Arguments of `rotorpath simulate`.
 #[derive(Debug, Args)]
@@ -22,72 +24,24 @@ pub struct SimulateArgs {
     pub dt: Option<f64>,
 }
 
-/// The CSV header: the columns the issue names, then torques, rotor forces and extras.
-pub const HEADER: &str = "t,px,py,pz,vx,vy,vz,r3x,r3y,r3z,gamma,gamma_dot,T,Td,e1x,e1y,e1z,e2x,e2y,e2z,e3x,e3y,e3z,e4x,e4y,e4z,V4,n1,n2,n3,F1,F2,F3,F4,tau1,tau2,tau3,V4_dot,gamma_dot_d,r3dx,r3dy,r3dz,pdx,pdy,pdz";
-
-/// One CSV row (no newline). Numbers use Rust's shortest round-trip formatting, so a row read
-/// back gives the same f64 bits.
-pub fn row(s: &Sample, out: &mut String) {
-    use std::fmt::Write as _;
-    let mut put = |x: f64| {
-        if !out.is_empty() {
-            out.push(',');
-        }
-        let _ = write!(out, "{x}");
-    };
-    put(s.t);
-    for v in [s.position, s.velocity_world, s.r3] {
-        put(v.x);
-        put(v.y);
-        put(v.z);
-    }
-    put(s.gamma);
-    put(s.gamma_dot);
-    put(s.thrust);
-    put(s.thrust_desired);
-    for v in [s.e1, s.e2, s.e3, s.e4] {
-        put(v.x);
-        put(v.y);
-        put(v.z);
-    }
-    put(s.v4);
-    for x in s.torque.to_array() {
-        put(x);
-    }
-    for x in s.rotor_forces {
-        put(x);
-    }
-    for x in s.tau.to_array() {
-        put(x);
-    }
-    put(s.v4_dot);
-    put(s.gamma_dot_d);
-    for v in [s.r3d, s.reference] {
-        put(v.x);
-        put(v.y);
-        put(v.z);
-    }
-}
-
-/// Simulate, writing the CSV to `w`; returns why the run ended.
+/// Simulate, writing the CSV ([`rotorpath_core::csv`]) to `w`; returns why the run ended. A
+/// write error stops the simulation at once.
 pub fn write_csv(sim: &mut Simulation, w: &mut dyn Write) -> Result<StopReason, String> {
     writeln!(w, "{HEADER}").map_err(|e| e.to_string())?;
     let mut line = String::with_capacity(1024);
-    let mut error = None;
-    let reason = sim.run(|s| {
-        if error.is_some() {
-            return;
-        }
+    let flow = sim.run_with(|s| {
         line.clear();
-        row(s, &mut line);
+        push_row(s, &mut line);
         line.push('\n');
-        if let Err(e) = w.write_all(line.as_bytes()) {
-            error = Some(e.to_string());
+        match w.write_all(line.as_bytes()) {
+            Ok(()) => ControlFlow::Continue(()),
+            Err(e) => ControlFlow::Break(e.to_string()),
         }
     });
-    if let Some(e) = error {
-        return Err(e);
-    }
+    let reason = match flow {
+        ControlFlow::Continue(reason) => reason,
+        ControlFlow::Break(e) => return Err(e),
+    };
     w.flush().map_err(|e| e.to_string())?;
     Ok(reason)
 }

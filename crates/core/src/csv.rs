@@ -1,0 +1,87 @@
+//! The flight CSV: one row per output sample, the format `rotorpath simulate` writes and the
+//! page exports. Numbers use Rust's shortest round-trip formatting, so a row read back gives the
+//! same f64 bits, natively and in wasm.
+
+use core::fmt::Write as _;
+
+use crate::sim::Sample;
+
+/// The header: time, state, thrust, errors, V4, then torques, rotor forces and extras.
+pub const HEADER: &str = "t,px,py,pz,vx,vy,vz,r3x,r3y,r3z,gamma,gamma_dot,T,Td,e1x,e1y,e1z,e2x,e2y,e2z,e3x,e3y,e3z,e4x,e4y,e4z,V4,n1,n2,n3,F1,F2,F3,F4,tau1,tau2,tau3,V4_dot,gamma_dot_d,r3dx,r3dy,r3dz,pdx,pdy,pdz";
+
+/// Append one row for `s` to `out` (no newline).
+pub fn push_row(s: &Sample, out: &mut String) {
+    let start = out.len();
+    let mut put = |x: f64| {
+        if out.len() > start {
+            out.push(',');
+        }
+        // Writing to a String cannot fail.
+        let _ = write!(out, "{x}");
+    };
+    put(s.t);
+    for v in [s.position_world, s.velocity_world, s.r3] {
+        put(v.x);
+        put(v.y);
+        put(v.z);
+    }
+    put(s.gamma);
+    put(s.gamma_dot);
+    put(s.thrust);
+    put(s.thrust_desired);
+    for v in [s.e1, s.e2, s.e3, s.e4] {
+        put(v.x);
+        put(v.y);
+        put(v.z);
+    }
+    put(s.v4);
+    for x in s.torque.to_array() {
+        put(x);
+    }
+    for x in s.rotor_forces {
+        put(x);
+    }
+    for x in s.tau.to_array() {
+        put(x);
+    }
+    put(s.v4_dot);
+    put(s.gamma_dot_d);
+    for v in [s.r3d, s.reference] {
+        put(v.x);
+        put(v.y);
+        put(v.z);
+    }
+}
+
+/// FNV-1a (64 bit) of `bytes`: the digest the golden-trajectory tests pin.
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h = Fnv1a64::default();
+    h.update(bytes);
+    h.finish()
+}
+
+/// A running FNV-1a digest, fed piece by piece (same result as [`fnv1a64`] of the
+/// concatenation).
+#[derive(Clone, Copy, Debug)]
+pub struct Fnv1a64(u64);
+
+impl Default for Fnv1a64 {
+    fn default() -> Self {
+        Self(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Fnv1a64 {
+    /// Feed `bytes`.
+    pub fn update(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 ^= u64::from(b);
+            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+
+    /// The digest so far.
+    pub fn finish(&self) -> u64 {
+        self.0
+    }
+}
