@@ -586,9 +586,15 @@ mod tests {
         );
     }
 
-    /// rustc 1.95 at opt-level ≥ 1 miscompiled `fn mul(mut self, rhs: f64)` on these Copy
-    /// types: a closure's by-value argument was scaled in place, so the caller's copy changed.
-    /// The operators now build new values; this pins the behaviour.
+    /// Works around a compiler bug, reproduced in `tools/rustc-miscompile/repro.rs` (exact
+    /// version, flags and output there; `run.sh` beside it): rustc 1.95.0 at opt-level ≥ 1 (its
+    /// MIR GVN pass) passes one copy of a by-value argument to two closure calls, so a closure
+    /// that changes its argument in place changes what the second call gets. With the old
+    /// operators (`fn mul(mut self, rhs: f64)` writing to `self`) `jcurve(t).cross(jother(t))`
+    /// above went wrong: `jcurve`'s `t * 0.5` halved the `t` that `jother` got. The operators now
+    /// build new values, which leaves nothing to write in place; keep them so while the toolchain
+    /// is 1.95 (1.97.0-nightly of 2026-05-19 no longer reproduces it). Of the checks below only
+    /// the last (`twice`) fails with the old operators under 1.95; the others pass either way.
     #[test]
     fn operators_leave_their_operands_alone() {
         let t0 = Jet::<3>::from_derivatives(&[0.9, 1.0]);
@@ -609,6 +615,10 @@ mod tests {
         let v = JVec3::new(t0, t0 * 2.0, t0 * 3.0);
         let f = |v: JVec3<3>| ((v * 0.5).value(), v.value());
         assert_eq!(f(v).1, v.value(), "a vector operator modified its operand");
+        let g = |t: Jet<3>| (t.sin_cos().0, t * 0.5);
+        let twice = |t: Jet<3>| (g(t), g(t));
+        let (first, second) = twice(t0);
+        assert_eq!(first, second, "a closure call changed its argument");
     }
 
     #[test]
