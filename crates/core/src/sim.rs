@@ -41,12 +41,16 @@ pub enum StopReason {
     /// The integration broke down: one RK4 step moved R far off SO(3), so dt is too coarse
     /// for the rates reached (the same start at a finer dt may well converge).
     StepTooCoarse,
-    /// The desired acceleration `a` of (14) vanished, so `r3d` (15) is undefined.
+    /// The desired acceleration `a` of (14) vanished, so `r3d` (15) is undefined (for Lee's
+    /// controller: its desired force `A` vanished, so `b3c` is undefined).
     ThrustUndefined,
+    /// Lee's controller: `b1d` is zero or parallel to `b3c`, so the heading `b2c` is undefined.
+    HeadingUndefined,
 }
 
 impl StopReason {
-    /// A short identifier (`completed`, `non_finite`, `diverged`, `step_too_coarse`, `thrust_undefined`).
+    /// A short identifier (`completed`, `non_finite`, `diverged`, `step_too_coarse`, `thrust_undefined`,
+    /// `heading_undefined`).
     pub fn as_str(&self) -> &'static str {
         match self {
             StopReason::Completed => "completed",
@@ -54,6 +58,7 @@ impl StopReason {
             StopReason::Diverged => "diverged",
             StopReason::StepTooCoarse => "step_too_coarse",
             StopReason::ThrustUndefined => "thrust_undefined",
+            StopReason::HeadingUndefined => "heading_undefined",
         }
     }
 }
@@ -67,7 +72,12 @@ impl fmt::Display for StopReason {
             StopReason::StepTooCoarse => {
                 "stopped: dt too coarse for the rates reached (one step threw R off SO(3))"
             }
-            StopReason::ThrustUndefined => "stopped: desired thrust undefined (a = 0 in (14))",
+            StopReason::ThrustUndefined => {
+                "stopped: desired thrust undefined (a = 0 in (14), or Lee's A = 0)"
+            }
+            StopReason::HeadingUndefined => {
+                "stopped: heading undefined (b1d zero or parallel to b3c)"
+            }
         })
     }
 }
@@ -77,6 +87,8 @@ impl From<ControlError> for StopReason {
         match e {
             ControlError::ThrustUndefined => StopReason::ThrustUndefined,
             ControlError::NonFinite => StopReason::NonFinite,
+            ControlError::ForceUndefined => StopReason::ThrustUndefined,
+            ControlError::HeadingUndefined => StopReason::HeadingUndefined,
         }
     }
 }

@@ -191,6 +191,8 @@ proptest! {
         let controller = Controller::new(path, gains, timing, mass);
         match controller.evaluate(&x) {
             Err(ControlError::ThrustUndefined | ControlError::NonFinite) => {}
+            // Lee's errors (A = 0, heading undefined) are not the paper controller's.
+            Err(e) => prop_assert!(false, "unexpected error from the paper's controller: {e}"),
             Ok(out) => {
                 let c = &out.command;
                 prop_assert!(

@@ -49,6 +49,13 @@ pub enum ControlError {
     /// A non-finite number appeared.
     #[error("the controller produced a non-finite value")]
     NonFinite,
+    /// Lee (baseline.md): `A = 0`, so the desired thrust direction `b3c = −A/‖A‖` is undefined.
+    #[error("desired thrust direction undefined: Lee's desired force A is zero")]
+    ForceUndefined,
+    /// Lee (baseline.md): `b3c × b1d = 0` (b1d zero or parallel to b3c, e.g. `"tangent"` where
+    /// the path's tangent is vertical), so the heading `b2c` is undefined.
+    #[error("heading undefined: b1d is zero or parallel to b3c (or the tangent is vertical)")]
+    HeadingUndefined,
 }
 
 /// Thrust, angular acceleration and path acceleration: what the simulator integrates.
