@@ -7,6 +7,7 @@
 
 pub mod backstepping;
 pub mod gains;
+pub mod lee;
 pub mod saturation;
 pub mod timing;
 pub mod yaw;
