@@ -2,13 +2,17 @@
 //!
 //! - `controller/evaluate`: one full evaluation (three AD passes, torque law, yaw law) at the
 //!   paper's start.
+//! - `controller/lee evaluate`: Lee's SE(3) controller (baseline.md) at the same two states, on
+//!   the paper's path with the tangent heading and with a curve heading (three jet passes,
+//!   `e_R`, `e_Ω`, `τ`).
 //! - `simulate/paper_10s`: the paper's Section V, 10 s at dt = 1 ms (10,000 RK4 steps, 40,000
 //!   evaluations), no output.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use rotorpath_core::{Scenario, Simulation};
+use rotorpath_core::control::lee::{Heading, LeeController, LeeGains, LeeThrust};
+use rotorpath_core::{PathSpec, Scenario, Simulation};
 
 fn controller(c: &mut Criterion) {
     let scenario = Scenario::paper();
@@ -25,6 +29,32 @@ fn controller(c: &mut Criterion) {
     });
     c.bench_function("controller/evaluate (paper, t = 3 s)", |b| {
         b.iter(|| controller.evaluate(black_box(&input3)))
+    });
+    let mass = scenario.vehicle.mass;
+    let lee = LeeController {
+        path: scenario.path,
+        gains: LeeGains::for_mass(mass),
+        thrust: LeeThrust::Signed,
+        heading: Heading::Tangent,
+        cruise: scenario.timing.cruise,
+        mass,
+        inertia: scenario.vehicle.inertia_body(),
+    };
+    c.bench_function("controller/lee evaluate (paper start, tangent)", |b| {
+        b.iter(|| lee.evaluate(black_box(&input0)))
+    });
+    c.bench_function("controller/lee evaluate (paper, t = 3 s, tangent)", |b| {
+        b.iter(|| lee.evaluate(black_box(&input3)))
+    });
+    let lee_curve = LeeController {
+        heading: Heading::Curve(PathSpec::Circle {
+            center: [0.0; 3],
+            radius: 1.0,
+        }),
+        ..lee.clone()
+    };
+    c.bench_function("controller/lee evaluate (paper, t = 3 s, curve)", |b| {
+        b.iter(|| lee_curve.evaluate(black_box(&input3)))
     });
     let mut group = c.benchmark_group("simulate");
     group.sample_size(20);
