@@ -517,6 +517,14 @@ fn case_2_rights_itself_from_178_degrees_and_holds_the_point() {
         dt,
         10.0,
     );
+    let o = &run[0].out;
+    assert!(
+        o.command.thrust == 0.0 && o.thrust_dot == 0.0 && o.jerk_world == DVec3::ZERO,
+        "clipped at the start: f = {}, ḟ = {}, p⃛ = {} (all must be 0)",
+        o.command.thrust,
+        o.thrust_dot,
+        o.jerk_world
+    );
     let clipped = run.iter().filter(|s| s.out.command.thrust == 0.0).count() as f64 * dt;
     assert!(
         (1.25..1.45).contains(&clipped),
