@@ -3,12 +3,17 @@
 //! `assets/scenarios/paper.toml` is the paper's Section V. Every shipped scenario is also built
 //! into the crate ([`presets`]) so the browser has them without fetching anything.
 
+use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::control::{Gains, Timing};
+use crate::control::{
+    AnyController, Controller, ControllerKind, ControllerSpec, Gains, Heading, HeadingSpec,
+    LeeController, Timing,
+};
 use crate::model::Vehicle;
 use crate::path::PathSpec;
+use crate::sim::Clock;
 
 /// Largest RK4 step a scenario may ask for, s.
 pub const MAX_DT_SECS: f64 = 0.05;
@@ -48,9 +53,14 @@ pub struct Scenario {
     pub output_every_secs: f64,
     /// The vehicle.
     pub vehicle: Vehicle,
-    /// Controller gains.
+    /// Which controller flies it (`[controller]`, optional: the paper's by default).
+    #[serde(default)]
+    pub controller: ControllerSpec,
+    /// The paper's controller's gains (`[gains]`, optional: the paper's Section V values by
+    /// default; not read by Lee's controller).
+    #[serde(default)]
     pub gains: Gains,
-    /// The desired-speed law (33).
+    /// The desired-speed law (33); for Lee's controller only `cruise` (the constant `c`).
     pub timing: Timing,
     /// The desired path.
     pub path: PathSpec,
@@ -80,7 +90,8 @@ pub enum ScenarioError {
 }
 
 impl ScenarioError {
-    fn invalid(key: impl Into<String>, message: impl Into<String>) -> Self {
+    /// A value out of its range: `key: message`.
+    pub fn invalid(key: impl Into<String>, message: impl Into<String>) -> Self {
         ScenarioError::Invalid {
             key: key.into(),
             message: message.into(),
@@ -105,6 +116,7 @@ impl Scenario {
             dt_secs: 0.001,
             output_every_secs: 0.01,
             vehicle: Vehicle::paper(),
+            controller: ControllerSpec::default(),
             gains: Gains::paper(),
             timing: Timing::paper(),
             path: PathSpec::Paper,
@@ -127,93 +139,112 @@ impl Scenario {
     }
 
     /// The scenario as a TOML file (what `from_toml_str` reads back).
-    pub fn to_toml_string(&self) -> String {
-        // Serialising plain structs of numbers and strings cannot fail.
-        toml::to_string(self).unwrap_or_default()
+    pub fn to_toml_string(&self) -> Result<String, ScenarioError> {
+        toml::to_string(self).map_err(|e| ScenarioError::Parse {
+            key: None,
+            message: format!("cannot write the scenario as TOML: {e}"),
+        })
+    }
+
+    /// How long and how finely the scenario is simulated.
+    pub fn clock(&self) -> Clock {
+        Clock {
+            duration_secs: self.duration_secs,
+            dt_secs: self.dt_secs,
+            output_every_secs: self.output_every_secs,
+        }
+    }
+
+    /// The controller `[controller]` names, for this scenario's path, gains and vehicle.
+    pub fn build_controller(&self) -> Result<AnyController<PathSpec>, ScenarioError> {
+        let spec = &self.controller;
+        match spec.kind {
+            ControllerKind::Paper => Ok(AnyController::Paper(Controller::new(
+                self.path.clone(),
+                self.gains,
+                self.timing,
+                self.vehicle.mass,
+            ))),
+            ControllerKind::Lee => {
+                let heading = match &spec.b1d {
+                    None | Some(HeadingSpec::Tangent) => Heading::Tangent,
+                    Some(HeadingSpec::Fixed(v)) => Heading::Fixed(DVec3::from_array(*v)),
+                    Some(HeadingSpec::Expressions(_)) => {
+                        return Err(ScenarioError::invalid(
+                            "controller.b1d",
+                            "expressions are not supported yet",
+                        ));
+                    }
+                };
+                Ok(AnyController::Lee(LeeController {
+                    path: self.path.clone(),
+                    gains: spec.lee_gains(self.vehicle.mass),
+                    thrust: spec.thrust.unwrap_or_default(),
+                    heading,
+                    cruise: self.timing.cruise,
+                    mass: self.vehicle.mass,
+                    inertia: self.vehicle.inertia_body(),
+                }))
+            }
+        }
     }
 
     /// Check every value: finite numbers, positive physical constants and gains, `dt` within
-    /// `(0, 0.05]` s, `output_every ≥ dt`, a well-formed path.
+    /// `(0, 0.05]` s, `output_every ≥ dt`, a well-formed path, a `[controller]` whose keys fit
+    /// its kind.
     pub fn validate(&self) -> Result<(), ScenarioError> {
-        let positive = |key: &str, x: f64| -> Result<(), ScenarioError> {
-            finite(key, x)?;
-            if x > 0.0 {
+        self.clock().validate()?;
+        self.vehicle.validate()?;
+        self.validate_controller()?;
+        self.timing.validate()?;
+        self.validate_path()?;
+        let i = &self.initial;
+        vec3("initial.position", i.position)?;
+        vec3("initial.velocity_body", i.velocity_body)?;
+        vec3("initial.attitude_rpy_deg", i.attitude_rpy_deg)?;
+        vec3("initial.omega_body", i.omega_body)?;
+        finite("initial.gamma", i.gamma)?;
+        finite("initial.gamma_dot", i.gamma_dot)?;
+        Ok(())
+    }
+
+    fn validate_controller(&self) -> Result<(), ScenarioError> {
+        let spec = &self.controller;
+        match spec.kind {
+            ControllerKind::Paper => {
+                if let Some(key) = spec.lee_keys_set().first() {
+                    return Err(ScenarioError::invalid(
+                        format!("controller.{key}"),
+                        "only Lee's controller reads it (set kind = \"lee\", or remove it)",
+                    ));
+                }
+                self.gains.validate()
+            }
+            ControllerKind::Lee => {
+                let g = spec.lee_gains(self.vehicle.mass);
+                for (key, x) in [
+                    ("controller.kx", g.kx),
+                    ("controller.kv", g.kv),
+                    ("controller.kr", g.kr),
+                    ("controller.komega", g.komega),
+                ] {
+                    positive(key, x)?;
+                }
+                if let Some(HeadingSpec::Fixed(v)) = spec.b1d {
+                    vec3("controller.b1d", v)?;
+                    if v.iter().all(|x| *x == 0.0) {
+                        return Err(ScenarioError::invalid(
+                            "controller.b1d",
+                            "must be a non-zero vector",
+                        ));
+                    }
+                }
                 Ok(())
-            } else {
-                Err(ScenarioError::invalid(
-                    key,
-                    format!("must be > 0 (got {x})"),
-                ))
-            }
-        };
-        positive("duration", self.duration_secs)?;
-        positive("dt", self.dt_secs)?;
-        if self.dt_secs > MAX_DT_SECS {
-            return Err(ScenarioError::invalid(
-                "dt",
-                format!("must be at most {MAX_DT_SECS} s (got {})", self.dt_secs),
-            ));
-        }
-        positive("output_every", self.output_every_secs)?;
-        if self.output_every_secs < self.dt_secs {
-            return Err(ScenarioError::invalid(
-                "output_every",
-                format!(
-                    "must be at least dt = {} s (got {})",
-                    self.dt_secs, self.output_every_secs
-                ),
-            ));
-        }
-        if self.duration_secs / self.dt_secs > 1e10 {
-            return Err(ScenarioError::invalid(
-                "duration",
-                "needs more than 1e10 steps of dt",
-            ));
-        }
-
-        let v = &self.vehicle;
-        positive("vehicle.mass", v.mass)?;
-        for (i, j) in v.inertia.iter().enumerate() {
-            positive(&format!("vehicle.inertia[{i}]"), *j)?;
-        }
-        positive("vehicle.arm", v.arm)?;
-        positive("vehicle.drag_ratio", v.drag_ratio)?;
-        if let Some([lo, hi]) = v.thrust_limits {
-            finite("vehicle.thrust_limits[0]", lo)?;
-            finite("vehicle.thrust_limits[1]", hi)?;
-            if lo >= hi {
-                return Err(ScenarioError::invalid(
-                    "vehicle.thrust_limits",
-                    format!("min must be below max (got [{lo}, {hi}])"),
-                ));
             }
         }
+    }
 
-        let g = &self.gains;
-        for (key, x) in [
-            ("gains.k1", g.k1),
-            ("gains.k2", g.k2),
-            ("gains.k3", g.k3),
-            ("gains.k4", g.k4),
-            ("gains.pmax", g.pmax),
-            ("gains.kgamma", g.kgamma),
-            ("gains.epsilon", g.epsilon),
-            ("gains.l1", g.l1),
-            ("gains.l2", g.l2),
-            ("gains.kw", g.kw),
-        ] {
-            positive(key, x)?;
-        }
-
-        finite("timing.cruise", self.timing.cruise)?;
-        positive("timing.wait_radius", self.timing.wait_radius)?;
-
-        let vec3 = |key: &str, v: [f64; 3]| -> Result<(), ScenarioError> {
-            for (i, x) in v.iter().enumerate() {
-                finite(&format!("{key}[{i}]"), *x)?;
-            }
-            Ok(())
-        };
+    fn validate_path(&self) -> Result<(), ScenarioError> {
         match self.path {
             PathSpec::Paper => {}
             PathSpec::Circle { center, radius } => {
@@ -245,16 +276,110 @@ impl Scenario {
                 positive("path.a", a)?;
             }
         }
-
-        let i = &self.initial;
-        vec3("initial.position", i.position)?;
-        vec3("initial.velocity_body", i.velocity_body)?;
-        vec3("initial.attitude_rpy_deg", i.attitude_rpy_deg)?;
-        vec3("initial.omega_body", i.omega_body)?;
-        finite("initial.gamma", i.gamma)?;
-        finite("initial.gamma_dot", i.gamma_dot)?;
         Ok(())
     }
+}
+
+impl Clock {
+    /// `duration > 0`, `dt` within `(0, 0.05]` s, `output_every ≥ dt`, at most 1e10 steps.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        positive("duration", self.duration_secs)?;
+        positive("dt", self.dt_secs)?;
+        if self.dt_secs > MAX_DT_SECS {
+            return Err(ScenarioError::invalid(
+                "dt",
+                format!("must be at most {MAX_DT_SECS} s (got {})", self.dt_secs),
+            ));
+        }
+        positive("output_every", self.output_every_secs)?;
+        if self.output_every_secs < self.dt_secs {
+            return Err(ScenarioError::invalid(
+                "output_every",
+                format!(
+                    "must be at least dt = {} s (got {})",
+                    self.dt_secs, self.output_every_secs
+                ),
+            ));
+        }
+        if self.duration_secs / self.dt_secs > 1e10 {
+            return Err(ScenarioError::invalid(
+                "duration",
+                "needs more than 1e10 steps of dt",
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Vehicle {
+    /// Positive mass, inertia and geometry; rotor limits with min below max.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        positive("vehicle.mass", self.mass)?;
+        for (i, j) in self.inertia.iter().enumerate() {
+            positive(&format!("vehicle.inertia[{i}]"), *j)?;
+        }
+        positive("vehicle.arm", self.arm)?;
+        positive("vehicle.drag_ratio", self.drag_ratio)?;
+        if let Some([lo, hi]) = self.thrust_limits {
+            finite("vehicle.thrust_limits[0]", lo)?;
+            finite("vehicle.thrust_limits[1]", hi)?;
+            if lo >= hi {
+                return Err(ScenarioError::invalid(
+                    "vehicle.thrust_limits",
+                    format!("min must be below max (got [{lo}, {hi}])"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Gains {
+    /// Every gain finite and positive.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        for (key, x) in [
+            ("gains.k1", self.k1),
+            ("gains.k2", self.k2),
+            ("gains.k3", self.k3),
+            ("gains.k4", self.k4),
+            ("gains.pmax", self.pmax),
+            ("gains.kgamma", self.kgamma),
+            ("gains.epsilon", self.epsilon),
+            ("gains.l1", self.l1),
+            ("gains.l2", self.l2),
+            ("gains.kw", self.kw),
+        ] {
+            positive(key, x)?;
+        }
+        Ok(())
+    }
+}
+
+impl Timing {
+    /// A finite cruise speed and a positive wait radius.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        finite("timing.cruise", self.cruise)?;
+        positive("timing.wait_radius", self.wait_radius)
+    }
+}
+
+fn positive(key: &str, x: f64) -> Result<(), ScenarioError> {
+    finite(key, x)?;
+    if x > 0.0 {
+        Ok(())
+    } else {
+        Err(ScenarioError::invalid(
+            key,
+            format!("must be > 0 (got {x})"),
+        ))
+    }
+}
+
+fn vec3(key: &str, v: [f64; 3]) -> Result<(), ScenarioError> {
+    for (i, x) in v.iter().enumerate() {
+        finite(&format!("{key}[{i}]"), *x)?;
+    }
+    Ok(())
 }
 
 fn finite(key: &str, x: f64) -> Result<(), ScenarioError> {

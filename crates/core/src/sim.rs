@@ -11,12 +11,13 @@ use glam::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 
 use crate::control::{
-    Command, ControlError, ControlInput, ControlOutput, Controller, Gains, Timing, TimingConditions,
+    AnyController, Command, ControlError, ControlInput, ControlOutput, ControllerSpec, Gains,
+    Timing, TimingConditions,
 };
 use crate::math::{orthonormality_error, orthonormalize, world_from_body_rpy};
-use crate::model::{RigidBody, torque_for_angular_acceleration};
+use crate::model::{RigidBody, Vehicle, torque_for_angular_acceleration};
 use crate::path::{Path, PathSpec};
-use crate::scenario::{Scenario, ScenarioError};
+use crate::scenario::{Initial, Scenario, ScenarioError};
 
 /// Position error (m), speed (m/s) or rate (rad/s) beyond which a run counts as diverged.
 pub const DIVERGED_POSITION_ERROR: f64 = 1e7;
@@ -144,18 +145,19 @@ impl SimState {
         }
     }
 
-    /// The start a scenario describes.
-    pub fn from_scenario(s: &Scenario) -> SimState {
-        let [roll, pitch, yaw] = s.initial.attitude_rpy_deg.map(f64::to_radians);
+    /// The start a scenario's `[initial]` describes, with `γ̇(0) = gamma_dot` (the
+    /// controller decides: see [`AnyController::initial_gamma_dot`]).
+    pub fn from_initial(initial: &Initial, gamma_dot: f64) -> SimState {
+        let [roll, pitch, yaw] = initial.attitude_rpy_deg.map(f64::to_radians);
         SimState {
             body: RigidBody {
-                position_world: DVec3::from_array(s.initial.position),
-                velocity_body: DVec3::from_array(s.initial.velocity_body),
+                position_world: DVec3::from_array(initial.position),
+                velocity_body: DVec3::from_array(initial.velocity_body),
                 world_from_body: world_from_body_rpy(roll, pitch, yaw),
-                omega_body: DVec3::from_array(s.initial.omega_body),
+                omega_body: DVec3::from_array(initial.omega_body),
             },
-            gamma: s.initial.gamma,
-            gamma_dot: s.initial.gamma_dot,
+            gamma: initial.gamma,
+            gamma_dot,
         }
     }
 }
@@ -211,11 +213,30 @@ pub struct Sample {
     pub reference: DVec3,
 }
 
-/// A running simulation of one scenario.
+/// How long and how finely a run is simulated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Clock {
+    /// Simulated time, s.
+    pub duration_secs: f64,
+    /// RK4 step, s.
+    pub dt_secs: f64,
+    /// Spacing of output samples, s (a whole number of steps, at least one).
+    pub output_every_secs: f64,
+}
+
+/// A running simulation: a controller (which owns the path and the gains — their only copy in
+/// the simulation), the vehicle, the clock and the state.
+///
+/// Generic over the path, so any [`Path`] can be flown; [`Simulation::new`] builds one from a
+/// scenario file's [`Scenario`] (`P = PathSpec`), and [`Simulation::scenario`] gives it back.
 #[derive(Clone, Debug)]
-pub struct Simulation {
-    scenario: Scenario,
-    controller: Controller<PathSpec>,
+pub struct Simulation<P: Path = PathSpec> {
+    name: String,
+    vehicle: Vehicle,
+    clock: Clock,
+    /// The start as the scenario wrote it.
+    initial: Initial,
+    controller: AnyController<P>,
     state: SimState,
     /// Controller output at `state`, or why there is none.
     current: Result<ControlOutput, ControlError>,
@@ -227,19 +248,68 @@ pub struct Simulation {
     stop: Option<StopReason>,
 }
 
-impl Simulation {
+impl Simulation<PathSpec> {
     /// A simulation of a scenario, validated first.
     pub fn new(scenario: &Scenario) -> Result<Simulation, ScenarioError> {
         scenario.validate()?;
-        let controller = Controller::new(
-            scenario.path,
-            scenario.gains,
-            scenario.timing,
-            scenario.vehicle.mass,
-        );
-        let state = SimState::from_scenario(scenario);
+        Simulation::from_parts(
+            scenario.name.clone(),
+            scenario.build_controller()?,
+            scenario.vehicle,
+            scenario.clock(),
+            scenario.initial,
+        )
+    }
+
+    /// The scenario as currently set: live gain, timing and duration changes included, the
+    /// start as it was given. (A Lee scenario's `[gains]` are not read; the paper's defaults
+    /// stand there.)
+    pub fn scenario(&self) -> Scenario {
+        let (controller, gains, timing) = match &self.controller {
+            AnyController::Paper(c) => (ControllerSpec::default(), c.gains, c.timing),
+            AnyController::Lee(c) => (
+                c.spec(),
+                Gains::paper(),
+                Timing {
+                    cruise: c.cruise,
+                    ..Timing::paper()
+                },
+            ),
+        };
+        Scenario {
+            name: self.name.clone(),
+            duration_secs: self.clock.duration_secs,
+            dt_secs: self.clock.dt_secs,
+            output_every_secs: self.clock.output_every_secs,
+            vehicle: self.vehicle,
+            controller,
+            gains,
+            timing,
+            path: self.controller.path().clone(),
+            initial: self.initial,
+        }
+    }
+}
+
+impl<P: Path + Clone> Simulation<P> {
+    /// A simulation of `controller` flying `vehicle` from `initial` (the vehicle and clock are
+    /// validated; the controller is taken as built).
+    pub fn from_parts(
+        name: String,
+        controller: AnyController<P>,
+        vehicle: Vehicle,
+        clock: Clock,
+        initial: Initial,
+    ) -> Result<Self, ScenarioError> {
+        vehicle.validate()?;
+        clock.validate()?;
+        let state =
+            SimState::from_initial(&initial, controller.initial_gamma_dot(initial.gamma_dot));
         let mut sim = Simulation {
-            scenario: scenario.clone(),
+            name,
+            vehicle,
+            clock,
+            initial,
             controller,
             state,
             current: Err(ControlError::NonFinite),
@@ -255,9 +325,9 @@ impl Simulation {
     }
 
     fn update_step_counts(&mut self) {
-        let s = &self.scenario;
-        self.total_steps = (s.duration_secs / s.dt_secs).round().max(1.0) as u64;
-        self.steps_per_output = (s.output_every_secs / s.dt_secs).round().max(1.0) as u64;
+        let c = &self.clock;
+        self.total_steps = (c.duration_secs / c.dt_secs).round().max(1.0) as u64;
+        self.steps_per_output = (c.output_every_secs / c.dt_secs).round().max(1.0) as u64;
     }
 
     /// Re-evaluate the controller at the current state (after a state or gain change).
@@ -273,14 +343,19 @@ impl Simulation {
         }
     }
 
-    /// The scenario as currently set (gains and timing follow live changes).
-    pub fn scenario(&self) -> &Scenario {
-        &self.scenario
+    /// The controller (with the path and the gains).
+    pub fn controller(&self) -> &AnyController<P> {
+        &self.controller
     }
 
-    /// The controller.
-    pub fn controller(&self) -> &Controller<PathSpec> {
-        &self.controller
+    /// The vehicle.
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    /// The clock (duration, dt, output spacing).
+    pub fn clock(&self) -> &Clock {
+        &self.clock
     }
 
     /// The integrated state.
@@ -290,7 +365,7 @@ impl Simulation {
 
     /// Simulated time, s.
     pub fn time_secs(&self) -> f64 {
-        self.step_index as f64 * self.scenario.dt_secs
+        self.step_index as f64 * self.clock.dt_secs
     }
 
     /// Steps taken.
@@ -310,45 +385,65 @@ impl Simulation {
 
     /// The path at `γ`, for drawing.
     pub fn path_position(&self, gamma: f64) -> DVec3 {
-        self.scenario.path.position(gamma)
+        self.controller.path().position(gamma)
     }
 
-    /// α and the timing law's condition for the current path and gains.
-    pub fn timing_conditions(&self) -> TimingConditions {
-        self.controller.timing_conditions()
+    /// α and the timing law's condition for the current path and gains; `None` for a
+    /// controller without the paper's timing law (Lee's reference moves at a constant `c`).
+    pub fn timing_conditions(&self) -> Option<TimingConditions> {
+        match &self.controller {
+            AnyController::Paper(c) => Some(c.timing_conditions()),
+            AnyController::Lee(_) => None,
+        }
     }
 
-    /// Apply an edit of the scenario if the edited scenario validates; nothing changes on error.
-    fn edit_scenario(&mut self, edit: impl FnOnce(&mut Scenario)) -> Result<(), ScenarioError> {
-        let mut s = self.scenario.clone();
-        edit(&mut s);
-        s.validate()?;
-        self.scenario = s;
-        Ok(())
-    }
-
-    /// Change the gains mid-flight (validated; nothing changes on error).
+    /// Change the paper's gains mid-flight (validated; nothing changes on error, nor for a
+    /// controller that has no such gains).
     pub fn set_gains(&mut self, gains: Gains) -> Result<(), ScenarioError> {
-        self.edit_scenario(|s| s.gains = gains)?;
-        self.controller.gains = gains;
+        gains.validate()?;
+        match &mut self.controller {
+            AnyController::Paper(c) => c.gains = gains,
+            AnyController::Lee(_) => {
+                return Err(ScenarioError::invalid(
+                    "gains",
+                    "Lee's controller does not read [gains] (its gains are [controller] kx, kv, kr, komega)",
+                ));
+            }
+        }
         self.resume_after_change();
         Ok(())
     }
 
-    /// Change the desired-speed law (33) mid-flight (validated; nothing changes on error).
+    /// Change the desired-speed law (33) mid-flight (validated; nothing changes on error). For
+    /// Lee's controller only `cruise` applies: the reference's constant speed `c` (and `γ̇`).
     pub fn set_timing(&mut self, timing: Timing) -> Result<(), ScenarioError> {
-        self.edit_scenario(|s| s.timing = timing)?;
-        self.controller.timing = timing;
+        timing.validate()?;
+        match &mut self.controller {
+            AnyController::Paper(c) => c.timing = timing,
+            AnyController::Lee(c) => {
+                c.cruise = timing.cruise;
+                self.state.gamma_dot = timing.cruise;
+            }
+        }
         self.resume_after_change();
         Ok(())
     }
 
-    /// Change the run's length (a finished run may go on).
+    /// Change the run's length: a finished run may go on, and a duration shorter than the time
+    /// already flown stops the run at once (as completed).
     pub fn set_duration_secs(&mut self, duration_secs: f64) -> Result<(), ScenarioError> {
-        self.edit_scenario(|s| s.duration_secs = duration_secs)?;
+        let clock = Clock {
+            duration_secs,
+            ..self.clock
+        };
+        clock.validate()?;
+        self.clock = clock;
         self.update_step_counts();
         if self.stop == Some(StopReason::Completed) && self.step_index < self.total_steps {
             self.stop = None;
+        }
+        if self.stop.is_none() && self.step_index >= self.total_steps {
+            self.stop = Some(StopReason::Completed);
         }
         Ok(())
     }
@@ -356,7 +451,9 @@ impl Simulation {
     fn resume_after_change(&mut self) {
         if matches!(
             self.stop,
-            Some(StopReason::ThrustUndefined | StopReason::NonFinite)
+            Some(
+                StopReason::ThrustUndefined | StopReason::NonFinite | StopReason::HeadingUndefined
+            )
         ) {
             self.stop = None;
         }
@@ -366,7 +463,7 @@ impl Simulation {
     /// What the rotors deliver for a command at state `x`: thrust `T`, torque `n` (9) and the
     /// rotor forces, after the rotor limits if any.
     fn actuation(&self, x: &SimState, command: &Command) -> (f64, DVec3, [f64; 4]) {
-        let vehicle = &self.scenario.vehicle;
+        let vehicle = &self.vehicle;
         let torque = torque_for_angular_acceleration(vehicle, x.body.omega_body, command.tau);
         vehicle.actuate(command.thrust, torque)
     }
@@ -374,7 +471,7 @@ impl Simulation {
     fn rate(&self, x: &SimState, command: &Command) -> Rate {
         let (thrust, torque, _) = self.actuation(x, command);
         Rate {
-            body: x.body.rate(&self.scenario.vehicle, thrust, torque),
+            body: x.body.rate(&self.vehicle, thrust, torque),
             gamma: x.gamma_dot,
             gamma_dot: command.gamma_ddot,
         }
@@ -416,7 +513,7 @@ impl Simulation {
     }
 
     fn rk4(&self, command0: &Command) -> Result<SimState, StopReason> {
-        let h = self.scenario.dt_secs;
+        let h = self.clock.dt_secs;
         let x = self.state;
         let k1 = self.rate(&x, command0);
         let k2 = self.stage(&x.advanced(&k1, 0.5 * h))?;
@@ -517,7 +614,7 @@ impl Simulation {
         mut on_sample: impl FnMut(&Sample) -> ControlFlow<B>,
     ) -> ControlFlow<B, StopReason> {
         let mut last_emitted = None;
-        let mut emit = |sim: &Simulation| {
+        let mut emit = |sim: &Simulation<P>| {
             if last_emitted == Some(sim.step_index) {
                 return ControlFlow::Continue(());
             }

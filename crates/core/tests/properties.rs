@@ -26,6 +26,7 @@
 use glam::{DMat3, DVec3};
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
+use rotorpath_core::control::ControllerSpec;
 use rotorpath_core::math::{SplitMix64, orthonormality_error, rpy_from_world_from_body};
 use rotorpath_core::scenario::SHIPPED;
 use rotorpath_core::{
@@ -138,6 +139,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                     mass,
                     ..Vehicle::paper()
                 },
+                controller: ControllerSpec::default(),
                 gains,
                 timing,
                 path,
@@ -301,7 +303,7 @@ proptest! {
         let [r, p, y] = s.initial.attitude_rpy_deg.map(f64::to_radians);
         let (r, p, y) = rpy_from_world_from_body(rotorpath_core::math::world_from_body_rpy(r, p, y));
         s.initial.attitude_rpy_deg = [r.to_degrees(), p.to_degrees(), y.to_degrees()];
-        let text = s.to_toml_string();
+        let text = s.to_toml_string().expect("a valid scenario serialises");
         let back = Scenario::from_toml_str(&text);
         prop_assert_eq!(back.as_ref(), Ok(&s), "round trip changed the scenario; TOML:\n{}", text);
     }
@@ -318,7 +320,8 @@ fn check_parse(text: &str) -> Result<(), TestCaseError> {
         }
         Ok(s) => {
             prop_assert_eq!(s.validate(), Ok(()), "parsed but invalid");
-            let back = Scenario::from_toml_str(&s.to_toml_string());
+            let back =
+                Scenario::from_toml_str(&s.to_toml_string().expect("a valid scenario serialises"));
             prop_assert_eq!(back, Ok(s), "accepted text does not round-trip");
         }
     }

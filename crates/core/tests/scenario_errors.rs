@@ -54,7 +54,8 @@ fn every_shipped_scenario_parses_and_round_trips() {
     );
     for s in presets() {
         let back =
-            Scenario::from_toml_str(&s.to_toml_string()).expect("written scenario reads back");
+            Scenario::from_toml_str(&s.to_toml_string().expect("a valid scenario serialises"))
+                .expect("written scenario reads back");
         assert_eq!(back, s, "{} does not round-trip through TOML", s.name);
     }
 }

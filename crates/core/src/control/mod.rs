@@ -9,6 +9,7 @@ pub mod backstepping;
 pub mod gains;
 pub mod lee;
 pub mod saturation;
+pub mod spec;
 pub mod timing;
 pub mod yaw;
 
@@ -16,6 +17,8 @@ use glam::{DMat3, DVec3};
 use thiserror::Error;
 
 pub use gains::{Gains, Saturation, Timing, YawLaw};
+pub use lee::{Heading, LeeController, LeeGains, LeeThrust};
+pub use spec::{ControllerKind, ControllerSpec, HeadingSpec};
 pub use timing::TimingConditions;
 
 use crate::jet::{JVec3, Jet};
@@ -272,5 +275,64 @@ impl ControlOutput {
             && self.v4.is_finite()
             && self.v4_dot.is_finite()
             && self.jerk_world.is_finite()
+    }
+}
+
+/// The controllers the simulator flies, behind one `evaluate`: the simulator, the CLI and the
+/// page never match on the law except to build or describe it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AnyController<P: Path> {
+    /// The paper's path-following controller.
+    Paper(Controller<P>),
+    /// Lee's SE(3) tracking controller (baseline.md).
+    Lee(LeeController<P>),
+}
+
+impl<P: Path> AnyController<P> {
+    /// Everything one evaluation computes (see [`ControlOutput`] for how Lee's quantities map
+    /// onto the paper's names).
+    pub fn evaluate(&self, x: &ControlInput) -> Result<ControlOutput, ControlError> {
+        match self {
+            AnyController::Paper(c) => c.evaluate(x),
+            AnyController::Lee(c) => c.evaluate(x),
+        }
+    }
+
+    /// Only what the simulator integrates.
+    pub fn command(&self, x: &ControlInput) -> Result<Command, ControlError> {
+        self.evaluate(x).map(|o| o.command)
+    }
+
+    /// The desired path (Lee: the trajectory's path, `x_d(t) = p_d(γ0 + c t)`).
+    pub fn path(&self) -> &P {
+        match self {
+            AnyController::Paper(c) => &c.path,
+            AnyController::Lee(c) => &c.path,
+        }
+    }
+
+    /// Which law this is.
+    pub fn kind(&self) -> ControllerKind {
+        match self {
+            AnyController::Paper(_) => ControllerKind::Paper,
+            AnyController::Lee(_) => ControllerKind::Lee,
+        }
+    }
+
+    /// The mass the controller believes the vehicle has, kg.
+    pub fn mass(&self) -> f64 {
+        match self {
+            AnyController::Paper(c) => c.mass,
+            AnyController::Lee(c) => c.mass,
+        }
+    }
+
+    /// The path parameter's rate at the start: the scenario's `γ̇(0)` for the paper's timing
+    /// law, the constant `c` for Lee's trajectory (`γ̇ ≡ c`).
+    pub fn initial_gamma_dot(&self, scenario_gamma_dot: f64) -> f64 {
+        match self {
+            AnyController::Paper(_) => scenario_gamma_dot,
+            AnyController::Lee(c) => c.cruise,
+        }
     }
 }
