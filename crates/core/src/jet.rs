@@ -23,8 +23,19 @@ pub struct Jet<const N: usize> {
     pub c: [f64; N],
 }
 
-/// `k!` for the small orders jets use.
-const FACTORIAL: [f64; 8] = [1.0, 1.0, 2.0, 6.0, 24.0, 120.0, 720.0, 5040.0];
+/// `k!` for the orders jets use: a jet may have up to [`MAX_ORDER`] coefficients.
+const FACTORIAL: [f64; MAX_ORDER] = {
+    let mut f = [1.0; MAX_ORDER];
+    let mut k = 1;
+    while k < MAX_ORDER {
+        f[k] = f[k - 1] * k as f64;
+        k += 1;
+    }
+    f
+};
+
+/// The most coefficients a jet may carry (`Jet<N>` with `N ≤ MAX_ORDER`; 15! is exact in f64).
+pub const MAX_ORDER: usize = 16;
 
 impl<const N: usize> Jet<N> {
     /// A constant: its derivatives are zero.
@@ -147,6 +158,58 @@ impl<const N: usize> Jet<N> {
     #[inline(always)]
     pub fn square(self) -> Self {
         self * self
+    }
+
+    /// Natural logarithm; the caller keeps the value positive (`a y' = a'` term by term).
+    #[inline(always)]
+    pub fn ln(self) -> Self {
+        let mut y = [0.0; N];
+        y[0] = self.c[0].ln();
+        let inv = 1.0 / self.c[0];
+        for k in 1..N {
+            let mut acc = k as f64 * self.c[k];
+            for j in 1..k {
+                acc -= j as f64 * y[j] * self.c[k - j];
+            }
+            y[k] = acc * inv / k as f64;
+        }
+        Self { c: y }
+    }
+
+    /// `self^b` for a constant real `b` (`k x0 y_k = Σ_{j=1..k} (b j − (k − j)) x_j y_{k−j}`);
+    /// the caller keeps the value positive unless `b` is an integer (then use [`Jet::powi`]).
+    #[inline(always)]
+    pub fn powf(self, b: f64) -> Self {
+        let mut y = [0.0; N];
+        y[0] = self.c[0].powf(b);
+        let inv = 1.0 / self.c[0];
+        for k in 1..N {
+            let mut acc = 0.0;
+            for j in 1..=k {
+                acc += (b * j as f64 - (k - j) as f64) * self.c[j] * y[k - j];
+            }
+            y[k] = acc * inv / k as f64;
+        }
+        Self { c: y }
+    }
+
+    /// `self^n` for an integer `n`, by repeated squaring (any sign of the value; `n < 0`
+    /// divides, so the value must then be non-zero).
+    #[inline(always)]
+    pub fn powi(self, n: i32) -> Self {
+        let mut result = Self::constant(1.0);
+        let mut base = self;
+        let mut e = n.unsigned_abs();
+        while e > 0 {
+            if e & 1 == 1 {
+                result = result * base;
+            }
+            e >>= 1;
+            if e > 0 {
+                base = base * base;
+            }
+        }
+        if n < 0 { result.recip() } else { result }
     }
 }
 
@@ -522,6 +585,10 @@ mod tests {
         );
         check("abs", -t0, |t| (t * t * t).abs(), |t| (t * t * t).abs());
         check("sub_scalar", t0, |t| 2.0 - t * t, |t| 2.0 - t * t);
+        check("ln", t0, |t| (t * t + 0.3).ln(), |t| (t * t + 0.3).ln());
+        check("powf", t0, |t| (t + 0.2).powf(2.7), |t| (t + 0.2).powf(2.7));
+        check("powi", -t0, |t| t.powi(5), |t| t.powi(5));
+        check("powi_negative", -t0, |t| t.powi(-3), |t| t.powi(-3));
     }
 
     #[test]
