@@ -13,10 +13,11 @@
 //!   `'` is d/dγ and a dot d/dt.
 //! - Units are SI: m, s, kg, N, rad; degrees appear only in scenario files (`attitude_rpy_deg`).
 //!
-//! Modules: [`jet`] (automatic differentiation in time), [`math`], [`model`] (1)–(9),
-//! [`path`], [`control`] (11)–(33), [`sim`] (RK4), [`scenario`] (TOML files).
+//! Modules: [`jet`] (automatic differentiation in time), [`expr`] (expressions in `s` on jets),
+//! [`math`], [`model`] (1)–(9), [`path`], [`control`] (11)–(33), [`sim`] (RK4), [`scenario`] (TOML files).
 
 pub mod control;
+pub mod expr;
 pub mod jet;
 pub mod math;
 pub mod model;

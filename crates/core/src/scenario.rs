@@ -244,6 +244,8 @@ impl Scenario {
                 vec3("path.center", center)?;
                 positive("path.a", a)?;
             }
+            // Parsed (and so well-formed) when read; checked for the controller below.
+            PathSpec::Expression { .. } => {}
         }
 
         let i = &self.initial;
@@ -253,6 +255,12 @@ impl Scenario {
         vec3("initial.omega_body", i.omega_body)?;
         finite("initial.gamma", i.gamma)?;
         finite("initial.gamma_dot", i.gamma_dot)?;
+
+        // The paper's controller needs p_d' ≠ 0 at the start (a fixed point is a valid path for
+        // a hovering controller such as lee, so this check belongs to the controller's choice).
+        self.path
+            .check_for_path_following(i.gamma)
+            .map_err(|m| ScenarioError::invalid("path", m))?;
         Ok(())
     }
 }

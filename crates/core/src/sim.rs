@@ -219,7 +219,7 @@ impl Simulation {
     pub fn new(scenario: &Scenario) -> Result<Simulation, ScenarioError> {
         scenario.validate()?;
         let controller = Controller::new(
-            scenario.path,
+            scenario.path.clone(),
             scenario.gains,
             scenario.timing,
             scenario.vehicle.mass,
