@@ -19,17 +19,18 @@
 //! ([`MAX_DEPTH`] levels, [`MAX_STACK`] pending operands), so no input can overflow the stack.
 //!
 //! Why not the `exmex` crate (the issue's suggestion), measured with exmex 0.20.5 on this
-//! crate's `Jet<5>` through an `ops_factory!`: it builds for wasm32 and evaluates the paper's
-//! three coordinates in 327 ns without allocating (up to 32 nodes; beyond that its `SmallVec`s
-//! allocate on every evaluation), while this evaluator takes about a quarter of that (see the
-//! report in the `expr` branch history); its parse errors carry no position and read as its
-//! internals (`"20*cos(*s)"` → "we have 2 ops and 2 node. we always need one more node than
-//! op.", `"foo(s)"` → "wlog a number/variable cannot be on the right of a closing
-//! parenthesis"), and it accepts any variable name (`t` for `s`), so positions and names would
-//! need a second tokenizer of our own anyway; its operator factories are per concrete type, so
-//! the const-generic `Jet<N>` needs one parsed expression per order; and it would add regex,
-//! lazy_static, smallvec and num-traits to a core that depends on glam, serde, toml and
-//! thiserror only.
+//! crate's `Jet<5>` through an `ops_factory!` (release build, x86-64, a shared machine): it
+//! builds for wasm32 and evaluates the paper's three coordinates in 327 ns without allocating
+//! (up to 32 nodes; beyond that its `SmallVec`s allocate on every evaluation). This evaluator
+//! does the same three in about 180 ns, and a whole `eval::<3>` (composition included) in
+//! 185–250 ns, so speed alone decides nothing. What decides: exmex's parse errors carry no
+//! position and read as its internals (`"20*cos(*s)"` → "we have 2 ops and 2 node. we always
+//! need one more node than op.", `"foo(s)"` → "wlog a number/variable cannot be on the right
+//! of a closing parenthesis"), and it accepts any variable name (`t` for `s`), so the keyed,
+//! positioned errors scenarios need would take a second tokenizer of our own anyway; its
+//! operator factories are per concrete type, so the const-generic `Jet<N>` needs one parsed
+//! expression per order; and it would add regex, lazy_static, smallvec and num-traits to a
+//! core that depends on glam, serde, toml and thiserror only.
 
 // Series arithmetic reads best as index loops over the coefficients.
 #![allow(clippy::needless_range_loop)]
@@ -93,7 +94,7 @@ impl Func {
         }
     }
 
-    #[inline(always)]
+    #[inline(never)]
     fn apply<const K: usize>(self, x: Jet<K>) -> Jet<K> {
         match self {
             Func::Sin => x.sin_cos().0,

@@ -188,7 +188,7 @@ proptest! {
     fn controller_gives_finite_consistent_output_or_a_typed_error(
         gains in gains(), timing in timing(), path in path(), mass in 0.1..50.0f64, x in input()
     ) {
-        let controller = Controller::new(path, gains, timing, mass);
+        let controller = Controller::new(path.clone(), gains, timing, mass);
         match controller.evaluate(&x) {
             Err(ControlError::ThrustUndefined | ControlError::NonFinite) => {}
             Ok(out) => {

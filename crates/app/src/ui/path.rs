@@ -59,7 +59,7 @@ fn scalar(ui: &mut egui::Ui, label: &str, hover: &str, v: &mut f64, min: f64) ->
 
 /// Draw the path chooser and its parameters.
 pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
-    let mut path = app.flight.scenario().path;
+    let mut path = app.flight.scenario().path.clone();
     let mut changed = false;
     egui::CollapsingHeader::new("Path p_d(γ)")
         .default_open(false)
@@ -114,6 +114,10 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
                 PathSpec::Lemniscate { center, a } => {
                     changed |= vec3(ui, "centre", center_hover, center);
                     changed |= scalar(ui, "a", "Half-width of the figure eight, m", a, 0.1);
+                }
+                PathSpec::Expression { x, y, z } => {
+                    // From a scenario file; edited there, not here.
+                    ui.label(format!("p_d(s) = [{x}, {y}, {z}]"));
                 }
             }
         });

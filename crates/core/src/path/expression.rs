@@ -49,14 +49,40 @@ impl<'a> ExpressionPath<'a> {
         [self.x, self.y, self.z]
     }
 
-    /// Taylor coefficients in `s` at `s0` of each coordinate, `K` of them (`K ≥ 2`).
-    fn taylor<const K: usize>(&self, s0: f64, out: &mut [[f64; MAX_ORDER]; 3]) {
+    /// [`Path::eval`] with the coordinates' Taylor series in `s` taken to `K ≥ N + 2` terms.
+    #[inline(always)]
+    fn eval_with<const N: usize, const K: usize>(&self, gamma: Jet<N>) -> PathJets<N> {
+        let s0 = gamma.value();
         let mut c = [0.0; K];
         c[0] = s0;
         c[1] = 1.0;
         let s = Jet { c };
-        for (row, e) in out.iter_mut().zip(self.coordinates()) {
-            row[..K].copy_from_slice(&e.eval_jet(s).c);
+        // Powers of δ = γ − s0 (zero value, so δᵏ has no terms below tᵏ).
+        let delta = gamma - s0;
+        let mut pows = [Jet::<N>::constant(1.0); N];
+        for k in 1..N {
+            pows[k] = pows[k - 1] * delta;
+        }
+        let compose = |e: &Expr| {
+            let a = e.eval_jet(s).c;
+            let mut p = Jet::<N>::constant(0.0);
+            let mut p1 = Jet::<N>::constant(0.0);
+            let mut p2 = Jet::<N>::constant(0.0);
+            for (k, pow) in pows.iter().enumerate() {
+                let (k1, k2) = ((k + 1) as f64, (k + 2) as f64);
+                p += *pow * a[k];
+                p1 += *pow * (k1 * a[k + 1]);
+                p2 += *pow * (k1 * k2 * a[k + 2]);
+            }
+            (p, p1, p2)
+        };
+        let (x, x1, x2) = compose(self.x);
+        let (y, y1, y2) = compose(self.y);
+        let (z, z1, z2) = compose(self.z);
+        PathJets {
+            pd: JVec3::new(x, y, z),
+            pd1: JVec3::new(x1, y1, z1),
+            pd2: JVec3::new(x2, y2, z2),
         }
     }
 
@@ -120,45 +146,17 @@ impl Path for ExpressionPath<'_> {
                 "expression paths evaluate on jets of order N + 2"
             )
         };
-        let s0 = gamma.value();
-        let mut a = [[0.0; MAX_ORDER]; 3];
         // The order is known at compile time: one branch survives.
         if N + 2 <= 3 {
-            self.taylor::<3>(s0, &mut a);
+            self.eval_with::<N, 3>(gamma)
         } else if N + 2 <= 4 {
-            self.taylor::<4>(s0, &mut a);
+            self.eval_with::<N, 4>(gamma)
         } else if N + 2 <= 5 {
-            self.taylor::<5>(s0, &mut a);
+            self.eval_with::<N, 5>(gamma)
         } else if N + 2 <= 8 {
-            self.taylor::<8>(s0, &mut a);
+            self.eval_with::<N, 8>(gamma)
         } else {
-            self.taylor::<MAX_ORDER>(s0, &mut a);
-        }
-        // Powers of δ = γ − s0 (zero value, so δᵏ has no terms below tᵏ).
-        let delta = gamma - s0;
-        let mut pows = [Jet::<N>::constant(1.0); N];
-        for k in 1..N {
-            pows[k] = pows[k - 1] * delta;
-        }
-        let compose = |a: &[f64; MAX_ORDER]| {
-            let mut p = Jet::<N>::constant(0.0);
-            let mut p1 = Jet::<N>::constant(0.0);
-            let mut p2 = Jet::<N>::constant(0.0);
-            for (k, pow) in pows.iter().enumerate() {
-                let (k1, k2) = ((k + 1) as f64, (k + 2) as f64);
-                p += *pow * a[k];
-                p1 += *pow * (k1 * a[k + 1]);
-                p2 += *pow * (k1 * k2 * a[k + 2]);
-            }
-            (p, p1, p2)
-        };
-        let (x, x1, x2) = compose(&a[0]);
-        let (y, y1, y2) = compose(&a[1]);
-        let (z, z1, z2) = compose(&a[2]);
-        PathJets {
-            pd: JVec3::new(x, y, z),
-            pd1: JVec3::new(x1, y1, z1),
-            pd2: JVec3::new(x2, y2, z2),
+            self.eval_with::<N, MAX_ORDER>(gamma)
         }
     }
 
