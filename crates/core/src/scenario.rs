@@ -7,12 +7,14 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::control::lee::HEADING_UNDEFINED;
 use crate::control::{
     AnyController, Controller, ControllerKind, ControllerSpec, Gains, Heading, HeadingSpec,
     LeeController, Timing,
 };
+use crate::jet::Jet;
 use crate::model::Vehicle;
-use crate::path::PathSpec;
+use crate::path::{Path, PathSpec};
 use crate::sim::Clock;
 
 /// Largest RK4 step a scenario may ask for, s.
@@ -169,12 +171,7 @@ impl Scenario {
                 let heading = match &spec.b1d {
                     None | Some(HeadingSpec::Tangent) => Heading::Tangent,
                     Some(HeadingSpec::Fixed(v)) => Heading::Fixed(DVec3::from_array(*v)),
-                    Some(HeadingSpec::Expressions(_)) => {
-                        return Err(ScenarioError::invalid(
-                            "controller.b1d",
-                            "expressions are not supported yet",
-                        ));
-                    }
+                    Some(HeadingSpec::Expressions(e)) => Heading::Curve(heading_curve(e)?),
                 };
                 Ok(AnyController::Lee(LeeController {
                     path: self.path.clone(),
@@ -218,7 +215,12 @@ impl Scenario {
                         "only Lee's controller reads it (set kind = \"lee\", or remove it)",
                     ));
                 }
-                self.gains.validate()
+                self.gains.validate()?;
+                // The paper's controller needs p_d' ≠ 0 at the start (a fixed point is a valid
+                // path for a hovering controller such as Lee's).
+                self.path
+                    .check_for_path_following(self.initial.gamma)
+                    .map_err(|m| ScenarioError::invalid("path", m))
             }
             ControllerKind::Lee => {
                 let g = spec.lee_gains(self.vehicle.mass);
@@ -230,13 +232,34 @@ impl Scenario {
                 ] {
                     positive(key, x)?;
                 }
-                if let Some(HeadingSpec::Fixed(v)) = spec.b1d {
-                    vec3("controller.b1d", v)?;
-                    if v.iter().all(|x| *x == 0.0) {
-                        return Err(ScenarioError::invalid(
-                            "controller.b1d",
-                            "must be a non-zero vector",
-                        ));
+                match &spec.b1d {
+                    Some(HeadingSpec::Fixed(v)) => {
+                        vec3("controller.b1d", *v)?;
+                        if v.iter().all(|x| *x == 0.0) {
+                            return Err(ScenarioError::invalid(
+                                "controller.b1d",
+                                "must be a non-zero vector",
+                            ));
+                        }
+                    }
+                    Some(HeadingSpec::Expressions(e)) => {
+                        heading_curve(e)?;
+                    }
+                    None | Some(HeadingSpec::Tangent) => {
+                        let t = self
+                            .path
+                            .eval::<1>(Jet::constant(self.initial.gamma))
+                            .pd1
+                            .value();
+                        if t.x.hypot(t.y) <= HEADING_UNDEFINED * t.length().max(1.0) {
+                            return Err(ScenarioError::invalid(
+                                "controller.b1d",
+                                format!(
+                                    "\"tangent\" is undefined here: the path's tangent has no horizontal part at γ(0) = {} (set b1d to a vector or expressions)",
+                                    self.initial.gamma
+                                ),
+                            ));
+                        }
                     }
                 }
                 Ok(())
@@ -275,6 +298,8 @@ impl Scenario {
                 vec3("path.center", center)?;
                 positive("path.a", a)?;
             }
+            // Parsed (and so well-formed) when read; checked for the controller below.
+            PathSpec::Expression { .. } => {}
         }
         Ok(())
     }
@@ -361,6 +386,20 @@ impl Timing {
         finite("timing.cruise", self.cruise)?;
         positive("timing.wait_radius", self.wait_radius)
     }
+}
+
+/// `b1d` as three expressions in `s`: an expression "path" whose `p_d(γ)` is `b1d`.
+fn heading_curve(e: &[String; 3]) -> Result<PathSpec, ScenarioError> {
+    PathSpec::expression(&e[0], &e[1], &e[2]).map_err(|m| {
+        // `x: …` names the coordinate; the key is controller.b1d[i].
+        let (i, rest) = match m.split_once(": ") {
+            Some(("x", r)) => (0, r),
+            Some(("y", r)) => (1, r),
+            Some(("z", r)) => (2, r),
+            _ => (0, m.as_str()),
+        };
+        ScenarioError::invalid(format!("controller.b1d[{i}]"), rest.to_string())
+    })
 }
 
 fn positive(key: &str, x: f64) -> Result<(), ScenarioError> {

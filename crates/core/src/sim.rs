@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::{
     AnyController, Command, ControlError, ControlInput, ControlOutput, ControllerSpec, Gains,
-    Timing, TimingConditions,
+    Heading, HeadingSpec, Timing, TimingConditions,
 };
 use crate::math::{orthonormality_error, orthonormalize, world_from_body_rpy};
 use crate::model::{RigidBody, Vehicle, torque_for_angular_acceleration};
@@ -268,7 +268,15 @@ impl Simulation<PathSpec> {
         let (controller, gains, timing) = match &self.controller {
             AnyController::Paper(c) => (ControllerSpec::default(), c.gains, c.timing),
             AnyController::Lee(c) => (
-                c.spec(),
+                {
+                    let mut spec = c.spec();
+                    if let Heading::Curve(PathSpec::Expression { x, y, z }) = &c.heading {
+                        spec.b1d = Some(HeadingSpec::Expressions(
+                            [x, y, z].map(|e| e.source().to_string()),
+                        ));
+                    }
+                    spec
+                },
                 Gains::paper(),
                 Timing {
                     cruise: c.cruise,
