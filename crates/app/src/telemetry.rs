@@ -91,22 +91,70 @@ mod tests {
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
+    use rotorpath_core::{Scenario, Simulation};
+
+    use super::Telemetry;
+
+    /// A history of `n` samples whose `t` is their index, holding at most `capacity`.
+    fn history(n: usize, capacity: usize) -> Telemetry {
+        let base = Simulation::new(&Scenario::paper())
+            .expect("paper scenario")
+            .sample();
+        let mut telemetry = Telemetry::new(capacity);
+        for i in 0..n {
+            telemetry.push(rotorpath_core::Sample {
+                t: i as f64,
+                ..base
+            });
+        }
+        telemetry
+    }
+
+    /// The `t` (index) of every sample `decimated(max)` yields.
+    fn kept(telemetry: &Telemetry, max: usize) -> Vec<usize> {
+        telemetry.decimated(max).map(|s| s.t as usize).collect()
+    }
+
     #[test]
     fn decimation_keeps_ends_and_bounds_count() {
-        let idx = |n: usize, max: usize| {
-            let stride = n.div_ceil(max.max(1)).max(1);
-            let tail = if n > 0 && !(n - 1).is_multiple_of(stride) {
-                Some(n - 1)
-            } else {
-                None
-            };
-            (0..n).step_by(stride).chain(tail).collect::<Vec<_>>()
-        };
-        let v = idx(6000, 400);
-        assert_eq!(v.first(), Some(&0));
-        assert_eq!(v.last(), Some(&5999));
-        assert!(v.len() <= 402, "{} points", v.len());
-        assert_eq!(idx(3, 400), vec![0, 1, 2]);
-        assert!(idx(0, 400).is_empty());
+        let v = kept(&history(6000, 6000), 400);
+        assert_eq!(v.first(), Some(&0), "oldest sample kept");
+        assert_eq!(v.last(), Some(&5999), "newest sample kept");
+        // At most `max` by the stride, plus the newest.
+        assert!(v.len() <= 401, "{} points for at most 400 + 1", v.len());
+        assert!(v.len() >= 300, "{} points: decimated too much", v.len());
+        assert!(v.windows(2).all(|w| w[0] < w[1]), "oldest to newest: {v:?}");
+        // Evenly spaced but for the newest, which may come early.
+        let stride = v[1] - v[0];
+        assert!(
+            v[..v.len() - 1].windows(2).all(|w| w[1] - w[0] == stride),
+            "even stride {stride}"
+        );
+
+        // 6001 does not divide by the stride: the newest is appended once, not repeated.
+        let v = kept(&history(6001, 6001), 400);
+        assert_eq!(v.last(), Some(&6000));
+        assert_eq!(v.iter().filter(|&&i| i == 6000).count(), 1);
+        assert!(v.len() <= 401, "{} points for at most 400 + 1", v.len());
+
+        // 6399 / 400 is not whole: the stride rounds up, or the count overshoots.
+        let v = kept(&history(6399, 6399), 400);
+        assert!(v.len() <= 401, "{} points for at most 400 + 1", v.len());
+        assert_eq!((v.first(), v.last()), (Some(&0), Some(&6398)));
+
+        assert_eq!(kept(&history(3, 10), 400), vec![0, 1, 2]);
+        assert_eq!(kept(&history(5, 10), 0), vec![0, 4], "max 0 reads as 1, plus the newest");
+        assert!(kept(&history(0, 10), 400).is_empty());
+    }
+
+    #[test]
+    fn decimation_of_a_full_ring_starts_at_the_oldest_held() {
+        // 100 pushed into 40: samples 60..=99 are held.
+        let t = history(100, 40);
+        assert_eq!(t.len(), 40);
+        let v = kept(&t, 10);
+        assert_eq!(v.first(), Some(&60));
+        assert_eq!(v.last(), Some(&99));
+        assert!(v.len() <= 11, "{v:?}");
     }
 }
