@@ -302,7 +302,9 @@ impl RotorApp {
     }
 }
 
-/// Sample `path` from a little behind `gamma` to well ahead of it, every ~0.25 m of length.
+/// Sample `path` from up to 60 m of length behind `gamma` to up to 220 m ahead of it (at most
+/// 300 and 1000 points), with points 0.25–1 m apart: the γ step halves where a step covers
+/// more than 1 m and doubles where it covers less than 0.25 m.
 fn path_polyline(path: impl Fn(f64) -> glam::Vec3, gamma: f64) -> Vec<glam::Vec3> {
     const STEP_M: f32 = 0.5;
     let walk = |direction: f64, max_len: f32, max_points: usize| {

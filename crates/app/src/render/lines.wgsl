@@ -1,4 +1,5 @@
-// Line pipeline: flat-coloured line lists (ground grid, trail detail).
+// Line pipeline: flat-coloured line lists, unlit (the ground grid; the path and the trail are
+// ribbons of triangles in mesh.wgsl). `light_dir` is unused here: the uniforms are shared.
 // Keep `Uniforms` and `VertexIn` in sync with uniforms.rs.
 
 struct Uniforms {

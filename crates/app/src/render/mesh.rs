@@ -1,5 +1,9 @@
-//! CPU-side geometry: the scene is rebuilt each frame as two small vertex lists (a few
-//! thousand vertices), which is far cheaper than keeping GPU meshes in sync with edits.
+//! CPU-side geometry: the whole scene (path and trail ribbons, ground grid, reference marker,
+//! quadrotor, thrust arrow) is rebuilt every frame as one line list and one triangle list and
+//! uploaded whole by `scene.rs`: up to about 17,000 triangle vertices for the ribbons alone (a
+//! path of ≤ 1,300 and a trail of ≤ 1,500 points, 6 vertices a segment), well under 1 MB.
+//! Simple, and its cost is inside the measured UI time; keeping the static parts on the GPU
+//! with one matrix per batch (rerun's `re_renderer`) would shrink the upload, and is not done.
 
 use glam::{Mat3, Vec3};
 

@@ -20,7 +20,8 @@ const _: () = assert!(size_of::<Uniforms>().is_multiple_of(16));
 pub struct LineVertex {
     /// Render-space position (y up), metres.
     pub position: [f32; 3],
-    /// Linear RGBA as written to the target (egui's gamma space).
+    /// RGBA in egui's gamma space, written to the target as it is (no conversion in
+    /// `lines.wgsl`).
     pub color: [f32; 4],
 }
 
