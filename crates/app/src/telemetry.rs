@@ -143,7 +143,11 @@ mod tests {
         assert_eq!((v.first(), v.last()), (Some(&0), Some(&6398)));
 
         assert_eq!(kept(&history(3, 10), 400), vec![0, 1, 2]);
-        assert_eq!(kept(&history(5, 10), 0), vec![0, 4], "max 0 reads as 1, plus the newest");
+        assert_eq!(
+            kept(&history(5, 10), 0),
+            vec![0, 4],
+            "max 0 reads as 1, plus the newest"
+        );
         assert!(kept(&history(0, 10), 400).is_empty());
     }
 
