@@ -38,6 +38,8 @@ function expose(handle) {
     reset: guard(handle, () => handle.reset()),
     step: guard(handle, (n) => handle.step(n)),
     load_scenario: guard(handle, (toml) => handle.load_scenario(toml)),
+    check_scenario: guard(handle, (toml) => handle.check_scenario(toml)),
+    params: guard(handle, () => handle.params(), null),
     scenario_toml: guard(handle, () => handle.scenario_toml(), null),
     has_panicked: () => handle.has_panicked(),
     panic_message: () => handle.panic_message() ?? null,

@@ -155,6 +155,12 @@ impl RotorApp {
         app
     }
 
+    /// Show an edit's error in the status bar, or clear the last one; `true` when it succeeded.
+    pub fn report<E: std::fmt::Display>(&mut self, result: Result<(), E>) -> bool {
+        self.message = result.err().map(|e| e.to_string());
+        self.message.is_none()
+    }
+
     /// Ask egui for a new frame (after a change made from outside the UI).
     pub fn request_repaint(&self) {
         self.ctx.request_repaint();

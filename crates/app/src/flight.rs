@@ -1,33 +1,14 @@
-//! The running flight: the scenario it started from, the core's `Simulation`, the wall-clock
-//! accumulator and the telemetry. No egui here, so that the script handle, the UI and the
-//! tests all drive the same code.
+//! The running flight: the core's `Simulation` (which holds the scenario, gains edited live
+//! included), the wall-clock accumulator and the telemetry. No egui here, so that the script
+//! handle, the UI and the tests all drive the same code.
 
-use rotorpath_core::{Sample, Scenario, Simulation, StopReason, TimingConditions, TimingLaw};
+use rotorpath_core::{
+    Sample, Scenario, ScenarioError, Simulation, StopReason, TimingConditions, TimingLaw,
+};
 use web_time::Instant;
 
+use crate::params::{self, DEFAULT_SPEED, ParamError, Slot};
 use crate::telemetry::Telemetry;
-
-/// Names accepted by [`Flight::set_param`], in the order the handle documents them.
-pub const PARAM_NAMES: [&str; 15] = [
-    "k1",
-    "k2",
-    "k3",
-    "k4",
-    "pmax",
-    "kgamma",
-    "epsilon",
-    "l1",
-    "l2",
-    "cruise",
-    "wait_radius",
-    "roll_deg",
-    "pitch_deg",
-    "yaw_deg",
-    "speed",
-];
-
-/// Slowest and fastest speed factors (simulated seconds per wall-clock second).
-pub const SPEED_RANGE: (f64, f64) = (0.1, 10.0);
 
 /// Longest wall-clock frame the simulation catches up on (slower frames lose time rather than
 /// stall the page).
@@ -65,10 +46,11 @@ pub struct FlightState {
 /// The flight the page shows.
 #[derive(Debug)]
 pub struct Flight {
-    /// The start the flight runs from; gains edited live are written back here, so a reset
-    /// keeps them.
-    scenario: Scenario,
+    /// The one copy of the scenario is the simulation's: gains and timing edited live are
+    /// there, so a reset, which rebuilds from it, keeps them.
     sim: Simulation,
+    /// The scenario's own duration (the simulation's is a day while flying on).
+    duration_secs: f64,
     telemetry: Telemetry,
     running: bool,
     speed: f64,
@@ -100,30 +82,22 @@ pub fn timing_warning(tc: &TimingConditions) -> String {
     )
 }
 
-fn finite(name: &str, value: f64) -> Result<f64, String> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(format!("{name}: value must be a finite number"))
-    }
-}
-
 impl Flight {
     /// A flight from `scenario`, paused at its start.
     ///
     /// # Errors
-    /// The scenario's validation message.
-    pub fn new(scenario: Scenario) -> Result<Self, String> {
-        let sim = Simulation::new(&scenario).map_err(|e| e.to_string())?;
+    /// The core's validation error (it names the key).
+    pub fn new(scenario: Scenario) -> Result<Self, ScenarioError> {
+        let sim = Simulation::new(&scenario)?;
         let timing_conditions = sim.timing_conditions();
         let mut flight = Self {
             timing_conditions,
             record_every: record_every(&sim),
-            scenario,
+            duration_secs: scenario.duration_secs,
             sim,
             telemetry: Telemetry::new(Telemetry::DEFAULT_CAPACITY),
             running: false,
-            speed: 1.0,
+            speed: DEFAULT_SPEED,
             accumulator: 0.0,
             steps: 0,
             fly_on: true,
@@ -133,10 +107,20 @@ impl Flight {
         Ok(flight)
     }
 
-    /// The scenario the flight starts from.
+    /// The scenario as flown: the simulation's, with the gains and timing edited live; its
+    /// duration is the one flown (a day while [`Self::fly_on`]). See [`Self::to_scenario`].
     #[must_use]
     pub fn scenario(&self) -> &Scenario {
-        &self.scenario
+        self.sim.scenario()
+    }
+
+    /// The scenario to save or load again: [`Self::scenario`] with its own duration.
+    #[must_use]
+    pub fn to_scenario(&self) -> Scenario {
+        Scenario {
+            duration_secs: self.duration_secs,
+            ..self.sim.scenario().clone()
+        }
     }
 
     /// The running simulation.
@@ -147,9 +131,9 @@ impl Flight {
 
     fn apply_fly_on(&mut self) {
         let duration = if self.fly_on {
-            FLY_ON_SECS.max(self.scenario.duration_secs)
+            FLY_ON_SECS.max(self.duration_secs)
         } else {
-            self.scenario.duration_secs
+            self.duration_secs
         };
         if let Err(e) = self.sim.set_duration_secs(duration) {
             log::warn!("rotorpath: cannot set the duration to {duration} s: {e}");
@@ -209,11 +193,12 @@ impl Flight {
         self.accumulator = 0.0;
     }
 
-    /// Start again from the scenario's initial state, keeping play/pause and speed.
+    /// Start again from the scenario's initial state, keeping play/pause, speed and the gains
+    /// edited live.
     pub fn reset(&mut self) {
-        // The scenario was validated when it was accepted, so this only fails if the core
-        // rejects what it accepted before; keep the old flight then.
-        match Simulation::new(&self.scenario) {
+        // The simulation's scenario passed validation when it was loaded or edited, so this
+        // only fails if the core rejects what it accepted before; keep the old flight then.
+        match Simulation::new(self.sim.scenario()) {
             Ok(sim) => {
                 self.sim = sim;
                 self.apply_fly_on();
@@ -229,11 +214,11 @@ impl Flight {
     /// Replace the scenario and restart from it (paused or running as before).
     ///
     /// # Errors
-    /// The core's one-line validation message; the current flight is kept.
-    pub fn load(&mut self, scenario: Scenario) -> Result<(), String> {
-        let sim = Simulation::new(&scenario).map_err(|e| e.to_string())?;
+    /// The core's validation error (one line naming the key); the current flight is kept.
+    pub fn load(&mut self, scenario: Scenario) -> Result<(), ScenarioError> {
+        let sim = Simulation::new(&scenario)?;
         self.record_every = record_every(&sim);
-        self.scenario = scenario;
+        self.duration_secs = scenario.duration_secs;
         self.sim = sim;
         self.timing_conditions = self.sim.timing_conditions();
         self.apply_fly_on();
@@ -247,20 +232,18 @@ impl Flight {
     /// Parse a TOML scenario (the core's format) and [`Self::load`] it.
     ///
     /// # Errors
-    /// The parse or validation message.
-    pub fn load_toml(&mut self, text: &str) -> Result<(), String> {
-        let scenario = Scenario::from_toml_str(text).map_err(|e| e.to_string())?;
-        self.load(scenario)
+    /// The core's parse or validation error; the current flight is kept.
+    pub fn load_toml(&mut self, text: &str) -> Result<(), ScenarioError> {
+        self.load(Scenario::from_toml_str(text)?)
     }
 
     /// Edit the start (position, attitude, path, …) and restart from it at once.
     ///
     /// # Errors
-    /// The validation message; nothing changes then.
-    pub fn edit_start(&mut self, edit: impl FnOnce(&mut Scenario)) -> Result<(), String> {
-        let mut scenario = self.scenario.clone();
+    /// The core's validation error; nothing changes then.
+    pub fn edit_start(&mut self, edit: impl FnOnce(&mut Scenario)) -> Result<(), ScenarioError> {
+        let mut scenario = self.to_scenario();
         edit(&mut scenario);
-        scenario.validate().map_err(|e| e.to_string())?;
         self.load(scenario)
     }
 
@@ -305,7 +288,7 @@ impl Flight {
             0.0
         };
         self.accumulator += wall_dt * self.speed;
-        let dt = self.scenario.dt_secs;
+        let dt = self.sim.scenario().dt_secs;
         let owed = (self.accumulator / dt + 1e-9).floor();
         let n = if owed.is_finite() && owed > 0.0 {
             (owed as u64).min(MAX_STEPS_PER_FRAME)
@@ -322,91 +305,40 @@ impl Flight {
         }
     }
 
-    /// The value behind a handle name, if the name is known.
+    /// The value of the parameter called `name` ([`params::PARAMS`]), if there is one.
     #[must_use]
     pub fn param(&self, name: &str) -> Option<f64> {
-        let g = &self.scenario.gains;
-        let t = &self.scenario.timing;
-        let rpy = self.scenario.initial.attitude_rpy_deg;
-        Some(match name {
-            "k1" => g.k1,
-            "k2" => g.k2,
-            "k3" => g.k3,
-            "k4" => g.k4,
-            "pmax" => g.pmax,
-            "kgamma" => g.kgamma,
-            "epsilon" => g.epsilon,
-            "l1" => g.l1,
-            "l2" => g.l2,
-            "cruise" => t.cruise,
-            "wait_radius" => t.wait_radius,
-            "roll_deg" => rpy[0],
-            "pitch_deg" => rpy[1],
-            "yaw_deg" => rpy[2],
-            "speed" => self.speed,
-            _ => return None,
-        })
+        let p = params::find(name)?;
+        Some(p.read(self.sim.scenario()).unwrap_or(self.speed))
     }
 
-    /// Set one parameter by its handle name. Gains and timing act live, mid-flight; the
-    /// initial attitude restarts the flight; `speed` is the wall-clock factor.
+    /// Set the parameter called `name` ([`params::PARAMS`]). Gains and timing act live,
+    /// mid-flight; the start restarts the flight; `speed` is the wall-clock factor.
     ///
     /// # Errors
-    /// A message for an unknown name or a value the core rejects; nothing changes then.
-    pub fn set_param(&mut self, name: &str, value: f64) -> Result<(), String> {
-        let value = finite(name, value)?;
-        match name {
-            "k1" | "k2" | "k3" | "k4" | "pmax" | "kgamma" | "epsilon" | "l1" | "l2" => {
-                let mut gains = self.scenario.gains;
-                let slot = match name {
-                    "k1" => &mut gains.k1,
-                    "k2" => &mut gains.k2,
-                    "k3" => &mut gains.k3,
-                    "k4" => &mut gains.k4,
-                    "pmax" => &mut gains.pmax,
-                    "kgamma" => &mut gains.kgamma,
-                    "epsilon" => &mut gains.epsilon,
-                    "l1" => &mut gains.l1,
-                    _ => &mut gains.l2,
-                };
-                *slot = value;
-                self.sim.set_gains(gains).map_err(|e| e.to_string())?;
-                self.scenario.gains = gains;
+    /// An unknown name, a value outside the parameter's range (NaN and ±∞ included), or a
+    /// scenario the core rejects; nothing changes then.
+    pub fn set_param(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
+        let p = params::find(name).ok_or_else(|| ParamError::Unknown {
+            name: name.to_owned(),
+        })?;
+        let value = p.check(value)?;
+        match p.slot {
+            Slot::Gain(field) => {
+                let mut gains = self.sim.scenario().gains;
+                *field(&mut gains) = value;
+                self.sim.set_gains(gains)?;
                 self.timing_conditions = self.sim.timing_conditions();
-                Ok(())
             }
-            "cruise" | "wait_radius" => {
-                let mut timing = self.scenario.timing;
-                if name == "cruise" {
-                    timing.cruise = value;
-                } else {
-                    timing.wait_radius = value;
-                }
-                self.sim.set_timing(timing).map_err(|e| e.to_string())?;
-                self.scenario.timing = timing;
-                Ok(())
+            Slot::Timing(field) => {
+                let mut timing = self.sim.scenario().timing;
+                *field(&mut timing) = value;
+                self.sim.set_timing(timing)?;
             }
-            "roll_deg" | "pitch_deg" | "yaw_deg" => {
-                let axis = match name {
-                    "roll_deg" => 0,
-                    "pitch_deg" => 1,
-                    _ => 2,
-                };
-                self.edit_start(|s| s.initial.attitude_rpy_deg[axis] = value)
-            }
-            "speed" => {
-                let (lo, hi) = SPEED_RANGE;
-                if !(lo..=hi).contains(&value) {
-                    return Err(format!("speed: must be within {lo}..={hi}, got {value}"));
-                }
-                self.speed = value;
-                Ok(())
-            }
-            _ => Err(format!(
-                "unknown parameter '{name}'; known: {}",
-                PARAM_NAMES.join(" ")
-            )),
+            Slot::Start(field) => self.edit_start(|s| *field(&mut s.initial) = value)?,
+            Slot::Speed => self.speed = value,
         }
+        Ok(())
     }
 
     /// Where the flight is now.
@@ -426,5 +358,173 @@ impl Flight {
             steps: self.steps,
             speed: self.speed,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::*;
+    use crate::params::PARAMS;
+
+    fn paper() -> Flight {
+        Flight::new(Scenario::paper()).expect("paper scenario")
+    }
+
+    /// Everything a refused `set` must leave alone.
+    fn snapshot(f: &Flight) -> (Vec<Option<f64>>, String, f64, u64) {
+        let values = PARAMS.iter().map(|p| f.param(p.name)).collect();
+        (
+            values,
+            f.to_scenario().to_toml_string(),
+            f.sim().time_secs(),
+            f.state().steps,
+        )
+    }
+
+    #[test]
+    fn set_refuses_extremes_and_non_finite_values_and_changes_nothing() {
+        let mut f = paper();
+        f.step_n(100);
+        let before = snapshot(&f);
+        for p in PARAMS {
+            for bad in [
+                1e308,
+                5e-324,
+                -1e308,
+                f64::NAN,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            ] {
+                // 5e-324 lies within the ranges that include 0 (cruise, the angles).
+                if p.check(bad).is_ok() {
+                    continue;
+                }
+                let e = f.set_param(p.name, bad).expect_err("refused");
+                let msg = e.to_string();
+                assert!(
+                    matches!(e, ParamError::OutOfRange { .. })
+                        && msg.starts_with(&format!(
+                            "{}: must be within {}",
+                            p.name,
+                            p.range_text()
+                        ))
+                        && !msg.contains('\n'),
+                    "{}: {msg}",
+                    p.name
+                );
+                assert_eq!(
+                    snapshot(&f),
+                    before,
+                    "set({}, {bad:e}) changed the flight",
+                    p.name
+                );
+            }
+        }
+        assert!(matches!(
+            f.set_param("nope", 1.0),
+            Err(ParamError::Unknown { .. })
+        ));
+        assert_eq!(snapshot(&f), before);
+    }
+
+    #[test]
+    fn set_accepts_both_ends_of_every_range() {
+        for p in PARAMS {
+            for v in [p.range.0, p.range.1] {
+                let mut f = paper();
+                f.set_param(p.name, v)
+                    .unwrap_or_else(|e| panic!("{} = {v}: {e}", p.name));
+                assert_eq!(f.param(p.name), Some(v), "{}", p.name);
+                f.step_n(10);
+                assert!(
+                    f.state().sample.position.is_finite(),
+                    "{} = {v}: state went non-finite",
+                    p.name
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn k1_at_its_extremes_flies_without_overflow() {
+        // The 1e308 overflowed (a = k1²k2 e2 + …); the range's ends must not.
+        for k1 in [1e-3, 1e3] {
+            let mut f = paper();
+            f.set_param("k1", k1).expect("in range");
+            f.step_n(200);
+            let s = f.state();
+            assert!(
+                !s.status.contains("undefined") && s.sample.thrust_desired.is_finite(),
+                "k1 = {k1}: {}",
+                s.status
+            );
+        }
+    }
+
+    #[test]
+    fn reset_keeps_live_edits_and_starts_from_the_initial_state() {
+        let mut f = paper();
+        f.step_n(500);
+        f.set_param("k1", 2.0).expect("k1");
+        f.set_param("cruise", 1.5).expect("cruise");
+        f.reset();
+        assert_eq!(f.sim().time_secs(), 0.0);
+        assert_eq!((f.param("k1"), f.param("cruise")), (Some(2.0), Some(1.5)));
+        let fresh = Flight::new(Scenario {
+            gains: f.scenario().gains,
+            timing: f.scenario().timing,
+            ..Scenario::paper()
+        })
+        .expect("edited paper");
+        assert_eq!(
+            f.state().sample,
+            fresh.state().sample,
+            "reset starts at `initial`"
+        );
+        assert_eq!(f.telemetry().len(), 1);
+    }
+
+    #[test]
+    fn the_scenario_to_save_keeps_its_own_duration_while_flying_on() {
+        let mut f = paper();
+        assert!(f.fly_on());
+        assert_eq!(f.scenario().duration_secs, FLY_ON_SECS);
+        assert_eq!(f.to_scenario().duration_secs, 10.0);
+        f.set_param("k2", 3.0).expect("k2");
+        assert_eq!(f.to_scenario().gains.k2, 3.0);
+        f.set_fly_on(false);
+        assert_eq!(f.scenario().duration_secs, 10.0);
+        f.reset();
+        assert_eq!(f.scenario().duration_secs, 10.0);
+        f.step_n(20_000);
+        assert_eq!(f.state().status, "completed");
+    }
+
+    #[test]
+    fn errors_keep_the_key_they_are_about() {
+        let mut f = paper();
+        let text = Scenario::paper()
+            .to_toml_string()
+            .replace("k1 = 1.0", "k1 = -1.0");
+        let e = f.load_toml(&text).expect_err("negative k1");
+        assert_eq!(e.key(), Some("gains.k1"), "{e}");
+        let e = f
+            .edit_start(|s| s.initial.position[1] = f64::NAN)
+            .expect_err("NaN position");
+        assert_eq!(e.key(), Some("initial.position[1]"), "{e}");
+        let e = Flight::new(Scenario {
+            dt_secs: 1.0,
+            ..Scenario::paper()
+        })
+        .expect_err("dt too coarse");
+        assert_eq!(e.key(), Some("dt"));
+        assert_eq!(
+            f.to_scenario(),
+            Scenario::paper(),
+            "a refused load keeps the flight"
+        );
     }
 }

@@ -3,11 +3,13 @@
 //! flight in a wgpu scene (egui paint callback with a depth buffer), plots the paper's figures
 //! live with egui_plot, and exposes `window.rotorpath` to scripts (see [`web`]).
 //!
-//! Data flows one way: controls and the script handle write parameters into [`flight::Flight`],
+//! Data flows one way: controls and the script handle write the named parameters of
+//! [`params::PARAMS`] into [`flight::Flight`],
 //! which steps the core; the UI and the scene read samples.
 
 pub mod app;
 pub mod flight;
+pub mod params;
 pub mod render;
 pub mod telemetry;
 pub mod ui;
@@ -15,4 +17,5 @@ pub mod ui;
 pub mod web;
 
 pub use app::RotorApp;
-pub use flight::{Flight, FlightState, PARAM_NAMES};
+pub use flight::{Flight, FlightState};
+pub use params::{PARAMS, Param, ParamError};

@@ -1,11 +1,13 @@
 //! The page's entry point: [`WebHandle`] (egui_demo_app's pattern) plus the methods behind
 //! `window.rotorpath` (web/loader.js wraps them). No method throws or panics: failures come
-//! back as strings (or `null` for success).
+//! back as one-line strings (or `null` for success). The named parameters of `set`, `get` and
+//! `params` are the table in [`crate::params::PARAMS`].
 
 use eframe::wasm_bindgen::{self, JsValue, prelude::wasm_bindgen};
 
 use crate::app::{RotorApp, web_options};
-use crate::flight::PARAM_NAMES;
+use crate::params::{self, PARAMS};
+use rotorpath_core::Scenario;
 
 /// The running app, owned by the page.
 #[wasm_bindgen]
@@ -155,15 +157,15 @@ impl WebHandle {
         .unwrap_or(JsValue::NULL)
     }
 
-    /// Set a parameter (`k1 k2 k3 k4 pmax kgamma epsilon l1 l2 cruise wait_radius roll_deg
-    /// pitch_deg yaw_deg speed`, and the view switches `plots`, `follow` as 0/1) to a number
-    /// (or a numeric string). Returns `null`, or an error message.
+    /// Set a named parameter ([`PARAMS`]: see [`Self::params`] and the README's table), or
+    /// the view switches `plots`, `follow` (0 is off), to a number or a numeric string within
+    /// the parameter's range. Returns `null`, or a one-line error message.
     #[must_use]
     pub fn set(&self, name: JsValue, value: JsValue) -> JsValue {
         let Some(name) = name.as_string() else {
             return JsValue::from_str(&format!(
                 "parameter name must be a string; known: {}",
-                PARAM_NAMES.join(" ")
+                params::names()
             ));
         };
         let number = value
@@ -182,7 +184,10 @@ impl WebHandle {
                 app.view.follow = number != 0.0;
                 Ok(())
             }
-            _ => app.flight.set_param(&name, number),
+            _ => app
+                .flight
+                .set_param(&name, number)
+                .map_err(|e| e.to_string()),
         }) {
             Some(Ok(())) => JsValue::NULL,
             Some(Err(e)) => JsValue::from_str(&e),
@@ -199,6 +204,29 @@ impl WebHandle {
         self.with_app(|app| app.flight.param(&name))
             .flatten()
             .map_or(JsValue::NULL, number)
+    }
+
+    /// The named parameters: `[{name, label, unit, min, max, value, doc}]` in table order
+    /// (`min`, `max`: what `set` accepts), or `null` when not running.
+    #[must_use]
+    pub fn params(&self) -> JsValue {
+        self.with_app(|app| {
+            let list = js_sys::Array::new();
+            for p in PARAMS {
+                let obj = js_sys::Object::new();
+                set_field(&obj, "name", &JsValue::from_str(p.name));
+                set_field(&obj, "label", &JsValue::from_str(p.label));
+                set_field(&obj, "unit", &JsValue::from_str(p.unit));
+                set_field(&obj, "min", &number(p.range.0));
+                set_field(&obj, "max", &number(p.range.1));
+                let value = app.flight.param(p.name).map_or(JsValue::NULL, number);
+                set_field(&obj, "value", &value);
+                set_field(&obj, "doc", &JsValue::from_str(p.doc));
+                list.push(&obj);
+            }
+            JsValue::from(list)
+        })
+        .unwrap_or(JsValue::NULL)
     }
 
     /// Let the wall clock drive the simulation.
@@ -241,15 +269,36 @@ impl WebHandle {
             r
         }) {
             Some(Ok(())) => JsValue::NULL,
-            Some(Err(e)) => JsValue::from_str(&e),
+            Some(Err(e)) => JsValue::from_str(&e.to_string()),
             None => JsValue::from_str(NOT_RUNNING),
         }
     }
 
-    /// The current scenario in TOML (what `load_scenario` takes), or `null`.
+    /// Parse and validate a scenario without loading it: `null`, or `{error, key}` (`error`
+    /// the line `load_scenario` would return, `key` the dotted key it names, or `null`), so a
+    /// page can point at the key.
+    #[must_use]
+    pub fn check_scenario(&self, toml: JsValue) -> JsValue {
+        let Some(text) = toml.as_string() else {
+            return JsValue::from_str("check_scenario takes the scenario's TOML text");
+        };
+        match Scenario::from_toml_str(&text) {
+            Ok(_) => JsValue::NULL,
+            Err(e) => {
+                let obj = js_sys::Object::new();
+                set_field(&obj, "error", &JsValue::from_str(&e.to_string()));
+                let key = e.key().map_or(JsValue::NULL, JsValue::from_str);
+                set_field(&obj, "key", &key);
+                JsValue::from(obj)
+            }
+        }
+    }
+
+    /// The current scenario in TOML (what `load_scenario` takes), with the gains edited live,
+    /// or `null`.
     #[must_use]
     pub fn scenario_toml(&self) -> JsValue {
-        self.with_app(|app| app.flight.scenario().to_toml_string())
+        self.with_app(|app| app.flight.to_scenario().to_toml_string())
             .map_or(JsValue::NULL, |s| JsValue::from_str(&s))
     }
 }

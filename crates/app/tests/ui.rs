@@ -105,6 +105,22 @@ fn bad_edits_are_messages_not_panics() {
         h.query_by_label_contains("shown in the status bar")
             .is_some()
     );
+
+    // Overflowing and underflowing gains are refused by range, named in the status bar, and
+    // the flight goes on with the gain it had.
+    for bad in [1e308, 5e-324] {
+        let app = h.state_mut();
+        let refused = app.flight.set_param("k1", bad);
+        assert!(!app.report(refused), "k1 = {bad:e} accepted");
+        h.run_steps(2);
+        assert!(
+            h.query_by_label_contains("k1: must be within [0.001, 1000] 1/s")
+                .is_some(),
+            "k1 = {bad:e}: the range should be in the status bar"
+        );
+        assert_eq!(h.state().flight.param("k1"), Some(1.0));
+        assert!(!h.state().flight.is_stopped(), "the flight goes on");
+    }
 }
 
 #[test]

@@ -1,6 +1,7 @@
-//! The app in headless Chrome (`wasm-pack test --headless --chrome crates/app`): the flight
-//! logic gives the same numbers as natively, and the WebHandle starts eframe on a canvas,
-//! flies, and answers bad script input with messages.
+//! The app in headless Chromium (`web/test.sh`: `wasm-pack test --headless --chrome --release
+//! crates/app`): a `Flight` steps in whole `dt` and refuses bad parameters, and the WebHandle
+//! starts eframe on a canvas, flies, steps on request, and answers bad script input with error
+//! strings, never a throw or a panic.
 #![cfg(target_arch = "wasm32")]
 
 use rotorpath_app::Flight;
@@ -45,6 +46,7 @@ fn flight_steps_whole_dt_and_rejects_bad_params() {
     assert!(flight.set_param("bogus", 1.0).is_err());
     assert!(flight.set_param("k1", f64::NAN).is_err());
     assert!(flight.set_param("speed", 100.0).is_err());
+    assert!(flight.set_param("k1", 1e308).is_err());
     assert!(flight.set_param("k1", 2.0).is_ok());
     assert_eq!(flight.param("k1"), Some(2.0));
 }
@@ -92,7 +94,14 @@ async fn web_handle_runs_on_a_canvas() {
     assert!(handle.set("bogus".into(), 1.0.into()).is_string());
     assert!(handle.set("k1".into(), "abc".into()).is_string());
     assert!(handle.set("k1".into(), 2.0.into()).is_null());
+    assert!(handle.set("k1".into(), 1e308.into()).is_string());
+    assert!(handle.set("k1".into(), 5e-324.into()).is_string());
     assert!(handle.load_scenario("[[nonsense".into()).is_string());
+    let checked = handle.check_scenario("[gains]\nk1 = \"x\"\n".into());
+    assert!(
+        field(&checked, "error").is_string(),
+        "check_scenario: {checked:?}"
+    );
     handle.pause();
     let before = field(&handle.state(), "t").as_f64().expect("t");
     handle.step(100.0.into());

@@ -1,131 +1,32 @@
 //! The controls panel: flight buttons, gains (live), the start (restarts), path and presets.
 
-use std::ops::RangeInclusive;
-
 use crate::app::RotorApp;
-use crate::flight::SPEED_RANGE;
+use crate::params::{self, Group, Param};
 
-/// One slider bound to a handle parameter name.
-struct Param {
-    name: &'static str,
-    label: &'static str,
-    range: RangeInclusive<f64>,
-    hover: &'static str,
-}
-
-const GAINS: &[Param] = &[
-    Param {
-        name: "k1",
-        label: "k1",
-        range: 0.1..=5.0,
-        hover: "Position gain k1: e2 = σ(e1) + (de1/dt)/k1 and a = k1²k2 e2 + k1 dσ(e1)/dt + g u3 − d²p_d/dt², eqs. (13)–(14)",
-    },
-    Param {
-        name: "k2",
-        label: "k2",
-        range: 0.1..=5.0,
-        hover: "Velocity-error gain k2 in a = k1²k2 e2 + …, eq. (14); gives −k1k2|e2|² in dV4/dt, eq. (20)",
-    },
-    Param {
-        name: "k3",
-        label: "k3",
-        range: 0.5..=30.0,
-        hover: "Attitude gain k3: weight of the thrust-direction error in e4, eq. (18); −k3|r3 × r3d|² in (20)",
-    },
-    Param {
-        name: "k4",
-        label: "k4",
-        range: 0.1..=10.0,
-        hover: "Angular-velocity error gain k4: de4/dt = −k4 e4 − R^T r3d, torque law (19)",
-    },
-    Param {
-        name: "pmax",
-        label: "pmax",
-        range: 0.5..=20.0,
-        hover: "Saturation bound pmax of σ(x) = pmax·x/(1+|x|), eq. (12): caps the position correction",
-    },
-];
-
-const TIMING: &[Param] = &[
-    Param {
-        name: "kgamma",
-        label: "kγ",
-        range: 0.05..=5.0,
-        hover: "Timing-law gain kγ on the speed error dγ/dt − dγ_d/dt, eqs. (28)–(29); (29) needs kγ < g·α",
-    },
-    Param {
-        name: "epsilon",
-        label: "ε",
-        range: 0.1..=9.0,
-        hover: "Bump width ε of Ψε, Φε in the timing law (28); needs ε < g·α, conditions (23)–(24)",
-    },
-    Param {
-        name: "cruise",
-        label: "cruise c",
-        range: 0.0..=3.0,
-        hover: "Cruise speed c of the desired rate dγ_d/dt = c·Ψρ(|e1|), eq. (33)",
-    },
-    Param {
-        name: "wait_radius",
-        label: "wait radius ρ",
-        range: 0.5..=20.0,
-        hover: "Wait radius ρ of eq. (33): the reference waits while |e1| ≥ ρ, then moves at c",
-    },
-];
-
-const YAW: &[Param] = &[
-    Param {
-        name: "l1",
-        label: "l1",
-        range: 0.0..=5.0,
-        hover: "Yaw-law gain l1 on the heading error r2d^T r1, eq. (31)",
-    },
-    Param {
-        name: "l2",
-        label: "l2",
-        range: 0.0..=10.0,
-        hover: "Yaw-law gain l2 on the yaw-rate error ω3 − ω3d, eq. (31)",
-    },
-];
-
-const ATTITUDE: &[Param] = &[
-    Param {
-        name: "roll_deg",
-        label: "roll °",
-        range: -180.0..=180.0,
-        hover: "Initial roll of R(0), model (1)–(3); the paper starts upside down (180°). Restarts the flight",
-    },
-    Param {
-        name: "pitch_deg",
-        label: "pitch °",
-        range: -90.0..=90.0,
-        hover: "Initial pitch of R(0), model (1)–(3). Restarts the flight",
-    },
-    Param {
-        name: "yaw_deg",
-        label: "yaw °",
-        range: -180.0..=180.0,
-        hover: "Initial yaw of R(0), model (1)–(3). Restarts the flight",
-    },
-];
-
+/// A slider for one named parameter: label, span, scale and hover text from the table.
 fn param_slider(app: &mut RotorApp, ui: &mut egui::Ui, p: &Param) {
     let Some(mut value) = app.flight.param(p.name) else {
         return;
     };
+    let (lo, hi) = p.slider;
     let response = ui
-        .add(egui::Slider::new(&mut value, p.range.clone()).text(p.label))
-        .on_hover_text(p.hover);
+        .add(
+            egui::Slider::new(&mut value, lo..=hi)
+                .logarithmic(p.logarithmic)
+                .text(p.label),
+        )
+        .on_hover_text(format!("{}\n{}: {}", p.doc, p.name, p.range_text()));
     if response.changed() {
-        app.message = app.flight.set_param(p.name, value).err();
+        let set = app.flight.set_param(p.name, value);
+        app.report(set);
     }
 }
 
-fn section(app: &mut RotorApp, ui: &mut egui::Ui, title: &str, params: &[Param]) {
+fn section(app: &mut RotorApp, ui: &mut egui::Ui, title: &str, group: Group) {
     egui::CollapsingHeader::new(title)
         .default_open(true)
         .show(ui, |ui| {
-            for p in params {
+            for p in params::in_group(group) {
                 param_slider(app, ui, p);
             }
         });
@@ -172,17 +73,8 @@ fn flight_buttons(app: &mut RotorApp, ui: &mut egui::Ui) {
             app.message = None;
         }
     });
-    let mut speed = app.flight.speed();
-    let (lo, hi) = SPEED_RANGE;
-    let r = ui
-        .add(
-            egui::Slider::new(&mut speed, lo..=hi)
-                .logarithmic(true)
-                .text("speed ×"),
-        )
-        .on_hover_text("Simulated seconds per wall-clock second; physics still steps in whole dt");
-    if r.changed() {
-        app.message = app.flight.set_param("speed", speed).err();
+    for p in params::in_group(Group::Clock) {
+        param_slider(app, ui, p);
     }
 }
 
@@ -190,7 +82,7 @@ fn start_editor(app: &mut RotorApp, ui: &mut egui::Ui) {
     egui::CollapsingHeader::new("Start (restarts the flight)")
         .default_open(true)
         .show(ui, |ui| {
-            for p in ATTITUDE {
+            for p in params::in_group(Group::Start) {
                 param_slider(app, ui, p);
             }
             let initial = app.flight.scenario().initial;
@@ -210,13 +102,11 @@ fn start_editor(app: &mut RotorApp, ui: &mut egui::Ui) {
                 0.05,
             );
             if moved || sped {
-                app.message = app
-                    .flight
-                    .edit_start(|s| {
-                        s.initial.position = position;
-                        s.initial.velocity_body = velocity;
-                    })
-                    .err();
+                let edited = app.flight.edit_start(|s| {
+                    s.initial.position = position;
+                    s.initial.velocity_body = velocity;
+                });
+                app.report(edited);
             }
         });
 }
@@ -240,7 +130,8 @@ fn presets(app: &mut RotorApp, ui: &mut egui::Ui) {
         && let Some(s) = presets.into_iter().nth(i)
     {
         app.preset = i;
-        app.message = app.flight.load(s).err();
+        let loaded = app.flight.load(s);
+        app.report(loaded);
         app.frame_camera();
     }
     if ui
@@ -248,7 +139,7 @@ fn presets(app: &mut RotorApp, ui: &mut egui::Ui) {
         .on_hover_text("See, edit and load the scenario in the core's format")
         .clicked()
     {
-        app.toml_text = app.flight.scenario().to_toml_string();
+        app.toml_text = app.flight.to_scenario().to_toml_string();
         app.show_toml = true;
     }
 }
@@ -286,9 +177,9 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
     presets(app, ui);
     crate::ui::path::show(app, ui);
     ui.separator();
-    section(app, ui, "Mission gains (live)", GAINS);
-    section(app, ui, "Timing law (live)", TIMING);
-    section(app, ui, "Yaw (live)", YAW);
+    section(app, ui, "Mission gains (live)", Group::Gains);
+    section(app, ui, "Timing law (live)", Group::Timing);
+    section(app, ui, "Yaw (live)", Group::Yaw);
     ui.separator();
     start_editor(app, ui);
     ui.separator();
@@ -306,7 +197,7 @@ pub fn toml_window(app: &mut RotorApp, ctx: &egui::Context) {
             ui.horizontal(|ui| {
                 load = ui.button("load").clicked();
                 if ui.button("current").clicked() {
-                    app.toml_text = app.flight.scenario().to_toml_string();
+                    app.toml_text = app.flight.to_scenario().to_toml_string();
                 }
             });
             egui::ScrollArea::vertical()
@@ -321,8 +212,8 @@ pub fn toml_window(app: &mut RotorApp, ctx: &egui::Context) {
         });
     app.show_toml = open;
     if load {
-        app.message = app.flight.load_toml(&app.toml_text).err();
-        if app.message.is_none() {
+        let loaded = app.flight.load_toml(&app.toml_text);
+        if app.report(loaded) {
             app.frame_camera();
         }
     }

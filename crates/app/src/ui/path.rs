@@ -118,8 +118,8 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
             }
         });
     if changed {
-        app.message = app.flight.edit_start(|s| s.path = path).err();
-        if app.message.is_none() {
+        let edited = app.flight.edit_start(|s| s.path = path);
+        if app.report(edited) {
             app.frame_camera();
         }
     }
