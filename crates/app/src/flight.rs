@@ -62,7 +62,7 @@ pub struct Flight {
     fly_on: bool,
     /// The timing law's conditions: the core samples the whole path for them, so they are
     /// computed when the path or gains change, not every frame.
-    timing_conditions: TimingConditions,
+    timing_conditions: Option<TimingConditions>,
 }
 
 fn record_every(sim: &Simulation) -> u64 {
@@ -110,7 +110,7 @@ impl Flight {
     /// The scenario as flown: the simulation's, with the gains and timing edited live; its
     /// duration is the one flown (a day while [`Self::fly_on`]). See [`Self::to_scenario`].
     #[must_use]
-    pub fn scenario(&self) -> &Scenario {
+    pub fn scenario(&self) -> Scenario {
         self.sim.scenario()
     }
 
@@ -119,8 +119,16 @@ impl Flight {
     pub fn to_scenario(&self) -> Scenario {
         Scenario {
             duration_secs: self.duration_secs,
-            ..self.sim.scenario().clone()
+            ..self.sim.scenario()
         }
+    }
+
+    /// [`Self::to_scenario`] as TOML, or a TOML comment saying why it cannot be written.
+    #[must_use]
+    pub fn scenario_toml(&self) -> String {
+        self.to_scenario()
+            .to_toml_string()
+            .unwrap_or_else(|e| format!("# {e}"))
     }
 
     /// The running simulation.
@@ -154,8 +162,8 @@ impl Flight {
 
     /// The timing law's conditions for the current path and gains (cached).
     #[must_use]
-    pub fn timing_conditions(&self) -> &TimingConditions {
-        &self.timing_conditions
+    pub fn timing_conditions(&self) -> Option<&TimingConditions> {
+        self.timing_conditions.as_ref()
     }
 
     /// Recorded history.
@@ -198,7 +206,7 @@ impl Flight {
     pub fn reset(&mut self) {
         // The simulation's scenario passed validation when it was loaded or edited, so this
         // only fails if the core rejects what it accepted before; keep the old flight then.
-        match Simulation::new(self.sim.scenario()) {
+        match Simulation::new(&self.sim.scenario()) {
             Ok(sim) => {
                 self.sim = sim;
                 self.apply_fly_on();
@@ -309,7 +317,7 @@ impl Flight {
     #[must_use]
     pub fn param(&self, name: &str) -> Option<f64> {
         let p = params::find(name)?;
-        Some(p.read(self.sim.scenario()).unwrap_or(self.speed))
+        Some(p.read(&self.sim.scenario()).unwrap_or(self.speed))
     }
 
     /// Set the parameter called `name` ([`params::PARAMS`]). Gains and timing act live,
@@ -378,7 +386,7 @@ mod tests {
         let values = PARAMS.iter().map(|p| f.param(p.name)).collect();
         (
             values,
-            f.to_scenario().to_toml_string(),
+            f.scenario_toml(),
             f.sim().time_secs(),
             f.state().steps,
         )
@@ -440,7 +448,7 @@ mod tests {
                 assert_eq!(f.param(p.name), Some(v), "{}", p.name);
                 f.step_n(10);
                 assert!(
-                    f.state().sample.position.is_finite(),
+                    f.state().sample.position_world.is_finite(),
                     "{} = {v}: state went non-finite",
                     p.name
                 );
@@ -508,6 +516,7 @@ mod tests {
         let mut f = paper();
         let text = Scenario::paper()
             .to_toml_string()
+            .expect("the paper scenario serialises")
             .replace("k1 = 1.0", "k1 = -1.0");
         let e = f.load_toml(&text).expect_err("negative k1");
         assert_eq!(e.key(), Some("gains.k1"), "{e}");

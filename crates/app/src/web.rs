@@ -298,7 +298,7 @@ impl WebHandle {
     /// or `null`.
     #[must_use]
     pub fn scenario_toml(&self) -> JsValue {
-        self.with_app(|app| app.flight.to_scenario().to_toml_string())
+        self.with_app(|app| app.flight.scenario_toml())
             .map_or(JsValue::NULL, |s| JsValue::from_str(&s))
     }
 }

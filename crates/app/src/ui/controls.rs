@@ -139,7 +139,7 @@ fn presets(app: &mut RotorApp, ui: &mut egui::Ui) {
         .on_hover_text("See, edit and load the scenario in the core's format")
         .clicked()
     {
-        app.toml_text = app.flight.to_scenario().to_toml_string();
+        app.toml_text = app.flight.scenario_toml();
         app.show_toml = true;
     }
 }
@@ -197,7 +197,7 @@ pub fn toml_window(app: &mut RotorApp, ctx: &egui::Context) {
             ui.horizontal(|ui| {
                 load = ui.button("load").clicked();
                 if ui.button("current").clicked() {
-                    app.toml_text = app.flight.to_scenario().to_toml_string();
+                    app.toml_text = app.flight.scenario_toml();
                 }
             });
             egui::ScrollArea::vertical()

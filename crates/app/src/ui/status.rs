@@ -31,8 +31,7 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
         } else {
             ui.label(status);
         }
-        let tc = app.flight.timing_conditions();
-        if !tc.holds {
+        if let Some(tc) = app.flight.timing_conditions().filter(|tc| !tc.holds) {
             let text = tc.message().unwrap_or_else(|| crate::flight::timing_warning(tc));
             ui.label(egui::RichText::new(format!("! {text}")).color(ui.visuals().warn_fg_color))
                 .on_hover_text("Conditions of the timing law: (28) needs ε < g·α, (29) needs kγ < g·α (Lemma 3)");
