@@ -338,7 +338,7 @@ impl Flight {
                 self.sim.set_gains(gains)?;
                 self.timing_conditions = self.sim.timing_conditions();
             }
-            Slot::Timing(field) => {
+            Slot::DesiredSpeed(field) => {
                 let mut timing = self.sim.scenario().timing;
                 *field(&mut timing) = value;
                 self.sim.set_timing(timing)?;

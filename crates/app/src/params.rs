@@ -14,7 +14,7 @@
 
 use std::fmt;
 
-use rotorpath_core::{Gains, Initial, Scenario, ScenarioError, Timing};
+use rotorpath_core::{DesiredSpeed, Gains, Initial, Scenario, ScenarioError};
 
 /// The speed factor a flight starts with (simulated seconds per wall-clock second).
 pub const DEFAULT_SPEED: f64 = 1.0;
@@ -25,7 +25,7 @@ pub enum Slot {
     /// A controller gain: acts live, mid-flight.
     Gain(fn(&mut Gains) -> &mut f64),
     /// The desired-speed law (33): acts live.
-    Timing(fn(&mut Timing) -> &mut f64),
+    DesiredSpeed(fn(&mut DesiredSpeed) -> &mut f64),
     /// The start: setting it restarts the flight.
     Start(fn(&mut Initial) -> &mut f64),
     /// The wall-clock speed factor: the page's, not the scenario's.
@@ -38,7 +38,7 @@ pub enum Group {
     /// "Mission gains (live)".
     Gains,
     /// "Timing law (live)".
-    Timing,
+    DesiredSpeed,
     /// "Yaw (live)".
     Yaw,
     /// "Start (restarts the flight)".
@@ -137,8 +137,8 @@ pub const PARAMS: &[Param] = &[
         range: GAIN_RANGE,
         slider: (0.05, 5.0),
         logarithmic: false,
-        group: Group::Timing,
-        doc: "Timing-law gain kγ on the speed error dγ/dt − dγ_d/dt, eqs. (28)–(29); (29) needs kγ < g·α",
+        group: Group::DesiredSpeed,
+        doc: "DesiredSpeed-law gain kγ on the speed error dγ/dt − dγ_d/dt, eqs. (28)–(29); (29) needs kγ < g·α",
         slot: Slot::Gain(|g| &mut g.kgamma),
     },
     Param {
@@ -148,7 +148,7 @@ pub const PARAMS: &[Param] = &[
         range: GAIN_RANGE,
         slider: (0.1, 9.0),
         logarithmic: false,
-        group: Group::Timing,
+        group: Group::DesiredSpeed,
         doc: "Bump width ε of Ψε, Φε in the timing law (28); needs ε < g·α, conditions (23)–(24)",
         slot: Slot::Gain(|g| &mut g.epsilon),
     },
@@ -182,9 +182,9 @@ pub const PARAMS: &[Param] = &[
         range: (-10.0, 10.0),
         slider: (0.0, 3.0),
         logarithmic: false,
-        group: Group::Timing,
+        group: Group::DesiredSpeed,
         doc: "Cruise speed c of the desired rate dγ_d/dt = c·Ψρ(‖e1‖), eq. (33)",
-        slot: Slot::Timing(|t| &mut t.cruise),
+        slot: Slot::DesiredSpeed(|t| &mut t.cruise),
     },
     Param {
         name: "wait_radius",
@@ -194,9 +194,9 @@ pub const PARAMS: &[Param] = &[
         range: (1e-3, 1e4),
         slider: (0.5, 20.0),
         logarithmic: false,
-        group: Group::Timing,
+        group: Group::DesiredSpeed,
         doc: "Wait radius ρ of eq. (33): the reference waits while ‖e1‖ ≥ ρ, then moves at c",
-        slot: Slot::Timing(|t| &mut t.wait_radius),
+        slot: Slot::DesiredSpeed(|t| &mut t.wait_radius),
     },
     Param {
         name: "roll_deg",
@@ -285,7 +285,7 @@ impl Param {
         match self.slot {
             // The fields are `Copy`: read through a copy with the same accessor `write` uses.
             Slot::Gain(field) => Some(*field(&mut { scenario.gains })),
-            Slot::Timing(field) => Some(*field(&mut { scenario.timing })),
+            Slot::DesiredSpeed(field) => Some(*field(&mut { scenario.timing })),
             Slot::Start(field) => Some(*field(&mut { scenario.initial })),
             Slot::Speed => None,
         }
@@ -300,7 +300,7 @@ impl Param {
         let value = self.check(value)?;
         match self.slot {
             Slot::Gain(field) => *field(&mut scenario.gains) = value,
-            Slot::Timing(field) => *field(&mut scenario.timing) = value,
+            Slot::DesiredSpeed(field) => *field(&mut scenario.timing) = value,
             Slot::Start(field) => *field(&mut scenario.initial) = value,
             Slot::Speed => {}
         }

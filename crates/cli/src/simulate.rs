@@ -50,7 +50,7 @@ pub fn write_csv(sim: &mut Simulation, w: &mut dyn Write) -> Result<StopReason, 
 pub fn run(args: &SimulateArgs) -> Result<(), String> {
     let scenario = crate::load::scenario(&args.scenario, args.duration, args.dt)?;
     let mut sim = Simulation::new(&scenario).map_err(|e| e.to_string())?;
-    if let Some(m) = sim.timing_conditions().message() {
+    if let Some(m) = sim.timing_conditions().and_then(|tc| tc.message()) {
         eprintln!("rotorpath: warning: {m}");
     }
     let reason = match &args.out {

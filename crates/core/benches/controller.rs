@@ -32,7 +32,7 @@ fn controller(c: &mut Criterion) {
     });
     let mass = scenario.vehicle.mass;
     let lee = LeeController {
-        path: scenario.path,
+        path: scenario.path.clone(),
         gains: LeeGains::for_mass(mass),
         thrust: LeeThrust::Signed,
         heading: Heading::Tangent,

@@ -28,8 +28,8 @@ pub mod scenario;
 pub mod sim;
 
 pub use control::{
-    Command, ControlError, ControlInput, ControlOutput, Controller, Gains, Saturation, Timing,
-    TimingConditions, YawLaw,
+    Command, ControlError, ControlInput, ControlOutput, Controller, DesiredSpeed, Gains,
+    Saturation, TimingConditions, YawLaw,
 };
 pub use model::{RigidBody, Vehicle};
 pub use path::{Path, PathSpec, TimingLaw};

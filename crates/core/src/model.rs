@@ -120,8 +120,30 @@ pub struct RigidBody {
     pub omega_body: DVec3,
 }
 
-/// Time derivative of a [`RigidBody`] (same layout; `world_from_body` holds `Ṙ`).
-pub type RigidBodyRate = RigidBody;
+/// Time derivative of a [`RigidBody`]: what the model (1)–(9) gives and RK4 combines.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RigidBodyRate {
+    /// `ṗ = R v`, m/s.
+    pub position_dot_world: DVec3,
+    /// `v̇`, body frame, m/s².
+    pub velocity_dot_body: DVec3,
+    /// `Ṙ = R S(ω)`.
+    pub world_from_body_dot: DMat3,
+    /// `ω̇`, body frame, rad/s².
+    pub omega_dot_body: DVec3,
+}
+
+impl RigidBodyRate {
+    /// `self + w · other` (RK4's weighted slope).
+    pub fn plus(&self, other: &RigidBodyRate, w: f64) -> RigidBodyRate {
+        RigidBodyRate {
+            position_dot_world: self.position_dot_world + other.position_dot_world * w,
+            velocity_dot_body: self.velocity_dot_body + other.velocity_dot_body * w,
+            world_from_body_dot: self.world_from_body_dot + other.world_from_body_dot * w,
+            omega_dot_body: self.omega_dot_body + other.omega_dot_body * w,
+        }
+    }
+}
 
 impl RigidBody {
     /// `ṗ = R v`, inertial velocity.
@@ -141,22 +163,22 @@ impl RigidBody {
         let w = self.omega_body;
         let j = vehicle.inertia_body();
         let gravity_body = r.transpose() * (GRAVITY * U3);
-        RigidBody {
-            position_world: r * self.velocity_body,
-            velocity_body: -w.cross(self.velocity_body) - (thrust / vehicle.mass) * U3
+        RigidBodyRate {
+            position_dot_world: r * self.velocity_body,
+            velocity_dot_body: -w.cross(self.velocity_body) - (thrust / vehicle.mass) * U3
                 + gravity_body,
-            world_from_body: r * skew(w),
-            omega_body: (-w.cross(j * w) + torque_body) / j,
+            world_from_body_dot: r * skew(w),
+            omega_dot_body: (-w.cross(j * w) + torque_body) / j,
         }
     }
 
     /// `self + h · rate`, the RK4 stage combination.
     pub fn advanced(&self, rate: &RigidBodyRate, h: f64) -> RigidBody {
         RigidBody {
-            position_world: self.position_world + rate.position_world * h,
-            velocity_body: self.velocity_body + rate.velocity_body * h,
-            world_from_body: self.world_from_body + rate.world_from_body * h,
-            omega_body: self.omega_body + rate.omega_body * h,
+            position_world: self.position_world + rate.position_dot_world * h,
+            velocity_body: self.velocity_body + rate.velocity_dot_body * h,
+            world_from_body: self.world_from_body + rate.world_from_body_dot * h,
+            omega_body: self.omega_body + rate.omega_dot_body * h,
         }
     }
 
@@ -217,6 +239,6 @@ mod tests {
         let tau = DVec3::new(0.3, 0.1, -0.7);
         let n = torque_for_angular_acceleration(&v, body.omega_body, tau);
         let rate = body.rate(&v, 0.0, n);
-        assert!((rate.omega_body - tau).length() < 1e-12);
+        assert!((rate.omega_dot_body - tau).length() < 1e-12);
     }
 }

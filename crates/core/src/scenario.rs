@@ -9,8 +9,8 @@ use thiserror::Error;
 
 use crate::control::lee::HEADING_UNDEFINED;
 use crate::control::{
-    AnyController, Controller, ControllerKind, ControllerSpec, Gains, Heading, HeadingSpec,
-    LeeController, Timing,
+    AnyController, Controller, ControllerKind, ControllerSpec, DesiredSpeed, Gains, Heading,
+    HeadingSpec, LeeController,
 };
 use crate::jet::Jet;
 use crate::model::Vehicle;
@@ -63,7 +63,7 @@ pub struct Scenario {
     #[serde(default)]
     pub gains: Gains,
     /// The desired-speed law (33); for Lee's controller only `cruise` (the constant `c`).
-    pub timing: Timing,
+    pub timing: DesiredSpeed,
     /// The desired path.
     pub path: PathSpec,
     /// The start.
@@ -120,7 +120,7 @@ impl Scenario {
             vehicle: Vehicle::paper(),
             controller: ControllerSpec::default(),
             gains: Gains::paper(),
-            timing: Timing::paper(),
+            timing: DesiredSpeed::paper(),
             path: PathSpec::Paper,
             initial: Initial {
                 position: [-2.0, 10.0, -10.0],
@@ -380,7 +380,7 @@ impl Gains {
     }
 }
 
-impl Timing {
+impl DesiredSpeed {
     /// A finite cruise speed and a positive wait radius.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         finite("timing.cruise", self.cruise)?;

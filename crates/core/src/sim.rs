@@ -11,11 +11,11 @@ use glam::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 
 use crate::control::{
-    AnyController, Command, ControlError, ControlInput, ControlOutput, ControllerSpec, Gains,
-    Heading, HeadingSpec, Timing, TimingConditions,
+    AnyController, Command, ControlError, ControlInput, ControlOutput, ControllerSpec,
+    DesiredSpeed, Gains, Heading, HeadingSpec, TimingConditions,
 };
 use crate::math::{orthonormality_error, orthonormalize, world_from_body_rpy};
-use crate::model::{RigidBody, Vehicle, torque_for_angular_acceleration};
+use crate::model::{RigidBody, RigidBodyRate, Vehicle, torque_for_angular_acceleration};
 use crate::path::{Path, PathSpec};
 use crate::scenario::{Initial, Scenario, ScenarioError};
 
@@ -108,7 +108,7 @@ pub struct SimState {
 
 #[derive(Clone, Copy, Debug)]
 struct Rate {
-    body: RigidBody,
+    body: RigidBodyRate,
     gamma: f64,
     gamma_dot: f64,
 }
@@ -117,7 +117,7 @@ impl Rate {
     /// `self + w · other`.
     fn plus(&self, other: &Rate, w: f64) -> Rate {
         Rate {
-            body: self.body.advanced(&other.body, w),
+            body: self.body.plus(&other.body, w),
             gamma: self.gamma + w * other.gamma,
             gamma_dot: self.gamma_dot + w * other.gamma_dot,
         }
@@ -278,9 +278,9 @@ impl Simulation<PathSpec> {
                     spec
                 },
                 Gains::paper(),
-                Timing {
+                DesiredSpeed {
                     cruise: c.cruise,
-                    ..Timing::paper()
+                    ..DesiredSpeed::paper()
                 },
             ),
         };
@@ -424,7 +424,7 @@ impl<P: Path + Clone> Simulation<P> {
 
     /// Change the desired-speed law (33) mid-flight (validated; nothing changes on error). For
     /// Lee's controller only `cruise` applies: the reference's constant speed `c` (and `γ̇`).
-    pub fn set_timing(&mut self, timing: Timing) -> Result<(), ScenarioError> {
+    pub fn set_timing(&mut self, timing: DesiredSpeed) -> Result<(), ScenarioError> {
         timing.validate()?;
         match &mut self.controller {
             AnyController::Paper(c) => c.timing = timing,

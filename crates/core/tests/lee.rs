@@ -233,7 +233,7 @@ fn fly<P: Path>(
         let (k2, ..) = stage(&body.advanced(&k1, 0.5 * dt), t + 0.5 * dt);
         let (k3, ..) = stage(&body.advanced(&k2, 0.5 * dt), t + 0.5 * dt);
         let (k4, ..) = stage(&body.advanced(&k3, dt), t + dt);
-        let slope = k1.advanced(&k2, 2.0).advanced(&k3, 2.0).advanced(&k4, 1.0);
+        let slope = k1.plus(&k2, 2.0).plus(&k3, 2.0).plus(&k4, 1.0);
         body = body.advanced(&slope, dt / 6.0);
         body.world_from_body = orthonormalize(body.world_from_body);
         assert!(body.is_finite(), "state not finite at t = {}", t + dt);

@@ -30,8 +30,8 @@ use rotorpath_core::control::ControllerSpec;
 use rotorpath_core::math::{SplitMix64, orthonormality_error, rpy_from_world_from_body};
 use rotorpath_core::scenario::SHIPPED;
 use rotorpath_core::{
-    ControlError, ControlInput, Controller, Gains, Initial, Path, PathSpec, Saturation, Scenario,
-    Simulation, StopReason, Timing, Vehicle, YawLaw,
+    ControlError, ControlInput, Controller, DesiredSpeed, Gains, Initial, Path, PathSpec,
+    Saturation, Scenario, Simulation, StopReason, Vehicle, YawLaw,
 };
 
 fn vec3(range: f64) -> impl Strategy<Value = [f64; 3]> {
@@ -93,8 +93,8 @@ fn path() -> impl Strategy<Value = PathSpec> {
     ]
 }
 
-fn timing() -> impl Strategy<Value = Timing> {
-    (-5.0..5.0f64, 0.01..100.0f64).prop_map(|(cruise, wait_radius)| Timing {
+fn timing() -> impl Strategy<Value = DesiredSpeed> {
+    (-5.0..5.0f64, 0.01..100.0f64).prop_map(|(cruise, wait_radius)| DesiredSpeed {
         cruise,
         wait_radius,
     })

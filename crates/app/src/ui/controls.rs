@@ -178,7 +178,7 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
     crate::ui::path::show(app, ui);
     ui.separator();
     section(app, ui, "Mission gains (live)", Group::Gains);
-    section(app, ui, "Timing law (live)", Group::Timing);
+    section(app, ui, "Timing law (live)", Group::DesiredSpeed);
     section(app, ui, "Yaw (live)", Group::Yaw);
     ui.separator();
     start_editor(app, ui);

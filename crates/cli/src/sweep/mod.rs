@@ -25,7 +25,7 @@ use rayon::prelude::*;
 use rotorpath_core::StopReason;
 
 use run::{Convergence, Ending, Outcome};
-use start::{Bounds, Timing};
+use start::{Bounds, RunLength};
 
 /// Arguments of `rotorpath sweep`.
 #[derive(Debug, Args)]
@@ -189,7 +189,7 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
     args.check()?;
     let base = crate::load::scenario(&args.scenario, None, None)?;
     let bounds = args.bounds();
-    let timing = Timing {
+    let timing = RunLength {
         dt_secs: args.dt,
         time_limit_secs: args.time_limit,
         secs_per_metre: args.secs_per_metre,
@@ -210,7 +210,10 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
 
     if let Some(index) = args.replay {
         let (start, _) = sweep.run_one(index)?;
-        let text = start.scenario.to_toml_string();
+        let text = start
+            .scenario
+            .to_toml_string()
+            .map_err(|e| format!("run {index}: {e}"))?;
         if let Some(path) = &args.write_scenario {
             std::fs::write(path, &text)
                 .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
@@ -277,7 +280,7 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
 struct Sweep<'a> {
     base: &'a rotorpath_core::Scenario,
     bounds: &'a Bounds,
-    timing: Timing,
+    timing: RunLength,
     convergence: Convergence,
     seed: u64,
     refine: u32,

@@ -74,7 +74,7 @@ impl Bounds {
 
 /// How long and finely each run is simulated.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Timing {
+pub struct RunLength {
     /// RK4 step, s.
     pub dt_secs: f64,
     /// Time limit, s (the scenario's duration), before any distance allowance.
@@ -115,7 +115,7 @@ pub fn draw_and_distance(bounds: &Bounds, index: u64) -> (u64, Option<f64>) {
 pub fn draw(
     base: &Scenario,
     bounds: &Bounds,
-    timing: &Timing,
+    timing: &RunLength,
     seed: u64,
     index: u64,
 ) -> Result<Start, String> {
@@ -222,7 +222,7 @@ mod tests {
         }
     }
 
-    const TIMING: Timing = Timing {
+    const TIMING: RunLength = RunLength {
         dt_secs: 0.005,
         time_limit_secs: 60.0,
         secs_per_metre: 0.3,

@@ -3,7 +3,7 @@
 
 use glam::{DMat3, DVec3};
 
-use super::gains::{Gains, Timing};
+use super::gains::{DesiredSpeed, Gains};
 use super::saturation::sigma_and_rate;
 use super::timing::{desired_speed, gamma_ddot};
 use crate::jet::{JVec3, Jet};
@@ -52,7 +52,7 @@ pub fn pass<const N: usize, P: Path>(
     path: &P,
     law: TimingLaw,
     gains: &Gains,
-    timing: &Timing,
+    timing: &DesiredSpeed,
     mass: f64,
     s: &Signals<N>,
 ) -> Option<PassOutput<N>> {

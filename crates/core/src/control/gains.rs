@@ -99,14 +99,14 @@ impl Default for Gains {
 /// The desired path speed (33): `γ̇_d = cruise · Ψρ(‖e1‖)`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Timing {
+pub struct DesiredSpeed {
     /// `c`, 1/s: γ̇ once the vehicle is on the path. Paper: 0.5.
     pub cruise: f64,
     /// `ρ`, m: ‖e1‖ beyond which the reference waits (γ̇_d = 0). Paper: pmax = 5.
     pub wait_radius: f64,
 }
 
-impl Timing {
+impl DesiredSpeed {
     /// The paper's (33).
     pub fn paper() -> Self {
         Self {
@@ -116,7 +116,7 @@ impl Timing {
     }
 }
 
-impl Default for Timing {
+impl Default for DesiredSpeed {
     fn default() -> Self {
         Self::paper()
     }

@@ -16,7 +16,7 @@ pub mod yaw;
 use glam::{DMat3, DVec3};
 use thiserror::Error;
 
-pub use gains::{Gains, Saturation, Timing, YawLaw};
+pub use gains::{DesiredSpeed, Gains, Saturation, YawLaw};
 pub use lee::{Heading, LeeController, LeeGains, LeeThrust};
 pub use spec::{ControllerKind, ControllerSpec, HeadingSpec};
 pub use timing::TimingConditions;
@@ -118,7 +118,7 @@ pub struct Controller<P: Path> {
     /// Gains.
     pub gains: Gains,
     /// The desired speed law (33).
-    pub timing: Timing,
+    pub timing: DesiredSpeed,
     /// Vehicle mass `m`, kg.
     pub mass: f64,
     law: TimingLaw,
@@ -126,7 +126,7 @@ pub struct Controller<P: Path> {
 
 impl<P: Path> Controller<P> {
     /// A controller for `path`.
-    pub fn new(path: P, gains: Gains, timing: Timing, mass: f64) -> Self {
+    pub fn new(path: P, gains: Gains, timing: DesiredSpeed, mass: f64) -> Self {
         let law = path.timing_law();
         Self {
             path,

@@ -1,6 +1,6 @@
 //! The timing law for `γ̈` (22)–(29) and the desired speed (33).
 
-use super::gains::{Gains, Timing};
+use super::gains::{DesiredSpeed, Gains};
 use super::saturation::{bump, bump_of_square, sigma_gamma};
 use crate::jet::{JVec3, Jet};
 use crate::math::{GRAVITY, U3};
@@ -39,7 +39,7 @@ fn binormal<const N: usize>(pd1: JVec3<N>, pd2: JVec3<N>, t: JVec3<N>) -> JVec3<
 }
 
 /// `γ̇_d = c · Ψρ(‖e1‖)` (33), on `‖e1‖²`.
-pub fn desired_speed<const N: usize>(timing: &Timing, e1: JVec3<N>) -> Jet<N> {
+pub fn desired_speed<const N: usize>(timing: &DesiredSpeed, e1: JVec3<N>) -> Jet<N> {
     bump_of_square(e1.length_squared(), timing.wait_radius * timing.wait_radius) * timing.cruise
 }
 
