@@ -1,6 +1,7 @@
 //! Scenario files: TOML read with serde, validated with errors that name the key.
 //!
-//! `assets/scenarios/paper.toml` is the paper's Section V. Every shipped scenario is also built
+//! `scenarios/paper.toml` (in this crate; `assets/scenarios/` at the top of the repository
+//! links here) is the paper's Section V. Every shipped scenario is also built
 //! into the crate ([`presets`]) so the browser has them without fetching anything.
 
 use glam::DVec3;
@@ -497,34 +498,19 @@ fn parse_error(text: &str, e: &toml::de::Error) -> ScenarioError {
     ScenarioError::Parse { key, message }
 }
 
-/// The shipped scenario files, by file stem, in the order a menu shows them.
-pub const SHIPPED: [(&str, &str); 8] = [
-    (
-        "paper",
-        include_str!("../../../assets/scenarios/paper.toml"),
-    ),
-    (
-        "inverted",
-        include_str!("../../../assets/scenarios/inverted.toml"),
-    ),
-    ("far", include_str!("../../../assets/scenarios/far.toml")),
-    (
-        "circle",
-        include_str!("../../../assets/scenarios/circle.toml"),
-    ),
-    (
-        "helix",
-        include_str!("../../../assets/scenarios/helix.toml"),
-    ),
-    ("line", include_str!("../../../assets/scenarios/line.toml")),
-    (
-        "climb",
-        include_str!("../../../assets/scenarios/climb.toml"),
-    ),
-    (
-        "lemniscate",
-        include_str!("../../../assets/scenarios/lemniscate.toml"),
-    ),
+/// The shipped scenario files (`crates/core/scenarios/`, also reachable as `assets/scenarios/`),
+/// by file stem, in the order a menu shows them.
+pub const SHIPPED: [(&str, &str); 10] = [
+    ("paper", include_str!("../scenarios/paper.toml")),
+    ("inverted", include_str!("../scenarios/inverted.toml")),
+    ("far", include_str!("../scenarios/far.toml")),
+    ("circle", include_str!("../scenarios/circle.toml")),
+    ("helix", include_str!("../scenarios/helix.toml")),
+    ("line", include_str!("../scenarios/line.toml")),
+    ("climb", include_str!("../scenarios/climb.toml")),
+    ("lemniscate", include_str!("../scenarios/lemniscate.toml")),
+    ("lee-case1", include_str!("../scenarios/lee-case1.toml")),
+    ("lee-case2", include_str!("../scenarios/lee-case2.toml")),
 ];
 
 /// The shipped scenarios, parsed (a file that fails to parse is a bug the tests catch; it is

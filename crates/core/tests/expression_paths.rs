@@ -13,7 +13,7 @@ use rotorpath_core::expr::{Expr, MAX_DEPTH};
 use rotorpath_core::jet::{JVec3, Jet};
 use rotorpath_core::{Path, PathSpec, Sample, Scenario, Simulation, TimingLaw};
 
-const PAPER: &str = include_str!("../../../assets/scenarios/paper.toml");
+const PAPER: &str = include_str!("../scenarios/paper.toml");
 
 /// The paper file with its `[path]` table's `kind` line replaced by `path_keys`.
 fn with_path(path_keys: &str) -> String {

@@ -16,7 +16,8 @@ use rotorpath_core::scenario::SHIPPED;
 use rotorpath_core::{Simulation, StopReason};
 
 /// (file stem, digest of the whole CSV, rows, stop reason).
-const GOLDEN: [(&str, u64, usize, StopReason); 8] = [
+#[rustfmt::skip]
+const GOLDEN: [(&str, u64, usize, StopReason); 10] = [
     ("paper", 0x7ff837c616de515d, 1001, StopReason::Completed),
     ("inverted", 0x71941ebcefc9d1f9, 2001, StopReason::Completed),
     ("far", 0x431752c3c576af12, 40001, StopReason::Completed),
@@ -24,12 +25,9 @@ const GOLDEN: [(&str, u64, usize, StopReason); 8] = [
     ("helix", 0x00d72699a8f093b5, 3001, StopReason::Completed),
     ("line", 0xb1dbabf770985de1, 3001, StopReason::Completed),
     ("climb", 0xd021cda9e0b4b253, 3001, StopReason::Completed),
-    (
-        "lemniscate",
-        0x139b4533e8fca7ed,
-        4001,
-        StopReason::Completed,
-    ),
+    ("lemniscate", 0x139b4533e8fca7ed, 4001, StopReason::Completed),
+    ("lee-case1", 0x2d33b02f334610b5, 1001, StopReason::Completed),
+    ("lee-case2", 0x3c0af7f6debc2850, 1001, StopReason::Completed),
 ];
 
 fn digest(stem: &str) -> (u64, usize, StopReason) {

@@ -304,10 +304,8 @@ fn one_hour_of_flight_stays_a_rotation_on_the_path_without_allocating() {
 /// core: such a step now stops the run as step_too_coarse, and the state stays a rotation.
 #[test]
 fn attitude_is_a_rotation_even_when_dt_is_too_coarse() {
-    let s = Scenario::from_toml_str(include_str!(
-        "../../../tests/regressions/so3-coarse-step.toml"
-    ))
-    .expect("the regression scenario parses");
+    let s = Scenario::from_toml_str(include_str!("regressions/so3-coarse-step.toml"))
+        .expect("the regression scenario parses");
     let mut sim = Simulation::new(&s).expect("valid");
     let reason = loop {
         let err = orthonormality_error(sim.state().body.world_from_body);
@@ -338,10 +336,9 @@ fn attitude_is_a_rotation_even_when_dt_is_too_coarse() {
 /// into garbage; at 1 ms the same start converges, at those rates.
 #[test]
 fn fast_spin_up_needs_a_finer_step() {
-    let coarse = Scenario::from_toml_str(include_str!(
-        "../../../tests/regressions/paper-sweep-run26-fast-spin.toml"
-    ))
-    .expect("the regression scenario parses");
+    let coarse =
+        Scenario::from_toml_str(include_str!("regressions/paper-sweep-run26-fast-spin.toml"))
+            .expect("the regression scenario parses");
     let (reason, t) = run_to_stop("run 26 at dt = 5 ms", &coarse);
     assert_eq!(
         reason,

@@ -8,7 +8,7 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 use rotorpath_core::Scenario;
 use rotorpath_core::scenario::{SHIPPED, presets};
 
-const PAPER: &str = include_str!("../../../assets/scenarios/paper.toml");
+const PAPER: &str = include_str!("../scenarios/paper.toml");
 
 /// The paper file with one line replaced (or removed, with an empty replacement).
 fn edit(line_start: &str, replacement: &str) -> String {
