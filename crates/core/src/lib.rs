@@ -17,6 +17,7 @@
 //! [`math`], [`model`] (1)–(9), [`path`], [`control`] (11)–(33), [`sim`] (RK4), [`scenario`]
 //! (TOML files), [`csv`] (the flight CSV every front end writes).
 
+pub mod contender;
 pub mod control;
 pub mod csv;
 pub mod expr;
