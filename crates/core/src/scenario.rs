@@ -136,7 +136,11 @@ impl Scenario {
 
     /// Parse and validate a scenario file's text.
     pub fn from_toml_str(text: &str) -> Result<Scenario, ScenarioError> {
-        let scenario: Scenario = toml::from_str(text).map_err(|e| parse_error(text, &e))?;
+        let de = toml::Deserializer::parse(text).map_err(|e| parse_error(text, None, &e))?;
+        let scenario: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
+            let key = e.path().to_string();
+            parse_error(text, Some(key), e.inner())
+        })?;
         scenario.validate()?;
         Ok(scenario)
     }
@@ -433,67 +437,41 @@ fn finite(key: &str, x: f64) -> Result<(), ScenarioError> {
     }
 }
 
-/// Turn toml's multi-line report into one line that names the key: the line's own key where the
-/// error points into a `key = value` line, the table header above it, and toml's message.
-fn parse_error(text: &str, e: &toml::de::Error) -> ScenarioError {
-    let message = e.message().trim().replace('\n', " ");
-    let Some(span) = e.span() else {
-        return ScenarioError::Parse { key: None, message };
-    };
-    let start = span.start.min(text.len());
-    let line_no = text[..start].matches('\n').count() + 1;
-    let line_start = text[..start].rfind('\n').map(|i| i + 1).unwrap_or(0);
-    let line_end = text[start..]
-        .find('\n')
-        .map(|i| start + i)
-        .unwrap_or(text.len());
-    let line = &text[line_start..line_end];
-    let section = text[..line_start].lines().rev().find_map(|l| {
-        let l = l.trim();
-        (l.starts_with('[') && !l.starts_with("[["))
-            .then(|| l.trim_matches(|c| c == '[' || c == ']').trim().to_string())
-    });
-    let trimmed = line.trim();
-    let own_key = if trimmed.starts_with('[') {
-        None
-    } else {
-        trimmed
-            .split_once('=')
-            .map(|(k, _)| k.trim().trim_matches('"').to_string())
-    };
-    let header = if trimmed.starts_with('[') {
-        Some(
-            trimmed
-                .trim_matches(|c| c == '[' || c == ']')
-                .trim()
-                .to_string(),
-        )
-    } else {
-        None
-    };
-    let mut message = message;
-    let key = match (own_key, section, header) {
-        (Some(k), Some(s), _) => Some(format!("{s}.{k}")),
-        (Some(k), None, _) => Some(k),
-        (None, _, Some(h)) => {
-            // Errors of a whole table (e.g. [path]) that start with the key they are about.
-            match message.split_once(": ") {
-                Some((k, rest))
-                    if !k.is_empty()
-                        && k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') =>
-                {
-                    let key = format!("{h}.{k}");
-                    message = rest.to_string();
-                    Some(key)
-                }
-                _ => Some(h),
-            }
-        }
-        (None, s, None) => s,
-    };
-    let message = match &key {
-        Some(k) => format!("line {line_no}: {k}: {message}"),
-        None => format!("line {line_no}: {message}"),
+/// Turn toml's multi-line report into one line: `line N: key: message`. The key is the path
+/// serde took to the failing value (`serde_path_to_error`), refined where the message itself
+/// names a key below it (an unknown field, or a `[path]` table's own check such as
+/// `radius: missing`).
+fn parse_error(text: &str, path: Option<String>, e: &toml::de::Error) -> ScenarioError {
+    let mut message = e.message().trim().replace('\n', " ");
+    let mut key = path.filter(|p| !p.is_empty() && p != ".");
+    if let Some(field) = ["unknown field `", "missing field `"]
+        .iter()
+        .find_map(|prefix| message.strip_prefix(prefix))
+        .and_then(|rest| rest.split_once('`'))
+        .map(|(field, _)| field.to_string())
+    {
+        key = Some(match key {
+            Some(k) if !k.ends_with(&field) => format!("{k}.{field}"),
+            Some(k) => k,
+            None => field,
+        });
+    } else if let Some((k, rest)) = message.split_once(": ")
+        && !k.is_empty()
+        && k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && key.is_some()
+    {
+        // A table's own check ("radius: missing (…)") names a key inside it.
+        key = key.map(|t| format!("{t}.{k}"));
+        message = rest.to_string();
+    }
+    let line = e
+        .span()
+        .map(|span| text[..span.start.min(text.len())].matches('\n').count() + 1);
+    let message = match (&key, line) {
+        (Some(k), Some(n)) => format!("line {n}: {k}: {message}"),
+        (Some(k), None) => format!("{k}: {message}"),
+        (None, Some(n)) => format!("line {n}: {message}"),
+        (None, None) => message,
     };
     ScenarioError::Parse { key, message }
 }

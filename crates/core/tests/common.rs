@@ -3,14 +3,19 @@
 
 use rotorpath_core::{ControlOutput, Scenario, Simulation, scenario::SHIPPED};
 
-/// A shipped scenario by file stem.
-pub fn shipped(stem: &str) -> Scenario {
-    let text = SHIPPED
+/// A shipped scenario's file text by file stem.
+pub fn shipped_text(stem: &str) -> &'static str {
+    SHIPPED
         .iter()
         .find(|(name, _)| *name == stem)
         .unwrap_or_else(|| panic!("no shipped scenario `{stem}`"))
-        .1;
-    Scenario::from_toml_str(text).unwrap_or_else(|e| panic!("{stem}.toml does not parse: {e}"))
+        .1
+}
+
+/// A shipped scenario by file stem.
+pub fn shipped(stem: &str) -> Scenario {
+    Scenario::from_toml_str(shipped_text(stem))
+        .unwrap_or_else(|e| panic!("{stem}.toml does not parse: {e}"))
 }
 
 /// Run `sim` for `steps` steps, collecting the controller output after each (and at the start).
