@@ -52,8 +52,11 @@ pub trait Path {
         TimingLaw::BinormalVertical
     }
 
-    /// The γ-interval over which the path's tangent frame repeats, or `None` where the frame is
-    /// constant; used to compute α.
+    /// The γ-interval `[0, period)` over which [`TimingConditions`](crate::TimingConditions)
+    /// samples α of (23)/(24): the tangent frame's period for a periodic path (α is then exact
+    /// up to the sampling), a finite window for a path with no known period (expressions: an
+    /// approximation), or `None` where `t_z` and `b_z` do not change along the path, so the
+    /// one sample at γ = 0 is exact.
     fn frame_period(&self) -> Option<f64>;
 
     /// `p_d(γ)` alone, for drawing.
@@ -284,7 +287,7 @@ impl Path for PathSpec {
     }
 }
 
-/// `[cos γ, sin γ]` and the derivatives the paths need, on a jet of `k γ`.
+/// `(sin kγ, cos kγ)` on a jet of `γ` (so with every time derivative the jet carries).
 pub(crate) fn trig<const N: usize>(gamma: Jet<N>, k: f64) -> (Jet<N>, Jet<N>) {
     (gamma * k).sin_cos()
 }
