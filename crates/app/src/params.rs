@@ -138,7 +138,7 @@ pub const PARAMS: &[Param] = &[
         slider: (0.05, 5.0),
         logarithmic: false,
         group: Group::DesiredSpeed,
-        doc: "DesiredSpeed-law gain kγ on the speed error dγ/dt − dγ_d/dt, eqs. (28)–(29); (29) needs kγ < g·α",
+        doc: "Timing-law gain kγ on the speed error dγ/dt − dγ_d/dt, eqs. (28)–(29); (29) needs kγ < g·α",
         slot: Slot::Gain(|g| &mut g.kgamma),
     },
     Param {
@@ -469,9 +469,13 @@ mod tests {
         assert_eq!(e, "k1: must be within [0.001, 1000] 1/s (got 5e-324)");
     }
 
+    /// Native only: the README is read from the checkout, not built into the crate.
+    #[cfg(not(target_arch = "wasm32"))]
     #[test]
     fn readme_lists_exactly_the_table() {
-        let readme = include_str!("../../../README.md");
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md");
+        let readme = std::fs::read_to_string(path).expect("README.md beside the workspace");
+        let readme = readme.as_str();
         let begin = "<!-- params: begin -->\n";
         let end = "<!-- params: end -->";
         let start = readme
