@@ -17,6 +17,7 @@
 //! [`math`], [`model`] (1)–(9), [`path`], [`control`] (11)–(33), [`sim`] (RK4), [`scenario`]
 //! (TOML files), [`csv`] (the flight CSV every front end writes).
 
+pub mod atlas;
 pub mod contender;
 pub mod control;
 pub mod csv;
@@ -24,6 +25,7 @@ pub mod expr;
 pub mod jet;
 pub mod math;
 pub mod model;
+pub mod outcome;
 pub mod path;
 pub mod scenario;
 pub mod sim;

@@ -1,0 +1,262 @@
+//! One start flown to a verdict: converged (and when), ran out of time, or stopped — with the
+//! peaks a comparison reports. The atlas (natively and in the page) and `compare` judge runs
+//! here, so a cell computed in the browser is the CLI's to the bit.
+
+use serde::{Deserialize, Serialize};
+
+use crate::scenario::{Scenario, ScenarioError};
+use crate::sim::{Sample, Simulation, StopReason};
+
+/// When a run counts as converged: `‖e1‖` below `tolerance_m` for `hold_secs` in a row.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Convergence {
+    /// `‖e1‖` must stay below this, m.
+    pub tolerance_m: f64,
+    /// ... for this long, s.
+    pub hold_secs: f64,
+    /// Give up after this much simulated time, s.
+    pub time_limit_secs: f64,
+}
+
+impl Default for Convergence {
+    /// 1 cm held for 1 s, within 60 s (the sweep's defaults).
+    fn default() -> Self {
+        Self {
+            tolerance_m: 0.01,
+            hold_secs: 1.0,
+            time_limit_secs: 60.0,
+        }
+    }
+}
+
+impl Convergence {
+    /// Positive, finite values, and a hold shorter than the time limit.
+    pub fn validate(&self) -> Result<(), String> {
+        for (name, x) in [
+            ("tolerance", self.tolerance_m),
+            ("hold", self.hold_secs),
+            ("time limit", self.time_limit_secs),
+        ] {
+            if !(x.is_finite() && x > 0.0) {
+                return Err(format!("{name} must be a positive number (got {x})"));
+            }
+        }
+        if self.hold_secs >= self.time_limit_secs {
+            return Err(format!(
+                "hold ({} s) must be shorter than the time limit ({} s)",
+                self.hold_secs, self.time_limit_secs
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Ending {
+    /// `‖e1‖` stayed below the tolerance for the hold time.
+    Converged,
+    /// The time limit came first.
+    TimeLimit,
+    /// The simulator stopped early.
+    Stopped(StopReason),
+}
+
+impl Ending {
+    /// `converged`, `time_limit`, or the stop reason's name (the CSVs' `stop` column).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Ending::Converged => "converged",
+            Ending::TimeLimit => "time_limit",
+            Ending::Stopped(r) => r.as_str(),
+        }
+    }
+
+    /// Whether a finer step may change the verdict: the integration itself broke down.
+    pub fn is_numerical_failure(&self) -> bool {
+        matches!(
+            self,
+            Ending::Stopped(StopReason::StepTooCoarse | StopReason::NonFinite)
+        )
+    }
+}
+
+/// What one run measured.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Verdict {
+    /// How it ended.
+    pub ending: Ending,
+    /// When `‖e1‖` went below the tolerance for good, s (converged runs only).
+    pub convergence_secs: Option<f64>,
+    /// Simulated time at the end, s.
+    pub end_secs: f64,
+    /// `‖e1‖` at the end, m.
+    pub final_e1_m: f64,
+    /// Peak `|T|`, N.
+    pub peak_thrust_n: f64,
+    /// Peak `‖ω‖`, rad/s.
+    pub peak_rate_radps: f64,
+    /// Peak `‖τ‖` (commanded angular acceleration), rad/s².
+    pub peak_tau_radps2: f64,
+    /// The largest drop below the starting altitude (altitude = −z), m; 0 if it never sank.
+    pub altitude_lost_m: f64,
+    /// Simulated time with `T < 0`, s (each step counted by its start).
+    pub negative_thrust_secs: f64,
+    /// The step the run used, s (finer than the scenario's after a refinement).
+    pub dt_secs: f64,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Tally {
+    start_altitude: f64,
+    peak_thrust: f64,
+    peak_rate: f64,
+    peak_tau: f64,
+    lowest_altitude: f64,
+    negative_secs: f64,
+}
+
+impl Tally {
+    fn new(s: &Sample) -> Self {
+        let altitude = -s.position_world.z;
+        Self {
+            start_altitude: altitude,
+            peak_thrust: 0.0,
+            peak_rate: 0.0,
+            peak_tau: 0.0,
+            lowest_altitude: altitude,
+            negative_secs: 0.0,
+        }
+    }
+
+    /// Fold in the sample at the start of a step of `h` seconds (0 for the last sample).
+    fn update(&mut self, s: &Sample, h: f64) {
+        self.peak_thrust = self.peak_thrust.max(s.thrust.abs());
+        self.peak_rate = self.peak_rate.max(s.omega_body.length());
+        self.peak_tau = self.peak_tau.max(s.tau.length());
+        self.lowest_altitude = self.lowest_altitude.min(-s.position_world.z);
+        if s.thrust < 0.0 {
+            self.negative_secs += h;
+        }
+    }
+}
+
+/// Fly `scenario` (its duration replaced by the time limit) until it converges, runs out of
+/// time or stops. Every step's state feeds the peaks.
+pub fn fly(scenario: &Scenario, convergence: &Convergence) -> Result<Verdict, ScenarioError> {
+    let mut s = scenario.clone();
+    s.duration_secs = convergence.time_limit_secs;
+    let mut sim = Simulation::new(&s)?;
+    let mut tally = Tally::new(&sim.sample());
+    let mut below_since: Option<f64> = None;
+    let mut e1 = f64::NAN;
+    // Half a step of slack, so that a hold of k steps is exactly k steps of the fixed dt.
+    let slack = 0.5 * s.dt_secs;
+    let ending = loop {
+        let t = sim.time_secs();
+        if let Ok(out) = sim.control_output() {
+            e1 = out.e1.length();
+            if e1 < convergence.tolerance_m {
+                let since = *below_since.get_or_insert(t);
+                if t - since >= convergence.hold_secs - slack {
+                    break Ending::Converged;
+                }
+            } else {
+                below_since = None;
+            }
+        }
+        let before = sim.sample();
+        match sim.step() {
+            None => tally.update(&before, sim.time_secs() - t),
+            Some(StopReason::Completed) => {
+                tally.update(&before, sim.time_secs() - t);
+                tally.update(&sim.sample(), 0.0);
+                break Ending::TimeLimit;
+            }
+            Some(reason) => break Ending::Stopped(reason),
+        }
+    };
+    if ending == Ending::Converged {
+        tally.update(&sim.sample(), 0.0);
+    }
+    Ok(Verdict {
+        ending,
+        convergence_secs: match ending {
+            Ending::Converged => below_since,
+            _ => None,
+        },
+        end_secs: sim.time_secs(),
+        final_e1_m: e1,
+        peak_thrust_n: tally.peak_thrust,
+        peak_rate_radps: tally.peak_rate,
+        peak_tau_radps2: tally.peak_tau,
+        altitude_lost_m: (tally.start_altitude - tally.lowest_altitude).max(0.0),
+        negative_thrust_secs: tally.negative_secs,
+        dt_secs: s.dt_secs,
+    })
+}
+
+/// [`fly`], and where the integration broke down (a step threw R off SO(3), or a value turned
+/// non-finite) the same start again at dt / 5, up to `refine` times: the sweep's rule.
+pub fn fly_refined(
+    scenario: &Scenario,
+    convergence: &Convergence,
+    refine: u32,
+) -> Result<Verdict, ScenarioError> {
+    let mut s = scenario.clone();
+    let mut verdict = fly(&s, convergence)?;
+    for _ in 0..refine {
+        if !verdict.ending.is_numerical_failure() {
+            break;
+        }
+        s.dt_secs /= 5.0;
+        s.output_every_secs = s.output_every_secs.max(s.dt_secs);
+        verdict = fly(&s, convergence)?;
+    }
+    Ok(verdict)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_paper_start_converges_with_negative_thrust_first() {
+        let v = fly(&Scenario::paper(), &Convergence::default()).expect("valid");
+        assert_eq!(v.ending, Ending::Converged);
+        let t = v.convergence_secs.expect("converged");
+        assert!((5.0..12.0).contains(&t), "converged at {t} s");
+        assert!(
+            (v.end_secs - t - 1.0).abs() < 1e-9,
+            "ends after the 1 s hold"
+        );
+        assert!(
+            v.negative_thrust_secs > 0.0 && v.negative_thrust_secs < 2.0,
+            "T < 0 for {} s: the paper's start begins upside down",
+            v.negative_thrust_secs
+        );
+        assert!(
+            v.peak_thrust_n >= 37.0,
+            "peak |T| {} ≥ |T(0)| = 37 N",
+            v.peak_thrust_n
+        );
+        assert!(v.altitude_lost_m >= 0.0);
+    }
+
+    #[test]
+    fn time_limit_and_bad_convergence_settings_are_reported() {
+        let short = Convergence {
+            time_limit_secs: 2.0,
+            ..Convergence::default()
+        };
+        let v = fly(&Scenario::paper(), &short).expect("valid");
+        assert_eq!(v.ending, Ending::TimeLimit);
+        assert!((v.end_secs - 2.0).abs() < 1e-9);
+        let bad = Convergence {
+            hold_secs: 5.0,
+            time_limit_secs: 2.0,
+            ..Convergence::default()
+        };
+        assert!(bad.validate().expect_err("hold > limit").contains("hold"));
+    }
+}
