@@ -128,8 +128,8 @@ impl AxisName {
         }
     }
 
-    /// Whether values must be positive (gains, distances, speeds and rates may not be negative;
-    /// gains may not be zero).
+    /// The floor of the axis's values and whether the floor itself is allowed: distances, speeds
+    /// and rates may be zero, gains must be positive; angles have none.
     fn lowest(&self) -> Option<(f64, bool)> {
         match self {
             AxisName::Tilt | AxisName::Azimuth | AxisName::Yaw => None,
@@ -213,14 +213,14 @@ impl FromStr for Axis {
         if lo >= hi {
             return Err(format!("axis `{s}`: LO must be below HI (got {lo} ≥ {hi})"));
         }
-        if let Some((floor, inclusive)) = name.lowest() {
-            if lo < floor || (!inclusive && lo <= floor) {
-                return Err(format!(
-                    "axis `{s}`: {} must be {} {floor} (got LO = {lo})",
-                    name.as_str(),
-                    if inclusive { "at least" } else { "above" }
-                ));
-            }
+        if let Some((floor, inclusive)) = name.lowest()
+            && (lo < floor || (!inclusive && lo <= floor))
+        {
+            return Err(format!(
+                "axis `{s}`: {} must be {} {floor} (got LO = {lo})",
+                name.as_str(),
+                if inclusive { "at least" } else { "above" }
+            ));
         }
         Ok(Axis { name, lo, hi, n })
     }
