@@ -1,5 +1,7 @@
-//! `rotorpath`: simulate scenarios to CSV, draw the paper's figures, sweep many starts.
+//! `rotorpath`: simulate scenarios to CSV, draw the paper's figures, sweep many starts, map
+//! convergence over a grid of starts or gains.
 
+mod atlas;
 mod figures;
 mod load;
 mod simulate;
@@ -25,6 +27,10 @@ enum Command {
     Figures(figures::FiguresArgs),
     /// Simulate many random starts around a scenario and summarise convergence.
     Sweep(sweep::SweepArgs),
+    /// Map convergence over a grid of two start conditions or gains, per controller.
+    Atlas(atlas::AtlasArgs),
+    /// Join the shards of one atlas (`atlas --shard K/N`) into the whole.
+    Merge(atlas::MergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +39,8 @@ fn main() -> ExitCode {
         Command::Simulate(args) => simulate::run(args),
         Command::Figures(args) => figures::run(args),
         Command::Sweep(args) => sweep::run(args),
+        Command::Atlas(args) => atlas::run(args),
+        Command::Merge(args) => atlas::merge(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

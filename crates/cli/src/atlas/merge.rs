@@ -1,0 +1,157 @@
+//! `rotorpath merge`: join the shards of one atlas into the file the unsharded run writes,
+//! byte for byte — or refuse, naming the file that does not belong.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+/// Arguments of `rotorpath merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shard files (`rotorpath atlas --shard K/N --out F`), every K of one N once.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Write the merged atlas here.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// One shard file, split into its parts.
+struct Shard {
+    /// The `# ` lines before the shard line (what identifies the atlas).
+    header: String,
+    k: usize,
+    n: usize,
+    columns: String,
+    rows: Vec<String>,
+}
+
+fn read(path: &std::path::Path) -> Result<Shard, String> {
+    let at = |what: String| format!("{}: {what}", path.display());
+    let text = std::fs::read_to_string(path).map_err(|e| at(format!("cannot read: {e}")))?;
+    if !text.starts_with("# rotorpath atlas v1\n") {
+        return Err(at("not an atlas file (no `# rotorpath atlas v1` line)".into()));
+    }
+    if !text.ends_with('\n') {
+        return Err(at("ends mid-line: an incomplete file".into()));
+    }
+    let mut header = String::new();
+    let mut shard = None;
+    let mut lines = text.lines();
+    let columns = loop {
+        let line = lines.next().ok_or_else(|| at("no column line".into()))?;
+        if let Some(kn) = line.strip_prefix("# shard: ") {
+            shard = Some(super::parse_shard(kn).map_err(at)?);
+        } else if line.starts_with("# ") {
+            header.push_str(line);
+            header.push('\n');
+        } else {
+            break line.to_string();
+        }
+    };
+    let (k, n) = shard.ok_or_else(|| at("not a shard (no `# shard: K/N` line)".into()))?;
+    Ok(Shard {
+        header,
+        k,
+        n,
+        columns,
+        rows: lines.map(str::to_string).collect(),
+    })
+}
+
+/// The key rows sort by: controller in the header's order, then ix, then iy.
+fn sort_key(controllers: &[&str], row: &str) -> Result<(usize, usize, usize), String> {
+    let mut f = row.splitn(4, ',');
+    let (c, ix, iy) = (f.next(), f.next(), f.next());
+    let bad = || format!("a malformed row: {row:?}");
+    let c = controllers
+        .iter()
+        .position(|x| Some(*x) == c)
+        .ok_or_else(bad)?;
+    let ix = ix.and_then(|x| x.parse().ok()).ok_or_else(bad)?;
+    let iy = iy.and_then(|x| x.parse().ok()).ok_or_else(bad)?;
+    Ok((c, ix, iy))
+}
+
+/// `rotorpath merge`.
+pub fn run(args: &MergeArgs) -> Result<(), String> {
+    let shards = args
+        .files
+        .iter()
+        .map(|p| read(p).map(|s| (p, s)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let (first_path, first) = &shards[0];
+    let mut seen = vec![None; first.n];
+    for (path, s) in &shards {
+        if s.header != first.header || s.columns != first.columns {
+            return Err(format!(
+                "{}: a shard of another atlas than {} (its grid, scenario or settings differ)",
+                path.display(),
+                first_path.display()
+            ));
+        }
+        if s.n != first.n {
+            return Err(format!(
+                "{}: shard {}/{} among shards of {}",
+                path.display(),
+                s.k,
+                s.n,
+                first.n
+            ));
+        }
+        if let Some(other) = seen[s.k].replace(path) {
+            return Err(format!(
+                "{} and {}: both are shard {}/{}",
+                other.display(),
+                path.display(),
+                s.k,
+                s.n
+            ));
+        }
+    }
+    if let Some(k) = seen.iter().position(Option::is_none) {
+        return Err(format!("shard {k}/{} is missing", first.n));
+    }
+    let controllers: Vec<&str> = first
+        .header
+        .lines()
+        .find_map(|l| l.strip_prefix("# controllers: "))
+        .ok_or("no `# controllers:` line in the header")?
+        .split(',')
+        .collect();
+    let axis_cells = |name: &str| -> Result<usize, String> {
+        first
+            .header
+            .lines()
+            .find_map(|l| l.strip_prefix(name))
+            .ok_or_else(|| format!("no `{name}` line in the header"))?
+            .parse::<rotorpath_core::atlas::Axis>()
+            .map(|a| a.n)
+    };
+    let expected = axis_cells("# x: ")? * axis_cells("# y: ")? * controllers.len();
+    let mut rows: Vec<((usize, usize, usize), &str)> = Vec::new();
+    for (path, s) in &shards {
+        for r in &s.rows {
+            let key = sort_key(&controllers, r).map_err(|e| format!("{}: {e}", path.display()))?;
+            rows.push((key, r));
+        }
+    }
+    if rows.len() != expected {
+        return Err(format!(
+            "the shards hold {} rows, the atlas has {expected}: a shard is incomplete",
+            rows.len()
+        ));
+    }
+    rows.sort_by_key(|(key, _)| *key);
+    if let Some(w) = rows.windows(2).find(|w| w[0].0 == w[1].0) {
+        return Err(format!("cell {:?} appears twice", w[0].0));
+    }
+    let mut text = first.header.clone();
+    text.push_str(&first.columns);
+    text.push('\n');
+    for (_, r) in rows {
+        text.push_str(r);
+        text.push('\n');
+    }
+    super::write_whole(&args.out, &text)
+}

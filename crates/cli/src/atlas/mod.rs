@@ -1,0 +1,253 @@
+//! `rotorpath atlas`: the convergence atlas over two axes (see [`rotorpath_core::atlas`]), in
+//! parallel, optionally one shard of it; `rotorpath merge` puts shards back together.
+
+mod merge;
+mod plot;
+
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use rotorpath_core::atlas::{Atlas, Axis, COLUMNS, Cell};
+use rotorpath_core::contender::Contender;
+use rotorpath_core::outcome::Convergence;
+
+pub use merge::{MergeArgs, run as merge};
+
+/// Arguments of `rotorpath atlas`.
+#[derive(Debug, Args)]
+pub struct AtlasArgs {
+    /// The scenario every cell starts from (everything an axis does not set comes from it).
+    pub scenario: PathBuf,
+    /// The horizontal axis, NAME:LO:HI:N (N cells, centres from LO to HI). Names: tilt,
+    /// azimuth, yaw (deg), distance (m), speed (m/s), rate (rad/s), k1 k2 k3 k4 pmax (the
+    /// paper's gains), kx kv kr komega (Lee's).
+    #[arg(long)]
+    pub x: String,
+    /// The vertical axis, as --x.
+    #[arg(long)]
+    pub y: String,
+    /// The controllers, comma-separated: paper, paper-limited, lee, lee-nonnegative.
+    #[arg(long, value_delimiter = ',', default_value = "paper")]
+    pub controller: Vec<String>,
+    /// Write the rows here (CSV with `# ` header lines naming the grid and the scenario).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Draw the heat maps to this PNG or SVG file.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Compute only shard K of N (rows k with k mod N = K); `rotorpath merge` joins them.
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// Converged when ‖e1‖ stays below this, m ...
+    #[arg(long, default_value_t = 0.01)]
+    pub tolerance: f64,
+    /// ... for this long, s.
+    #[arg(long, default_value_t = 1.0)]
+    pub hold: f64,
+    /// Give up on a cell after this much simulated time, s.
+    #[arg(long, default_value_t = 60.0)]
+    pub time_limit: f64,
+    /// RK4 step, s (the sweep's default; cells whose integration fails are refined).
+    #[arg(long, default_value_t = 0.005)]
+    pub dt: f64,
+    /// Where the integration fails, re-run the cell with dt / 5, up to this many times.
+    #[arg(long, default_value_t = 2)]
+    pub refine: u32,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Do not draw the progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// `K/N` with `K < N`.
+pub fn parse_shard(text: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("--shard `{text}`: expected K/N with 0 ≤ K < N, e.g. 0/4");
+    let (k, n) = text.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (
+        k.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if n == 0 || k >= n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+impl AtlasArgs {
+    fn atlas(&self) -> Result<Atlas, String> {
+        let mut scenario = crate::load::scenario(&self.scenario, None, Some(self.dt))?;
+        scenario.duration_secs = self.time_limit;
+        let controllers = self
+            .controller
+            .iter()
+            .map(|c| c.parse::<Contender>().map_err(|e| format!("--controller: {e}")))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut sorted = controllers.clone();
+        sorted.sort();
+        sorted.dedup();
+        if sorted.len() != controllers.len() {
+            return Err("--controller: a controller is listed twice".into());
+        }
+        let atlas = Atlas {
+            scenario,
+            x: self.x.parse::<Axis>().map_err(|e| format!("--x: {e}"))?,
+            y: self.y.parse::<Axis>().map_err(|e| format!("--y: {e}"))?,
+            controllers,
+            convergence: Convergence {
+                tolerance_m: self.tolerance,
+                hold_secs: self.hold,
+                time_limit_secs: self.time_limit,
+            },
+            refine: self.refine,
+        };
+        atlas.validate()?;
+        Ok(atlas)
+    }
+}
+
+/// The file's text: the header, a `# shard: K/N` line for a shard, the columns, the rows.
+pub fn file_text(atlas: &Atlas, shard: Option<(usize, usize)>, cells: &[Cell]) -> String {
+    let mut text = atlas.header();
+    if let Some((k, n)) = shard {
+        text.push_str(&format!("# shard: {k}/{n}\n"));
+    }
+    text.push_str(COLUMNS);
+    text.push('\n');
+    for c in cells {
+        text.push_str(&c.row());
+        text.push('\n');
+    }
+    text
+}
+
+/// Write `text` to `path` through a temporary file, so a failed run leaves no partial file
+/// under the final name.
+pub fn write_whole(path: &Path, text: &str) -> Result<(), String> {
+    let tmp = path.with_extension("partial");
+    let result = (|| -> std::io::Result<()> {
+        let mut w = BufWriter::new(std::fs::File::create(&tmp)?);
+        w.write_all(text.as_bytes())?;
+        w.flush()?;
+        drop(w);
+        std::fs::rename(&tmp, path)
+    })();
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        format!("{}: cannot write: {e}", path.display())
+    })
+}
+
+/// `rotorpath atlas`.
+pub fn run(args: &AtlasArgs) -> Result<(), String> {
+    let atlas = args.atlas()?;
+    let shard = args.shard.as_deref().map(parse_shard).transpose()?;
+    if shard.is_some() && args.out.is_none() {
+        return Err("--shard needs --out (the shard's rows go to a file for merge)".into());
+    }
+    if shard.is_some() && args.plot.is_some() {
+        return Err("--plot draws the whole atlas: merge the shards, then plot the merge".into());
+    }
+    let rows: Vec<usize> = match shard {
+        Some((k, n)) => (k..atlas.len()).step_by(n).collect(),
+        None => (0..atlas.len()).collect(),
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| format!("cannot start worker threads: {e}"))?;
+    let bar = progress_bar(rows.len() as u64, args.quiet);
+    let started = Instant::now();
+    let cells: Vec<Cell> = pool.install(|| {
+        rows.par_iter()
+            .map(|&k| {
+                let cell = atlas.cell(k);
+                bar.inc(1);
+                cell
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    let elapsed = started.elapsed().as_secs_f64();
+    if let Some(path) = &args.out {
+        write_whole(path, &file_text(&atlas, shard, &cells))?;
+    }
+    if let Some(path) = &args.plot {
+        plot::heat_maps(path, &atlas, &cells)?;
+    }
+    eprintln!("{}", summary(&atlas, &cells, elapsed));
+    if args.out.is_none() && args.plot.is_none() {
+        print!("{}", file_text(&atlas, shard, &cells));
+    }
+    Ok(())
+}
+
+fn progress_bar(len: u64, quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::hidden());
+    }
+    let bar = ProgressBar::new(len);
+    if let Ok(style) =
+        ProgressStyle::with_template("{elapsed_precise} [{bar:24}] {pos}/{len} cells, {eta} left")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+
+/// One line per controller: how many cells converged, the median convergence time, the
+/// failures by reason.
+fn summary(atlas: &Atlas, cells: &[Cell], elapsed_secs: f64) -> String {
+    let mut out = format!(
+        "atlas: {} × {} cells, {} rows in {elapsed_secs:.1} s",
+        atlas.x.n,
+        atlas.y.n,
+        cells.len()
+    );
+    for c in &atlas.controllers {
+        let mine: Vec<&Cell> = cells.iter().filter(|x| x.controller == *c).collect();
+        let mut times: Vec<f64> = mine
+            .iter()
+            .filter_map(|x| x.verdict.ok().and_then(|v| v.convergence_secs))
+            .collect();
+        times.sort_by(f64::total_cmp);
+        let mut reasons: Vec<(&str, usize)> = Vec::new();
+        for x in &mine {
+            let r = match x.verdict {
+                Ok(v) => v.ending.as_str(),
+                Err(e) => e,
+            };
+            if r != "converged" {
+                match reasons.iter_mut().find(|(name, _)| *name == r) {
+                    Some((_, n)) => *n += 1,
+                    None => reasons.push((r, 1)),
+                }
+            }
+        }
+        let median = times
+            .get(times.len() / 2)
+            .map(|t| format!("{t:.2} s"))
+            .unwrap_or_else(|| "—".into());
+        let failures = reasons
+            .iter()
+            .map(|(r, n)| format!("{n} {r}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        out.push_str(&format!(
+            "\n  {c}: {}/{} converged, median {median}{}",
+            times.len(),
+            mine.len(),
+            if failures.is_empty() {
+                String::new()
+            } else {
+                format!("; {failures}")
+            }
+        ));
+    }
+    out
+}
