@@ -34,13 +34,40 @@ const FACTORIAL: [f64; MAX_ORDER] = {
     f
 };
 
-/// The most coefficients a jet may carry (`Jet<N>` with `N ≤ MAX_ORDER`; 15! is exact in f64).
+/// The most coefficients a jet may carry (`Jet<N>` with `1 ≤ N ≤ MAX_ORDER`; 15! is exact in
+/// f64).
+///
+/// The bound is checked when the program is compiled, not when it runs: every constructor
+/// ([`Jet::constant`], [`Jet::from_derivatives`], and through them `Default`, `From<f64>` and
+/// [`JVec3`]'s) holds an inline `const` assertion, so a jet longer than the factorial table does
+/// not build:
+///
+/// ```compile_fail
+/// use rotorpath_core::jet::{Jet, MAX_ORDER};
+/// let j = Jet::<{ MAX_ORDER + 1 }>::constant(1.0);
+/// ```
+///
+/// and neither does an empty one (`Jet<0>` has no value):
+///
+/// ```compile_fail
+/// let j = rotorpath_core::jet::Jet::<0>::from_derivatives(&[1.0]);
+/// ```
+///
+/// while the longest allowed jet does:
+///
+/// ```
+/// use rotorpath_core::jet::{Jet, MAX_ORDER};
+/// let j = Jet::<MAX_ORDER>::from_derivatives(&[1.0, 2.0]);
+/// assert_eq!(j.derivative(1), 2.0);
+/// ```
 pub const MAX_ORDER: usize = 16;
 
 impl<const N: usize> Jet<N> {
     /// A constant: its derivatives are zero.
     #[inline(always)]
     pub fn constant(value: f64) -> Self {
+        // Checked when this is instantiated for an `N`, i.e. at compile time (see MAX_ORDER).
+        const { assert!(N >= 1 && N <= MAX_ORDER, "Jet<N> needs 1 <= N <= MAX_ORDER") };
         let mut c = [0.0; N];
         c[0] = value;
         Self { c }
@@ -50,6 +77,8 @@ impl<const N: usize> Jet<N> {
     /// ignored, missing ones are zero.
     #[inline(always)]
     pub fn from_derivatives(derivatives: &[f64]) -> Self {
+        // Checked when this is instantiated for an `N`, i.e. at compile time (see MAX_ORDER).
+        const { assert!(N >= 1 && N <= MAX_ORDER, "Jet<N> needs 1 <= N <= MAX_ORDER") };
         let mut c = [0.0; N];
         for (k, (ck, d)) in c.iter_mut().zip(derivatives).enumerate() {
             *ck = d / FACTORIAL[k];

@@ -17,6 +17,8 @@
 //! [`math`], [`model`] (1)–(9), [`path`], [`control`] (11)–(33), [`sim`] (RK4), [`scenario`]
 //! (TOML files), [`csv`] (the flight CSV every front end writes).
 
+#![warn(missing_docs)]
+
 pub mod contender;
 pub mod control;
 pub mod csv;
