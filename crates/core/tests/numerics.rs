@@ -4,6 +4,9 @@
 //! - R stays a rotation (it is re-projected after each step).
 //! - e1 = 0 exactly (σ's linear limit) gives finite outputs.
 //! - Rotor forces round-trip through (4)–(7).
+//! - Arithmetic that overflows (k1 = 1e308, k1 = 5e-324) stops the run as non-finite, while a
+//!   genuine zero of a (14) — built on purpose, with kγ > g on a vertical line — stops it as
+//!   thrust-undefined.
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
@@ -13,8 +16,11 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 mod common;
 
 use glam::DVec3;
+use rotorpath_core::math::GRAVITY;
 use rotorpath_core::math::orthonormality_error;
-use rotorpath_core::{Path, Scenario, Simulation, StopReason, Vehicle};
+use rotorpath_core::{
+    ControlError, Path, PathSpec, Scenario, Simulation, StopReason, TimingLaw, Vehicle,
+};
 
 fn state_after(dt: f64, duration: f64) -> (DVec3, DVec3, f64) {
     let mut s = Scenario::paper();
@@ -126,4 +132,72 @@ fn rotor_limits_stop_negative_thrust() {
                 .all(|f| (-1e-12..=40.0 + 1e-12).contains(f))
         );
     });
+}
+
+/// `k1 = 1e308` makes `k1²k2` infinite and `k1 = 5e-324` makes `ė1/k1` infinite with
+/// `k1²k2 = 0`: `a` of (14) is NaN or infinite, not zero, and the stop must say non-finite (it
+/// used to say "desired thrust undefined", because a NaN ‖a‖ was read as a = 0).
+#[test]
+fn overflowing_gains_stop_as_non_finite_not_as_a_zero_thrust() {
+    for k1 in [1e308, 5e-324] {
+        let mut s = Scenario::paper();
+        s.gains.k1 = k1;
+        let mut sim = Simulation::new(&s).expect("any positive finite k1 is a valid scenario");
+        assert_eq!(
+            sim.control_output().map(|_| ()),
+            Err(ControlError::NonFinite),
+            "k1 = {k1:e}"
+        );
+        assert_eq!(sim.step(), Some(StopReason::NonFinite), "k1 = {k1:e}");
+        // Set live on a flying run, the same.
+        let mut sim = Simulation::new(&Scenario::paper()).expect("valid");
+        assert_eq!(sim.step(), None);
+        let mut gains = Scenario::paper().gains;
+        gains.k1 = k1;
+        sim.set_gains(gains).expect("valid gains");
+        assert_eq!(
+            sim.step(),
+            Some(StopReason::NonFinite),
+            "k1 = {k1:e} set live"
+        );
+    }
+}
+
+/// A true `a = 0`: on the downward vertical line `p_d = γ u3` (unit speed, so (29)), at `e1 = 0`
+/// and `ė1 = 0`, `e2 = σ̇ = 0` and `p_d'' = 0`, so `a = (g − γ̈) u3` with
+/// `γ̈ = −kγ σγ(γ̇ − γ̇_d)`. With `kγ = 20 > g` (Lemma 3 needs `kγ < g α`, here `α = 1`), the
+/// speed error `x` with `kγ σγ(x) = −g`, i.e. `x = −(g/kγ)/(1 − g/kγ)`, gives `γ̈ = g` and
+/// `a = 0` up to rounding: r3d (15) is undefined and the run stops as thrust-undefined.
+#[test]
+fn a_genuine_zero_of_a_stops_as_thrust_undefined() {
+    let mut s = Scenario::paper();
+    s.path = PathSpec::Line {
+        origin: [0.0, 0.0, 0.0],
+        direction: [0.0, 0.0, 1.0],
+    };
+    assert_eq!(s.path.timing_law(), TimingLaw::TangentVertical, "(29)");
+    s.gains.kgamma = 20.0;
+    let q = GRAVITY / s.gains.kgamma;
+    let gamma_dot = s.timing.cruise - q / (1.0 - q);
+    s.initial.gamma = 3.0;
+    s.initial.gamma_dot = gamma_dot;
+    s.initial.position = [0.0, 0.0, 3.0];
+    s.initial.attitude_rpy_deg = [0.0; 3];
+    s.initial.velocity_body = [0.0, 0.0, gamma_dot];
+    s.initial.omega_body = [0.0; 3];
+    let mut sim = Simulation::new(&s).expect("valid");
+    assert_eq!(
+        sim.control_output().map(|_| ()),
+        Err(ControlError::ThrustUndefined),
+        "a = 0 at the start"
+    );
+    assert_eq!(sim.step(), Some(StopReason::ThrustUndefined));
+    // One percent off that speed error, a ≠ 0 and the controller is defined.
+    s.initial.gamma_dot = s.timing.cruise - 1.01 * q / (1.0 - q);
+    s.initial.velocity_body = [0.0, 0.0, s.initial.gamma_dot];
+    let out = Simulation::new(&s)
+        .expect("valid")
+        .control_output()
+        .expect("a ≠ 0 just off the zero");
+    assert!(out.td > 0.0);
 }

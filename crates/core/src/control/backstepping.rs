@@ -3,6 +3,7 @@
 
 use glam::{DMat3, DVec3};
 
+use super::ControlError;
 use super::gains::{DesiredSpeed, Gains};
 use super::saturation::sigma_and_rate;
 use super::timing::{desired_speed, gamma_ddot};
@@ -45,9 +46,14 @@ pub struct PassOutput<const N: usize> {
 /// `‖a‖` below this (m/s²) leaves `r3d` undefined.
 pub const THRUST_UNDEFINED: f64 = 1e-9;
 
-/// One pass of the controller on jets of order `N`; `None` when `a = 0` (r3d undefined).
+/// One pass of the controller on jets of order `N`.
 ///
-/// `a = k1²k2 e2 + k1 σ̇(e1) + g u3 − p̈_d`, `p̈_d = γ̇² p_d'' + γ̈ p_d'`.
+/// `a = k1²k2 e2 + k1 σ̇(e1) + g u3 − p̈_d`, `p̈_d = γ̇² p_d'' + γ̈ p_d'`. Errors:
+/// - [`ControlError::ThrustUndefined`] when `‖a‖ ≤` [`THRUST_UNDEFINED`]: a true zero of (22),
+///   where r3d (15) is undefined;
+/// - [`ControlError::NonFinite`] when `‖a‖²` is NaN or infinite: the arithmetic overflowed
+///   (e.g. `k1 = 1e308` makes `k1²k2` infinite, `k1 = 5e-324` makes `ė1/k1` infinite and
+///   `k1²k2 = 0`, and `0·∞` is NaN) or an input was not finite — not a zero of `a`.
 pub fn pass<const N: usize, P: Path>(
     path: &P,
     law: TimingLaw,
@@ -55,7 +61,7 @@ pub fn pass<const N: usize, P: Path>(
     timing: &DesiredSpeed,
     mass: f64,
     s: &Signals<N>,
-) -> Option<PassOutput<N>> {
+) -> Result<PassOutput<N>, ControlError> {
     let pj = path.eval(s.gamma);
     let e1 = s.position - pj.pd;
     let e1_dot = s.velocity - pj.pd1 * s.gamma_dot;
@@ -68,12 +74,15 @@ pub fn pass<const N: usize, P: Path>(
     let a = w + GRAVITY * U3 - pj.pd1 * gamma_ddot;
     let norm_squared = a.length_squared();
     let v = norm_squared.value();
-    if v.is_nan() || v <= THRUST_UNDEFINED * THRUST_UNDEFINED {
-        return None;
+    if !v.is_finite() {
+        return Err(ControlError::NonFinite);
+    }
+    if v <= THRUST_UNDEFINED * THRUST_UNDEFINED {
+        return Err(ControlError::ThrustUndefined);
     }
     let inv_norm = norm_squared.rsqrt();
     let norm = norm_squared * inv_norm;
-    Some(PassOutput {
+    Ok(PassOutput {
         path: pj,
         e1,
         e2,

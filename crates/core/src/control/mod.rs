@@ -159,7 +159,6 @@ impl<P: Path> Controller<P> {
             self.mass,
             s,
         )
-        .ok_or(ControlError::ThrustUndefined)
     }
 
     /// The full evaluation: three passes, the torque law and the yaw law.
