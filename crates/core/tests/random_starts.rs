@@ -79,9 +79,14 @@ fn run_all(base: &Scenario, seeds: &[u64]) -> Vec<(u64, String)> {
             .chunks(chunk)
             .map(|part| scope.spawn(move || run_serial(base, part)))
             .collect();
+        // A worker that panicked (an assertion inside a run, a bug in the core) must fail the
+        // test with its own message, not count as a chunk of starts that all converged.
         handles
             .into_iter()
-            .flat_map(|h| h.join().unwrap_or_default())
+            .flat_map(|h| {
+                h.join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+            })
             .collect()
     })
 }
