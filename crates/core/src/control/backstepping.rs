@@ -122,7 +122,29 @@ pub struct AttitudeInputs {
 
 /// `e4` (18) and the first two components of `τ` (19); `τ3` is left 0 for the yaw law.
 ///
-/// `ω_d = r3d × ṙ3d`, `ω̇_d = r3d × r̈3d` (the desired frame that does not spin about r3d).
+/// (18): `e4 = −k3 S(u3)² Rᵀ r3d + S(u3)(ω − Rᵀ R_d ω_d) − (Td/(m k1)) S(u3)² Rᵀ e2`.
+///
+/// (19), term by term, as the paper writes it:
+///
+/// ```text
+/// τ = −S(u3) [ −k4 e4                                        (damps e4)
+///              − Rᵀ r3d                                      (cancels V̇3's cross term r3dᵀR e4)
+///              + k3 S(u3)² (Ṙᵀ r3d + Rᵀ ṙ3d)                 (d/dt of e4's first term)
+///              + (1/(m k1)) S(u3)² (Ṫd Rᵀ e2                 (d/dt of e4's last term:
+///                                  + Td Ṙᵀ e2                 product rule over Td, Rᵀ, e2)
+///                                  + Td Rᵀ ė2) ]
+///     + Ṙᵀ R_d ω_d                                           (d/dt of Rᵀ R_d ω_d in e4)
+///     + Rᵀ R_d τ_d                                           (the desired frame's ω̇_d)
+///     + [0 0 τ3]ᵀ                                            (free: the yaw law (31))
+/// ```
+///
+/// so that along the closed loop `ė4 = −k4 e4 − Rᵀ r3d` in its first two components (e4's third
+/// is 0, since `S(u3) x` and `S(u3)² x` have none), which is what gives (20).
+///
+/// Here `Ṙᵀ y = −S(ω) Rᵀ y`, and `R_d ω_d`, `R_d τ_d` are taken in the inertial frame:
+/// `ω_d = r3d × ṙ3d` and its rate `ω̇_d = r3d × r̈3d` (controller.md's choice: the desired frame
+/// that does not spin about r3d; any `R_d` with `R_d u3 = r3d` is allowed). The third component
+/// of the last two terms is dropped: the yaw law sets `τ3`.
 pub fn e4_and_tau(gains: &Gains, mass: f64, x: &AttitudeInputs) -> (DVec3, DVec3) {
     let rt = x.world_from_body.transpose();
     let w = x.omega_body;

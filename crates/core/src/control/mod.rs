@@ -8,6 +8,7 @@
 pub mod backstepping;
 pub mod gains;
 pub mod lee;
+pub mod lyapunov;
 pub mod saturation;
 pub mod spec;
 pub mod timing;
@@ -25,7 +26,6 @@ use crate::jet::{JVec3, Jet};
 use crate::math::{GRAVITY, U3};
 use crate::path::{Path, TimingLaw};
 use backstepping::{AttitudeInputs, Signals, e4_and_tau, pass};
-use saturation::sigma;
 
 /// The controller's inputs at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -104,9 +104,10 @@ pub struct ControlOutput {
     pub acceleration_world: DVec3,
     /// `p⃛` from the model, m/s³.
     pub jerk_world: DVec3,
-    /// `V4 = ½(‖e1‖² + ‖e2‖² + ‖e3‖² + ‖e4‖²)`.
+    /// `V4 = ½(‖e1‖² + ‖e2‖² + ‖e3‖² + ‖e4‖²)` (18), [`lyapunov::v4`]. (`V5` and (21) are
+    /// [`lyapunov::v5`] and [`lyapunov::v5_dot`] of the fields above.)
     pub v4: f64,
-    /// `V̇4` from (20).
+    /// `V̇4` from (20), [`lyapunov::v4_dot`].
     pub v4_dot: f64,
 }
 
@@ -217,17 +218,8 @@ impl<P: Path> Controller<P> {
 
         let e1 = p2.e1.value();
         let e3 = r3 - r3d[0];
-        let g = &self.gains;
-        let v4 = 0.5
-            * (e1.length_squared()
-                + e2[0].length_squared()
-                + e3.length_squared()
-                + e4.length_squared());
-        // (20)
-        let v4_dot = -g.k1 * e1.dot(sigma(g.saturation, g.pmax, e1)) + g.k1 * e1.dot(e2[0])
-            - g.k1 * g.k2 * e2[0].length_squared()
-            - g.k3 * r3.cross(r3d[0]).length_squared()
-            - g.k4 * e4.length_squared();
+        let v4 = lyapunov::v4(e1, e2[0], e3, e4);
+        let v4_dot = lyapunov::v4_dot(&self.gains, e1, e2[0], r3, r3d[0], e4);
         let out = ControlOutput {
             command: Command {
                 thrust,
