@@ -1,6 +1,9 @@
 //! The paper's Section V shows what controller.md lists: negative thrust at the start, r3
 //! inverting within ~2 s, the reference waiting while far, γ̇ → 0.5, and position converging
-//! last (‖e1‖ < 1 mm by 8 s).
+//! last. The paper's text and figures give no numbers beyond γ̇ → 0.5; the values pinned here
+//! (T(0) = −37.0 N, Td(0) = 39.0 N, γ̇(10) = 0.495, ‖e1‖ < 1 mm by 8 s) are this
+//! reconstruction's reference run (controller.md), not the paper's. Along the run, every sample
+//! meets Theorem 1's Lyapunov claims (common.rs, `LyapunovWatch`).
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
@@ -9,7 +12,7 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 mod common;
 
-use common::shipped;
+use common::{LyapunovWatch, shipped};
 use rotorpath_core::{Scenario, Simulation, StopReason};
 
 #[test]
@@ -27,12 +30,12 @@ fn paper_scenario_reproduces_figs_2_to_4() {
     let s0 = sim.sample();
     assert!(
         (s0.thrust - -37.0).abs() < 0.05,
-        "T(0) = {} N, expected ≈ −37.0 N",
+        "T(0) = {} N, the reference run's value is ≈ −37.0 N (Fig. 3: negative)",
         s0.thrust
     );
     assert!(
         (s0.thrust_desired - 39.0).abs() < 0.05,
-        "Td(0) = {} N, expected ≈ 39.0 N",
+        "Td(0) = {} N, the reference run's value is ≈ 39.0 N",
         s0.thrust_desired
     );
 
@@ -40,7 +43,11 @@ fn paper_scenario_reproduces_figs_2_to_4() {
     let mut r3_z_at_2s = f64::NAN;
     let mut e1_at_8s = f64::NAN;
     let mut max_gamma_dot_while_far = 0.0f64;
+    let mut watch = LyapunovWatch::new(Scenario::paper().gains);
     let reason = sim.run(|s| {
+        if let Err(e) = watch.check(s) {
+            panic!("{e}");
+        }
         if s.t <= 2.0 {
             min_e33 = min_e33.min(s.e3.z);
         }
@@ -67,11 +74,20 @@ fn paper_scenario_reproduces_figs_2_to_4() {
         max_gamma_dot_while_far < 0.05,
         "the reference should wait while ‖e1‖ > 5; γ̇ reached {max_gamma_dot_while_far}"
     );
+    assert!(
+        watch.samples > 1000,
+        "only {} samples watched",
+        watch.samples
+    );
     let end = sim.sample();
+    // Fig. 4 shows γ̇ → 0.5; 0.495 at 10 s is the reference run's value (still converging).
     assert!(
         (end.gamma_dot - 0.495).abs() < 0.003,
-        "γ̇(10) = {}, expected ≈ 0.495",
+        "γ̇(10) = {}, the reference run's value is ≈ 0.495 (the paper: γ̇ → 0.5)",
         end.gamma_dot
     );
-    assert!(e1_at_8s < 1e-3, "‖e1‖(8 s) = {e1_at_8s} m, expected < 1 mm");
+    assert!(
+        e1_at_8s < 1e-3,
+        "‖e1‖(8 s) = {e1_at_8s} m, the reference run has < 1 mm"
+    );
 }

@@ -1,7 +1,9 @@
 //! Global convergence from random starts: for every path kind, 200 starts with a uniformly
 //! random attitude (upside down included), positions within 50 m of the path's start point,
 //! speeds up to 5 m/s and rates up to 3 rad/s (fixed seed) all reach ‖e1‖ < 1 cm within 60 s,
-//! and nothing becomes non-finite. (The browser build runs 10 starts per kind.)
+//! and nothing becomes non-finite. Along every one of those runs, at every step, V̇5 (21) ≤ 0 and
+//! V5 does not grow, and V̇4 (20) ≤ 0 wherever the paper claims it (see common.rs,
+//! `LyapunovWatch`). (The browser build runs 10 starts per kind.)
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
@@ -10,7 +12,7 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
 mod common;
 
-use common::shipped;
+use common::{LyapunovWatch, shipped};
 use rotorpath_core::math::{SplitMix64, rpy_from_world_from_body};
 use rotorpath_core::{Path, Scenario, Simulation, StopReason};
 
@@ -36,11 +38,15 @@ fn random_start(base: &Scenario, seed: u64) -> Scenario {
     s
 }
 
-/// Seconds until ‖e1‖ < 1 cm, or why it never got there.
+/// Seconds until ‖e1‖ < 1 cm, or why it never got there; every step on the way is checked
+/// against Theorem 1's Lyapunov claims ([`LyapunovWatch`]).
 fn time_to_converge(s: &Scenario) -> Result<f64, String> {
     let mut sim = Simulation::new(s).map_err(|e| e.to_string())?;
+    let mut watch = LyapunovWatch::new(s.gains);
     loop {
-        let e1 = sim.sample().e1.length();
+        let sample = sim.sample();
+        watch.check(&sample)?;
+        let e1 = sample.e1.length();
         if !e1.is_finite() {
             return Err(format!("‖e1‖ = {e1} at t = {}", sim.time_secs()));
         }
