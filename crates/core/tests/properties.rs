@@ -8,10 +8,15 @@
 //!
 //! - `Controller::evaluate` returns either an output whose every number is finite and which
 //!   satisfies the algebra of (14)–(17) (`‖r3d‖ = 1`, `T = Td r3dᵀr3`, `e3 = r3 − r3d`,
-//!   `e1 = p − p_d(γ)`, `V4 ≥ 0`), or a typed [`ControlError`];
-//! - a [`Simulation`] of a random valid scenario steps without panicking, stops only with a
-//!   typed [`StopReason`] within its duration, keeps R a rotation while it runs, and its samples
-//!   are finite even after a stop;
+//!   `e1 = p − p_d(γ)`, `V4 ≥ 0`) and Theorem 1's signs (`V̇5 ≤ 0`, `V̇4 ≤ 0` where the paper
+//!   claims it), or one of the paper controller's two documented errors — rarely (counted, with
+//!   a bound; see the test);
+//! - a [`Simulation`] of a random valid scenario steps without panicking, stops within its
+//!   duration with the [`StopReason`] its condition calls for (completed after every step,
+//!   diverged only past a limit, the controller's own error when it failed), keeps R a rotation
+//!   while it runs, and its samples are finite even after a stop. (Most drawn scenarios are
+//!   stiff for their step — k1²k2 up to 8000, k3, k4 up to 200 at dt up to 50 ms — and stop at
+//!   once as step_too_coarse: that path is what this property mostly exercises.)
 //! - the scenario parser never panics on arbitrary bytes or on mangled scenario files, its errors
 //!   are one line, and whatever it accepts is valid and survives a TOML round trip;
 //! - every valid scenario round-trips through `to_toml_string` exactly (the sweep's replay
@@ -26,9 +31,10 @@
 use glam::{DMat3, DVec3};
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
-use rotorpath_core::control::ControllerSpec;
+use rotorpath_core::control::{ControllerSpec, lyapunov};
 use rotorpath_core::math::{SplitMix64, orthonormality_error, rpy_from_world_from_body};
 use rotorpath_core::scenario::SHIPPED;
+use rotorpath_core::sim::{DIVERGED_POSITION_ERROR, DIVERGED_RATE, DIVERGED_SPEED};
 use rotorpath_core::{
     ControlError, ControlInput, Controller, DesiredSpeed, Gains, Initial, Path, PathSpec,
     Saturation, Scenario, Simulation, StopReason, Vehicle, YawLaw,
@@ -183,55 +189,133 @@ fn finite_mat(m: DMat3) -> bool {
     m.x_axis.is_finite() && m.y_axis.is_finite() && m.z_axis.is_finite()
 }
 
-proptest! {
-    #![proptest_config(config())]
+/// `Controller::evaluate` on drawn inputs: an output whose every number is finite and which
+/// satisfies the algebra of (11)–(18), or one of the two documented errors of the paper's
+/// controller — and those rarely. The only ways to them are a true zero of `a` (14)
+/// (`‖a‖ ≤ 1e-9 m/s²`, a set of measure zero in the drawn space: Lemma 2 and 3's timing laws
+/// steer around it) or an overflow, and every drawn range sits hundreds of orders of magnitude
+/// below f64's; measured: 0 errors in 80 000 draws (PROPTEST_RNG_SEED 2009, 1, 2, 3 × 20 000
+/// cases). So at most one case in a thousand may fail (none of the default 512): an `evaluate`
+/// that failed more often — let alone always — fails this test.
+#[test]
+fn controller_gives_finite_consistent_output_or_a_rare_documented_error() {
+    use std::cell::Cell;
+    let mut runner = proptest::test_runner::TestRunner::new(config());
+    let cases = runner.config().cases as usize;
+    let (thrust_undefined, non_finite) = (Cell::new(0usize), Cell::new(0usize));
+    let result = runner.run(
+        &(gains(), timing(), path(), 0.1..50.0f64, input()),
+        |(gains, timing, path, mass, x)| {
+            check_controller(
+                &gains,
+                timing,
+                &path,
+                mass,
+                &x,
+                &thrust_undefined,
+                &non_finite,
+            )
+        },
+    );
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+    let errors = thrust_undefined.get() + non_finite.get();
+    assert!(
+        errors <= cases / 1000,
+        "{errors} of {cases} evaluations failed ({} thrust undefined, {} non-finite): the \
+         documented errors should be rare on these inputs",
+        thrust_undefined.get(),
+        non_finite.get()
+    );
+}
 
-    #[test]
-    fn controller_gives_finite_consistent_output_or_a_typed_error(
-        gains in gains(), timing in timing(), path in path(), mass in 0.1..50.0f64, x in input()
-    ) {
-        let controller = Controller::new(path.clone(), gains, timing, mass);
-        match controller.evaluate(&x) {
-            Err(ControlError::ThrustUndefined | ControlError::NonFinite) => {}
-            // Lee's errors (A = 0, heading undefined) are not the paper controller's.
-            Err(e) => prop_assert!(false, "unexpected error from the paper's controller: {e}"),
-            Ok(out) => {
-                let c = &out.command;
+/// One case of [`controller_gives_finite_consistent_output_or_a_rare_documented_error`].
+fn check_controller(
+    gains: &Gains,
+    timing: DesiredSpeed,
+    path: &PathSpec,
+    mass: f64,
+    x: &ControlInput,
+    thrust_undefined: &std::cell::Cell<usize>,
+    non_finite: &std::cell::Cell<usize>,
+) -> Result<(), TestCaseError> {
+    let controller = Controller::new(path.clone(), *gains, timing, mass);
+    match controller.evaluate(x) {
+        Err(ControlError::ThrustUndefined) => thrust_undefined.set(thrust_undefined.get() + 1),
+        Err(ControlError::NonFinite) => non_finite.set(non_finite.get() + 1),
+        // Lee's errors (A = 0, heading undefined) are not the paper controller's.
+        Err(e) => prop_assert!(false, "unexpected error from the paper's controller: {e}"),
+        Ok(out) => {
+            let c = &out.command;
+            prop_assert!(
+                c.thrust.is_finite() && c.tau.is_finite() && c.gamma_ddot.is_finite(),
+                "command not finite: {c:?}"
+            );
+            prop_assert!(
+                out.td.is_finite() && out.td >= 0.0,
+                "Td = {} must be finite and ≥ 0",
+                out.td
+            );
+            let r3 = x.world_from_body.z_axis;
+            let r3d = out.r3d[0];
+            prop_assert!(
+                (r3d.length() - 1.0).abs() < 1e-9,
+                "r3d must be a unit vector (15), ‖r3d‖ = {}",
+                r3d.length()
+            );
+            prop_assert!(
+                (c.thrust - out.td * r3d.dot(r3)).abs() <= 1e-9 * out.td.max(1.0),
+                "T = {} but Td r3dᵀr3 = {} (17)",
+                c.thrust,
+                out.td * r3d.dot(r3)
+            );
+            prop_assert!(
+                (out.e3 - (r3 - r3d)).length() < 1e-12,
+                "e3 = {} is not r3 − r3d = {}",
+                out.e3,
+                r3 - r3d
+            );
+            let e1 = x.position_world - path.position(x.gamma);
+            prop_assert!(
+                (out.e1 - e1).length() <= 1e-9 * e1.length().max(1.0),
+                "e1 = {} but p − p_d(γ) = {e1} (11)",
+                out.e1
+            );
+            prop_assert!(out.v4 >= 0.0 && out.v4.is_finite(), "V4 = {}", out.v4);
+            prop_assert!(
+                out.e4.z == 0.0,
+                "e4's third component must be 0 (18), got {}",
+                out.e4.z
+            );
+            // Theorem 1's signs, at any state: (21) ≤ 0, and (20) ≤ 0 where the paper claims it.
+            let e2 = out.e2[0];
+            let v5_dot = lyapunov::v5_dot(gains, e2, r3, r3d, out.e4);
+            prop_assert!(v5_dot <= 0.0, "V̇5 = {v5_dot} > 0 (21)");
+            if lyapunov::v4_decrease_claimed(gains, out.e1, e2) {
+                let sigma = out.e1.dot(lyapunov_sigma(gains, out.e1));
+                let scale = gains.k1 * (sigma.abs() + out.e1.dot(e2).abs())
+                    + gains.k1 * gains.k2 * e2.length_squared();
                 prop_assert!(
-                    c.thrust.is_finite() && c.tau.is_finite() && c.gamma_ddot.is_finite(),
-                    "command not finite: {c:?}"
-                );
-                prop_assert!(
-                    out.td.is_finite() && out.td >= 0.0,
-                    "Td = {} must be finite and ≥ 0", out.td
-                );
-                let r3 = x.world_from_body.z_axis;
-                let r3d = out.r3d[0];
-                prop_assert!(
-                    (r3d.length() - 1.0).abs() < 1e-9,
-                    "r3d must be a unit vector (15), ‖r3d‖ = {}", r3d.length()
-                );
-                prop_assert!(
-                    (c.thrust - out.td * r3d.dot(r3)).abs() <= 1e-9 * out.td.max(1.0),
-                    "T = {} but Td r3dᵀr3 = {} (17)", c.thrust, out.td * r3d.dot(r3)
-                );
-                prop_assert!(
-                    (out.e3 - (r3 - r3d)).length() < 1e-12,
-                    "e3 = {} is not r3 − r3d = {}", out.e3, r3 - r3d
-                );
-                let e1 = x.position_world - path.position(x.gamma);
-                prop_assert!(
-                    (out.e1 - e1).length() <= 1e-9 * e1.length().max(1.0),
-                    "e1 = {} but p − p_d(γ) = {e1} (11)", out.e1
-                );
-                prop_assert!(out.v4 >= 0.0 && out.v4.is_finite(), "V4 = {}", out.v4);
-                prop_assert!(
-                    out.e4.z == 0.0,
-                    "e4's third component must be 0 (18), got {}", out.e4.z
+                    out.v4_dot <= 1e-12 * scale,
+                    "V̇4 = {} > 0 where the paper claims V̇4 ≤ 0 (‖e1‖ = {}, ‖e2‖ = {})",
+                    out.v4_dot,
+                    out.e1.length(),
+                    e2.length()
                 );
             }
         }
     }
+    Ok(())
+}
+
+/// σ(e1) (12) for the gains' saturation.
+fn lyapunov_sigma(gains: &Gains, e1: DVec3) -> DVec3 {
+    rotorpath_core::control::saturation::sigma(gains.saturation, gains.pmax, e1)
+}
+
+proptest! {
+    #![proptest_config(config())]
 
     #[test]
     fn simulation_steps_to_a_typed_stop_with_finite_samples(s in scenario()) {
@@ -247,7 +331,8 @@ proptest! {
                 "non-finite sample at step {steps}: {sample:?}"
             );
             // Found by this test (tests/regressions/so3-coarse-step.toml): a step too coarse for
-            // the rates reached must stop the run (as diverged), not hand out a non-rotation.
+            // the rates reached must stop the run (as step_too_coarse, before the state is
+            // updated), not hand out a non-rotation: R is a rotation at every sample.
             let drift = orthonormality_error(sample.world_from_body);
             prop_assert!(
                 drift < 1e-9 && sample.world_from_body.determinant() > 0.0,
@@ -259,11 +344,31 @@ proptest! {
             steps += 1;
             prop_assert!(steps <= limit, "no stop after {steps} steps of a {limit}-step run");
         };
-        prop_assert!(matches!(
-            reason,
-            StopReason::Completed | StopReason::NonFinite | StopReason::Diverged | StopReason::StepTooCoarse
-                | StopReason::ThrustUndefined
-        ));
+        // Each stop must be the one its condition calls for.
+        let t = sim.time_secs();
+        let x = sim.state().body;
+        match reason {
+            StopReason::Completed => prop_assert!(
+                steps + 1 == limit && (t - s.duration_secs).abs() < 0.5 * s.dt_secs,
+                "completed after {} of {limit} steps, at t = {t} of {}", steps + 1, s.duration_secs
+            ),
+            StopReason::Diverged => prop_assert!(
+                sim.sample().e1.length() > DIVERGED_POSITION_ERROR
+                    || x.velocity_body.length() > DIVERGED_SPEED
+                    || x.omega_body.length() > DIVERGED_RATE,
+                "diverged at t = {t} within every limit: ‖v‖ = {}, ‖ω‖ = {}",
+                x.velocity_body.length(), x.omega_body.length()
+            ),
+            StopReason::StepTooCoarse | StopReason::NonFinite | StopReason::ThrustUndefined => {
+                prop_assert!(t < s.duration_secs, "{reason} at t = {t}, past the duration");
+                // Where the controller itself failed at the state kept, the stop names its error.
+                if let Err(e) = sim.control_output() {
+                    prop_assert_eq!(StopReason::from(e), reason, "stop vs the controller's error");
+                }
+            }
+            // Lee's controller only: the paper's never leaves the heading undefined.
+            StopReason::HeadingUndefined => prop_assert!(false, "{reason} from the paper's controller"),
+        }
         prop_assert_eq!(sim.step(), Some(reason), "a stopped run must stay stopped");
         let after = sim.sample();
         prop_assert!(
