@@ -5,7 +5,8 @@
 //!   after the stop, must be finite. The settings are the extremes a scenario file accepts or
 //!   that the theory sits on: `k3 = 1000` at `dt = 10 ms` (`k3·dt = 10`, far outside RK4's
 //!   stability region, so the run is expected to blow up — and must say so), `pmax = 0.01`
-//!   (a crawl towards the path), `ε = g α` (the timing law's condition (28) exactly failing),
+//!   (a crawl towards the path), `ε = g α` and past it (the timing law's condition (28) failing:
+//!   the law stays defined, as Lemma 2's proof shows for any ε, and only γ̇ → γ̇_d is lost),
 //!   `dt` at its maximum, and all of them together.
 //! - One hour of simulated flight of the paper scenario: `R` stays a rotation (`‖RᵀR − I‖` stays
 //!   at rounding level and `det R = 1`), `‖e1‖` stays below 1 mm once converged, `γ̇` stays at
@@ -203,20 +204,45 @@ fn tiny_pmax_crawls_but_completes() {
     );
 }
 
+/// Lemma 2: with (23) and `ε < g α`, (28) keeps the control laws defined and `γ̇ → γ̇_d`. Its
+/// proof splits the two: definedness — if `v3 + g r33 = 0` (27) then `Ψε = 1` and (28) turns
+/// (26) into `v3 = 0`, contradicting `|r33| > α` — holds for any `ε > 0`; `ε < g α` is what
+/// makes `Ψε(g r33) = 0` on the path, hence the speed convergence. So a thrust-undefined stop is
+/// wrong on both sides of the bound, and only the speed depends on it. Measured (paper scenario,
+/// dt = 10 ms, 20 s): ε = g α and ε = g α (1 − 10⁻⁹) complete with γ̇(20) = 0.49999975; ε = 1.2,
+/// 2 and 5 × g α also complete, with γ̇(20) = 0.553, 1.71 and 4.23 (the bump stays on along the
+/// path and drives γ̇ away from γ̇_d = 0.5). At ε = g α exactly, `|g r33| ≥ g α = ε` still keeps
+/// `Ψε = 0` (its support is the open interval), so that case converges too.
 #[test]
-fn epsilon_at_its_bound_ends_with_a_typed_stop() {
+fn epsilon_at_and_past_its_bound_keeps_the_law_defined_and_only_the_speed_depends_on_it() {
     let bound = epsilon_bound();
-    for (what, epsilon) in [
-        ("ε = g α", bound),
-        ("ε just below g α", bound * (1.0 - 1e-9)),
+    for (what, epsilon, speed_converges) in [
+        ("ε = g α", bound, true),
+        ("ε just below g α", bound * (1.0 - 1e-9), true),
+        ("ε = 2 g α", 2.0 * bound, false),
     ] {
         let mut s = paper(0.01, 20.0);
         s.gains.epsilon = epsilon;
         let (reason, t) = run_to_stop(what, &s);
-        assert!(
-            matches!(reason, StopReason::Completed | StopReason::ThrustUndefined),
-            "{what}: expected completion or a thrust-undefined stop, got {reason} at t = {t}"
+        assert_eq!(
+            reason,
+            StopReason::Completed,
+            "{what}: Lemma 2 keeps the law defined (any ε > 0), stopped at t = {t}"
         );
+        let mut sim = Simulation::new(&s).expect("valid");
+        sim.run(|_| {});
+        let speed_error = (sim.sample().gamma_dot - s.timing.cruise).abs();
+        if speed_converges {
+            assert!(
+                speed_error < 1e-4,
+                "{what}: γ̇(20) is {speed_error} from γ̇_d; Lemma 2 promises convergence"
+            );
+        } else {
+            assert!(
+                speed_error > 0.5,
+                "{what}: γ̇(20) is only {speed_error} from γ̇_d; past the bound the bump should push it away"
+            );
+        }
     }
 }
 
