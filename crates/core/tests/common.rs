@@ -84,11 +84,11 @@ impl LyapunovWatch {
             ));
         }
         let v5_dot = lyapunov::v5_dot(g, s.e2, s.r3, s.r3d, s.e4);
-        if !(v5_dot <= 0.0) {
+        if v5_dot > 0.0 || v5_dot.is_nan() {
             return Err(format!("t = {t}: V̇5 = {v5_dot} > 0 (21)"));
         }
         if lyapunov::v4_decrease_claimed(g, s.e1, s.e2) {
-            if !(s.v4_dot <= 0.0) {
+            if s.v4_dot > 0.0 || s.v4_dot.is_nan() {
                 return Err(format!(
                     "t = {t}: V̇4 = {} > 0 where the paper claims V̇4 ≤ 0 (‖e1‖ = {}, ‖e2‖ = {})",
                     s.v4_dot,
