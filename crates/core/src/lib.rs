@@ -15,7 +15,10 @@
 //!
 //! Modules: [`jet`] (automatic differentiation in time), [`expr`] (expressions in `s` on jets),
 //! [`math`], [`model`] (1)–(9), [`path`], [`control`] (11)–(33), [`sim`] (RK4), [`scenario`]
-//! (TOML files), [`csv`] (the flight CSV every front end writes).
+//! (TOML files), [`csv`] (the flight CSV every front end writes), [`contender`] (the controllers
+//! compared), [`outcome`] (a start flown to a verdict), [`atlas`] (grids of verdicts).
+
+#![warn(missing_docs)]
 
 pub mod atlas;
 pub mod contender;

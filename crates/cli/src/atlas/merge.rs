@@ -30,7 +30,9 @@ fn read(path: &std::path::Path) -> Result<Shard, String> {
     let at = |what: String| format!("{}: {what}", path.display());
     let text = std::fs::read_to_string(path).map_err(|e| at(format!("cannot read: {e}")))?;
     if !text.starts_with("# rotorpath atlas v1\n") {
-        return Err(at("not an atlas file (no `# rotorpath atlas v1` line)".into()));
+        return Err(at(
+            "not an atlas file (no `# rotorpath atlas v1` line)".into()
+        ));
     }
     if !text.ends_with('\n') {
         return Err(at("ends mid-line: an incomplete file".into()));

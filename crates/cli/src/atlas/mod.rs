@@ -86,7 +86,10 @@ impl AtlasArgs {
         let controllers = self
             .controller
             .iter()
-            .map(|c| c.parse::<Contender>().map_err(|e| format!("--controller: {e}")))
+            .map(|c| {
+                c.parse::<Contender>()
+                    .map_err(|e| format!("--controller: {e}"))
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let mut sorted = controllers.clone();
         sorted.sort();

@@ -50,7 +50,10 @@ pub fn heat_maps(path: &Path, atlas: &Atlas, cells: &[Cell]) -> Result<(), Strin
     let panels = atlas.controllers.len() as u32;
     let size = (520 * panels + 140, 560);
     let err = |e: String| format!("{}: cannot draw the plot: {e}", path.display());
-    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg")) {
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"))
+    {
         let root = SVGBackend::new(path, size).into_drawing_area();
         draw(&root, atlas, cells).map_err(|e| err(e.to_string()))
     } else {
@@ -61,7 +64,11 @@ pub fn heat_maps(path: &Path, atlas: &Atlas, cells: &[Cell]) -> Result<(), Strin
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, atlas: &Atlas, cells: &[Cell]) -> DrawResult<DB> {
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    atlas: &Atlas,
+    cells: &[Cell],
+) -> DrawResult<DB> {
     root.fill(&WHITE)?;
     let t_max = cells
         .iter()
@@ -81,7 +88,10 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, atlas: &Atlas, cells:
     };
     let (hx, hy) = (half(&x), half(&y));
     for (area, controller) in areas.iter().zip(&atlas.controllers) {
-        let mine: Vec<&Cell> = cells.iter().filter(|c| c.controller == *controller).collect();
+        let mine: Vec<&Cell> = cells
+            .iter()
+            .filter(|c| c.controller == *controller)
+            .collect();
         let converged = mine.iter().filter(|c| ending(c) == "converged").count();
         let mut chart = ChartBuilder::on(area)
             .caption(
@@ -136,7 +146,10 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, atlas: &Atlas, cells:
     for (name, colour) in FAILURES {
         if present.contains(&name) {
             bar.draw(&Rectangle::new([(0, row), (14, row + 14)], colour.filled()))?;
-            bar.draw(&Rectangle::new([(0, row), (14, row + 14)], BLACK.stroke_width(1)))?;
+            bar.draw(&Rectangle::new(
+                [(0, row), (14, row + 14)],
+                BLACK.stroke_width(1),
+            ))?;
             bar.draw(&Text::new(name, (18, row), (FONT, 12)))?;
             row += 20;
         }

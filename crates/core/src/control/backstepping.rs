@@ -3,6 +3,7 @@
 
 use glam::{DMat3, DVec3};
 
+use super::ControlError;
 use super::gains::{DesiredSpeed, Gains};
 use super::saturation::sigma_and_rate;
 use super::timing::{desired_speed, gamma_ddot};
@@ -45,9 +46,14 @@ pub struct PassOutput<const N: usize> {
 /// `‖a‖` below this (m/s²) leaves `r3d` undefined.
 pub const THRUST_UNDEFINED: f64 = 1e-9;
 
-/// One pass of the controller on jets of order `N`; `None` when `a = 0` (r3d undefined).
+/// One pass of the controller on jets of order `N`.
 ///
-/// `a = k1²k2 e2 + k1 σ̇(e1) + g u3 − p̈_d`, `p̈_d = γ̇² p_d'' + γ̈ p_d'`.
+/// `a = k1²k2 e2 + k1 σ̇(e1) + g u3 − p̈_d`, `p̈_d = γ̇² p_d'' + γ̈ p_d'`. Errors:
+/// - [`ControlError::ThrustUndefined`] when `‖a‖ ≤` [`THRUST_UNDEFINED`]: a true zero of (22),
+///   where r3d (15) is undefined;
+/// - [`ControlError::NonFinite`] when `‖a‖²` is NaN or infinite: the arithmetic overflowed
+///   (e.g. `k1 = 1e308` makes `k1²k2` infinite, `k1 = 5e-324` makes `ė1/k1` infinite and
+///   `k1²k2 = 0`, and `0·∞` is NaN) or an input was not finite — not a zero of `a`.
 pub fn pass<const N: usize, P: Path>(
     path: &P,
     law: TimingLaw,
@@ -55,7 +61,7 @@ pub fn pass<const N: usize, P: Path>(
     timing: &DesiredSpeed,
     mass: f64,
     s: &Signals<N>,
-) -> Option<PassOutput<N>> {
+) -> Result<PassOutput<N>, ControlError> {
     let pj = path.eval(s.gamma);
     let e1 = s.position - pj.pd;
     let e1_dot = s.velocity - pj.pd1 * s.gamma_dot;
@@ -68,12 +74,15 @@ pub fn pass<const N: usize, P: Path>(
     let a = w + GRAVITY * U3 - pj.pd1 * gamma_ddot;
     let norm_squared = a.length_squared();
     let v = norm_squared.value();
-    if v.is_nan() || v <= THRUST_UNDEFINED * THRUST_UNDEFINED {
-        return None;
+    if !v.is_finite() {
+        return Err(ControlError::NonFinite);
+    }
+    if v <= THRUST_UNDEFINED * THRUST_UNDEFINED {
+        return Err(ControlError::ThrustUndefined);
     }
     let inv_norm = norm_squared.rsqrt();
     let norm = norm_squared * inv_norm;
-    Some(PassOutput {
+    Ok(PassOutput {
         path: pj,
         e1,
         e2,
@@ -113,7 +122,29 @@ pub struct AttitudeInputs {
 
 /// `e4` (18) and the first two components of `τ` (19); `τ3` is left 0 for the yaw law.
 ///
-/// `ω_d = r3d × ṙ3d`, `ω̇_d = r3d × r̈3d` (the desired frame that does not spin about r3d).
+/// (18): `e4 = −k3 S(u3)² Rᵀ r3d + S(u3)(ω − Rᵀ R_d ω_d) − (Td/(m k1)) S(u3)² Rᵀ e2`.
+///
+/// (19), term by term, as the paper writes it:
+///
+/// ```text
+/// τ = −S(u3) [ −k4 e4                                        (damps e4)
+///              − Rᵀ r3d                                      (cancels V̇3's cross term r3dᵀR e4)
+///              + k3 S(u3)² (Ṙᵀ r3d + Rᵀ ṙ3d)                 (d/dt of e4's first term)
+///              + (1/(m k1)) S(u3)² (Ṫd Rᵀ e2                 (d/dt of e4's last term:
+///                                  + Td Ṙᵀ e2                 product rule over Td, Rᵀ, e2)
+///                                  + Td Rᵀ ė2) ]
+///     + Ṙᵀ R_d ω_d                                           (d/dt of Rᵀ R_d ω_d in e4)
+///     + Rᵀ R_d τ_d                                           (the desired frame's ω̇_d)
+///     + [0 0 τ3]ᵀ                                            (free: the yaw law (31))
+/// ```
+///
+/// so that along the closed loop `ė4 = −k4 e4 − Rᵀ r3d` in its first two components (e4's third
+/// is 0, since `S(u3) x` and `S(u3)² x` have none), which is what gives (20).
+///
+/// Here `Ṙᵀ y = −S(ω) Rᵀ y`, and `R_d ω_d`, `R_d τ_d` are taken in the inertial frame:
+/// `ω_d = r3d × ṙ3d` and its rate `ω̇_d = r3d × r̈3d` (controller.md's choice: the desired frame
+/// that does not spin about r3d; any `R_d` with `R_d u3 = r3d` is allowed). The third component
+/// of the last two terms is dropped: the yaw law sets `τ3`.
 pub fn e4_and_tau(gains: &Gains, mass: f64, x: &AttitudeInputs) -> (DVec3, DVec3) {
     let rt = x.world_from_body.transpose();
     let w = x.omega_body;
