@@ -1,5 +1,6 @@
 //! `rotorpath`: simulate scenarios to CSV, draw the paper's figures, sweep many starts.
 
+mod convergence;
 mod figures;
 mod load;
 mod simulate;

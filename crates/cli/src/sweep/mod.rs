@@ -24,7 +24,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use rotorpath_core::StopReason;
 
-use run::{Convergence, Ending, Outcome};
+use crate::convergence::Convergence;
+use run::{Ending, Outcome};
 use start::{Bounds, RunLength};
 
 /// Arguments of `rotorpath sweep`.

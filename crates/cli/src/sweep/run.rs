@@ -3,15 +3,7 @@
 use rotorpath_core::{Sample, Simulation, StopReason};
 
 use super::start::Start;
-
-/// When a run counts as converged.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Convergence {
-    /// `‖e1‖` must stay below this, m.
-    pub tolerance_m: f64,
-    /// ... for this long, s.
-    pub hold_secs: f64,
-}
+use crate::convergence::{Convergence, Watch};
 
 /// How a run ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -104,7 +96,7 @@ pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, Str
     let s0 = sim.sample();
     let r3d0 = sim.control_output().map(|o| o.r3d[0]).ok();
     let dt = start.scenario.dt_secs;
-    let hold_steps = (convergence.hold_secs / dt).round() as u64;
+    let mut watch = Watch::new(convergence, dt);
     let mut peaks = Peaks {
         rate: 0.0,
         thrust: 0.0,
@@ -113,19 +105,13 @@ pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, Str
         negative: false,
     };
     peaks.update(&s0);
-    let mut below_since: Option<u64> = None;
     let mut e1 = s0.e1.length();
     let ending = loop {
         // The controller's e1 at the current state (absent only once the run has stopped).
         if let Ok(out) = sim.control_output() {
             e1 = out.e1.length();
-            if e1 < convergence.tolerance_m {
-                let since = *below_since.get_or_insert(sim.step_index());
-                if sim.step_index() - since >= hold_steps {
-                    break Ending::Converged;
-                }
-            } else {
-                below_since = None;
+            if watch.observe(sim.step_index(), e1) {
+                break Ending::Converged;
             }
         }
         match sim.step() {
@@ -138,7 +124,7 @@ pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, Str
         }
     };
     let convergence_secs = match ending {
-        Ending::Converged => below_since.map(|i| i as f64 * dt),
+        Ending::Converged => watch.converged_step().map(|i| i as f64 * dt),
         _ => None,
     };
     Ok(Outcome {
