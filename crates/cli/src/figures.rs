@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use rotorpath_core::{Sample, Simulation, StopReason};
 
@@ -29,18 +30,20 @@ pub struct FiguresArgs {
 }
 
 /// One line of a panel.
-struct Series {
-    label: &'static str,
-    color: RGBColor,
-    points: Vec<(f64, f64)>,
+pub(crate) struct Series {
+    pub label: &'static str,
+    pub color: RGBColor,
+    pub points: Vec<(f64, f64)>,
+    /// Drawn dashed (a second line that may lie on top of a solid one).
+    pub dashed: bool,
 }
 
 /// One panel: a title, a y label and its lines.
-struct Panel {
-    title: &'static str,
-    y_label: &'static str,
-    series: Vec<Series>,
-    log_y: bool,
+pub(crate) struct Panel {
+    pub title: &'static str,
+    pub y_label: &'static str,
+    pub series: Vec<Series>,
+    pub log_y: bool,
 }
 
 const X: RGBColor = RGBColor(31, 119, 180);
@@ -58,6 +61,7 @@ fn series(
         label,
         color,
         points: samples.iter().map(|s| (s.t, f(s))).collect(),
+        dashed: false,
     }
 }
 
@@ -210,6 +214,13 @@ where
                 .configure_mesh()
                 .x_desc("t [s]")
                 .y_desc(panel.y_label)
+                .y_label_formatter(&|y: &f64| {
+                    if panel.log_y {
+                        format!("{y:.0e}")
+                    } else {
+                        format!("{y}")
+                    }
+                })
                 .light_line_style(WHITE.mix(0.0))
                 .draw()
                 .map_err(err)?;
@@ -220,13 +231,17 @@ where
                     .iter()
                     .copied()
                     .filter(|&(_, y)| y.is_finite() && (!panel.log_y || y > 0.0));
-                chart
-                    .draw_series(LineSeries::new(pts, color.stroke_width(2)))
-                    .map_err(err)?
-                    .label(s.label)
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
-                    });
+                let style = color.stroke_width(2);
+                let drawn = if s.dashed {
+                    chart.draw_series(DashedLineSeries::new(pts, 8, 5, style))
+                } else {
+                    chart.draw_series(LineSeries::new(pts, style))
+                };
+                // A solid legend line is one dash as long as the line.
+                let (dash, gap) = if s.dashed { (7, 4) } else { (18, 1) };
+                drawn.map_err(err)?.label(s.label).legend(move |(x, y)| {
+                    DashedPathElement::new(vec![(x, y), (x + 18, y)], dash, gap, style)
+                });
             }
             chart
                 .configure_series_labels()
@@ -261,19 +276,29 @@ where
     root.present().map_err(|e| e.to_string())
 }
 
+/// Draw `panels` stacked vertically, sharing the time axis, as `<name>.png` and `<name>.svg`
+/// in `dir` (which must exist); returns the two files.
+pub(crate) fn write_png_svg(
+    dir: &Path,
+    name: &str,
+    panels: &[Panel],
+) -> Result<[PathBuf; 2], String> {
+    let size = (900, 260 * panels.len() as u32 + 20);
+    let png = dir.join(format!("{name}.png"));
+    draw(BitMapBackend::new(&png, size).into_drawing_area(), panels)
+        .map_err(|e| format!("{}: {e}", png.display()))?;
+    let svg = dir.join(format!("{name}.svg"));
+    draw(SVGBackend::new(&svg, size).into_drawing_area(), panels)
+        .map_err(|e| format!("{}: {e}", svg.display()))?;
+    Ok([png, svg])
+}
+
 /// Write every figure as `<name>.png` and `<name>.svg` into `dir`; returns the files written.
 pub fn write_all(samples: &[Sample], dir: &Path) -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
     let mut written = Vec::new();
     for (name, panels) in figures(samples) {
-        let size = (900, 260 * panels.len() as u32 + 20);
-        let png = dir.join(format!("{name}.png"));
-        draw(BitMapBackend::new(&png, size).into_drawing_area(), &panels)
-            .map_err(|e| format!("{}: {e}", png.display()))?;
-        let svg = dir.join(format!("{name}.svg"));
-        draw(SVGBackend::new(&svg, size).into_drawing_area(), &panels)
-            .map_err(|e| format!("{}: {e}", svg.display()))?;
-        written.extend([png, svg]);
+        written.extend(write_png_svg(dir, name, &panels)?);
     }
     Ok(written)
 }
