@@ -1,5 +1,7 @@
-//! `rotorpath`: simulate scenarios to CSV, draw the paper's figures, sweep many starts.
+//! `rotorpath`: simulate scenarios to CSV, draw the paper's figures, sweep many starts, compare
+//! the paper's controller with Lee's.
 
+mod compare;
 mod convergence;
 mod figures;
 mod load;
@@ -26,6 +28,11 @@ enum Command {
     Figures(figures::FiguresArgs),
     /// Simulate many random starts around a scenario and summarise convergence.
     Sweep(sweep::SweepArgs),
+    /// Fly one start under the paper's and Lee's controllers: a CSV each, one figure, a table.
+    ///
+    /// The paper's controller with signed thrust and with rotor limits, Lee's SE(3) controller
+    /// with signed and with non-negative thrust.
+    Compare(compare::CompareArgs),
 }
 
 fn main() -> ExitCode {
@@ -34,6 +41,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => simulate::run(args),
         Command::Figures(args) => figures::run(args),
         Command::Sweep(args) => sweep::run(args),
+        Command::Compare(args) => compare::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
