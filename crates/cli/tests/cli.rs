@@ -1,5 +1,7 @@
 //! The `rotorpath` binary as a user runs it: CSV columns and values, figures, bad input.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -175,4 +177,19 @@ fn figures_writes_png_and_svg() {
         svg.contains("Td") && svg.contains("n1"),
         "Fig. 3 lacks its legend"
     );
+}
+
+#[test]
+fn simulate_refuses_bad_lee_scenarios_naming_the_key() {
+    let dir = scratch("bad-lee");
+    for (what, toml, key) in common::bad_lee_scenarios() {
+        let file = dir.join("bad.toml");
+        std::fs::write(&file, toml).expect("write");
+        let out = bin()
+            .arg("simulate")
+            .arg(&file)
+            .output()
+            .expect("run rotorpath");
+        common::assert_refused(&out, key, what);
+    }
 }

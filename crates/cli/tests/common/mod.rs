@@ -1,0 +1,96 @@
+//! What the CLI test files share: running the binary, scratch directories, and the bad Lee
+//! scenarios that `simulate` and `compare` must both refuse.
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+pub fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_rotorpath"))
+}
+
+pub fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+pub fn scratch(name: &str) -> PathBuf {
+    let dir =
+        std::env::temp_dir().join(format!("rotorpath-cli-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+pub fn read(rel: &str) -> String {
+    std::fs::read_to_string(repo().join(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"))
+}
+
+/// `text` with `from` replaced once; panics if `from` is not there (the case would test
+/// nothing).
+fn edit(text: &str, from: &str, to: &str) -> String {
+    assert!(text.contains(from), "{from:?} not in the scenario");
+    text.replacen(from, to, 1)
+}
+
+/// Bad Lee scenarios: (what is wrong, the TOML, the key the error must name).
+pub fn bad_lee_scenarios() -> Vec<(&'static str, String, &'static str)> {
+    let case2 = read("assets/scenarios/lee-case2.toml");
+    let climb = read("assets/scenarios/climb.toml");
+    vec![
+        (
+            "unknown controller kind",
+            edit(&case2, "kind = \"lee\"", "kind = \"pid\""),
+            "controller.kind",
+        ),
+        (
+            "negative kx",
+            edit(&case2, "kx = 69.44", "kx = -69.44"),
+            "controller.kx",
+        ),
+        (
+            "zero b1d",
+            edit(&case2, "b1d = [1.0, 0.0, 0.0]", "b1d = [0.0, 0.0, 0.0]"),
+            "controller.b1d",
+        ),
+        (
+            "\"tangent\" on a vertical climb",
+            edit(
+                &climb,
+                "[timing]",
+                "[controller]\nkind = \"lee\"\nb1d = \"tangent\"\n[timing]",
+            ),
+            "controller.b1d",
+        ),
+        (
+            "malformed path expression",
+            edit(&case2, "z = \"0\"", "z = \"0.1*s +\""),
+            "path.z",
+        ),
+    ]
+}
+
+/// The run failed with exit status 1 and one line on stderr naming `key`, no panic and
+/// nothing on stdout.
+pub fn assert_refused(out: &Output, key: &str, what: &str) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{what}: expected exit 1, stderr {err:?}"
+    );
+    assert!(!err.contains("panicked"), "{what}: panicked: {err}");
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "{what}: error is not one line: {err:?}"
+    );
+    assert!(
+        err.contains(key),
+        "{what}: error {err:?} does not name {key}"
+    );
+    assert!(
+        out.stdout.is_empty(),
+        "{what}: wrote output despite the error"
+    );
+}
