@@ -149,17 +149,21 @@ fn compare_writes_a_csv_each_the_figure_the_summary_and_the_table() {
     );
 }
 
-#[test]
-fn each_csv_is_what_simulate_writes_for_the_contenders_scenario() {
-    let dir = scratch("compare-bytes");
-    let mut base =
-        Scenario::from_toml_str(&common::read("assets/scenarios/paper.toml")).expect("paper.toml");
-    base.duration_secs = 2.0;
+/// Compare's CSVs of `rel` (shortened to `duration` s) against simulate's for `contenders`.
+fn assert_csvs_equal_simulate(name: &str, rel: &str, duration: f64, contenders: &[Contender]) {
+    let dir = scratch(name);
+    let mut base = Scenario::from_toml_str(&common::read(rel)).expect(rel);
+    base.duration_secs = duration;
     let base_file = dir.join("base.toml");
     std::fs::write(&base_file, base.to_toml_string().expect("toml")).expect("write");
     let out_dir = dir.join("out");
-    stdout_of(&compare(&base_file, &out_dir, &[]));
-    for c in Contender::ALL {
+    let list = contenders
+        .iter()
+        .map(|c| c.as_str())
+        .collect::<Vec<_>>()
+        .join(",");
+    stdout_of(&compare(&base_file, &out_dir, &["--controllers", &list]));
+    for &c in contenders {
         let file = dir.join(format!("{c}.toml"));
         std::fs::write(&file, c.scenario(&base).to_toml_string().expect("toml")).expect("write");
         let expected = dir.join(format!("{c}-simulate.csv"));
@@ -174,12 +178,32 @@ fn each_csv_is_what_simulate_writes_for_the_contenders_scenario() {
         let want = std::fs::read(&expected).expect("simulate's CSV");
         let got = std::fs::read(out_dir.join(format!("{c}.csv"))).expect("compare's CSV");
         assert!(
-            want.len() > 100_000,
+            want.len() > 20_000,
             "{c}: simulate wrote {} bytes",
             want.len()
         );
-        assert!(got == want, "{c}: compare's CSV differs from simulate's");
+        assert!(
+            got == want,
+            "{rel} {c}: compare's CSV differs from simulate's"
+        );
     }
+}
+
+#[test]
+fn each_csv_is_what_simulate_writes_for_the_contenders_scenario() {
+    assert_csvs_equal_simulate(
+        "compare-bytes",
+        "assets/scenarios/paper.toml",
+        2.0,
+        &Contender::ALL,
+    );
+    // Lee stops early here (its "tangent" heading meets b3c at 0.33 s): the row at the stop too.
+    assert_csvs_equal_simulate(
+        "compare-bytes-stop",
+        "assets/results/compare/fast.toml",
+        0.5,
+        &[Contender::Lee],
+    );
 }
 
 #[test]
