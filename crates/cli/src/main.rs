@@ -1,7 +1,9 @@
-//! `rotorpath`: simulate scenarios to CSV, draw the paper's figures, sweep many starts, map
-//! convergence over a grid of starts or gains.
+//! `rotorpath`: simulate scenarios to CSV, draw the paper's figures, sweep many starts, compare
+//! the paper's controller with Lee's, map convergence over a grid of starts or gains.
 
 mod atlas;
+mod compare;
+mod convergence;
 mod figures;
 mod load;
 mod simulate;
@@ -31,6 +33,11 @@ enum Command {
     Atlas(atlas::AtlasArgs),
     /// Join the shards of one atlas (`atlas --shard K/N`) into the whole.
     Merge(atlas::MergeArgs),
+    /// Fly one start under the paper's and Lee's controllers: a CSV each, one figure, a table.
+    ///
+    /// The paper's controller with signed thrust and with rotor limits, Lee's SE(3) controller
+    /// with signed and with non-negative thrust.
+    Compare(compare::CompareArgs),
 }
 
 fn main() -> ExitCode {
@@ -41,6 +48,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep::run(args),
         Command::Atlas(args) => atlas::run(args),
         Command::Merge(args) => atlas::merge(args),
+        Command::Compare(args) => compare::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
