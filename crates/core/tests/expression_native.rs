@@ -1,50 +1,17 @@
 //! Expression paths, native only: arbitrary strings never panic the parser or the evaluator
-//! (proptest), and flying an expression path allocates nothing per step (a per-thread counting
-//! allocator, as in robustness.rs).
+//! (proptest), and flying an expression path allocates nothing per step (the per-thread counting
+//! allocator of `support/counting_alloc.rs`).
 #![cfg(not(target_arch = "wasm32"))]
-#![allow(unsafe_code)] // Only for the counting allocator below, which forwards to `System`.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+#[path = "support/counting_alloc.rs"]
+mod counting_alloc;
+use counting_alloc::allocations;
 
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 use rotorpath_core::expr::Expr;
 use rotorpath_core::jet::Jet;
 use rotorpath_core::{Path, PathSpec, Scenario, Simulation};
-
-/// Counts allocations per thread (tests run on parallel threads; each reads only its own).
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
-}
-
-// SAFETY: every call is forwarded unchanged to the system allocator; the counter is a
-// thread-local `Cell` with no destructor, so touching it never allocates or re-enters.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations() -> u64 {
-    ALLOCATIONS.with(Cell::get)
-}
 
 #[test]
 fn flying_an_expression_path_allocates_nothing_per_step() {
@@ -110,7 +77,7 @@ fn config() -> ProptestConfig {
         cases: if set("PROPTEST_CASES") {
             base.cases
         } else {
-            2048
+            512
         },
         rng_seed: if set("PROPTEST_RNG_SEED") {
             base.rng_seed

@@ -14,48 +14,15 @@
 //!   memory cannot grow with flight time.
 // Native only: an hour of flight and a counting global allocator are for native runs.
 #![cfg(not(target_arch = "wasm32"))]
-#![allow(unsafe_code)] // Only for the counting allocator below, which forwards to `System`.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+#[path = "support/counting_alloc.rs"]
+mod counting_alloc;
+use counting_alloc::allocations;
 
 use rotorpath_core::control::TimingConditions;
 use rotorpath_core::math::{GRAVITY, orthonormality_error};
 use rotorpath_core::scenario::MAX_DT_SECS;
 use rotorpath_core::{PathSpec, Sample, Scenario, Simulation, StopReason};
-
-/// Counts allocations per thread (tests run on parallel threads; each reads only its own).
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
-}
-
-// SAFETY: every call is forwarded unchanged to the system allocator; the counter is a
-// thread-local `Cell` with no destructor, so touching it never allocates or re-enters.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations() -> u64 {
-    ALLOCATIONS.with(Cell::get)
-}
 
 fn sample_is_finite(s: &Sample) -> bool {
     let m = s.world_from_body;
