@@ -62,6 +62,7 @@ fi
 [ -x "$ROTORPATH" ] || fail "no binary at $ROTORPATH"
 export ROTORPATH
 t1=$SECONDS
+build_secs=$(( t1 - t0 - install_secs ))
 
 # --- a private cluster under a temporary directory --------------------------------------------
 tmp=$(mktemp -d /tmp/rotorpath-slurm.XXXXXX)
@@ -165,5 +166,5 @@ grep -q 'submit.sh: FAILED' "$tmp/bad.log" || { cat "$tmp/bad.log"; fail "no FAI
 [ ! -e "$tmp/bad/atlas.csv" ] || fail "a merged file despite failed tasks"
 rows=$(grep -vc '^#' "$tmp/whole.csv")
 echo "PASS: slurm atlas test: $shards array tasks on a one-node $version cluster; merged =" \
-  "unsharded byte for byte ($((rows - 1)) rows); install ${install_secs} s, cluster up" \
+  "unsharded byte for byte ($((rows - 1)) rows); install ${install_secs} s, binary ${build_secs} s, cluster up" \
   "${up_secs} s, array+merge ${array_secs} s, failing array detected; total $(( SECONDS - t0 )) s"
