@@ -145,6 +145,30 @@ fn bad_input_gives_one_line_and_a_failure_exit() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--dt"));
 }
 
+/// A write error ends the run with one line and exit 1 (that it stops the simulation at once
+/// is `Simulation::run_with`'s contract, tested in the core's live_changes.rs).
+#[cfg(target_os = "linux")]
+#[test]
+fn simulate_reports_a_write_error_in_one_line() {
+    let out = bin()
+        .args([
+            "simulate",
+            "assets/scenarios/paper.toml",
+            "--out",
+            "/dev/full",
+        ])
+        .current_dir(repo())
+        .output()
+        .expect("run");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("/dev/full") && err.contains("No space left"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+}
+
 #[test]
 fn figures_writes_png_and_svg() {
     let dir = scratch("figures");

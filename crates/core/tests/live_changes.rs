@@ -83,3 +83,49 @@ fn a_finished_run_goes_on_when_its_duration_grows() {
         sim.time_secs()
     );
 }
+
+#[test]
+fn a_duration_shorter_than_the_time_flown_stops_the_run_at_once() {
+    let mut sim = Simulation::new(&Scenario::paper()).expect("valid");
+    for _ in 0..2000 {
+        assert_eq!(sim.step(), None);
+    }
+    let t = sim.time_secs();
+    sim.set_duration_secs(1.0).expect("valid");
+    assert_eq!(
+        sim.stop_reason(),
+        Some(StopReason::Completed),
+        "at t = {t} s a 1 s duration should end the run"
+    );
+    assert_eq!(sim.step(), Some(StopReason::Completed));
+    assert_eq!(sim.time_secs(), t, "a stopped run must not step on");
+}
+
+#[test]
+fn a_callback_that_breaks_stops_the_run_where_it_is() {
+    let mut sim = Simulation::new(&Scenario::paper()).expect("valid");
+    let mut seen = 0;
+    let flow = sim.run_with(|s| {
+        seen += 1;
+        if seen == 3 {
+            core::ops::ControlFlow::Break(s.t)
+        } else {
+            core::ops::ControlFlow::Continue(())
+        }
+    });
+    assert_eq!(
+        flow,
+        core::ops::ControlFlow::Break(0.02),
+        "the third sample is at 0.02 s"
+    );
+    assert!(
+        (sim.time_secs() - 0.02).abs() < 1e-12,
+        "the run went on to {} s after the callback stopped it",
+        sim.time_secs()
+    );
+    assert_eq!(
+        sim.stop_reason(),
+        None,
+        "stopped by the caller, not finished"
+    );
+}
