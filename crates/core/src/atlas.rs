@@ -28,7 +28,7 @@ use crate::contender::Contender;
 use crate::control::ControllerKind;
 use crate::csv::fnv1a64;
 use crate::jet::Jet;
-use crate::math::{U1, U3, rpy_from_world_from_body, world_from_body_rpy};
+use crate::math::{self, U1, U3, rpy_from_world_from_body, world_from_body_rpy};
 use crate::outcome::{Convergence, Verdict, fly_refined};
 use crate::path::Path;
 use crate::scenario::Scenario;
@@ -413,23 +413,24 @@ impl Cell {
 
 /// `R = Rot(a, tilt) Rz(yaw)`, `a = [cos az, sin az, 0]`, all in radians.
 pub fn world_from_body_tilt(tilt: f64, azimuth: f64, yaw: f64) -> DMat3 {
-    let axis = DVec3::new(azimuth.cos(), azimuth.sin(), 0.0);
-    DMat3::from_axis_angle(axis, tilt) * DMat3::from_rotation_z(yaw)
+    let (s, c) = math::sin_cos(azimuth);
+    DMat3::from_axis_angle(DVec3::new(c, s, 0.0), tilt) * DMat3::from_rotation_z(yaw)
 }
 
 /// `(tilt, azimuth, yaw)` of `R` in radians (azimuth 0 where the tilt is 0 or 180°).
 pub fn tilt_azimuth_yaw(r: DMat3) -> (f64, f64, f64) {
     let r3 = r.z_axis;
-    let tilt = r3.z.clamp(-1.0, 1.0).acos();
+    let tilt = math::acos(r3.z.clamp(-1.0, 1.0));
     let axis = U3.cross(r3);
     let azimuth = if axis.length() > 1e-12 {
-        axis.y.atan2(axis.x)
+        math::atan2(axis.y, axis.x)
     } else {
         0.0
     };
-    let tilt_only = DMat3::from_axis_angle(DVec3::new(azimuth.cos(), azimuth.sin(), 0.0), tilt);
+    let (s, c) = math::sin_cos(azimuth);
+    let tilt_only = DMat3::from_axis_angle(DVec3::new(c, s, 0.0), tilt);
     let rz = tilt_only.transpose() * r;
-    (tilt, azimuth, rz.x_axis.y.atan2(rz.x_axis.x))
+    (tilt, azimuth, math::atan2(rz.x_axis.y, rz.x_axis.x))
 }
 
 fn start_value(s: &Scenario, name: AxisName) -> Option<f64> {

@@ -40,6 +40,7 @@ use core::fmt;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::jet::Jet;
+use crate::math;
 
 /// Deepest nesting of parentheses, functions and signs an expression may have.
 pub const MAX_DEPTH: usize = 64;
@@ -84,11 +85,11 @@ impl Func {
 
     fn apply_f64(self, x: f64) -> f64 {
         match self {
-            Func::Sin => x.sin(),
-            Func::Cos => x.cos(),
-            Func::Tan => x.tan(),
-            Func::Exp => x.exp(),
-            Func::Log => x.ln(),
+            Func::Sin => math::sin_cos(x).0,
+            Func::Cos => math::sin_cos(x).1,
+            Func::Tan => math::tan(x),
+            Func::Exp => math::exp(x),
+            Func::Log => math::ln(x),
             Func::Sqrt => x.sqrt(),
             Func::Abs => x.abs(),
         }
@@ -298,7 +299,7 @@ impl Expr {
                 Op::RDivC(c) => st[h - 1] = Jet::constant(c) / st[h - 1],
                 Op::PowI(n) => st[h - 1] = st[h - 1].powi(n),
                 Op::PowF(c) => st[h - 1] = st[h - 1].powf(c),
-                Op::RPowC(c) => st[h - 1] = (st[h - 1] * c.ln()).exp(),
+                Op::RPowC(c) => st[h - 1] = (st[h - 1] * math::ln(c)).exp(),
                 Op::Func(f) => st[h - 1] = f.apply(st[h - 1]),
             }
         }
@@ -610,7 +611,7 @@ impl Parser<'_> {
                 Op::Sub => a - b,
                 Op::Mul => a * b,
                 Op::Div => a / b,
-                _ => a.powf(b),
+                _ => math::powf(a, b),
             }),
             (Val::Code { affine }, Val::Const(c)) => {
                 let (emitted, affine) = match op {

@@ -16,6 +16,8 @@ use core::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
 
 use glam::{DMat3, DVec3};
 
+use crate::math;
+
 /// A truncated Taylor series `Σ c[k] tᵏ`, `c[k] = f⁽ᵏ⁾ / k!`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Jet<const N: usize> {
@@ -146,7 +148,7 @@ impl<const N: usize> Jet<N> {
     #[inline(always)]
     pub fn exp(self) -> Self {
         let mut e = [0.0; N];
-        e[0] = self.c[0].exp();
+        e[0] = math::exp(self.c[0]);
         for k in 1..N {
             let mut acc = 0.0;
             for i in 1..=k {
@@ -162,7 +164,7 @@ impl<const N: usize> Jet<N> {
     pub fn sin_cos(self) -> (Self, Self) {
         let mut s = [0.0; N];
         let mut c = [0.0; N];
-        (s[0], c[0]) = self.c[0].sin_cos();
+        (s[0], c[0]) = math::sin_cos(self.c[0]);
         for k in 1..N {
             let mut acc_s = 0.0;
             let mut acc_c = 0.0;
@@ -193,7 +195,7 @@ impl<const N: usize> Jet<N> {
     #[inline(always)]
     pub fn ln(self) -> Self {
         let mut y = [0.0; N];
-        y[0] = self.c[0].ln();
+        y[0] = math::ln(self.c[0]);
         let inv = 1.0 / self.c[0];
         for k in 1..N {
             let mut acc = k as f64 * self.c[k];
@@ -210,7 +212,7 @@ impl<const N: usize> Jet<N> {
     #[inline(always)]
     pub fn powf(self, b: f64) -> Self {
         let mut y = [0.0; N];
-        y[0] = self.c[0].powf(b);
+        y[0] = math::powf(self.c[0], b);
         let inv = 1.0 / self.c[0];
         for k in 1..N {
             let mut acc = 0.0;
@@ -553,6 +555,8 @@ impl<const N: usize> Div<f64> for JVec3<N> {
     }
 }
 
+// Reference values from the platform's own functions, independent of the jets' libm.
+#[allow(clippy::disallowed_methods)]
 #[cfg(test)]
 mod tests {
     //! Op-by-op checks of the jet arithmetic against central finite differences of the same

@@ -22,6 +22,53 @@ pub fn skew(x: DVec3) -> DMat3 {
     )
 }
 
+// The transcendental functions of the core: the `libm` crate's (Rust's port of musl's libm,
+// which is also what the standard library calls on wasm32), never the platform's, so a
+// trajectory has the same bits natively and in the browser. glam is built with its `libm`
+// feature for the same reason. `crates/core/clippy.toml` refuses the `f64` methods.
+
+/// `(sin x, cos x)`.
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    libm::sincos(x)
+}
+
+/// `tan x`.
+#[inline]
+pub fn tan(x: f64) -> f64 {
+    libm::tan(x)
+}
+
+/// `eˣ`.
+#[inline]
+pub fn exp(x: f64) -> f64 {
+    libm::exp(x)
+}
+
+/// `ln x`.
+#[inline]
+pub fn ln(x: f64) -> f64 {
+    libm::log(x)
+}
+
+/// `xʸ`.
+#[inline]
+pub fn powf(x: f64, y: f64) -> f64 {
+    libm::pow(x, y)
+}
+
+/// `acos x`.
+#[inline]
+pub fn acos(x: f64) -> f64 {
+    libm::acos(x)
+}
+
+/// `atan2(y, x)`.
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    libm::atan2(y, x)
+}
+
 /// `world_from_body = Rz(yaw) Ry(pitch) Rx(roll)`, angles in radians.
 pub fn world_from_body_rpy(roll: f64, pitch: f64, yaw: f64) -> DMat3 {
     DMat3::from_rotation_z(yaw) * DMat3::from_rotation_y(pitch) * DMat3::from_rotation_x(roll)
@@ -104,7 +151,7 @@ impl SplitMix64 {
         let z = self.range(-1.0, 1.0);
         let phi = self.range(0.0, core::f64::consts::TAU);
         let r = (1.0 - z * z).max(0.0).sqrt();
-        DVec3::new(r * phi.cos(), r * phi.sin(), z)
+        DVec3::new(r * sin_cos(phi).1, r * sin_cos(phi).0, z)
     }
 
     /// Uniform in the ball of the given radius.
@@ -118,10 +165,10 @@ impl SplitMix64 {
         let tau = core::f64::consts::TAU;
         let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
         let q = glam::DQuat::from_xyzw(
-            a * (tau * u2).sin(),
-            a * (tau * u2).cos(),
-            b * (tau * u3).sin(),
-            b * (tau * u3).cos(),
+            a * sin_cos(tau * u2).0,
+            a * sin_cos(tau * u2).1,
+            b * sin_cos(tau * u3).0,
+            b * sin_cos(tau * u3).1,
         );
         DMat3::from_quat(q.normalize())
     }
@@ -130,9 +177,9 @@ impl SplitMix64 {
 /// Roll, pitch, yaw (radians) of `world_from_body = Rz(yaw) Ry(pitch) Rx(roll)`.
 pub fn rpy_from_world_from_body(m: DMat3) -> (f64, f64, f64) {
     // m = [[cψcθ, ...], ...]; row 3 is [−sθ, cθ sφ, cθ cφ].
-    let pitch = (-m.x_axis.z).clamp(-1.0, 1.0).asin();
-    let roll = m.y_axis.z.atan2(m.z_axis.z);
-    let yaw = m.x_axis.y.atan2(m.x_axis.x);
+    let pitch = libm::asin((-m.x_axis.z).clamp(-1.0, 1.0));
+    let roll = atan2(m.y_axis.z, m.z_axis.z);
+    let yaw = atan2(m.x_axis.y, m.x_axis.x);
     (roll, pitch, yaw)
 }
 

@@ -256,7 +256,7 @@ impl Scenario {
                             .eval::<1>(Jet::constant(self.initial.gamma))
                             .pd1
                             .value();
-                        if t.x.hypot(t.y) <= HEADING_UNDEFINED * t.length().max(1.0) {
+                        if libm::hypot(t.x, t.y) <= HEADING_UNDEFINED * t.length().max(1.0) {
                             return Err(ScenarioError::invalid(
                                 "controller.b1d",
                                 format!(

@@ -1,6 +1,8 @@
 //! `kind = "expression"` paths: every operator's and function's jet derivatives against finite
 //! differences, the paper's path as an expression against `kind = "paper"` (path values and a
 //! whole flight), and bad input as one-line errors naming the key and the position.
+// Reference values from the platform's own functions, independent of the core's libm.
+#![allow(clippy::disallowed_methods)]
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;

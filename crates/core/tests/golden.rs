@@ -1,5 +1,7 @@
 //! Golden digests: the CSV of every shipped scenario (the bytes `rotorpath simulate` writes),
-//! pinned as FNV-1a 64 digests, natively and in headless Chromium. A change that moves any
+//! pinned as FNV-1a 64 digests, natively and in headless Chromium — one table for both, since
+//! the core computes the same bits on both (its transcendental functions are libm's, see
+//! `math.rs`). A change that moves any
 //! trajectory by one bit fails here; when the move is deliberate, re-pin with
 //! `ROTORPATH_PRINT_GOLDEN=1 cargo test -p rotorpath-core --test golden -- --nocapture` and say
 //! why in the commit.
@@ -18,15 +20,15 @@ use rotorpath_core::{Simulation, StopReason};
 /// (file stem, digest of the whole CSV, rows, stop reason).
 #[rustfmt::skip]
 const GOLDEN: [(&str, u64, usize, StopReason); 10] = [
-    ("paper", 0x7ff837c616de515d, 1001, StopReason::Completed),
-    ("inverted", 0x71941ebcefc9d1f9, 2001, StopReason::Completed),
-    ("far", 0x431752c3c576af12, 40001, StopReason::Completed),
-    ("circle", 0xf748d885bdb628dc, 3001, StopReason::Completed),
-    ("helix", 0x00d72699a8f093b5, 3001, StopReason::Completed),
-    ("line", 0xb1dbabf770985de1, 3001, StopReason::Completed),
-    ("climb", 0xd021cda9e0b4b253, 3001, StopReason::Completed),
-    ("lemniscate", 0x139b4533e8fca7ed, 4001, StopReason::Completed),
-    ("lee-case1", 0x2d33b02f334610b5, 1001, StopReason::Completed),
+    ("paper", 0xc016aa6e0cede96d, 1001, StopReason::Completed),
+    ("inverted", 0xeee97e6bb5926b8a, 2001, StopReason::Completed),
+    ("far", 0x6540fa2ca592df7d, 40001, StopReason::Completed),
+    ("circle", 0xb67279f996b4d9ed, 3001, StopReason::Completed),
+    ("helix", 0x73143e3f21ad3036, 3001, StopReason::Completed),
+    ("line", 0x93e6a246026a06a7, 3001, StopReason::Completed),
+    ("climb", 0x204cc93aa2e62580, 3001, StopReason::Completed),
+    ("lemniscate", 0xaf3147769cf586c0, 4001, StopReason::Completed),
+    ("lee-case1", 0xbf0acfaeaf7d36bf, 1001, StopReason::Completed),
     ("lee-case2", 0x3c0af7f6debc2850, 1001, StopReason::Completed),
 ];
 

@@ -1,6 +1,8 @@
 //! Lee's controller as a scenario file flies it: the shipped published cases through
 //! `Simulation`, what the published figures show, the identity Ψ̇ = e_Rᵀ e_Ω along the
 //! simulator's own trajectory, and the `[controller]` table's errors.
+// Reference values from the platform's own functions, independent of the core's libm.
+#![allow(clippy::disallowed_methods)]
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
