@@ -3,7 +3,6 @@
 use super::gains::Saturation;
 use crate::jet::{JVec3, Jet};
 
-
 /// Below this norm σ is replaced by its linear limit `pmax x` (σ is not C³ at 0).
 const LINEAR_LIMIT: f64 = 1e-12;
 
