@@ -138,7 +138,7 @@ pub const PARAMS: &[Param] = &[
         slider: (0.05, 5.0),
         logarithmic: false,
         group: Group::DesiredSpeed,
-        doc: "DesiredSpeed-law gain kγ on the speed error dγ/dt − dγ_d/dt, eqs. (28)–(29); (29) needs kγ < g·α",
+        doc: "Timing-law gain kγ on the speed error dγ/dt − dγ_d/dt, eqs. (28)–(29); (29) needs kγ < g·α",
         slot: Slot::Gain(|g| &mut g.kgamma),
     },
     Param {
