@@ -1,7 +1,11 @@
 //! The running flight: the core's `Simulation` (which holds the scenario, gains edited live
-//! included), the wall-clock accumulator and the telemetry. No egui here, so that the script
-//! handle, the UI and the tests all drive the same code.
+//! included), the wall-clock accumulator and the telemetry, and the optional second vehicle
+//! ([`Comparison`]): another `Flight` of the same start under a comparison controller, stepped
+//! in lock-step with this one. No egui here, so that the script handle, the UI and the tests
+//! all drive the same code.
 
+use rotorpath_core::contender::{Contender, default_rotor_limits};
+use rotorpath_core::control::ControllerKind;
 use rotorpath_core::{
     Sample, Scenario, ScenarioError, Simulation, StopReason, TimingConditions, TimingLaw,
 };
@@ -43,6 +47,52 @@ pub struct FlightState {
     pub speed: f64,
 }
 
+/// The name `set("compare", …)` takes for no comparison.
+pub const COMPARE_NONE: &str = "none";
+
+/// Most steps the comparison may take to catch up with one step of the main flight (one with
+/// the same fixed `dt`; more only if the core's step lengths ever differ between the two).
+const MAX_CATCH_UP_STEPS: u32 = 1_000;
+
+/// The second vehicle: the main flight's scenario flown by another controller
+/// ([`Contender::scenario`]), from the same start, at the same simulated time.
+#[derive(Debug)]
+pub struct Comparison {
+    contender: Contender,
+    /// The contender's flight, or one line saying why it cannot fly the scenario.
+    flight: Result<Flight, String>,
+}
+
+impl Comparison {
+    /// The comparison controller.
+    #[must_use]
+    pub fn contender(&self) -> Contender {
+        self.contender
+    }
+
+    /// Its flight, unless it cannot fly the scenario.
+    #[must_use]
+    pub fn flight(&self) -> Option<&Flight> {
+        self.flight.as_ref().ok()
+    }
+
+    /// Why the contender cannot fly the scenario, if it cannot.
+    #[must_use]
+    pub fn reason(&self) -> Option<&str> {
+        self.flight.as_ref().err().map(String::as_str)
+    }
+
+    /// `running`, `paused`, `completed`, `stopped: <reason>` as for the main flight, or
+    /// `cannot fly: <reason>`.
+    #[must_use]
+    pub fn status(&self) -> String {
+        match &self.flight {
+            Ok(f) => f.state().status,
+            Err(reason) => format!("cannot fly: {reason}"),
+        }
+    }
+}
+
 /// The flight the page shows.
 #[derive(Debug)]
 pub struct Flight {
@@ -63,10 +113,23 @@ pub struct Flight {
     /// The timing law's conditions: the core samples the whole path for them, so they are
     /// computed when the path or gains change, not every frame.
     timing_conditions: Option<TimingConditions>,
+    /// The rotor limits of the scenario as loaded, which the rotor-limits switch restores.
+    own_thrust_limits: Option<[f64; 2]>,
+    /// The second vehicle, if one is chosen. Boxed: it is a `Flight` itself (with none).
+    compare: Option<Box<Comparison>>,
 }
 
 fn record_every(sim: &Simulation) -> u64 {
     sim.steps_per_output().max(1)
+}
+
+/// The names `set("compare", …)` takes, space-separated.
+#[must_use]
+pub fn compare_names() -> String {
+    std::iter::once(COMPARE_NONE)
+        .chain(Contender::ALL.iter().map(Contender::as_str))
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// One line saying which condition of the timing law fails.
@@ -92,6 +155,8 @@ impl Flight {
         let timing_conditions = sim.timing_conditions();
         let mut flight = Self {
             timing_conditions,
+            own_thrust_limits: scenario.vehicle.thrust_limits,
+            compare: None,
             record_every: record_every(&sim),
             duration_secs: scenario.duration_secs,
             sim,
@@ -158,6 +223,9 @@ impl Flight {
     pub fn set_fly_on(&mut self, fly_on: bool) {
         self.fly_on = fly_on;
         self.apply_fly_on();
+        if let Some(f) = self.compare_flight_mut() {
+            f.set_fly_on(fly_on);
+        }
     }
 
     /// The timing law's conditions for the current path and gains (cached).
@@ -193,12 +261,18 @@ impl Flight {
     /// Let the wall clock drive the simulation.
     pub fn play(&mut self) {
         self.running = true;
+        if let Some(f) = self.compare_flight_mut() {
+            f.play();
+        }
     }
 
     /// Stop the wall clock (the flight stays where it is).
     pub fn pause(&mut self) {
         self.running = false;
         self.accumulator = 0.0;
+        if let Some(f) = self.compare_flight_mut() {
+            f.pause();
+        }
     }
 
     /// Start again from the scenario's initial state, keeping play/pause, speed and the gains
@@ -217,13 +291,23 @@ impl Flight {
             }
             Err(e) => log::error!("rotorpath: reset failed: {e}"),
         }
+        self.restart_comparison();
     }
 
-    /// Replace the scenario and restart from it (paused or running as before).
+    /// Replace the scenario and restart from it (paused or running as before); its rotor
+    /// limits become the ones the rotor-limits switch restores.
     ///
     /// # Errors
     /// The core's validation error (one line naming the key); the current flight is kept.
     pub fn load(&mut self, scenario: Scenario) -> Result<(), ScenarioError> {
+        let own_thrust_limits = scenario.vehicle.thrust_limits;
+        self.restart_from(scenario)?;
+        self.own_thrust_limits = own_thrust_limits;
+        Ok(())
+    }
+
+    /// [`Self::load`] without taking the scenario's rotor limits as its own (for edits).
+    fn restart_from(&mut self, scenario: Scenario) -> Result<(), ScenarioError> {
         let sim = Simulation::new(&scenario)?;
         self.record_every = record_every(&sim);
         self.duration_secs = scenario.duration_secs;
@@ -234,6 +318,7 @@ impl Flight {
         self.telemetry.push(self.sim.sample());
         self.accumulator = 0.0;
         self.steps = 0;
+        self.restart_comparison();
         Ok(())
     }
 
@@ -252,7 +337,142 @@ impl Flight {
     pub fn edit_start(&mut self, edit: impl FnOnce(&mut Scenario)) -> Result<(), ScenarioError> {
         let mut scenario = self.to_scenario();
         edit(&mut scenario);
-        self.load(scenario)
+        self.restart_from(scenario)
+    }
+
+    /// Is the main vehicle's controller Lee's (so the paper's `[gains]` do not apply)?
+    #[must_use]
+    pub fn is_lee(&self) -> bool {
+        self.sim.controller().kind() == ControllerKind::Lee
+    }
+
+    /// The main vehicle's rotor limits `[min, max]` per rotor, N, if they are on.
+    #[must_use]
+    pub fn rotor_limits(&self) -> Option<[f64; 2]> {
+        self.sim.vehicle().thrust_limits
+    }
+
+    /// The limits the rotor-limits switch puts on: the scenario's own `vehicle.thrust_limits`,
+    /// else [`default_rotor_limits`] (`[0, m g / 2]` N per rotor).
+    #[must_use]
+    pub fn rotor_limits_when_on(&self) -> [f64; 2] {
+        self.own_thrust_limits
+            .unwrap_or_else(|| default_rotor_limits(self.sim.vehicle().mass))
+    }
+
+    /// Switch the main vehicle's rotor limits on ([`Self::rotor_limits_when_on`]) or off, and
+    /// restart the flight from the start (the comparison too).
+    ///
+    /// # Errors
+    /// The core's validation error; nothing changes then.
+    pub fn set_rotor_limits(&mut self, on: bool) -> Result<(), ScenarioError> {
+        let limits = on.then(|| self.rotor_limits_when_on());
+        self.edit_start(|s| s.vehicle.thrust_limits = limits)
+    }
+
+    /// The comparison controller, if one flies.
+    #[must_use]
+    pub fn compare(&self) -> Option<Contender> {
+        self.compare.as_ref().map(|c| c.contender)
+    }
+
+    /// The second vehicle, if one is chosen.
+    #[must_use]
+    pub fn comparison(&self) -> Option<&Comparison> {
+        self.compare.as_deref()
+    }
+
+    fn compare_flight_mut(&mut self) -> Option<&mut Flight> {
+        self.compare.as_mut().and_then(|c| c.flight.as_mut().ok())
+    }
+
+    /// The comparisons the UI offers for this scenario: none, Lee's two, the paper's with
+    /// rotor limits, and the paper's own when the main vehicle flies Lee's controller.
+    #[must_use]
+    pub fn offered_comparisons(&self) -> Vec<Option<Contender>> {
+        let mut offered = vec![
+            None,
+            Some(Contender::Lee),
+            Some(Contender::LeeNonnegative),
+            Some(Contender::PaperLimited),
+        ];
+        if self.is_lee() {
+            offered.push(Some(Contender::Paper));
+        }
+        offered
+    }
+
+    /// Fly a second vehicle under `contender` (or none) from the same start; both restart from
+    /// the start, so that they share the start and the clock.
+    pub fn set_compare(&mut self, contender: Option<Contender>) {
+        self.compare = contender.map(|contender| {
+            Box::new(Comparison {
+                contender,
+                flight: Err(String::new()),
+            })
+        });
+        self.reset();
+    }
+
+    /// [`Self::set_compare`] by name: `none`, `paper`, `paper-limited`, `lee` or
+    /// `lee-nonnegative`.
+    ///
+    /// # Errors
+    /// [`ParamError::Choice`] for any other name; nothing changes then.
+    pub fn set_compare_name(&mut self, name: &str) -> Result<(), ParamError> {
+        let contender = if name == COMPARE_NONE {
+            None
+        } else {
+            Some(name.parse::<Contender>().map_err(|_| ParamError::Choice {
+                name: "compare",
+                value: name.to_owned(),
+                choices: compare_names(),
+            })?)
+        };
+        self.set_compare(contender);
+        Ok(())
+    }
+
+    /// Rebuild the second vehicle from the main flight's scenario and start, at its time.
+    fn restart_comparison(&mut self) {
+        let Some(contender) = self.compare.as_ref().map(|c| c.contender) else {
+            return;
+        };
+        let scenario = contender.scenario(&self.to_scenario());
+        let flight = Flight::new(scenario)
+            .map(|mut f| {
+                f.set_fly_on(self.fly_on);
+                f.speed = self.speed;
+                f.running = self.running;
+                f
+            })
+            .map_err(|e| e.to_string());
+        if let Err(reason) = &flight {
+            log::info!("rotorpath: {contender} cannot fly this scenario: {reason}");
+        }
+        self.compare = Some(Box::new(Comparison { contender, flight }));
+        self.follow_with_comparison();
+    }
+
+    /// Step the second vehicle up to the main flight's simulated time.
+    fn follow_with_comparison(&mut self) {
+        let t = self.sim.time_secs();
+        if let Some(f) = self.compare_flight_mut() {
+            let mut n = 0;
+            while f.sim.time_secs() < t && f.sim.stop_reason().is_none() && n < MAX_CATCH_UP_STEPS {
+                f.step_once();
+                n += 1;
+            }
+        }
+    }
+
+    /// One physics step, recorded at the output rate (and at a stop).
+    fn step_once(&mut self) {
+        let stop = self.sim.step();
+        self.steps += 1;
+        if stop.is_some() || self.steps.is_multiple_of(self.record_every) {
+            self.telemetry.push(self.sim.sample());
+        }
     }
 
     /// Take exactly `n` physics steps (or fewer if the core stops), recording telemetry.
@@ -267,12 +487,11 @@ impl Flight {
             if self.sim.stop_reason().is_some() {
                 break;
             }
-            let stop = self.sim.step();
-            self.steps += 1;
+            self.step_once();
+            // Lock-step: the second vehicle is at the same simulated time after every step,
+            // inside the same budget.
+            self.follow_with_comparison();
             done += 1;
-            if stop.is_some() || self.steps.is_multiple_of(self.record_every) {
-                self.telemetry.push(self.sim.sample());
-            }
             if let Some(budget) = budget_secs
                 && done.is_multiple_of(64)
                 && started.elapsed().as_secs_f64() > budget
@@ -344,7 +563,12 @@ impl Flight {
                 self.sim.set_timing(timing)?;
             }
             Slot::Start(field) => self.edit_start(|s| *field(&mut s.initial) = value)?,
-            Slot::Speed => self.speed = value,
+            Slot::Speed => {
+                self.speed = value;
+                if let Some(f) = self.compare_flight_mut() {
+                    f.speed = value;
+                }
+            }
         }
         Ok(())
     }
@@ -535,5 +759,215 @@ mod tests {
             Scenario::paper(),
             "a refused load keeps the flight"
         );
+    }
+
+    /// The second vehicle's flight (panics in tests when there is none).
+    fn second(f: &Flight) -> &Flight {
+        f.comparison()
+            .and_then(Comparison::flight)
+            .expect("a comparison that flies")
+    }
+
+    #[test]
+    fn the_comparison_flies_from_the_same_start_at_the_same_time() {
+        let mut f = paper();
+        f.step_n(700);
+        f.set_compare(Some(Contender::Lee));
+        // Choosing a comparison restarts both, so that they share start and clock.
+        assert_eq!(f.sim().time_secs(), 0.0);
+        let (main0, lee0) = (f.state().sample, second(&f).state().sample);
+        assert_eq!(
+            (
+                lee0.position_world,
+                lee0.velocity_world,
+                lee0.world_from_body
+            ),
+            (
+                main0.position_world,
+                main0.velocity_world,
+                main0.world_from_body
+            ),
+            "same start"
+        );
+        f.step_n(1234);
+        assert_eq!(second(&f).sim().time_secs(), f.sim().time_secs());
+        assert_eq!(second(&f).state().steps, 1234);
+        // Through the wall clock too, with its step budget.
+        f.play();
+        for _ in 0..30 {
+            f.advance(0.05);
+            assert_eq!(second(&f).sim().time_secs(), f.sim().time_secs());
+        }
+        assert!(f.sim().time_secs() > 2.0, "t = {}", f.sim().time_secs());
+        let (m, c) = (f.state(), second(&f).state());
+        assert_ne!(
+            m.sample.position_world, c.sample.position_world,
+            "another controller flies elsewhere"
+        );
+        assert_eq!(c.status, "running");
+    }
+
+    #[test]
+    fn the_comparison_is_a_standalone_simulation_bit_for_bit() {
+        for contender in [
+            Contender::Lee,
+            Contender::LeeNonnegative,
+            Contender::PaperLimited,
+        ] {
+            let mut f = paper();
+            f.set_compare(Some(contender));
+            f.play();
+            let mut alone =
+                Simulation::new(&contender.scenario(&Scenario::paper())).expect("flies the paper");
+            for k in 0..20 {
+                if k % 2 == 0 {
+                    f.step_n(97);
+                } else {
+                    f.advance(0.03);
+                }
+                while alone.time_secs() < f.sim().time_secs() {
+                    alone.step();
+                }
+                let (a, b) = (second(&f).sim().sample(), alone.sample());
+                assert_eq!(a.t.to_bits(), b.t.to_bits(), "{contender}");
+                let bits = |s: &Sample| {
+                    [
+                        s.position_world.to_array(),
+                        s.velocity_world.to_array(),
+                        s.omega_body.to_array(),
+                    ]
+                    .concat()
+                    .into_iter()
+                    .chain([s.thrust, s.gamma])
+                    .map(f64::to_bits)
+                    .collect::<Vec<_>>()
+                };
+                assert_eq!(bits(&a), bits(&b), "{contender} at t = {}", a.t);
+                assert_eq!(a, b, "{contender} at t = {}", a.t);
+            }
+        }
+    }
+
+    #[test]
+    fn the_comparison_restarts_when_the_start_changes() {
+        let mut f = paper();
+        f.set_compare(Some(Contender::LeeNonnegative));
+        let restarted = |f: &mut Flight, what: &str, change: &dyn Fn(&mut Flight)| {
+            f.step_n(500);
+            assert_eq!(second(f).sim().time_secs(), f.sim().time_secs());
+            change(f);
+            let (m, c) = (f.state().sample, second(f).state().sample);
+            assert_eq!((m.t, c.t), (0.0, 0.0), "{what}: both restart");
+            assert_eq!(
+                (c.position_world, c.world_from_body),
+                (m.position_world, m.world_from_body),
+                "{what}: from the main vehicle's start"
+            );
+            assert_eq!(second(f).telemetry().len(), 1, "{what}");
+        };
+        restarted(&mut f, "roll", &|f| {
+            f.set_param("roll_deg", 90.0).expect("roll");
+        });
+        assert_eq!(second(&f).scenario().initial.attitude_rpy_deg[0], 90.0);
+        restarted(&mut f, "position", &|f| {
+            f.edit_start(|s| s.initial.position = [1.0, 2.0, -3.0])
+                .expect("position");
+        });
+        restarted(&mut f, "reset", &|f| f.reset());
+        restarted(&mut f, "load", &|f| {
+            f.load(rotorpath_core::scenario::presets()[3].clone())
+                .expect("circle");
+        });
+        restarted(&mut f, "rotor limits", &|f| {
+            f.set_rotor_limits(true).expect("limits");
+        });
+        assert_eq!(f.compare(), Some(Contender::LeeNonnegative));
+    }
+
+    #[test]
+    fn an_unknown_comparison_is_refused_and_changes_nothing() {
+        let mut f = paper();
+        f.set_compare_name("lee").expect("lee");
+        f.step_n(300);
+        let before = (snapshot(&f), second(&f).state());
+        for bad in ["pid", "", "Lee", "none "] {
+            let e = f.set_compare_name(bad).expect_err(bad);
+            let msg = e.to_string();
+            assert!(
+                matches!(e, ParamError::Choice { .. })
+                    && msg.starts_with("compare: unknown value")
+                    && msg.contains("lee-nonnegative")
+                    && !msg.contains('\n'),
+                "{msg}"
+            );
+            assert_eq!((snapshot(&f), second(&f).state()), before, "{bad:?}");
+        }
+        assert_eq!(f.compare(), Some(Contender::Lee));
+        f.set_compare_name("none").expect("none");
+        assert!(f.comparison().is_none());
+    }
+
+    #[test]
+    fn a_contender_that_cannot_fly_says_why() {
+        // Lee's hover case is a fixed point: the paper's controller needs p_d' ≠ 0.
+        let lee2 = rotorpath_core::scenario::presets()
+            .into_iter()
+            .find(|s| s.name.contains("case 2"))
+            .expect("lee-case2 shipped");
+        let mut f = Flight::new(lee2).expect("Lee flies its own case");
+        assert!(f.is_lee());
+        assert!(f.offered_comparisons().contains(&Some(Contender::Paper)));
+        assert!(
+            !paper()
+                .offered_comparisons()
+                .contains(&Some(Contender::Paper))
+        );
+        f.set_compare(Some(Contender::Paper));
+        let c = f.comparison().expect("chosen");
+        let reason = c
+            .reason()
+            .expect("the paper's controller cannot hover at a point");
+        assert!(!reason.is_empty() && !reason.contains('\n'), "{reason}");
+        assert!(c.status().starts_with("cannot fly: "), "{}", c.status());
+        f.step_n(100);
+        assert_eq!(f.state().steps, 100, "the main vehicle flies on");
+        // The paper's gains do not apply to Lee's controller: refused, nothing changes.
+        let before = snapshot(&f);
+        assert!(f.set_param("k1", 2.0).is_err());
+        assert_eq!(snapshot(&f), before);
+    }
+
+    #[test]
+    fn rotor_limits_keep_the_thrust_nonnegative() {
+        let mut f = paper();
+        // The paper's start is upside down: T(0) = −37 N without limits.
+        assert!(f.state().sample.thrust < 0.0);
+        assert_eq!(f.rotor_limits(), None);
+        f.step_n(200);
+        f.set_rotor_limits(true).expect("on");
+        assert_eq!(f.sim().time_secs(), 0.0, "the switch restarts the flight");
+        let [lo, hi] = f.rotor_limits().expect("on");
+        assert_eq!([lo, hi], default_rotor_limits(4.76));
+        f.step_n(3000);
+        let thrusts: Vec<f64> = f.telemetry().iter().map(|s| s.thrust).collect();
+        assert!(thrusts.len() > 100);
+        assert!(
+            thrusts
+                .iter()
+                .all(|&t| (0.0..=4.0 * hi + 1e-9).contains(&t)),
+            "T within [0, 4 F_max]: min {:?}",
+            thrusts.iter().copied().fold(f64::INFINITY, f64::min)
+        );
+        assert_eq!(f.to_scenario().vehicle.thrust_limits, Some([lo, hi]));
+        f.set_rotor_limits(false).expect("off");
+        assert_eq!(f.rotor_limits(), None);
+        assert!(f.state().sample.thrust < 0.0, "off: negative thrust again");
+        // A scenario's own limits are what the switch restores.
+        let mut own = Scenario::paper();
+        own.vehicle.thrust_limits = Some([0.0, 30.0]);
+        f.load(own).expect("own limits");
+        f.set_rotor_limits(false).expect("off");
+        f.set_rotor_limits(true).expect("on");
+        assert_eq!(f.rotor_limits(), Some([0.0, 30.0]));
     }
 }

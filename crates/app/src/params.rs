@@ -343,6 +343,15 @@ pub enum ParamError {
         /// The value refused.
         value: f64,
     },
+    /// A switch that takes one of a few names got another.
+    Choice {
+        /// The switch's name.
+        name: &'static str,
+        /// The value refused.
+        value: String,
+        /// The values it takes, space-separated.
+        choices: String,
+    },
     /// The core refused the scenario the value made.
     Rejected(ScenarioError),
 }
@@ -355,6 +364,11 @@ impl fmt::Display for ParamError {
             Self::OutOfRange { name, range, value } => {
                 write!(f, "{name}: must be within {range} (got {value:?})")
             }
+            Self::Choice {
+                name,
+                value,
+                choices,
+            } => write!(f, "{name}: unknown value '{value}'; one of: {choices}"),
             Self::Rejected(e) => e.fmt(f),
         }
     }
