@@ -8,7 +8,7 @@ use web_time::Instant;
 
 use crate::flight::Flight;
 use crate::render::camera::{OrbitCamera, render_from_ned};
-use crate::render::mesh::{self, Geometry, colors};
+use crate::render::mesh::{self, Geometry, QuadColors, colors};
 use crate::render::scene::{DEPTH_FORMAT, SceneCallback, SceneResources};
 use crate::render::uniforms::Uniforms;
 use crate::ui;
@@ -206,9 +206,22 @@ impl RotorApp {
             .map(|x| render_from_ned(x.position_world))
             .collect();
         g.ribbon(&trail, eye, ribbon_width * 0.6, colors::TRAIL);
+        let second = self
+            .flight
+            .comparison()
+            .and_then(crate::flight::Comparison::flight);
+        let second_trail: Vec<glam::Vec3> = second
+            .map(|f| {
+                f.telemetry()
+                    .decimated(1500)
+                    .map(|x| render_from_ned(x.position_world))
+                    .collect()
+            })
+            .unwrap_or_default();
+        g.ribbon(&second_trail, eye, ribbon_width * 0.6, colors::COMPARE);
 
         let (mut min_y, mut mid) = (pos.y, pos);
-        for p in path.iter().chain(trail.iter()) {
+        for p in path.iter().chain(trail.iter()).chain(second_trail.iter()) {
             min_y = min_y.min(p.y);
         }
         if !self.view.follow {
@@ -252,6 +265,31 @@ impl RotorApp {
                 colors::THRUST
             };
             g.arrow(pos, dir * len, arm * self.view.model_scale * 0.05, color);
+        }
+
+        // The comparison's ghost last: translucent triangles blend over what is drawn before
+        // them (mesh.rs).
+        if let Some(f) = second {
+            let c = f.sim().sample();
+            let r = c.world_from_body;
+            let world_from_body = glam::Mat3::from_cols(
+                render_from_ned(r.x_axis),
+                render_from_ned(r.y_axis),
+                render_from_ned(r.z_axis),
+            );
+            g.octahedron(
+                render_from_ned(c.reference),
+                ribbon_width * 2.0 + 0.1,
+                mesh::with_alpha(colors::COMPARE, colors::GHOST_ALPHA),
+            );
+            mesh::quadrotor_with(
+                &mut g,
+                render_from_ned(c.position_world),
+                world_from_body,
+                f.sim().vehicle().arm as f32,
+                self.view.model_scale,
+                &QuadColors::ghost(colors::COMPARE),
+            );
         }
         g
     }

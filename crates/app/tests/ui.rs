@@ -5,7 +5,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT, Queryable};
 use rotorpath_app::RotorApp;
 
 fn harness() -> Harness<'static, RotorApp> {
@@ -137,5 +137,111 @@ fn hovering_a_gain_names_its_role_and_equation() {
     assert!(
         h.query_by_label_contains("eqs. (13)").is_some(),
         "hovering k1 should show its role with the equation number"
+    );
+}
+
+/// Pixels of the comparison's trail colour, (255, 90, 170) unlit (render/mesh.rs `COMPARE`).
+fn compare_px(image: &image::RgbaImage) -> usize {
+    count(image, |r, g, b| {
+        r > 235 && (70..110).contains(&g) && (150..190).contains(&b)
+    })
+}
+
+#[test]
+fn a_comparison_chosen_in_the_panel_flies_beside_with_its_own_trail() {
+    let mut h = harness();
+    // Plots off: their comparison lines share the trail's colour; count the scene alone.
+    h.state_mut().view.show_plots = false;
+    h.run_steps(12);
+    let none = compare_px(&h.render().expect("render"));
+
+    h.get_by_label("compare with").click();
+    h.run_steps(2);
+    h.get_by_label("lee").click();
+    h.run_steps(20);
+    let app = h.state();
+    assert_eq!(app.flight.compare().map(|c| c.as_str()), Some("lee"));
+    let second = app
+        .flight
+        .comparison()
+        .and_then(|c| c.flight())
+        .expect("Lee flies the paper's scenario");
+    let t = app.flight.sim().time_secs();
+    assert!(t > 1.0, "t = {t}");
+    assert_eq!(second.sim().time_secs(), t, "same simulated time");
+    assert!(
+        h.query_by_label_contains("lee: |e1| = ").is_some(),
+        "the status bar shows the comparison"
+    );
+    let image = h.render().expect("render");
+    image
+        .save(std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("rotorpath-app-compare.png"))
+        .expect("save render");
+    let lee = compare_px(&image);
+    assert!(
+        lee > 150 && none < 10,
+        "the comparison's trail should appear: {lee} px with lee, {none} px without"
+    );
+}
+
+#[test]
+fn rotor_limits_switch_restarts_with_nonnegative_thrust() {
+    let mut h = harness();
+    h.run_steps(4);
+    assert!(h.state().flight.rotor_limits().is_none());
+    h.get_by_label("rotor limits").click();
+    h.run_steps(12);
+    let flight = &h.state().flight;
+    assert!(
+        flight.rotor_limits().is_some(),
+        "the switch turns limits on"
+    );
+    assert!(
+        flight.sim().time_secs() < 12.0 * 0.25,
+        "the switch restarts the flight"
+    );
+    let min = flight
+        .telemetry()
+        .iter()
+        .map(|s| s.thrust)
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        flight.telemetry().len() > 10 && min >= 0.0,
+        "T ≥ 0 with rotor limits [0, …]: min {min}"
+    );
+}
+
+#[test]
+fn a_lee_scenario_disables_the_papers_gains_and_offers_the_paper_to_compare() {
+    let mut h = harness();
+    let lee1 = rotorpath_core::scenario::presets()
+        .into_iter()
+        .find(|s| s.name.contains("case 1"))
+        .expect("lee-case1 shipped");
+    h.state_mut().flight.load(lee1).expect("Lee's case 1");
+    h.run_steps(4);
+    let k1 = h
+        .get_all_by_label("k1")
+        .find(|n| n.value().is_some())
+        .expect("the k1 slider");
+    assert!(
+        k1.accesskit_node().is_disabled(),
+        "k1 does not apply to Lee's controller"
+    );
+    h.get_by_label("compare with").click();
+    h.run_steps(2);
+    h.get_by_label("paper").click();
+    h.run_steps(8);
+    let flight = &h.state().flight;
+    let c = flight.comparison().expect("a comparison");
+    assert_eq!(c.contender().as_str(), "paper");
+    assert!(
+        c.flight().is_some(),
+        "the paper's controller flies Lee's case 1: {:?}",
+        c.reason()
+    );
+    assert_eq!(
+        c.flight().map(|f| f.sim().time_secs()),
+        Some(flight.sim().time_secs())
     );
 }

@@ -4,6 +4,11 @@
 //! path of ≤ 1,300 and a trail of ≤ 1,500 points, 6 vertices a segment), well under 1 MB.
 //! Simple, and its cost is inside the measured UI time; keeping the static parts on the GPU
 //! with one matrix per batch (rerun's `re_renderer`) would shrink the upload, and is not done.
+//!
+//! Translucency (the comparison's ghost quadrotor, [`QuadColors::ghost`]) is the mesh
+//! pipeline's alpha blending plus order: translucent triangles go last in the list, so they
+//! blend over everything opaque already drawn, and `scene.rs` draws the lines first. No sorting
+//! within the ghost: it is one colour family, so its own overlaps hardly show.
 
 use glam::{Mat3, Vec3};
 
@@ -16,6 +21,12 @@ pub type Rgba = [f32; 4];
 #[must_use]
 pub const fn rgb(r: u8, g: u8, b: u8) -> Rgba {
     [r as f32 / 255.0, g as f32 / 255.0, b as f32 / 255.0, 1.0]
+}
+
+/// `color` with opacity `alpha`.
+#[must_use]
+pub const fn with_alpha(color: Rgba, alpha: f32) -> Rgba {
+    [color[0], color[1], color[2], alpha]
 }
 
 /// Vertex lists for one frame.
@@ -215,6 +226,13 @@ pub mod colors {
     pub const REFERENCE: Rgba = rgb(255, 255, 255);
     /// The trail of past positions.
     pub const TRAIL: Rgba = rgb(0, 200, 255);
+    /// The comparison vehicle: its trail (opaque, unlit: the end-to-end test counts it), its
+    /// ghost's front rotors and its plot lines.
+    pub const COMPARE: Rgba = rgb(255, 90, 170);
+    /// The comparison's ghost: arms, hub and rear rotors.
+    pub const COMPARE_BODY: Rgba = rgb(220, 200, 215);
+    /// Opacity of the comparison's ghost.
+    pub const GHOST_ALPHA: f32 = 0.5;
     /// Thrust arrow, T ≥ 0.
     pub const THRUST: Rgba = rgb(120, 255, 160);
     /// Thrust arrow, T < 0.
@@ -225,11 +243,57 @@ pub mod colors {
     pub const GRID_AXIS: Rgba = [0.5, 0.52, 0.58, 1.0];
 }
 
+/// The colours of one quadrotor model.
+#[derive(Clone, Copy, Debug)]
+pub struct QuadColors {
+    /// Front rotor pair.
+    pub front: Rgba,
+    /// Rear rotor pair.
+    pub rear: Rgba,
+    /// Arms and hub.
+    pub body: Rgba,
+    /// Draw the body axes.
+    pub axes: bool,
+}
+
+impl QuadColors {
+    /// The main vehicle.
+    pub const MAIN: Self = Self {
+        front: colors::FRONT_ROTOR,
+        rear: colors::REAR_ROTOR,
+        body: colors::BODY,
+        axes: true,
+    };
+
+    /// A translucent ghost whose front rotors are `front` (the comparison vehicle).
+    #[must_use]
+    pub const fn ghost(front: Rgba) -> Self {
+        Self {
+            front: with_alpha(front, colors::GHOST_ALPHA),
+            rear: with_alpha(colors::COMPARE_BODY, colors::GHOST_ALPHA),
+            body: with_alpha(colors::COMPARE_BODY, colors::GHOST_ALPHA),
+            axes: false,
+        }
+    }
+}
+
 /// The quadrotor: X-configuration arms of length `arm`, rotors at ±45° off the nose.
 ///
 /// `world_from_body` maps body axes to render space, `scale` enlarges the model so that it
 /// stays visible next to a path tens of metres long.
 pub fn quadrotor(g: &mut Geometry, center: Vec3, world_from_body: Mat3, arm: f32, scale: f32) {
+    quadrotor_with(g, center, world_from_body, arm, scale, &QuadColors::MAIN);
+}
+
+/// [`quadrotor`] in the colours of `style`.
+pub fn quadrotor_with(
+    g: &mut Geometry,
+    center: Vec3,
+    world_from_body: Mat3,
+    arm: f32,
+    scale: f32,
+    style: &QuadColors,
+) {
     let arm = arm * scale;
     let bx = world_from_body.x_axis;
     let by = world_from_body.y_axis;
@@ -241,26 +305,24 @@ pub fn quadrotor(g: &mut Geometry, center: Vec3, world_from_body: Mat3, arm: f32
         center + up * hub * 0.3,
         hub,
         10,
-        colors::BODY,
+        style.body,
     );
     let diag = std::f32::consts::FRAC_1_SQRT_2;
     // (forward, right) signs: front-right, rear-right, rear-left, front-left.
     for (sx, sy) in [(1.0f32, 1.0f32), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)] {
         let dir = (bx * sx + by * sy) * diag;
         let tip = center + dir * arm;
-        g.tube(center, tip, arm * 0.05, 6, colors::BODY);
-        let color = if sx > 0.0 {
-            colors::FRONT_ROTOR
-        } else {
-            colors::REAR_ROTOR
-        };
+        g.tube(center, tip, arm * 0.05, 6, style.body);
+        let color = if sx > 0.0 { style.front } else { style.rear };
         g.disc(tip + up * arm * 0.08, up, arm * 0.42, arm * 0.04, color);
     }
-    let axis_len = arm * 1.5;
-    let r = arm * 0.035;
-    g.arrow(center, bx * axis_len, r, colors::AXIS_X);
-    g.arrow(center, by * axis_len, r, colors::AXIS_Y);
-    g.arrow(center, bz * axis_len, r, colors::AXIS_Z);
+    if style.axes {
+        let axis_len = arm * 1.5;
+        let r = arm * 0.035;
+        g.arrow(center, bx * axis_len, r, colors::AXIS_X);
+        g.arrow(center, by * axis_len, r, colors::AXIS_Y);
+        g.arrow(center, bz * axis_len, r, colors::AXIS_Z);
+    }
 }
 
 /// A square grid of `half_cells` cells each side of `center`, `cell` metres apart, at height `y`.
@@ -313,6 +375,25 @@ mod tests {
             g.triangles
                 .iter()
                 .all(|v| v.position.iter().all(|c| c.is_finite()))
+        );
+    }
+
+    #[test]
+    fn the_ghost_is_translucent_throughout() {
+        let mut g = Geometry::default();
+        quadrotor_with(
+            &mut g,
+            Vec3::ZERO,
+            Mat3::IDENTITY,
+            0.3,
+            3.0,
+            &QuadColors::ghost(colors::COMPARE),
+        );
+        assert!(!g.triangles.is_empty());
+        assert!(
+            g.triangles
+                .iter()
+                .all(|v| v.color[3] == colors::GHOST_ALPHA)
         );
     }
 

@@ -267,15 +267,17 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
             return;
         };
         render_pass.set_bind_group(0, &res.bind_group, &[]);
-        if res.triangles.vertex_count > 0 {
-            render_pass.set_pipeline(&res.mesh_pipeline);
-            render_pass.set_vertex_buffer(0, res.triangles.buffer.slice(..));
-            render_pass.draw(0..res.triangles.vertex_count, 0..1);
-        }
+        // Lines (the opaque grid) first: the triangle list ends with the translucent ghost,
+        // which must blend over everything opaque (mesh.rs).
         if res.lines.vertex_count > 0 {
             render_pass.set_pipeline(&res.line_pipeline);
             render_pass.set_vertex_buffer(0, res.lines.buffer.slice(..));
             render_pass.draw(0..res.lines.vertex_count, 0..1);
+        }
+        if res.triangles.vertex_count > 0 {
+            render_pass.set_pipeline(&res.mesh_pipeline);
+            render_pass.set_vertex_buffer(0, res.triangles.buffer.slice(..));
+            render_pass.draw(0..res.triangles.vertex_count, 0..1);
         }
     }
 }

@@ -1,21 +1,33 @@
-//! The controls panel: flight buttons, gains (live), the start (restarts), path and presets.
+//! The controls panel: flight buttons, the comparison and rotor limits, gains (live), the start
+//! (restarts), path and presets.
+
+use rotorpath_core::contender::Contender;
 
 use crate::app::RotorApp;
-use crate::params::{self, Group, Param};
+use crate::flight::COMPARE_NONE;
+use crate::params::{self, Group, Param, Slot};
 
-/// A slider for one named parameter: label, span, scale and hover text from the table.
+/// Hover text of the paper's gain sliders on a flight under Lee's controller.
+const NOT_FOR_LEE: &str = "Lee's controller does not read the paper's [gains]: its gains are \
+     [controller] kx, kv, kr, komega (edit them in the scenario TOML)";
+
+/// A slider for one named parameter: label, span, scale and hover text from the table. The
+/// paper's gains are disabled under Lee's controller (the core refuses them there).
 fn param_slider(app: &mut RotorApp, ui: &mut egui::Ui, p: &Param) {
     let Some(mut value) = app.flight.param(p.name) else {
         return;
     };
     let (lo, hi) = p.slider;
+    let enabled = !(app.flight.is_lee() && matches!(p.slot, Slot::Gain(_)));
     let response = ui
-        .add(
+        .add_enabled(
+            enabled,
             egui::Slider::new(&mut value, lo..=hi)
                 .logarithmic(p.logarithmic)
                 .text(p.label),
         )
-        .on_hover_text(format!("{}\n{}: {}", p.doc, p.name, p.range_text()));
+        .on_hover_text(format!("{}\n{}: {}", p.doc, p.name, p.range_text()))
+        .on_disabled_hover_text(NOT_FOR_LEE);
     if response.changed() {
         let set = app.flight.set_param(p.name, value);
         app.report(set);
@@ -144,6 +156,55 @@ fn presets(app: &mut RotorApp, ui: &mut egui::Ui) {
     }
 }
 
+fn compare_label(c: Option<Contender>) -> &'static str {
+    c.map_or(COMPARE_NONE, |c| c.as_str())
+}
+
+/// The comparison vehicle's controller, and the main vehicle's rotor limits.
+fn comparison(app: &mut RotorApp, ui: &mut egui::Ui) {
+    let current = app.flight.compare();
+    let mut chosen = None;
+    egui::ComboBox::from_label("compare with")
+        .selected_text(compare_label(current))
+        .show_ui(ui, |ui| {
+            for c in app.flight.offered_comparisons() {
+                if ui
+                    .selectable_label(c == current, compare_label(c))
+                    .clicked()
+                    && c != current
+                {
+                    chosen = Some(c);
+                }
+            }
+        })
+        .response
+        .on_hover_text(
+            "A second, translucent vehicle from the same start on the same path under another \
+             controller (its trail and plot lines in pink); both restart when chosen",
+        );
+    if let Some(c) = chosen {
+        app.flight.set_compare(c);
+    }
+    if let Some(reason) = app.flight.comparison().and_then(|c| c.reason()) {
+        ui.label(
+            egui::RichText::new(format!("cannot fly: {reason}")).color(ui.visuals().warn_fg_color),
+        );
+    }
+    let [lo, hi] = app.flight.rotor_limits_when_on();
+    let mut on = app.flight.rotor_limits().is_some();
+    if ui
+        .checkbox(&mut on, "rotor limits")
+        .on_hover_text(format!(
+            "Clip each rotor's force of the main vehicle to [{lo:.1}, {hi:.1}] N (so T stays non-negative when \
+             the minimum is 0); restarts the flight"
+        ))
+        .changed()
+    {
+        let set = app.flight.set_rotor_limits(on);
+        app.report(set);
+    }
+}
+
 fn view(app: &mut RotorApp, ui: &mut egui::Ui) {
     egui::CollapsingHeader::new("View")
         .default_open(false)
@@ -177,7 +238,14 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
     presets(app, ui);
     crate::ui::path::show(app, ui);
     ui.separator();
-    section(app, ui, "Mission gains (live)", Group::Gains);
+    comparison(app, ui);
+    ui.separator();
+    let gains = if app.flight.is_lee() {
+        "Mission gains (the paper's controller only)"
+    } else {
+        "Mission gains (live)"
+    };
+    section(app, ui, gains, Group::Gains);
     section(app, ui, "Timing law (live)", Group::DesiredSpeed);
     section(app, ui, "Yaw (live)", Group::Yaw);
     ui.separator();

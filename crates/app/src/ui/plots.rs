@@ -1,10 +1,13 @@
-//! Live plots (egui_plot): the paper's Figs. 2–4 as the flight goes, plus V4 on a log axis.
+//! Live plots (egui_plot): the paper's Figs. 2–4 as the flight goes, plus V4 on a log axis and
+//! the altitude; with a comparison vehicle, its ‖e1‖, T and altitude are overlaid in its colour.
 
 use egui::Color32;
 use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints};
 use rotorpath_core::Sample;
 
 use crate::app::RotorApp;
+use crate::render::mesh::colors;
+use crate::telemetry::Telemetry;
 
 /// Component colours (x, y, z).
 const XYZ: [Color32; 3] = [
@@ -16,19 +19,50 @@ const XYZ: [Color32; 3] = [
 pub const V4_COLOR: Color32 = Color32::from_rgb(230, 60, 230);
 const T_COLOR: Color32 = Color32::from_rgb(235, 235, 235);
 const TD_COLOR: Color32 = Color32::from_rgb(255, 170, 0);
+/// The comparison vehicle's lines: the colour of its trail in the scene.
+pub const COMPARE_COLOR: Color32 = Color32::from_rgb(
+    (colors::COMPARE[0] * 255.0) as u8,
+    (colors::COMPARE[1] * 255.0) as u8,
+    (colors::COMPARE[2] * 255.0) as u8,
+);
 
 /// Points per line: more than a plot is wide gains nothing.
 const MAX_POINTS: usize = 300;
 
 fn series(app: &RotorApp, f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
-    app.flight
-        .telemetry()
+    series_of(app.flight.telemetry(), f)
+}
+
+fn series_of(telemetry: &Telemetry, f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
+    telemetry
         .decimated(MAX_POINTS)
         .filter_map(|s| {
             let y = f(s);
             (y.is_finite() && s.t.is_finite()).then_some([s.t, y])
         })
         .collect()
+}
+
+/// The comparison's line of `f`, named `what <contender>`, if a comparison flies.
+fn compare_line(app: &RotorApp, what: &str, f: impl Fn(&Sample) -> f64) -> Option<Line<'static>> {
+    let c = app.flight.comparison()?;
+    let flight = c.flight()?;
+    Some(
+        Line::new(
+            format!("{what} {}", c.contender()),
+            series_of(flight.telemetry(), f),
+        )
+        .color(COMPARE_COLOR)
+        .width(2.0),
+    )
+}
+
+fn e1_norm(s: &Sample) -> f64 {
+    s.e1.length()
+}
+
+fn altitude(s: &Sample) -> f64 {
+    -s.position_world.z
 }
 
 fn plot(id: &str, title: &str, height: f32) -> Plot<'static> {
@@ -51,6 +85,7 @@ fn vector_plot(
     title: &str,
     height: f32,
     get: fn(&Sample) -> glam::DVec3,
+    extra: Vec<Line<'static>>,
 ) {
     let lines: Vec<Line<'static>> = ["x", "y", "z"]
         .iter()
@@ -60,6 +95,7 @@ fn vector_plot(
                 .color(XYZ[i])
                 .width(1.5)
         })
+        .chain(extra)
         .collect();
     plot(id, title, height).show(ui, |p| {
         for l in lines {
@@ -82,10 +118,31 @@ fn thrust_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
                 .width(1.0)
         })
         .collect();
+    let compare = compare_line(app, "T", |s| s.thrust);
     plot("thrust", "Fig. 3: T, Td [N], n1–n3 [N m]", height).show(ui, |p| {
         p.line(t);
         p.line(td);
         for l in n {
+            p.line(l);
+        }
+        if let Some(l) = compare {
+            p.line(l);
+        }
+    });
+}
+
+fn altitude_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
+    let main = Line::new("altitude", series(app, altitude))
+        .color(T_COLOR)
+        .width(1.5);
+    let reference = Line::new("p_d altitude", series(app, |s| -s.reference.z))
+        .color(TD_COLOR)
+        .style(LineStyle::dashed_loose());
+    let compare = compare_line(app, "altitude", altitude);
+    plot("altitude", "altitude −z [m]", height).show(ui, |p| {
+        p.line(main);
+        p.line(reference);
+        if let Some(l) = compare {
             p.line(l);
         }
     });
@@ -155,20 +212,38 @@ fn rotor_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
     });
 }
 
-/// Draw the plots panel: errors e1–e4 on the top row, thrust, γ, V4 and rotors below.
+/// Draw the plots panel: errors e1–e4 on the top row (‖e1‖ with e1), thrust, altitude, γ, V4
+/// and rotors below.
 pub fn show(app: &RotorApp, ui: &mut egui::Ui) {
     let height = ((ui.available_height() - 12.0) * 0.5).max(60.0);
+    let e1_lines: Vec<Line<'static>> = std::iter::once(
+        Line::new("|e1|", series(app, e1_norm))
+            .color(T_COLOR)
+            .width(1.5),
+    )
+    .chain(compare_line(app, "|e1|", e1_norm))
+    .collect();
     ui.columns(4, |cols| {
-        vector_plot(app, &mut cols[0], "e1", "Fig. 2: e1 [m]", height, |s| s.e1);
-        vector_plot(app, &mut cols[1], "e2", "e2", height, |s| s.e2);
-        vector_plot(app, &mut cols[2], "e3", "e3", height, |s| s.e3);
-        vector_plot(app, &mut cols[3], "e4", "e4", height, |s| s.e4);
+        let e1_title = "Fig. 2: e1 [m]";
+        vector_plot(
+            app,
+            &mut cols[0],
+            "e1",
+            e1_title,
+            height,
+            |s| s.e1,
+            e1_lines,
+        );
+        vector_plot(app, &mut cols[1], "e2", "e2", height, |s| s.e2, Vec::new());
+        vector_plot(app, &mut cols[2], "e3", "e3", height, |s| s.e3, Vec::new());
+        vector_plot(app, &mut cols[3], "e4", "e4", height, |s| s.e4, Vec::new());
     });
-    ui.columns(4, |cols| {
+    ui.columns(5, |cols| {
         thrust_plot(app, &mut cols[0], height);
-        gamma_plot(app, &mut cols[1], height);
-        v4_plot(app, &mut cols[2], height);
-        rotor_plot(app, &mut cols[3], height);
+        altitude_plot(app, &mut cols[1], height);
+        gamma_plot(app, &mut cols[2], height);
+        v4_plot(app, &mut cols[3], height);
+        rotor_plot(app, &mut cols[4], height);
     });
 }
 

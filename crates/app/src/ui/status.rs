@@ -36,6 +36,24 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
             ui.label(egui::RichText::new(format!("! {text}")).color(ui.visuals().warn_fg_color))
                 .on_hover_text("Conditions of the timing law: (28) needs ε < g·α, (29) needs kγ < g·α (Lemma 3)");
         }
+        if let Some(c) = app.flight.comparison() {
+            ui.separator();
+            let text = match c.flight() {
+                Some(f) => {
+                    let st = f.state();
+                    format!(
+                        "{}: |e1| = {} m, T = {} N, {}",
+                        c.contender(),
+                        num(st.e1_norm, 4),
+                        num(st.sample.thrust, 2),
+                        st.status
+                    )
+                }
+                None => format!("{}: {}", c.contender(), c.status()),
+            };
+            ui.label(text)
+                .on_hover_text("The comparison vehicle (translucent, pink trail): same start, same simulated time");
+        }
         if let Some(msg) = &app.message {
             ui.separator();
             ui.label(egui::RichText::new(msg).color(ui.visuals().error_fg_color));
