@@ -1,11 +1,13 @@
 //! The page's entry point: [`WebHandle`] (egui_demo_app's pattern) plus the methods behind
 //! `window.rotorpath` (web/loader.js wraps them). No method throws or panics: failures come
 //! back as one-line strings (or `null` for success). The named parameters of `set`, `get` and
-//! `params` are the table in [`crate::params::PARAMS`].
+//! `params` are the table in [`crate::params::PARAMS`]; `set` also takes the switches `plots`,
+//! `follow`, `rotor_limits` (numbers) and `compare` (a controller's name).
 
 use eframe::wasm_bindgen::{self, JsValue, prelude::wasm_bindgen};
 
 use crate::app::{RotorApp, web_options};
+use crate::flight::{COMPARE_NONE, FlightState, compare_names};
 use crate::params::{self, PARAMS};
 use rotorpath_core::Scenario;
 
@@ -35,6 +37,40 @@ fn number(x: f64) -> JsValue {
     } else {
         JsValue::NULL
     }
+}
+
+/// `{name, t, px, py, pz, vx, vy, vz, T, e1_norm, steps, status}` of the comparison vehicle
+/// (the numbers `null` when it cannot fly the scenario; `status` then says why).
+fn compare_state(name: &str, state: Option<FlightState>, status: &str) -> JsValue {
+    let obj = js_sys::Object::new();
+    set_field(&obj, "name", &JsValue::from_str(name));
+    let keys = [
+        "t", "px", "py", "pz", "vx", "vy", "vz", "T", "e1_norm", "steps",
+    ];
+    let values = state.map(|st| {
+        let (s, p, v) = (
+            &st.sample,
+            st.sample.position_world,
+            st.sample.velocity_world,
+        );
+        [
+            s.t,
+            p.x,
+            p.y,
+            p.z,
+            v.x,
+            v.y,
+            v.z,
+            s.thrust,
+            st.e1_norm,
+            st.steps as f64,
+        ]
+    });
+    for (i, k) in keys.into_iter().enumerate() {
+        set_field(&obj, k, &values.map_or(JsValue::NULL, |v| number(v[i])));
+    }
+    set_field(&obj, "status", &JsValue::from_str(status));
+    JsValue::from(obj)
 }
 
 const NOT_RUNNING: &str = "rotorpath is not running (not started, destroyed, or panicked)";
@@ -99,8 +135,11 @@ impl WebHandle {
         Some(r)
     }
 
-    /// `{t, px, py, pz, vx, vy, vz, gamma, gamma_dot, T, Td, e1_norm, V4, status, fps, …}`,
-    /// or `null` when not running.
+    /// `{t, px, py, pz, vx, vy, vz, gamma, gamma_dot, T, Td, e1_norm, V4, status, fps, …,
+    /// rotor_limits, compare}`, or `null` when not running. `rotor_limits` is `[min, max]` N per
+    /// rotor or `null`; `compare` is `null` without a comparison, else the second vehicle's
+    /// `{name, t, px, py, pz, vx, vy, vz, T, e1_norm, steps, status}` (`status` is
+    /// `cannot fly: <reason>`, the numbers `null`, when its controller cannot fly the scenario).
     #[must_use]
     pub fn state(&self) -> JsValue {
         self.with_app(|app| {
@@ -152,6 +191,18 @@ impl WebHandle {
                 &JsValue::from_str(&app.flight.scenario().name),
             );
             set_field(&obj, "backend", &JsValue::from_str(&app.backend));
+            let limits = app.flight.rotor_limits().map_or(JsValue::NULL, |[lo, hi]| {
+                JsValue::from(js_sys::Array::of2(&number(lo), &number(hi)))
+            });
+            set_field(&obj, "rotor_limits", &limits);
+            let compare = app.flight.comparison().map_or(JsValue::NULL, |c| {
+                compare_state(
+                    c.contender().as_str(),
+                    c.flight().map(crate::Flight::state),
+                    &c.status(),
+                )
+            });
+            set_field(&obj, "compare", &compare);
             JsValue::from(obj)
         })
         .unwrap_or(JsValue::NULL)
@@ -159,15 +210,32 @@ impl WebHandle {
 
     /// Set a named parameter ([`PARAMS`]: see [`Self::params`] and the README's table), or
     /// the view switches `plots`, `follow` (0 is off), to a number or a numeric string within
-    /// the parameter's range. Returns `null`, or a one-line error message.
+    /// the parameter's range; `rotor_limits` to 1 (the scenario's `vehicle.thrust_limits`, else
+    /// `[0, m g / 2]` N per rotor) or 0 (none), which restarts the flight; `compare` to `"lee"`,
+    /// `"lee-nonnegative"`, `"paper-limited"`, `"paper"` or `"none"`: a second vehicle from the
+    /// same start under that controller (both restart). Returns `null`, or a one-line error
+    /// message (and nothing changes).
     #[must_use]
     pub fn set(&self, name: JsValue, value: JsValue) -> JsValue {
         let Some(name) = name.as_string() else {
             return JsValue::from_str(&format!(
-                "parameter name must be a string; known: {}",
+                "parameter name must be a string; known: {} plots follow rotor_limits compare",
                 params::names()
             ));
         };
+        if name == "compare" {
+            let Some(choice) = value.as_string() else {
+                return JsValue::from_str(&format!(
+                    "compare: value must be a string, one of: {}",
+                    compare_names()
+                ));
+            };
+            return match self.with_app(|app| app.flight.set_compare_name(&choice)) {
+                Some(Ok(())) => JsValue::NULL,
+                Some(Err(e)) => JsValue::from_str(&e.to_string()),
+                None => JsValue::from_str(NOT_RUNNING),
+            };
+        }
         let number = value
             .as_f64()
             .or_else(|| value.as_string().and_then(|s| s.trim().parse::<f64>().ok()));
@@ -184,6 +252,11 @@ impl WebHandle {
                 app.view.follow = number != 0.0;
                 Ok(())
             }
+            "rotor_limits" if number == 0.0 || number == 1.0 => app
+                .flight
+                .set_rotor_limits(number == 1.0)
+                .map_err(|e| e.to_string()),
+            "rotor_limits" => Err(format!("rotor_limits: must be 0 or 1 (got {number:?})")),
             _ => app
                 .flight
                 .set_param(&name, number)
@@ -195,12 +268,26 @@ impl WebHandle {
         }
     }
 
-    /// The value of a parameter by its `set` name, or `null` for an unknown name.
+    /// The value of a parameter by its `set` name (`rotor_limits`: 0 or 1; `compare`: the
+    /// comparison's name or `"none"`), or `null` for an unknown name.
     #[must_use]
     pub fn get(&self, name: JsValue) -> JsValue {
         let Some(name) = name.as_string() else {
             return JsValue::NULL;
         };
+        match name.as_str() {
+            "compare" => {
+                return self
+                    .with_app(|app| app.flight.compare().map_or(COMPARE_NONE, |c| c.as_str()))
+                    .map_or(JsValue::NULL, JsValue::from_str);
+            }
+            "rotor_limits" => {
+                return self
+                    .with_app(|app| f64::from(u8::from(app.flight.rotor_limits().is_some())))
+                    .map_or(JsValue::NULL, JsValue::from_f64);
+            }
+            _ => {}
+        }
         self.with_app(|app| app.flight.param(&name))
             .flatten()
             .map_or(JsValue::NULL, number)
