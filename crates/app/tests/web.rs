@@ -1,7 +1,8 @@
 //! The app in headless Chromium (`web/test.sh`: `wasm-pack test --headless --chrome --release
 //! crates/app`): a `Flight` steps in whole `dt` and refuses bad parameters, and the WebHandle
-//! starts eframe on a canvas, flies, steps on request, and answers bad script input with error
-//! strings, never a throw or a panic.
+//! starts eframe on a canvas, flies, steps on request, flies a comparison vehicle at the same
+//! time (`set("compare", …)`, `state().compare`), switches rotor limits, and answers bad script
+//! input with error strings, never a throw or a panic.
 #![cfg(target_arch = "wasm32")]
 
 use rotorpath_app::Flight;
@@ -111,6 +112,95 @@ async fn web_handle_runs_on_a_canvas() {
         (after - before - 100.0 * dt).abs() < 1e-9,
         "step(100): {before} → {after}"
     );
+
+    // The comparison: a second vehicle at the same simulated time, named, and refused names
+    // change nothing.
+    assert!(handle.set("compare".into(), "lee".into()).is_null());
+    assert_eq!(
+        handle.get("compare".into()).as_string().as_deref(),
+        Some("lee")
+    );
+    handle.pause();
+    handle.step(1500.0.into());
+    let state = handle.state();
+    let compare = field(&state, "compare");
+    assert_eq!(field(&compare, "name").as_string().as_deref(), Some("lee"));
+    let t = field(&state, "t").as_f64().expect("t");
+    let ct = field(&compare, "t")
+        .as_f64()
+        .expect("compare.t is a number");
+    assert_eq!(ct, t, "the comparison flies at the main vehicle's time");
+    assert!(t >= 1.5 - 1e-9, "both restarted, then 1500 steps: t = {t}");
+    for k in ["px", "py", "pz", "T", "e1_norm"] {
+        let v = field(&compare, k).as_f64();
+        assert!(v.is_some_and(f64::is_finite), "compare.{k} = {v:?}");
+    }
+    let status = field(&compare, "status").as_string().expect("status");
+    assert_eq!(status, "paused");
+    let dp = ["px", "py", "pz"]
+        .map(|k| field(&compare, k).as_f64().expect(k) - field(&state, k).as_f64().expect(k));
+    assert!(
+        dp.iter().map(|d| d * d).sum::<f64>() > 1e-6,
+        "Lee flies elsewhere than the paper: Δp = {dp:?}"
+    );
+    for (bad, value) in [
+        ("pid", JsValue::from_str("pid")),
+        ("a number", JsValue::from_f64(1.0)),
+        ("Lee", JsValue::from_str("Lee")),
+    ] {
+        let e = handle.set("compare".into(), value);
+        assert!(
+            e.as_string().is_some_and(|e| e.starts_with("compare: ")),
+            "{bad}: {e:?}"
+        );
+        assert_eq!(
+            handle.get("compare".into()).as_string().as_deref(),
+            Some("lee"),
+            "{bad} changed the comparison"
+        );
+    }
+    assert_eq!(
+        field(&field(&handle.state(), "compare"), "t").as_f64(),
+        Some(t),
+        "a refused name restarts nothing"
+    );
+    // A contender that cannot fly says why, and the page goes on: the paper's controller
+    // cannot hover at a point (Lee's case 2).
+    let lee2 = rotorpath_core::scenario::SHIPPED
+        .iter()
+        .find(|(name, _)| *name == "lee-case2")
+        .expect("lee-case2 shipped")
+        .1;
+    assert!(handle.load_scenario(lee2.into()).is_null());
+    assert!(handle.set("compare".into(), "paper".into()).is_null());
+    handle.step(10.0.into());
+    let compare = field(&handle.state(), "compare");
+    let status = field(&compare, "status").as_string().expect("status");
+    assert!(status.starts_with("cannot fly: "), "{status}");
+    assert!(
+        field(&compare, "t").is_null(),
+        "no numbers without a flight"
+    );
+    let paper = Scenario::paper().to_toml_string().expect("paper TOML");
+    assert!(handle.load_scenario(paper.into()).is_null());
+    assert!(handle.set("compare".into(), "none".into()).is_null());
+    assert!(field(&handle.state(), "compare").is_null());
+
+    // Rotor limits: 0 or 1, restart, T ≥ 0 from the upside-down start.
+    assert!(handle.set("rotor_limits".into(), 0.5.into()).is_string());
+    assert!(handle.set("rotor_limits".into(), 1.0.into()).is_null());
+    assert_eq!(handle.get("rotor_limits".into()).as_f64(), Some(1.0));
+    let state = handle.state();
+    assert_eq!(
+        field(&state, "t").as_f64(),
+        Some(0.0),
+        "rotor limits restart"
+    );
+    assert!(field(&state, "T").as_f64().expect("T") >= 0.0);
+    assert!(js_sys::Array::is_array(&field(&state, "rotor_limits")));
+    assert!(handle.set("rotor_limits".into(), 0.0.into()).is_null());
+    assert!(field(&handle.state(), "T").as_f64().expect("T") < 0.0);
+
     assert!(!handle.has_panicked());
     handle.destroy();
 }
