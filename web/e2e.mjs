@@ -2,7 +2,9 @@
 // download), once on WebGL2 and once on WebGPU (SwiftShader). Checks: the canvas shows the
 // quad, the path and a plot (pixels, not just "no panic"); state().t advances near real time;
 // set("k1", …) changes the flight; load_scenario(paper) matches the native CSV; bad input gives
-// error strings, never a panic; no request leaves the origin. Saves out/screenshot-<backend>.png
+// error strings, never a panic; set("compare", "lee") flies a second vehicle whose state is
+// finite, at the same time and elsewhere, and whose trail shows on the canvas; no request
+// leaves the origin. Saves out/screenshot-<backend>.png
 // (web/screenshot.png with ROTORPATH_UPDATE_SCREENSHOT=1) and
 // writes measurements to out/e2e-<backend>.json.
 //
@@ -96,7 +98,7 @@ async function pixelCounts(page, png) {
     const g = c.getContext("2d");
     g.drawImage(img, 0, 0);
     const d = g.getImageData(0, 0, c.width, c.height).data;
-    let rotor = 0, pathPx = 0, v4 = 0, lit = 0;
+    let rotor = 0, pathPx = 0, v4 = 0, compare = 0, lit = 0;
     for (let i = 0; i < d.length; i += 4) {
       const r = d[i], gg = d[i + 1], b = d[i + 2];
       // Front rotors (255,110,20), shaded 45–100 %.
@@ -105,10 +107,52 @@ async function pixelCounts(page, png) {
       if (r > 235 && gg > 195 && gg < 235 && b < 40) pathPx++;
       // V4 line (230,60,230).
       if (Math.abs(r - 230) < 30 && Math.abs(gg - 60) < 35 && Math.abs(b - 230) < 30) v4++;
+      // The comparison's trail (255,90,170), unlit (also its plot lines: count with plots off).
+      if (r > 235 && gg > 70 && gg < 110 && b > 150 && b < 190) compare++;
       if (r + gg + b > 60) lit++;
     }
-    return { rotor, path: pathPx, v4, lit, total: d.length / 4 };
+    return { rotor, path: pathPx, v4, compare, lit, total: d.length / 4 };
   }, png.toString("base64"));
+}
+
+async function measureFrames(page) {
+  return page.evaluate(async () => {
+    const ui = [];
+    const step = [];
+    const intervals = [];
+    let last = performance.now();
+    await new Promise((resolve) => {
+      const tick = () => {
+        const now = performance.now();
+        intervals.push(now - last);
+        last = now;
+        const st = window.rotorpath.state();
+        ui.push(st.last_frame_ms - st.last_step_ms);
+        step.push(st.last_step_ms);
+        if (intervals.length < 60) requestAnimationFrame(tick); else resolve();
+      };
+      requestAnimationFrame(tick);
+    });
+    const sorted = (xs) => [...xs].sort((a, b) => a - b);
+    const median = (xs) => sorted(xs)[Math.floor(xs.length / 2)];
+    const min = (xs) => sorted(xs)[0];
+    // Cost of one physics step, best of 5 runs of 500 steps of the running flight.
+    let perStep = Infinity;
+    for (let k = 0; k < 5; k++) {
+      const t0 = performance.now();
+      window.rotorpath.step(500);
+      perStep = Math.min(perStep, (performance.now() - t0) / 500);
+    }
+    return {
+      ui_plots_scene_ms_median: median(ui.slice(2)),
+      ui_plots_scene_ms_min: min(ui.slice(2)),
+      step_ms_per_frame_median: median(step.slice(2)),
+      frame_interval_ms_median: median(intervals.slice(2)),
+      step_cost_ms: perStep,
+      // At 60 frames/s and 1 kHz physics a frame takes 16.7 steps.
+      sim_plus_plots_ms_at_60fps: median(ui.slice(2)) + (perStep * 1000) / 60,
+    };
+});
 }
 
 async function runBackend(backend, server) {
@@ -159,49 +203,24 @@ async function runBackend(backend, server) {
 
     // Frame cost while flying at 1 kHz physics with all plots open. Wall-clock timings on a
     // busy 2-core machine include preemption, so medians and minima are reported too.
-    const frame = await page.evaluate(async () => {
-      const ui = [];
-      const step = [];
-      const intervals = [];
-      let last = performance.now();
-      await new Promise((resolve) => {
-        const tick = () => {
-          const now = performance.now();
-          intervals.push(now - last);
-          last = now;
-          const st = window.rotorpath.state();
-          ui.push(st.last_frame_ms - st.last_step_ms);
-          step.push(st.last_step_ms);
-          if (intervals.length < 60) requestAnimationFrame(tick); else resolve();
-        };
-        requestAnimationFrame(tick);
-      });
-      const sorted = (xs) => [...xs].sort((a, b) => a - b);
-      const median = (xs) => sorted(xs)[Math.floor(xs.length / 2)];
-      const min = (xs) => sorted(xs)[0];
-      // Cost of one physics step, best of 5 runs of 500 steps of the running flight.
-      let perStep = Infinity;
-      for (let k = 0; k < 5; k++) {
-        const t0 = performance.now();
-        window.rotorpath.step(500);
-        perStep = Math.min(perStep, (performance.now() - t0) / 500);
-      }
-      return {
-        ui_plots_scene_ms_median: median(ui.slice(2)),
-        ui_plots_scene_ms_min: min(ui.slice(2)),
-        step_ms_per_frame_median: median(step.slice(2)),
-        frame_interval_ms_median: median(intervals.slice(2)),
-        step_cost_ms: perStep,
-        // At 60 frames/s and 1 kHz physics a frame takes 16.7 steps.
-        sim_plus_plots_ms_at_60fps: median(ui.slice(2)) + (perStep * 1000) / 60,
-      };
-    });
+    const frame = await measureFrames(page);
     Object.assign(results, frame);
-    console.log(
-      `# ${backend}: ui+plots+scene ${frame.ui_plots_scene_ms_median.toFixed(2)} ms/frame median ` +
-        `(min ${frame.ui_plots_scene_ms_min.toFixed(2)}), ${(frame.step_cost_ms * 1000).toFixed(1)} µs/step, ` +
-        `sim+plots at 60 fps ${frame.sim_plus_plots_ms_at_60fps.toFixed(2)} ms; frame interval ${frame.frame_interval_ms_median.toFixed(1)} ms`,
-    );
+    const report = (what, f) =>
+      console.log(
+        `# ${backend}${what}: ui+plots+scene ${f.ui_plots_scene_ms_median.toFixed(2)} ms/frame median ` +
+          `(min ${f.ui_plots_scene_ms_min.toFixed(2)}), ${(f.step_cost_ms * 1000).toFixed(1)} µs/step, ` +
+          `sim+plots at 60 fps ${f.sim_plus_plots_ms_at_60fps.toFixed(2)} ms; frame interval ${f.frame_interval_ms_median.toFixed(1)} ms`,
+      );
+    report("", frame);
+
+    // The same with a second vehicle (Lee's controller) flying beside: twice the physics, a
+    // second trail and ghost, three more plot lines.
+    await page.evaluate(() => { window.rotorpath.set("compare", "lee"); window.rotorpath.play(); });
+    await sleep(1500);
+    const withCompare = await measureFrames(page);
+    results.with_compare = withCompare;
+    report(" with compare=lee", withCompare);
+    await page.evaluate(() => window.rotorpath.set("compare", "none"));
 
     // Pixels: quad (front rotors), path, and a plot (V4) are on the canvas.
     await page.evaluate(() => window.rotorpath.pause());
@@ -300,6 +319,48 @@ async function runBackend(backend, server) {
     });
     const moved = Math.hypot(effect.after.px - effect.before.px, effect.after.py - effect.before.py, effect.after.pz - effect.before.pz);
     check(`${backend}: set("k1", 2.5) changes the flight`, effect.err === null && moved > 1e-3, `err ${effect.err}, Δp at 3 s = ${moved.toExponential(2)} m`);
+
+    // The comparison: set("compare", "lee") flies a second vehicle from the same start at the
+    // same simulated time; its state is finite and differs from the main vehicle's.
+    const cmp = await page.evaluate(() => {
+      const r = window.rotorpath;
+      r.pause();
+      const bad = r.set("compare", "pid");
+      const err = r.set("compare", "lee");
+      r.step(2000);
+      const s = r.state();
+      return { bad, err, s, badAfter: r.set("compare", "Lee"), still: r.get("compare") };
+    });
+    const c = cmp.s.compare;
+    const finite = c && ["t", "px", "py", "pz", "T", "e1_norm"].every((k) => Number.isFinite(c[k]));
+    const apart = c ? Math.hypot(c.px - cmp.s.px, c.py - cmp.s.py, c.pz - cmp.s.pz) : 0;
+    results.compare_state = c;
+    check(
+      `${backend}: set("compare", "lee") flies a second vehicle at the same time`,
+      cmp.err === null && finite && c.name === "lee" && c.t === cmp.s.t && Math.abs(c.t - 2) < 1e-9 && c.status === "paused",
+      c ? `t ${c.t} vs ${cmp.s.t}, |e1| ${c.e1_norm.toExponential(2)} vs ${cmp.s.e1_norm.toExponential(2)} m, T ${c.T.toFixed(2)} vs ${cmp.s.T.toFixed(2)} N, ${c.status}` : String(cmp.err),
+    );
+    check(`${backend}: the comparison flies elsewhere than the main vehicle`, apart > 1e-3, `Δp = ${apart.toExponential(2)} m`);
+    check(
+      `${backend}: an unknown comparison is refused and changes nothing`,
+      typeof cmp.bad === "string" && typeof cmp.badAfter === "string" && cmp.still === "lee",
+      `${String(cmp.bad).slice(0, 60)}; still ${cmp.still}`,
+    );
+    // Pixels of its trail colour in the scene, with plots off (their comparison lines share
+    // the colour); then none without the comparison.
+    await page.evaluate(() => window.rotorpath.set("plots", 0));
+    await sleep(1200);
+    const withPx = await pixelCounts(page, await page.screenshot({ path: path.join(OUT, `screenshot-${backend}-compare.png`) }));
+    await page.evaluate(() => window.rotorpath.set("compare", "none"));
+    await sleep(1200);
+    const withoutPx = await pixelCounts(page, await page.screenshot());
+    await page.evaluate(() => window.rotorpath.set("plots", 1));
+    results.compare_pixels = { with: withPx.compare, without: withoutPx.compare };
+    check(
+      `${backend}: the second vehicle's trail on the canvas`,
+      withPx.compare > 100 && withoutPx.compare < 10,
+      `${withPx.compare} px with compare=lee, ${withoutPx.compare} px without`,
+    );
 
     check(`${backend}: no panic`, !(await page.evaluate(() => window.rotorpath.has_panicked())));
     check(`${backend}: no request left the origin`, foreign.length === 0, foreign.slice(0, 3).join(" "));

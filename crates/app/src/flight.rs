@@ -402,15 +402,18 @@ impl Flight {
         offered
     }
 
-    /// Fly a second vehicle under `contender` (or none) from the same start; both restart from
-    /// the start, so that they share the start and the clock.
+    /// Fly a second vehicle under `contender` from the same start: both restart from the
+    /// start, so that they share the start and the clock. `None` removes the second vehicle
+    /// and lets the main one fly on.
     pub fn set_compare(&mut self, contender: Option<Contender>) {
-        self.compare = contender.map(|contender| {
-            Box::new(Comparison {
-                contender,
-                flight: Err(String::new()),
-            })
-        });
+        let Some(contender) = contender else {
+            self.compare = None;
+            return;
+        };
+        self.compare = Some(Box::new(Comparison {
+            contender,
+            flight: Err(String::new()),
+        }));
         self.reset();
     }
 
@@ -905,6 +908,7 @@ mod tests {
         assert_eq!(f.compare(), Some(Contender::Lee));
         f.set_compare_name("none").expect("none");
         assert!(f.comparison().is_none());
+        assert_eq!(f.state().steps, 300, "none lets the main vehicle fly on");
     }
 
     #[test]

@@ -212,8 +212,8 @@ impl WebHandle {
     /// the view switches `plots`, `follow` (0 is off), to a number or a numeric string within
     /// the parameter's range; `rotor_limits` to 1 (the scenario's `vehicle.thrust_limits`, else
     /// `[0, m g / 2]` N per rotor) or 0 (none), which restarts the flight; `compare` to `"lee"`,
-    /// `"lee-nonnegative"`, `"paper-limited"`, `"paper"` or `"none"`: a second vehicle from the
-    /// same start under that controller (both restart). Returns `null`, or a one-line error
+    /// `"lee-nonnegative"`, `"paper-limited"`, `"paper"`: a second vehicle from the same start
+    /// under that controller (both restart), or `"none"` (the main vehicle flies on). Returns `null`, or a one-line error
     /// message (and nothing changes).
     #[must_use]
     pub fn set(&self, name: JsValue, value: JsValue) -> JsValue {
