@@ -21,6 +21,7 @@ pub mod contender;
 pub mod control;
 pub mod csv;
 pub mod expr;
+pub mod integrator;
 pub mod jet;
 pub mod math;
 pub mod model;
@@ -32,6 +33,7 @@ pub use control::{
     Command, ControlError, ControlInput, ControlOutput, Controller, DesiredSpeed, Gains,
     Saturation, TimingConditions, YawLaw,
 };
+pub use integrator::{IntegratorSpec, Method, StepStats};
 pub use model::{RigidBody, Vehicle};
 pub use path::{Path, PathSpec, TimingLaw};
 pub use scenario::{Initial, Scenario, ScenarioError};

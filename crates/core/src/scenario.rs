@@ -13,6 +13,7 @@ use crate::control::{
     AnyController, Controller, ControllerKind, ControllerSpec, DesiredSpeed, Gains, Heading,
     HeadingSpec, LeeController,
 };
+use crate::integrator::{IntegratorSpec, Method};
 use crate::jet::Jet;
 use crate::model::Vehicle;
 use crate::path::{Path, PathSpec};
@@ -69,6 +70,10 @@ pub struct Scenario {
     pub path: PathSpec,
     /// The start.
     pub initial: Initial,
+    /// How the run is integrated (`[integrator]`, optional: Dormand–Prince 5(4) at 1e-9 with
+    /// `dt` the largest step; `method = "rk4"` is the old fixed step `dt`).
+    #[serde(default)]
+    pub integrator: IntegratorSpec,
 }
 
 /// What is wrong with a scenario. Displays as one line naming the key.
@@ -131,6 +136,7 @@ impl Scenario {
                 gamma: 1.0,
                 gamma_dot: 0.0,
             },
+            integrator: IntegratorSpec::default(),
         }
     }
 
@@ -192,6 +198,7 @@ impl Scenario {
     /// its kind.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         self.clock().validate()?;
+        self.validate_integrator()?;
         self.vehicle.validate()?;
         self.validate_controller()?;
         self.timing.validate()?;
@@ -203,6 +210,27 @@ impl Scenario {
         vec3("initial.omega_body", i.omega_body)?;
         finite("initial.gamma", i.gamma)?;
         finite("initial.gamma_dot", i.gamma_dot)?;
+        Ok(())
+    }
+
+    /// The tolerance, and (dopri5) `dt` as the largest step: it must leave room for steps
+    /// above the floor and not exceed `output_every`, which it did as RK4's step anyway.
+    fn validate_integrator(&self) -> Result<(), ScenarioError> {
+        let spec = &self.integrator;
+        spec.validate()?;
+        if spec.method == Method::Dopri5 {
+            let floor = crate::integrator::MIN_STEP_SECS;
+            if self.dt_secs < 1e3 * floor {
+                return Err(ScenarioError::invalid(
+                    "dt",
+                    format!(
+                        "unusable as dopri5's largest step: at least {} s (got {})",
+                        1e3 * floor,
+                        self.dt_secs
+                    ),
+                ));
+            }
+        }
         Ok(())
     }
 

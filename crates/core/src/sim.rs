@@ -1,8 +1,13 @@
-//! Fixed-step RK4 of `(p, v, R, ω, γ, γ̇)` under the controller, with typed stop reasons.
+//! `(p, v, R, ω, γ, γ̇)` under the controller, integrated by Dormand–Prince 5(4) with step-size
+//! control (the default) or fixed-step RK4 ([`crate::integrator`]), with typed stop reasons.
 //!
 //! Deterministic (same numbers natively and in wasm), no allocation per step. `R` is integrated
-//! as a matrix and projected back onto SO(3) after every step. The controller's first RK4 stage
-//! at a state is also what [`Simulation::sample`] reports there, so it is computed once.
+//! as a matrix (nine numbers) and projected back onto SO(3) after every step (for dopri5: after
+//! each trial step, before its last stage, so that the FSAL stage is taken at the state that is
+//! kept). The controller's first stage at a state is also what [`Simulation::sample`] reports
+//! there, so it is computed once. With dopri5, [`Simulation::step`] is one accepted step, whose
+//! size depends only on the simulation's state (never on the duration, the output spacing or a
+//! caller's frame); the output samples, every `output_every`, come from the dense output.
 
 use core::fmt;
 use core::ops::ControlFlow;
@@ -13,6 +18,10 @@ use serde::{Deserialize, Serialize};
 use crate::control::{
     AnyController, Command, ControlError, ControlInput, ControlOutput, ControllerSpec,
     DesiredSpeed, Gains, Heading, HeadingSpec, TimingConditions,
+};
+use crate::integrator::{
+    Dense, IntegratorSpec, MIN_STEP_SECS, Method, STIFF_STEP_RATIO, STIFF_STEPS, StepStats,
+    initial_step, next_step, quantize_step, trial,
 };
 use crate::math::{orthonormality_error, orthonormalize, world_from_body_rpy};
 use crate::model::{RigidBody, RigidBodyRate, Vehicle, torque_for_angular_acceleration};
@@ -48,11 +57,15 @@ pub enum StopReason {
     ThrustUndefined,
     /// Lee's controller: `b1d` is zero or parallel to `b3c`, so the heading `b2c` is undefined.
     HeadingUndefined,
+    /// dopri5: the step the tolerance needs fell below
+    /// [`crate::integrator::MIN_STEP_SECS`] (singular), or the steps stayed below `dt / 1000`
+    /// for [`crate::integrator::STIFF_STEPS`] steps in a row (stiff, or too sharp to follow).
+    StepTooSmall,
 }
 
 impl StopReason {
     /// A short identifier (`completed`, `non_finite`, `diverged`, `step_too_coarse`, `thrust_undefined`,
-    /// `heading_undefined`).
+    /// `heading_undefined`, `step_too_small`).
     pub fn as_str(&self) -> &'static str {
         match self {
             StopReason::Completed => "completed",
@@ -61,6 +74,7 @@ impl StopReason {
             StopReason::StepTooCoarse => "step_too_coarse",
             StopReason::ThrustUndefined => "thrust_undefined",
             StopReason::HeadingUndefined => "heading_undefined",
+            StopReason::StepTooSmall => "step_too_small",
         }
     }
 }
@@ -79,6 +93,9 @@ impl fmt::Display for StopReason {
             }
             StopReason::HeadingUndefined => {
                 "stopped: heading undefined (b1d zero or parallel to b3c)"
+            }
+            StopReason::StepTooSmall => {
+                "stopped: the step fell below 1e-12 s, or stayed under dt/1000 for 1000 steps (singular or stiff)"
             }
         })
     }
@@ -122,6 +139,67 @@ impl Rate {
             gamma_dot: self.gamma_dot + w * other.gamma_dot,
         }
     }
+}
+
+/// The state as the integrator's flat vector: p, v, R (columns), ω, γ, γ̇.
+const N: usize = 20;
+
+fn pack(x: &SimState) -> [f64; N] {
+    let b = &x.body;
+    let mut y = [0.0; N];
+    y[0..3].copy_from_slice(&b.position_world.to_array());
+    y[3..6].copy_from_slice(&b.velocity_body.to_array());
+    y[6..15].copy_from_slice(&b.world_from_body.to_cols_array());
+    y[15..18].copy_from_slice(&b.omega_body.to_array());
+    y[18] = x.gamma;
+    y[19] = x.gamma_dot;
+    y
+}
+
+fn unpack(y: &[f64; N]) -> SimState {
+    let v3 = |i: usize| DVec3::new(y[i], y[i + 1], y[i + 2]);
+    let mut r = [0.0; 9];
+    r.copy_from_slice(&y[6..15]);
+    SimState {
+        body: RigidBody {
+            position_world: v3(0),
+            velocity_body: v3(3),
+            world_from_body: DMat3::from_cols_array(&r),
+            omega_body: v3(15),
+        },
+        gamma: y[18],
+        gamma_dot: y[19],
+    }
+}
+
+fn pack_rate(r: &Rate) -> [f64; N] {
+    let b = &r.body;
+    let mut y = [0.0; N];
+    y[0..3].copy_from_slice(&b.position_dot_world.to_array());
+    y[3..6].copy_from_slice(&b.velocity_dot_body.to_array());
+    y[6..15].copy_from_slice(&b.world_from_body_dot.to_cols_array());
+    y[15..18].copy_from_slice(&b.omega_dot_body.to_array());
+    y[18] = r.gamma;
+    y[19] = r.gamma_dot;
+    y
+}
+
+/// A trial step's end: finite, not thrown off SO(3), then projected back onto it.
+fn finish(y: &mut [f64; N]) -> Result<(), StopReason> {
+    if !y.iter().all(|v| v.is_finite()) {
+        return Err(StopReason::NonFinite);
+    }
+    let mut x = unpack(y);
+    if orthonormality_error(x.body.world_from_body) > MAX_STEP_ATTITUDE_DRIFT {
+        return Err(StopReason::StepTooCoarse);
+    }
+    x.body.world_from_body = orthonormalize(x.body.world_from_body);
+    let r = x.body.world_from_body;
+    if !(orthonormality_error(r) < 1e-9 && r.determinant() > 0.0) {
+        return Err(StopReason::StepTooCoarse);
+    }
+    y[6..15].copy_from_slice(&r.to_cols_array());
+    Ok(())
 }
 
 impl SimState {
@@ -218,7 +296,7 @@ pub struct Sample {
 pub struct Clock {
     /// Simulated time, s.
     pub duration_secs: f64,
-    /// RK4 step, s.
+    /// RK4's step, or dopri5's largest step, s.
     pub dt_secs: f64,
     /// Spacing of output samples, s (a whole number of steps, at least one).
     pub output_every_secs: f64,
@@ -246,6 +324,21 @@ pub struct Simulation<P: Path = PathSpec> {
     total_steps: u64,
     steps_per_output: u64,
     stop: Option<StopReason>,
+    integrator: IntegratorSpec,
+    /// dopri5: simulated time, s (RK4's is `step_index · dt`).
+    t: f64,
+    /// dopri5: the step to try next (`None` before the first).
+    h_next: Option<f64>,
+    /// dopri5: counts, smallest step, error estimate.
+    stats: StepStats,
+    /// dopri5: the interpolant of the last accepted step.
+    dense: Option<Dense<N>>,
+    /// dopri5: index of the next output instant `k · output_every`.
+    next_output: u64,
+    /// dopri5: accepted steps in a row below `dt · STIFF_STEP_RATIO`.
+    stiff_run: u32,
+    /// Time of the last sample emitted by [`Simulation::step_sampled`] or `run`.
+    last_emitted: Option<f64>,
 }
 
 impl Simulation<PathSpec> {
@@ -258,7 +351,8 @@ impl Simulation<PathSpec> {
             scenario.vehicle,
             scenario.clock(),
             scenario.initial,
-        )
+        )?
+        .with_integrator(scenario.integrator)
     }
 
     /// The scenario as currently set: live gain, timing and duration changes included, the
@@ -295,13 +389,15 @@ impl Simulation<PathSpec> {
             timing,
             path: self.controller.path().clone(),
             initial: self.initial,
+            integrator: self.integrator,
         }
     }
 }
 
 impl<P: Path + Clone> Simulation<P> {
     /// A simulation of `controller` flying `vehicle` from `initial` (the vehicle and clock are
-    /// validated; the controller is taken as built).
+    /// validated; the controller is taken as built), integrated by the default integrator
+    /// (see [`Simulation::with_integrator`]).
     pub fn from_parts(
         name: String,
         controller: AnyController<P>,
@@ -326,10 +422,76 @@ impl<P: Path + Clone> Simulation<P> {
             total_steps: 0,
             steps_per_output: 1,
             stop: None,
+            integrator: IntegratorSpec::default(),
+            t: 0.0,
+            h_next: None,
+            stats: StepStats::new(Method::Dopri5),
+            dense: None,
+            next_output: 0,
+            stiff_run: 0,
+            last_emitted: None,
         };
         sim.update_step_counts();
         sim.refresh();
         Ok(sim)
+    }
+
+    /// The same simulation, not yet stepped, integrated by `spec` (validated: the tolerance,
+    /// and for dopri5 `dt` as its largest step).
+    pub fn with_integrator(mut self, spec: IntegratorSpec) -> Result<Self, ScenarioError> {
+        spec.validate()?;
+        if spec.method == Method::Dopri5 && self.clock.dt_secs < 1e3 * MIN_STEP_SECS {
+            return Err(ScenarioError::invalid(
+                "dt",
+                format!(
+                    "unusable as dopri5's largest step: at least {} s (got {})",
+                    1e3 * MIN_STEP_SECS,
+                    self.clock.dt_secs
+                ),
+            ));
+        }
+        if self.step_index != 0 {
+            return Err(ScenarioError::invalid(
+                "integrator",
+                "cannot change once the run has started",
+            ));
+        }
+        self.integrator = spec;
+        self.stats = StepStats::new(spec.method);
+        Ok(self)
+    }
+
+    /// The integrator.
+    pub fn integrator(&self) -> &IntegratorSpec {
+        &self.integrator
+    }
+
+    /// What the integrator has done so far: accepted and rejected steps, the smallest and
+    /// largest step, the summed error estimate (RK4: every step `dt`, no estimate).
+    pub fn step_stats(&self) -> StepStats {
+        match self.integrator.method {
+            Method::Dopri5 => self.stats,
+            Method::Rk4 => {
+                let dt = self.clock.dt_secs;
+                let any = self.step_index > 0;
+                StepStats {
+                    method: Method::Rk4,
+                    accepted: self.step_index,
+                    rejected: 0,
+                    min_step_secs: if any { dt } else { f64::INFINITY },
+                    max_step_secs: if any { dt } else { 0.0 },
+                    error_estimate: f64::NAN,
+                }
+            }
+        }
+    }
+
+    /// Has the run reached its duration?
+    fn reached_end(&self) -> bool {
+        match self.integrator.method {
+            Method::Rk4 => self.step_index >= self.total_steps,
+            Method::Dopri5 => self.t >= self.clock.duration_secs,
+        }
     }
 
     fn update_step_counts(&mut self) {
@@ -371,17 +533,22 @@ impl<P: Path + Clone> Simulation<P> {
         &self.state
     }
 
-    /// Simulated time, s.
+    /// Simulated time, s (for dopri5, the end of the last accepted step, which may lie past the
+    /// duration: the sample at the duration comes from the dense output).
     pub fn time_secs(&self) -> f64 {
-        self.step_index as f64 * self.clock.dt_secs
+        match self.integrator.method {
+            Method::Rk4 => self.step_index as f64 * self.clock.dt_secs,
+            Method::Dopri5 => self.t,
+        }
     }
 
-    /// Steps taken.
+    /// Steps taken (accepted ones, for dopri5).
     pub fn step_index(&self) -> u64 {
         self.step_index
     }
 
-    /// Steps between two output samples.
+    /// RK4: steps between two output samples (for dopri5 the samples do not fall on steps: see
+    /// [`Simulation::step_sampled`]).
     pub fn steps_per_output(&self) -> u64 {
         self.steps_per_output
     }
@@ -447,10 +614,10 @@ impl<P: Path + Clone> Simulation<P> {
         clock.validate()?;
         self.clock = clock;
         self.update_step_counts();
-        if self.stop == Some(StopReason::Completed) && self.step_index < self.total_steps {
+        if self.stop == Some(StopReason::Completed) && !self.reached_end() {
             self.stop = None;
         }
-        if self.stop.is_none() && self.step_index >= self.total_steps {
+        if self.stop.is_none() && self.reached_end() {
             self.stop = Some(StopReason::Completed);
         }
         Ok(())
@@ -490,8 +657,10 @@ impl<P: Path + Clone> Simulation<P> {
         Ok(self.rate(x, &command))
     }
 
-    /// Advance one `dt` by RK4. Returns the stop reason once the run has stopped; after that,
-    /// further calls change nothing.
+    /// Advance one step: RK4, one `dt`; dopri5, one accepted step (trial steps whose error is
+    /// too large, or where a stage is undefined, are rejected and retried smaller inside it;
+    /// below [`MIN_STEP_SECS`] the run stops). Returns the stop reason once the run has
+    /// stopped; after that, further calls change nothing.
     pub fn step(&mut self) -> Option<StopReason> {
         if self.stop.is_some() {
             return self.stop;
@@ -503,6 +672,15 @@ impl<P: Path + Clone> Simulation<P> {
                 return self.stop;
             }
         };
+        if self.integrator.method == Method::Dopri5 {
+            if let Err(reason) = self.dopri5(&out0.command) {
+                self.stop = Some(reason);
+                return self.stop;
+            }
+            self.step_index += 1;
+            self.stop = self.check_limits();
+            return self.stop;
+        }
         match self.rk4(&out0.command) {
             Ok(next) => {
                 self.state = next;
@@ -546,6 +724,77 @@ impl<P: Path + Clone> Simulation<P> {
         Ok(next)
     }
 
+    /// One accepted Dormand–Prince step from the current state (`command0` its first stage).
+    fn dopri5(&mut self, command0: &Command) -> Result<(), StopReason> {
+        let tol = self.integrator.tolerance;
+        let hmax = self.clock.dt_secs;
+        let x0 = self.state;
+        let y0 = pack(&x0);
+        let k1 = pack_rate(&self.rate(&x0, command0));
+        let mut h = match self.h_next {
+            Some(h) => h,
+            None => initial_step(&y0, &k1, tol, hmax, |y| {
+                self.stage(&unpack(y)).map(|r| pack_rate(&r))
+            }),
+        }
+        .min(hmax);
+        let mut rejected = false;
+        let mut failure = None;
+        loop {
+            if !(h >= MIN_STEP_SECS) {
+                return Err(failure.unwrap_or(StopReason::StepTooSmall));
+            }
+            let mut out7 = None;
+            let result = trial(
+                &y0,
+                &k1,
+                h,
+                tol,
+                |i, y| {
+                    let x = unpack(y);
+                    if i == 7 {
+                        let out = self.controller.evaluate(&x.control_input())?;
+                        out7 = Some(out);
+                        Ok(pack_rate(&self.rate(&x, &out.command)))
+                    } else {
+                        Ok(pack_rate(&self.stage(&x)?))
+                    }
+                },
+                finish,
+            );
+            match (result, out7) {
+                (Ok(tr), Some(out)) if tr.err <= 1.0 => {
+                    self.dense = Some(Dense::new(self.t, h, &y0, &tr.y, &tr.k));
+                    self.state = unpack(&tr.y);
+                    self.t += h;
+                    self.stats.accept(h, tr.err * tol);
+                    self.h_next = Some(next_step(h, tr.err, rejected));
+                    self.current = Ok(out);
+                    self.last_good = Some(out);
+                    if h < hmax * STIFF_STEP_RATIO {
+                        self.stiff_run += 1;
+                        if self.stiff_run >= STIFF_STEPS {
+                            return Err(StopReason::StepTooSmall);
+                        }
+                    } else {
+                        self.stiff_run = 0;
+                    }
+                    return Ok(());
+                }
+                (Ok(tr), _) => {
+                    h = next_step(h, tr.err, true);
+                    failure = None;
+                }
+                (Err(reason), _) => {
+                    h = quantize_step(0.25 * h);
+                    failure = Some(reason);
+                }
+            }
+            self.stats.rejected += 1;
+            rejected = true;
+        }
+    }
+
     fn check_limits(&self) -> Option<StopReason> {
         let b = &self.state.body;
         let e1 = self.last_good.map(|o| o.e1.length()).unwrap_or(0.0);
@@ -555,7 +804,7 @@ impl<P: Path + Clone> Simulation<P> {
         {
             return Some(StopReason::Diverged);
         }
-        if self.step_index >= self.total_steps {
+        if self.reached_end() {
             return Some(StopReason::Completed);
         }
         None
@@ -564,15 +813,33 @@ impl<P: Path + Clone> Simulation<P> {
     /// The record at the current state. After a stop where the controller has no output, the
     /// controller's fields repeat the last instant it had one (never NaN).
     pub fn sample(&self) -> Sample {
-        let x = &self.state;
         let out = match (self.current, self.last_good) {
             (Ok(o), _) | (Err(_), Some(o)) => o,
             // Only a run whose very first evaluation failed: all zeros, never NaN.
             (Err(_), None) => ControlOutput::default(),
         };
+        self.sample_of(&self.state, &out, self.time_secs())
+    }
+
+    /// dopri5: the record at `t` within the last accepted step, from its dense output (R
+    /// projected onto SO(3), the controller evaluated there).
+    fn sample_interpolated(&self, t: f64) -> Sample {
+        let Some(dense) = &self.dense else {
+            return self.sample();
+        };
+        let mut x = unpack(&dense.at(t));
+        x.body.world_from_body = orthonormalize(x.body.world_from_body);
+        let out = match (self.controller.evaluate(&x.control_input()), self.last_good) {
+            (Ok(o), _) | (Err(_), Some(o)) => o,
+            (Err(_), None) => ControlOutput::default(),
+        };
+        self.sample_of(&x, &out, t)
+    }
+
+    fn sample_of(&self, x: &SimState, out: &ControlOutput, t: f64) -> Sample {
         let (thrust, torque, rotor_forces) = self.actuation(x, &out.command);
         Sample {
-            t: self.time_secs(),
+            t,
             position_world: x.body.position_world,
             velocity_world: x.body.velocity_world(),
             world_from_body: x.body.world_from_body,
@@ -621,25 +888,100 @@ impl<P: Path + Clone> Simulation<P> {
         &mut self,
         mut on_sample: impl FnMut(&Sample) -> ControlFlow<B>,
     ) -> ControlFlow<B, StopReason> {
-        let mut last_emitted = None;
-        let mut emit = |sim: &Simulation<P>| {
-            if last_emitted == Some(sim.step_index) {
-                return ControlFlow::Continue(());
-            }
-            last_emitted = Some(sim.step_index);
-            on_sample(&sim.sample())
+        let first = match self.integrator.method {
+            Method::Rk4 => self.step_index.is_multiple_of(self.steps_per_output),
+            Method::Dopri5 => self.next_output == 0,
         };
-        if self.step_index.is_multiple_of(self.steps_per_output) {
-            emit(self)?;
+        if first {
+            self.emit_current(&mut on_sample)?;
+            self.next_output = self.next_output.max(1);
         }
         loop {
-            let stopped = self.step();
-            if stopped.is_some() || self.step_index.is_multiple_of(self.steps_per_output) {
-                emit(self)?;
-            }
-            if let Some(reason) = stopped {
+            if let Some(reason) = self.step_emitting(&mut on_sample)? {
                 return ControlFlow::Continue(reason);
             }
         }
+    }
+
+    /// [`Simulation::step`], then `on_sample` for every output instant the step passed: RK4,
+    /// the state after the step when it is a whole number of `output_every`; dopri5, each
+    /// `k · output_every` (and the duration) within the step, from the dense output. Either
+    /// way, also the state where the run stops early. (The sample at `t = 0` is
+    /// [`Simulation::sample`] before the first step; [`Simulation::run`] emits it.)
+    pub fn step_sampled(&mut self, mut on_sample: impl FnMut(&Sample)) -> Option<StopReason> {
+        let flow = self.step_emitting(
+            &mut |s: &Sample| -> ControlFlow<core::convert::Infallible> {
+                on_sample(s);
+                ControlFlow::Continue(())
+            },
+        );
+        match flow {
+            ControlFlow::Continue(stop) => stop,
+        }
+    }
+
+    fn emit_current<B>(
+        &mut self,
+        on_sample: &mut impl FnMut(&Sample) -> ControlFlow<B>,
+    ) -> ControlFlow<B> {
+        let t = self.time_secs();
+        if self.last_emitted == Some(t) {
+            return ControlFlow::Continue(());
+        }
+        self.last_emitted = Some(t);
+        on_sample(&self.sample())
+    }
+
+    fn step_emitting<B>(
+        &mut self,
+        on_sample: &mut impl FnMut(&Sample) -> ControlFlow<B>,
+    ) -> ControlFlow<B, Option<StopReason>> {
+        if self.integrator.method == Method::Rk4 {
+            let stopped = self.step();
+            if stopped.is_some() || self.step_index.is_multiple_of(self.steps_per_output) {
+                self.emit_current(on_sample)?;
+            }
+            return ControlFlow::Continue(stopped);
+        }
+        if self.stop.is_some() {
+            return ControlFlow::Continue(self.stop);
+        }
+        let t0 = self.t;
+        let stopped = self.step();
+        let t1 = self.t;
+        if t1 > t0 {
+            let every = self.clock.output_every_secs;
+            let end = self.clock.duration_secs;
+            let fuzz = 1e-9 * every;
+            loop {
+                let k = self.next_output.max(1);
+                let mut tk = k as f64 * every;
+                if (tk - end).abs() <= fuzz {
+                    tk = end;
+                }
+                if tk > t1 || tk > end {
+                    break;
+                }
+                self.next_output = k + 1;
+                if tk >= t0 {
+                    self.last_emitted = Some(tk);
+                    on_sample(&self.sample_interpolated(tk))?;
+                }
+            }
+            if stopped == Some(StopReason::Completed)
+                && end > t0
+                && end <= t1
+                && self.last_emitted.is_none_or(|t| t < end - fuzz)
+            {
+                self.last_emitted = Some(end);
+                on_sample(&self.sample_interpolated(end))?;
+            }
+        }
+        if let Some(reason) = stopped
+            && reason != StopReason::Completed
+        {
+            self.emit_current(on_sample)?;
+        }
+        ControlFlow::Continue(stopped)
     }
 }

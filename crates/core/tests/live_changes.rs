@@ -77,8 +77,10 @@ fn a_finished_run_goes_on_when_its_duration_grows() {
         "a longer duration should resume the run"
     );
     while sim.step().is_none() {}
+    // dopri5 ends on the step that reaches the duration (at most dt past it; the sample at the
+    // duration itself comes from the dense output).
     assert!(
-        (sim.time_secs() - 1.0).abs() < 1e-9,
+        (1.0..1.0 + s.dt_secs).contains(&sim.time_secs()),
         "stopped at {}",
         sim.time_secs()
     );

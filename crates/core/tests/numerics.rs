@@ -18,6 +18,7 @@ use rotorpath_core::{Path, Scenario, Simulation, StopReason, Vehicle};
 
 fn state_after(dt: f64, duration: f64) -> (DVec3, DVec3, f64) {
     let mut s = Scenario::paper();
+    s.integrator = rotorpath_core::IntegratorSpec::rk4();
     s.dt_secs = dt;
     s.output_every_secs = dt;
     s.duration_secs = duration;

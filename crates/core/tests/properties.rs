@@ -30,7 +30,7 @@ use rotorpath_core::control::ControllerSpec;
 use rotorpath_core::math::{SplitMix64, orthonormality_error, rpy_from_world_from_body};
 use rotorpath_core::scenario::SHIPPED;
 use rotorpath_core::{
-    ControlError, ControlInput, Controller, DesiredSpeed, Gains, Initial, Path, PathSpec,
+    ControlError, ControlInput, Controller, DesiredSpeed, Gains, Initial, Method, Path, PathSpec,
     Saturation, Scenario, Simulation, StopReason, Vehicle, YawLaw,
 };
 
@@ -151,6 +151,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                     gamma,
                     gamma_dot,
                 },
+                integrator: Default::default(),
             },
         )
 }
@@ -236,7 +237,12 @@ proptest! {
     #[test]
     fn simulation_steps_to_a_typed_stop_with_finite_samples(s in scenario()) {
         let mut sim = Simulation::new(&s).expect("the strategy draws valid scenarios");
-        let limit = (s.duration_secs / s.dt_secs).round() as u64;
+        // RK4 takes exactly duration / dt steps; dopri5's steps are at most dt (and at least
+        // MIN_STEP_SECS), so bound it generously.
+        let limit = match s.integrator.method {
+            Method::Rk4 => (s.duration_secs / s.dt_secs).round() as u64,
+            Method::Dopri5 => 1_000_000,
+        };
         let mut steps = 0u64;
         let reason = loop {
             let sample = sim.sample();
@@ -262,7 +268,7 @@ proptest! {
         prop_assert!(matches!(
             reason,
             StopReason::Completed | StopReason::NonFinite | StopReason::Diverged | StopReason::StepTooCoarse
-                | StopReason::ThrustUndefined
+                | StopReason::ThrustUndefined | StopReason::StepTooSmall
         ));
         prop_assert_eq!(sim.step(), Some(reason), "a stopped run must stay stopped");
         let after = sim.sample();

@@ -21,7 +21,7 @@ use std::cell::Cell;
 use rotorpath_core::control::TimingConditions;
 use rotorpath_core::math::{GRAVITY, orthonormality_error};
 use rotorpath_core::scenario::MAX_DT_SECS;
-use rotorpath_core::{PathSpec, Sample, Scenario, Simulation, StopReason};
+use rotorpath_core::{IntegratorSpec, PathSpec, Sample, Scenario, Simulation, StopReason};
 
 /// Counts allocations per thread (tests run on parallel threads; each reads only its own).
 struct Counting;
@@ -134,8 +134,11 @@ fn run_to_stop(name: &str, s: &Scenario) -> (StopReason, f64) {
     (reason, sim.time_secs())
 }
 
+/// The paper scenario under fixed-step RK4 at `dt`: these are RK4's stress tests (coarse steps,
+/// stiff gains); dopri5's own are in `tests/integrator.rs`.
 fn paper(dt: f64, duration: f64) -> Scenario {
     let mut s = Scenario::paper();
+    s.integrator = IntegratorSpec::rk4();
     s.dt_secs = dt;
     s.output_every_secs = dt;
     s.duration_secs = duration;
