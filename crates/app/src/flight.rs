@@ -3,7 +3,7 @@
 //! handle, the UI and the tests all drive the same code.
 
 use rotorpath_core::{
-    Sample, Scenario, ScenarioError, Simulation, StopReason, TimingConditions, TimingLaw,
+    Method, Sample, Scenario, ScenarioError, Simulation, StopReason, TimingConditions, TimingLaw,
 };
 use web_time::Instant;
 
@@ -57,16 +57,11 @@ pub struct Flight {
     /// Simulated seconds owed to the simulation by the wall clock.
     accumulator: f64,
     steps: u64,
-    record_every: u64,
     /// Keep flying past the scenario's duration (the page's default).
     fly_on: bool,
     /// The timing law's conditions: the core samples the whole path for them, so they are
     /// computed when the path or gains change, not every frame.
     timing_conditions: Option<TimingConditions>,
-}
-
-fn record_every(sim: &Simulation) -> u64 {
-    sim.steps_per_output().max(1)
 }
 
 /// One line saying which condition of the timing law fails.
@@ -92,7 +87,6 @@ impl Flight {
         let timing_conditions = sim.timing_conditions();
         let mut flight = Self {
             timing_conditions,
-            record_every: record_every(&sim),
             duration_secs: scenario.duration_secs,
             sim,
             telemetry: Telemetry::new(Telemetry::DEFAULT_CAPACITY),
@@ -225,7 +219,6 @@ impl Flight {
     /// The core's validation error (one line naming the key); the current flight is kept.
     pub fn load(&mut self, scenario: Scenario) -> Result<(), ScenarioError> {
         let sim = Simulation::new(&scenario)?;
-        self.record_every = record_every(&sim);
         self.duration_secs = scenario.duration_secs;
         self.sim = sim;
         self.timing_conditions = self.sim.timing_conditions();
@@ -255,24 +248,35 @@ impl Flight {
         self.load(scenario)
     }
 
-    /// Take exactly `n` physics steps (or fewer if the core stops), recording telemetry.
+    /// RK4: take exactly `n` physics steps (or fewer if the core stops). dopri5: fly `n · dt`
+    /// simulated seconds, in whole accepted steps (so up to one step more). Records telemetry.
     pub fn step_n(&mut self, n: u64) {
-        self.step_within(n, None);
+        match self.sim.integrator().method {
+            Method::Rk4 => {
+                self.step_within(n, None, f64::INFINITY);
+            }
+            Method::Dopri5 => {
+                let until = self.sim.time_secs() + n as f64 * self.sim.clock().dt_secs;
+                self.step_within(u64::MAX, None, until);
+            }
+        }
     }
 
-    fn step_within(&mut self, n: u64, budget_secs: Option<f64>) -> u64 {
+    /// Step until `n` steps are done, the simulation reaches `until_secs`, the budget is spent
+    /// or the core stops. Each step's size is the core's own (never cut to a frame), and the
+    /// samples recorded are the core's (RK4: every `output_every`; dopri5: the dense output on
+    /// the same grid), so the telemetry is what `rotorpath simulate` writes.
+    fn step_within(&mut self, n: u64, budget_secs: Option<f64>, until_secs: f64) -> u64 {
         let started = Instant::now();
         let mut done = 0;
-        while done < n {
+        while done < n && self.sim.time_secs() < until_secs {
             if self.sim.stop_reason().is_some() {
                 break;
             }
-            let stop = self.sim.step();
+            let telemetry = &mut self.telemetry;
+            self.sim.step_sampled(|s| telemetry.push(*s));
             self.steps += 1;
             done += 1;
-            if stop.is_some() || self.steps.is_multiple_of(self.record_every) {
-                self.telemetry.push(self.sim.sample());
-            }
             if let Some(budget) = budget_secs
                 && done.is_multiple_of(64)
                 && started.elapsed().as_secs_f64() > budget
@@ -296,6 +300,20 @@ impl Flight {
             0.0
         };
         self.accumulator += wall_dt * self.speed;
+        let budget = (wall_dt * STEP_BUDGET_SHARE).clamp(STEP_BUDGET_SECS.0, STEP_BUDGET_SECS.1);
+        if self.sim.integrator().method == Method::Dopri5 {
+            // Whole adaptive steps until the owed time is flown; the last may overshoot, and
+            // the overshoot is owed back next frame (the steps never depend on the frame).
+            let before = self.sim.time_secs();
+            let until = before + self.accumulator;
+            self.step_within(MAX_STEPS_PER_FRAME, Some(budget), until);
+            if self.sim.time_secs() < until {
+                self.accumulator = 0.0;
+            } else {
+                self.accumulator -= self.sim.time_secs() - before;
+            }
+            return;
+        }
         let dt = self.sim.scenario().dt_secs;
         let owed = (self.accumulator / dt + 1e-9).floor();
         let n = if owed.is_finite() && owed > 0.0 {
@@ -303,8 +321,7 @@ impl Flight {
         } else {
             0
         };
-        let budget = (wall_dt * STEP_BUDGET_SHARE).clamp(STEP_BUDGET_SECS.0, STEP_BUDGET_SECS.1);
-        let done = self.step_within(n, Some(budget));
+        let done = self.step_within(n, Some(budget), f64::INFINITY);
         if done < n {
             // Too slow to keep up: drop the debt instead of piling it up.
             self.accumulator = 0.0;
@@ -352,7 +369,12 @@ impl Flight {
     /// Where the flight is now.
     #[must_use]
     pub fn state(&self) -> FlightState {
-        let sample = self.sim.sample();
+        // dopri5's steps do not fall on the output grid: report the latest sample on it (the
+        // dense output), which is the row `rotorpath simulate` writes for that time.
+        let sample = match (self.sim.integrator().method, self.telemetry.last()) {
+            (Method::Dopri5, Some(s)) => *s,
+            _ => self.sim.sample(),
+        };
         let status = match self.sim.stop_reason() {
             Some(StopReason::Completed) => "completed".to_owned(),
             Some(reason) => reason.to_string(),

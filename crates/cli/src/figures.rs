@@ -23,9 +23,12 @@ pub struct FiguresArgs {
     /// Override the scenario's duration, s.
     #[arg(long)]
     pub duration: Option<f64>,
-    /// Override the scenario's RK4 step, s.
+    /// Override the scenario's dt (RK4's step, dopri5's largest step), s.
     #[arg(long)]
     pub dt: Option<f64>,
+    /// Integrator overrides.
+    #[command(flatten)]
+    pub integrator: crate::load::IntegratorArgs,
 }
 
 /// One line of a panel.
@@ -280,10 +283,14 @@ pub fn write_all(samples: &[Sample], dir: &Path) -> Result<Vec<PathBuf>, String>
 
 /// `rotorpath figures`.
 pub fn run(args: &FiguresArgs) -> Result<(), String> {
-    let scenario = crate::load::scenario(&args.scenario, args.duration, args.dt)?;
+    let mut scenario = crate::load::scenario(&args.scenario, args.duration, args.dt)?;
+    args.integrator
+        .apply(&mut scenario)
+        .map_err(|e| format!("{}: {e}", args.scenario.display()))?;
     let mut sim = Simulation::new(&scenario).map_err(|e| e.to_string())?;
     let mut samples = Vec::new();
     let reason = sim.run(|s| samples.push(*s));
+    eprintln!("rotorpath: {}", crate::load::summary_of(&sim));
     if reason != StopReason::Completed {
         eprintln!(
             "rotorpath: {reason} at t = {} s; plotting up to there",

@@ -2,7 +2,70 @@
 
 use std::path::Path;
 
-use rotorpath_core::Scenario;
+use clap::Args;
+use rotorpath_core::{IntegratorSpec, Method, Scenario, Simulation, StepStats};
+
+/// `--method` / `--integrator-tolerance`: override the scenario's `[integrator]`.
+#[derive(Clone, Debug, Default, Args)]
+pub struct IntegratorArgs {
+    /// Integrator: `dopri5` (adaptive, the default) or `rk4` (fixed step dt).
+    #[arg(long, value_parser = ["rk4", "dopri5"])]
+    pub method: Option<String>,
+    /// dopri5's mixed absolute/relative tolerance per component (default 1e-9).
+    #[arg(long)]
+    pub integrator_tolerance: Option<f64>,
+}
+
+impl IntegratorArgs {
+    /// The scenario with the overrides, validated (errors name the flag).
+    pub fn apply(&self, scenario: &mut Scenario) -> Result<(), String> {
+        let mut spec = scenario.integrator;
+        match self.method.as_deref() {
+            Some("rk4") => spec.method = Method::Rk4,
+            Some(_) => spec.method = Method::Dopri5,
+            None => {}
+        }
+        if let Some(t) = self.integrator_tolerance {
+            spec.tolerance = t;
+        }
+        scenario.integrator = spec;
+        scenario.validate().map_err(|e| {
+            let flag = match e.key() {
+                Some("integrator.tolerance") if self.integrator_tolerance.is_some() => {
+                    " (--integrator-tolerance)"
+                }
+                Some("dt") if self.method.is_some() => " (--method)",
+                _ => "",
+            };
+            format!("{e}{flag}")
+        })
+    }
+}
+
+/// One line on what the integrator did: steps accepted and rejected, the smallest and largest
+/// step, and its error estimate (dopri5), or the fixed step (rk4).
+pub fn integrator_summary(spec: &IntegratorSpec, stats: &StepStats) -> String {
+    match spec.method {
+        Method::Rk4 => format!(
+            "rk4: {} steps of {} s, no error estimate",
+            stats.accepted, stats.max_step_secs
+        ),
+        Method::Dopri5 => format!(
+            "dopri5 (tolerance {:e}): {} steps accepted, {} rejected, smallest {:.3e} s, largest {:.3e} s, error estimate {:.2e} (sum of local estimates, mixed abs/rel)",
+            spec.tolerance,
+            stats.accepted,
+            stats.rejected,
+            stats.min_step_secs,
+            stats.max_step_secs,
+            stats.error_estimate
+        ),
+    }
+}
+
+/// [`integrator_summary`] of a finished simulation.
+pub fn summary_of(sim: &Simulation) -> String {
+    integrator_summary(sim.integrator(), &sim.step_stats())
+}
 
 /// Read and validate a scenario file, with `--duration` / `--dt` overrides; errors are one line
 /// naming the file and the key.

@@ -19,9 +19,15 @@ pub struct SimulateArgs {
     /// Override the scenario's duration, s.
     #[arg(long)]
     pub duration: Option<f64>,
-    /// Override the scenario's RK4 step, s.
+    /// Override the scenario's dt (RK4's step, dopri5's largest step), s.
     #[arg(long)]
     pub dt: Option<f64>,
+    /// Integrator overrides.
+    #[command(flatten)]
+    pub integrator: crate::load::IntegratorArgs,
+    /// Do not print the integrator's summary line (standard error).
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Simulate, writing the CSV ([`rotorpath_core::csv`]) to `w`; returns why the run ended. A
@@ -48,7 +54,10 @@ pub fn write_csv(sim: &mut Simulation, w: &mut dyn Write) -> Result<StopReason, 
 
 /// `rotorpath simulate`.
 pub fn run(args: &SimulateArgs) -> Result<(), String> {
-    let scenario = crate::load::scenario(&args.scenario, args.duration, args.dt)?;
+    let mut scenario = crate::load::scenario(&args.scenario, args.duration, args.dt)?;
+    args.integrator
+        .apply(&mut scenario)
+        .map_err(|e| format!("{}: {e}", args.scenario.display()))?;
     let mut sim = Simulation::new(&scenario).map_err(|e| e.to_string())?;
     if let Some(m) = sim.timing_conditions().and_then(|tc| tc.message()) {
         eprintln!("rotorpath: warning: {m}");
@@ -67,6 +76,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     };
     if reason != StopReason::Completed {
         eprintln!("rotorpath: {reason} at t = {} s", sim.time_secs());
+    }
+    if !args.quiet {
+        eprintln!("rotorpath: {}", crate::load::summary_of(&sim));
     }
     Ok(())
 }

@@ -121,7 +121,7 @@ impl IntegratorSpec {
             return Err(ScenarioError::invalid(
                 key,
                 format!(
-                    "below what f64 can deliver: at least {MIN_TOLERANCE} (f64 resolves 2.2e-16 relative and rounding adds up over the steps; got {t})"
+                    "below what f64 can deliver: at least {MIN_TOLERANCE:e} (f64 resolves 2.2e-16 relative and rounding adds up over the steps; got {t:e})"
                 ),
             ));
         }

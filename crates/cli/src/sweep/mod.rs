@@ -76,11 +76,14 @@ pub struct SweepArgs {
     /// Give up on a run after this much simulated time, s.
     #[arg(long, default_value_t = 60.0)]
     pub time_limit: f64,
-    /// RK4 step, s. 5 ms keeps k3·dt = 0.05 (paper gains) well inside RK4's stability region
-    /// and costs a fifth of the scenario's 1 ms; the rare start that spins up too fast for it
-    /// is refined (--refine).
+    /// dt, s: dopri5's largest step (RK4's step with --method rk4). 5 ms keeps k3·dt = 0.05
+    /// (paper gains) well inside RK4's stability region and costs a fifth of the scenario's
+    /// 1 ms; under RK4 the rare start that spins up too fast for it is refined (--refine).
     #[arg(long, default_value_t = 0.005)]
     pub dt: f64,
+    /// Integrator overrides (default: the scenario's, dopri5 at 1e-9 unless it says otherwise).
+    #[command(flatten)]
+    pub integrator: crate::load::IntegratorArgs,
     /// Distance scan: place each draw at exactly these distances from p_d(γ(0)), m
     /// (comma-separated); run i is draw i / len at distance i % len.
     #[arg(long, value_delimiter = ',')]
@@ -154,7 +157,7 @@ impl SweepArgs {
 }
 
 /// The CSV header, one column per [`Outcome`] field.
-pub const HEADER: &str = "index,seed,antipodal,tilt_deg,r3_r3d_deg,distance_m,speed_mps,rate_radps,convergence_secs,peak_thrust_n,peak_tau_radps2,peak_torque_nm,thrust_went_negative,stop,end_secs,final_e1_m,dt_secs,peak_rate_radps";
+pub const HEADER: &str = "index,seed,antipodal,tilt_deg,r3_r3d_deg,distance_m,speed_mps,rate_radps,convergence_secs,peak_thrust_n,peak_tau_radps2,peak_torque_nm,thrust_went_negative,stop,end_secs,final_e1_m,dt_secs,peak_rate_radps,method,accepted_steps,rejected_steps,min_step_secs,error_estimate";
 
 fn row(o: &Outcome) -> String {
     let conv = o
@@ -162,7 +165,7 @@ fn row(o: &Outcome) -> String {
         .map(|t| t.to_string())
         .unwrap_or_default();
     format!(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
         o.index,
         o.seed,
         o.antipodal,
@@ -181,13 +184,21 @@ fn row(o: &Outcome) -> String {
         o.final_e1_m,
         o.dt_secs,
         o.peak_rate_radps,
+        o.steps.method.as_str(),
+        o.steps.accepted,
+        o.steps.rejected,
+        o.steps.min_step_secs,
+        o.steps.error_estimate,
     )
 }
 
 /// `rotorpath sweep`.
 pub fn run(args: &SweepArgs) -> Result<(), String> {
     args.check()?;
-    let base = crate::load::scenario(&args.scenario, None, None)?;
+    let mut base = crate::load::scenario(&args.scenario, None, None)?;
+    args.integrator
+        .apply(&mut base)
+        .map_err(|e| format!("{}: {e}", args.scenario.display()))?;
     let bounds = args.bounds();
     let timing = RunLength {
         dt_secs: args.dt,
@@ -482,6 +493,7 @@ mod tests {
             end_secs: 8.0,
             final_e1_m: 9.0,
             dt_secs: 0.005,
+            steps: rotorpath_core::StepStats::new(rotorpath_core::Method::Dopri5),
             peak_rate_radps: 1.0,
             peak_thrust_n: 10.0,
             peak_tau_radps2: 11.0,

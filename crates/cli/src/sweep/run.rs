@@ -1,6 +1,6 @@
 //! Simulating one run of a sweep until it has converged, stopped, or run out of time.
 
-use rotorpath_core::{Sample, Simulation, StopReason};
+use rotorpath_core::{Sample, Simulation, StepStats, StopReason};
 
 use super::start::Start;
 
@@ -61,8 +61,11 @@ pub struct Outcome {
     pub end_secs: f64,
     /// `‖e1‖` at the end, m.
     pub final_e1_m: f64,
-    /// RK4 step the run used, s (finer than `--dt` after a refinement).
+    /// dt the run used (RK4's step, dopri5's largest), s (finer than `--dt` after a
+    /// refinement).
     pub dt_secs: f64,
+    /// What the integrator did: steps accepted and rejected, the smallest, the error estimate.
+    pub steps: StepStats,
     /// Peak `‖ω‖`, rad/s.
     pub peak_rate_radps: f64,
     /// Peak `|T|`, N.
@@ -104,7 +107,6 @@ pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, Str
     let s0 = sim.sample();
     let r3d0 = sim.control_output().map(|o| o.r3d[0]).ok();
     let dt = start.scenario.dt_secs;
-    let hold_steps = (convergence.hold_secs / dt).round() as u64;
     let mut peaks = Peaks {
         rate: 0.0,
         thrust: 0.0,
@@ -113,15 +115,18 @@ pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, Str
         negative: false,
     };
     peaks.update(&s0);
-    let mut below_since: Option<u64> = None;
+    // Time ‖e1‖ went below the tolerance (at a step's end; for RK4 the steps are dt apart, for
+    // dopri5 at most dt). Held when the time since is the hold time, to within a millionth of dt.
+    let mut below_since: Option<f64> = None;
     let mut e1 = s0.e1.length();
     let ending = loop {
         // The controller's e1 at the current state (absent only once the run has stopped).
         if let Ok(out) = sim.control_output() {
             e1 = out.e1.length();
             if e1 < convergence.tolerance_m {
-                let since = *below_since.get_or_insert(sim.step_index());
-                if sim.step_index() - since >= hold_steps {
+                let t = sim.time_secs();
+                let since = *below_since.get_or_insert(t);
+                if t - since >= convergence.hold_secs - 1e-6 * dt {
                     break Ending::Converged;
                 }
             } else {
@@ -138,7 +143,7 @@ pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, Str
         }
     };
     let convergence_secs = match ending {
-        Ending::Converged => below_since.map(|i| i as f64 * dt),
+        Ending::Converged => below_since,
         _ => None,
     };
     Ok(Outcome {
@@ -156,6 +161,7 @@ pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, Str
         end_secs: sim.time_secs(),
         final_e1_m: e1,
         dt_secs: dt,
+        steps: sim.step_stats(),
         peak_rate_radps: peaks.rate,
         peak_thrust_n: peaks.thrust,
         peak_tau_radps2: peaks.tau,
