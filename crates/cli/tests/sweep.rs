@@ -202,9 +202,11 @@ fn replay_writes_a_scenario_that_reproduces_the_run_exactly() {
         let t = loop {
             let e1 = sim.control_output().expect("defined").e1.length();
             if e1 < 0.01 {
-                let since = *below_since.get_or_insert(sim.step_index());
-                if sim.step_index() - since >= (1.0 / scenario.dt_secs).round() as u64 {
-                    break since as f64 * scenario.dt_secs;
+                // Simulated time at step ends (dopri5's steps are not dt apart).
+                let t = sim.time_secs();
+                let since = *below_since.get_or_insert(t);
+                if t - since >= 1.0 - 1e-6 * scenario.dt_secs {
+                    break since;
                 }
             } else {
                 below_since = None;
@@ -310,7 +312,8 @@ fn a_run_out_of_time_is_reported_as_time_limit() {
 #[test]
 fn a_start_that_spins_up_too_fast_is_refined_not_failed() {
     // Run 26 of seed 1 (tests/regressions/paper-sweep-run26-fast-spin.toml) reaches ≈ 220 rad/s:
-    // at dt = 5 ms the integration diverges, and --refine re-runs it at 1 ms.
+    // under RK4 at dt = 5 ms the integration diverges, and --refine re-runs it at 1 ms; dopri5
+    // (the default) shrinks its step there and converges at once.
     let stop_and_dt = |args: &[&str]| {
         let out = sweep(&[&["--replay", "26", "--seed", "1"][..], args].concat());
         let text = stdout_of(&out);
@@ -329,12 +332,73 @@ fn a_start_that_spins_up_too_fast_is_refined_not_failed() {
     };
     assert_eq!(
         stop_and_dt(&["--refine", "0"]),
+        ("converged".to_string(), "0.005".to_string()),
+        "dopri5 needs no refinement for run 26"
+    );
+    assert_eq!(
+        stop_and_dt(&["--refine", "0", "--method", "rk4"]),
         ("step_too_coarse".to_string(), "0.005".to_string()),
         "without refinement run 26 should stop as step_too_coarse at dt = 5 ms"
     );
     assert_eq!(
-        stop_and_dt(&[]),
+        stop_and_dt(&["--method", "rk4"]),
         ("converged".to_string(), "0.001".to_string()),
         "with refinement run 26 should converge at dt = 1 ms"
     );
+}
+
+/// A sample of the sweep at the defaults (dopri5 at 1e-9, largest step 5 ms) against the same
+/// runs at tolerance 1e-12 and largest step 1 ms: the same stop, the same convergence time to
+/// 0.01 s, and the new columns filled in.
+#[test]
+fn the_default_sweep_agrees_with_a_tight_tolerance_rerun() {
+    let dir = scratch("tight");
+    let (a, b) = (dir.join("default.csv"), dir.join("tight.csv"));
+    let sample = ["--runs", "24", "--seed", "7", "--time-limit", "30"];
+    stdout_of(&sweep(
+        &[&sample[..], &["--out", a.to_str().expect("as written")]].concat(),
+    ));
+    stdout_of(&sweep(
+        &[
+            &sample[..],
+            &[
+                "--integrator-tolerance",
+                "1e-12",
+                "--dt",
+                "0.001",
+                "--out",
+                b.to_str().expect("as written"),
+            ],
+        ]
+        .concat(),
+    ));
+    let (ha, ra) = read_csv(&a);
+    let (hb, rb) = read_csv(&b);
+    assert_eq!(ha, hb);
+    let (stop, conv) = (col(&ha, "stop"), col(&ha, "convergence_secs"));
+    let (method, accepted, min_step) = (
+        col(&ha, "method"),
+        col(&ha, "accepted_steps"),
+        col(&ha, "min_step_secs"),
+    );
+    let estimate = col(&ha, "error_estimate");
+    assert_eq!(ra.len(), 24);
+    for (x, y) in ra.iter().zip(&rb) {
+        assert_eq!(x[stop], y[stop], "run {}: stop", x[0]);
+        if let (Ok(tx), Ok(ty)) = (x[conv].parse::<f64>(), y[conv].parse::<f64>()) {
+            assert!(
+                (tx - ty).abs() <= 0.01,
+                "run {}: converged at {tx} vs {ty} s",
+                x[0]
+            );
+        } else {
+            assert_eq!(x[conv], y[conv], "run {}", x[0]);
+        }
+        assert_eq!(x[method], "dopri5");
+        assert!(x[accepted].parse::<u64>().expect("as written") > 0);
+        let h: f64 = x[min_step].parse().expect("as written");
+        assert!(h > 0.0 && h <= 0.005, "run {}: smallest step {h}", x[0]);
+        let e: f64 = x[estimate].parse().expect("as written");
+        assert!(e.is_finite() && e >= 0.0);
+    }
 }

@@ -461,7 +461,8 @@ pub fn solve<const N: usize>(
     while t < t_end {
         let last = t + h >= t_end;
         let hh = if last { t_end - t } else { h };
-        let tr = trial::<N, ()>(&y, &k1, hh, tol, |_, p| Ok(f(p)), |_| Ok(())).unwrap();
+        let Ok(tr) =
+            trial::<N, core::convert::Infallible>(&y, &k1, hh, tol, |_, p| Ok(f(p)), |_| Ok(()));
         if tr.err <= 1.0 {
             stats.accept(hh, tr.err * tol);
             y = tr.y;
@@ -497,7 +498,8 @@ mod tests {
         let n = (2.0 / h).round() as usize;
         let mut y = [0.0, 1.0];
         for _ in 0..n {
-            let tr = trial::<2, ()>(&y, &f(&y), h, 1.0, |_, p| Ok(f(p)), |_| Ok(())).unwrap();
+            let tr = trial::<2, ()>(&y, &f(&y), h, 1.0, |_, p| Ok(f(p)), |_| Ok(()))
+                .expect("no stage fails");
             let mut k = tr.k;
             // Recompute the combination with `w` (b or b̂) from the same stages.
             k[6] = f(&tr.y);
@@ -629,7 +631,8 @@ mod tests {
     fn dense_output_meets_both_ends_and_is_accurate_between() {
         let y0 = [0.5, exact(0.5)];
         let h = 0.1;
-        let tr = trial::<2, ()>(&y0, &f(&y0), h, 1.0, |_, p| Ok(f(p)), |_| Ok(())).unwrap();
+        let tr = trial::<2, ()>(&y0, &f(&y0), h, 1.0, |_, p| Ok(f(p)), |_| Ok(()))
+            .expect("no stage fails");
         let d = Dense::new(0.5, h, &y0, &tr.y, &tr.k);
         assert_eq!(d.at(0.5), y0);
         let end = d.at(0.6);

@@ -741,7 +741,7 @@ impl<P: Path + Clone> Simulation<P> {
         let mut rejected = false;
         let mut failure = None;
         loop {
-            if !(h >= MIN_STEP_SECS) {
+            if h.is_nan() || h < MIN_STEP_SECS {
                 return Err(failure.unwrap_or(StopReason::StepTooSmall));
             }
             let mut out7 = None;

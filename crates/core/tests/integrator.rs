@@ -144,7 +144,10 @@ fn steps_depend_on_the_state_only() {
     let a = Scenario::paper();
     let mut b = a.clone();
     b.duration_secs = 86_400.0;
-    let (mut sa, mut sb) = (Simulation::new(&a).unwrap(), Simulation::new(&b).unwrap());
+    let (mut sa, mut sb) = (
+        Simulation::new(&a).expect("valid"),
+        Simulation::new(&b).expect("valid"),
+    );
     let (mut va, mut vb) = (Vec::new(), Vec::new());
     sa.run(|x| va.push(*x));
     vb.push(sb.sample());
@@ -184,7 +187,7 @@ fn a_run_that_needs_ever_finer_steps_stops_typed() {
     s.initial.attitude_rpy_deg = [87.10163507205752, 0.0, -96.43038396035725];
     s.initial.gamma = -4.6182289006182575;
     s.initial.gamma_dot = -1.8213760157985779;
-    let mut sim = Simulation::new(&s).unwrap();
+    let mut sim = Simulation::new(&s).expect("valid");
     let mut rows = 0;
     let r = sim.run(|_| rows += 1);
     assert_eq!(r, StopReason::StepTooSmall);
@@ -198,7 +201,7 @@ fn a_run_that_needs_ever_finer_steps_stops_typed() {
 fn stepping_with_dopri5_does_not_allocate() {
     let mut s = Scenario::paper();
     s.duration_secs = 60.0;
-    let mut sim = Simulation::new(&s).unwrap();
+    let mut sim = Simulation::new(&s).expect("valid");
     while sim.time_secs() < 10.0 {
         sim.step();
     }
