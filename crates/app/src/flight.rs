@@ -7,7 +7,7 @@
 use rotorpath_core::contender::{Contender, default_rotor_limits};
 use rotorpath_core::control::ControllerKind;
 use rotorpath_core::{
-    Sample, Scenario, ScenarioError, Simulation, StopReason, TimingConditions, TimingLaw,
+    Method, Sample, Scenario, ScenarioError, Simulation, StopReason, TimingConditions, TimingLaw,
 };
 use web_time::Instant;
 
@@ -107,7 +107,6 @@ pub struct Flight {
     /// Simulated seconds owed to the simulation by the wall clock.
     accumulator: f64,
     steps: u64,
-    record_every: u64,
     /// Keep flying past the scenario's duration (the page's default).
     fly_on: bool,
     /// The timing law's conditions: the core samples the whole path for them, so they are
@@ -117,10 +116,6 @@ pub struct Flight {
     own_thrust_limits: Option<[f64; 2]>,
     /// The second vehicle, if one is chosen. Boxed: it is a `Flight` itself (with none).
     compare: Option<Box<Comparison>>,
-}
-
-fn record_every(sim: &Simulation) -> u64 {
-    sim.steps_per_output().max(1)
 }
 
 /// The names `set("compare", …)` takes, space-separated.
@@ -157,7 +152,6 @@ impl Flight {
             timing_conditions,
             own_thrust_limits: scenario.vehicle.thrust_limits,
             compare: None,
-            record_every: record_every(&sim),
             duration_secs: scenario.duration_secs,
             sim,
             telemetry: Telemetry::new(Telemetry::DEFAULT_CAPACITY),
@@ -309,7 +303,6 @@ impl Flight {
     /// [`Self::load`] without taking the scenario's rotor limits as its own (for edits).
     fn restart_from(&mut self, scenario: Scenario) -> Result<(), ScenarioError> {
         let sim = Simulation::new(&scenario)?;
-        self.record_every = record_every(&sim);
         self.duration_secs = scenario.duration_secs;
         self.sim = sim;
         self.timing_conditions = self.sim.timing_conditions();
@@ -471,22 +464,33 @@ impl Flight {
 
     /// One physics step, recorded at the output rate (and at a stop).
     fn step_once(&mut self) {
-        let stop = self.sim.step();
+        let telemetry = &mut self.telemetry;
+        self.sim.step_sampled(|s| telemetry.push(*s));
         self.steps += 1;
-        if stop.is_some() || self.steps.is_multiple_of(self.record_every) {
-            self.telemetry.push(self.sim.sample());
+    }
+
+    /// RK4: take exactly `n` physics steps (or fewer if the core stops). dopri5: fly `n · dt`
+    /// simulated seconds, in whole accepted steps (so up to one step more). Records telemetry.
+    pub fn step_n(&mut self, n: u64) {
+        match self.sim.integrator().method {
+            Method::Rk4 => {
+                self.step_within(n, None, f64::INFINITY);
+            }
+            Method::Dopri5 => {
+                let until = self.sim.time_secs() + n as f64 * self.sim.clock().dt_secs;
+                self.step_within(u64::MAX, None, until);
+            }
         }
     }
 
-    /// Take exactly `n` physics steps (or fewer if the core stops), recording telemetry.
-    pub fn step_n(&mut self, n: u64) {
-        self.step_within(n, None);
-    }
-
-    fn step_within(&mut self, n: u64, budget_secs: Option<f64>) -> u64 {
+    /// Step until `n` steps are done, the simulation reaches `until_secs`, the budget is spent
+    /// or the core stops. Each step's size is the core's own (never cut to a frame), and the
+    /// samples recorded are the core's (RK4: every `output_every`; dopri5: the dense output on
+    /// the same grid), so the telemetry is what `rotorpath simulate` writes.
+    fn step_within(&mut self, n: u64, budget_secs: Option<f64>, until_secs: f64) -> u64 {
         let started = Instant::now();
         let mut done = 0;
-        while done < n {
+        while done < n && self.sim.time_secs() < until_secs {
             if self.sim.stop_reason().is_some() {
                 break;
             }
@@ -518,6 +522,20 @@ impl Flight {
             0.0
         };
         self.accumulator += wall_dt * self.speed;
+        let budget = (wall_dt * STEP_BUDGET_SHARE).clamp(STEP_BUDGET_SECS.0, STEP_BUDGET_SECS.1);
+        if self.sim.integrator().method == Method::Dopri5 {
+            // Whole adaptive steps until the owed time is flown; the last may overshoot, and
+            // the overshoot is owed back next frame (the steps never depend on the frame).
+            let before = self.sim.time_secs();
+            let until = before + self.accumulator;
+            self.step_within(MAX_STEPS_PER_FRAME, Some(budget), until);
+            if self.sim.time_secs() < until {
+                self.accumulator = 0.0;
+            } else {
+                self.accumulator -= self.sim.time_secs() - before;
+            }
+            return;
+        }
         let dt = self.sim.scenario().dt_secs;
         let owed = (self.accumulator / dt + 1e-9).floor();
         let n = if owed.is_finite() && owed > 0.0 {
@@ -525,8 +543,7 @@ impl Flight {
         } else {
             0
         };
-        let budget = (wall_dt * STEP_BUDGET_SHARE).clamp(STEP_BUDGET_SECS.0, STEP_BUDGET_SECS.1);
-        let done = self.step_within(n, Some(budget));
+        let done = self.step_within(n, Some(budget), f64::INFINITY);
         if done < n {
             // Too slow to keep up: drop the debt instead of piling it up.
             self.accumulator = 0.0;
@@ -579,7 +596,30 @@ impl Flight {
     /// Where the flight is now.
     #[must_use]
     pub fn state(&self) -> FlightState {
-        let sample = self.sim.sample();
+        self.state_with(self.latest_sample())
+    }
+
+    /// The latest sample: under dopri5 the latest on the output grid (the dense output), which
+    /// is the row `rotorpath simulate` writes for that time.
+    fn latest_sample(&self) -> Sample {
+        match (self.sim.integrator().method, self.telemetry.last()) {
+            (Method::Dopri5, Some(s)) => *s,
+            _ => self.sim.sample(),
+        }
+    }
+
+    /// The comparison's state at the main vehicle's sample time (it is stepped until it has
+    /// passed that time, so its telemetry holds the sample; its own latest otherwise), or
+    /// `None` without a comparison that flies.
+    #[must_use]
+    pub fn comparison_state(&self) -> Option<FlightState> {
+        let t = self.latest_sample().t;
+        let f = self.comparison()?.flight()?;
+        let at_t = f.telemetry.iter().filter(|s| s.t == t).last().copied();
+        Some(f.state_with(at_t.unwrap_or_else(|| f.latest_sample())))
+    }
+
+    fn state_with(&self, sample: Sample) -> FlightState {
         let status = match self.sim.stop_reason() {
             Some(StopReason::Completed) => "completed".to_owned(),
             Some(reason) => reason.to_string(),
@@ -598,6 +638,15 @@ impl Flight {
 
 #[cfg(test)]
 mod tests {
+    /// The comparison reports its sample at the main vehicle's sample time.
+    fn assert_same_sample_time(f: &super::Flight) {
+        assert_eq!(
+            f.comparison_state().map(|s| s.sample.t),
+            Some(f.state().sample.t),
+            "the comparison is not at the main vehicle's time"
+        );
+    }
+
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
@@ -793,13 +842,12 @@ mod tests {
             "same start"
         );
         f.step_n(1234);
-        assert_eq!(second(&f).sim().time_secs(), f.sim().time_secs());
-        assert_eq!(second(&f).state().steps, 1234);
+        assert_same_sample_time(&f);
         // Through the wall clock too, with its step budget.
         f.play();
         for _ in 0..30 {
             f.advance(0.05);
-            assert_eq!(second(&f).sim().time_secs(), f.sim().time_secs());
+            assert_same_sample_time(&f);
         }
         assert!(f.sim().time_secs() > 2.0, "t = {}", f.sim().time_secs());
         let (m, c) = (f.state(), second(&f).state());
@@ -857,7 +905,7 @@ mod tests {
         f.set_compare(Some(Contender::LeeNonnegative));
         let restarted = |f: &mut Flight, what: &str, change: &dyn Fn(&mut Flight)| {
             f.step_n(500);
-            assert_eq!(second(f).sim().time_secs(), f.sim().time_secs());
+            assert_same_sample_time(f);
             change(f);
             let (m, c) = (f.state().sample, second(f).state().sample);
             assert_eq!((m.t, c.t), (0.0, 0.0), "{what}: both restart");
@@ -906,9 +954,14 @@ mod tests {
             assert_eq!((snapshot(&f), second(&f).state()), before, "{bad:?}");
         }
         assert_eq!(f.compare(), Some(Contender::Lee));
+        let (steps, t) = (f.state().steps, f.sim().time_secs());
         f.set_compare_name("none").expect("none");
         assert!(f.comparison().is_none());
-        assert_eq!(f.state().steps, 300, "none lets the main vehicle fly on");
+        assert_eq!(
+            (f.state().steps, f.sim().time_secs()),
+            (steps, t),
+            "none lets the main vehicle fly on"
+        );
     }
 
     #[test]
@@ -934,7 +987,10 @@ mod tests {
         assert!(!reason.is_empty() && !reason.contains('\n'), "{reason}");
         assert!(c.status().starts_with("cannot fly: "), "{}", c.status());
         f.step_n(100);
-        assert_eq!(f.state().steps, 100, "the main vehicle flies on");
+        assert!(
+            f.sim().time_secs() >= 0.1 - 1e-12 && f.state().steps >= 100,
+            "the main vehicle flies on"
+        );
         // The paper's gains do not apply to Lee's controller: refused, nothing changes.
         let before = snapshot(&f);
         assert!(f.set_param("k1", 2.0).is_err());

@@ -198,7 +198,7 @@ impl WebHandle {
             let compare = app.flight.comparison().map_or(JsValue::NULL, |c| {
                 compare_state(
                     c.contender().as_str(),
-                    c.flight().map(crate::Flight::state),
+                    app.flight.comparison_state(),
                     &c.status(),
                 )
             });

@@ -168,7 +168,12 @@ fn a_comparison_chosen_in_the_panel_flies_beside_with_its_own_trail() {
         .expect("Lee flies the paper's scenario");
     let t = app.flight.sim().time_secs();
     assert!(t > 1.0, "t = {t}");
-    assert_eq!(second.sim().time_secs(), t, "same simulated time");
+    assert!(second.sim().time_secs() >= t, "the comparison keeps up");
+    assert_eq!(
+        app.flight.comparison_state().map(|s| s.sample.t),
+        Some(app.flight.state().sample.t),
+        "both report the same sample time"
+    );
     assert!(
         h.query_by_label_contains("lee: |e1| = ").is_some(),
         "the status bar shows the comparison"

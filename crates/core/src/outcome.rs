@@ -51,6 +51,52 @@ impl Convergence {
     }
 }
 
+/// [`Convergence`]'s hold rule applied state by state: `‖e1‖` below the tolerance at every
+/// state from `t` on for the hold time (to within a millionth of the largest step), in
+/// simulated time, so fixed and adaptive steps are judged alike.
+#[derive(Clone, Copy, Debug)]
+pub struct Watch {
+    tolerance_m: f64,
+    hold_secs: f64,
+    slack_secs: f64,
+    below_since: Option<f64>,
+    converged: bool,
+}
+
+impl Watch {
+    /// A watch for `‖e1‖ < tolerance_m` held `hold_secs`, on a run whose largest step is
+    /// `dt_secs`.
+    pub fn new(tolerance_m: f64, hold_secs: f64, dt_secs: f64) -> Watch {
+        Watch {
+            tolerance_m,
+            hold_secs,
+            slack_secs: 1e-6 * dt_secs,
+            below_since: None,
+            converged: false,
+        }
+    }
+
+    /// Feed `‖e1‖` at time `t` (increasing); whether the run has converged (for good, once it
+    /// has).
+    pub fn observe(&mut self, t: f64, e1_m: f64) -> bool {
+        if self.converged {
+            return true;
+        }
+        if e1_m < self.tolerance_m {
+            let since = *self.below_since.get_or_insert(t);
+            self.converged = t - since >= self.hold_secs - self.slack_secs;
+        } else {
+            self.below_since = None;
+        }
+        self.converged
+    }
+
+    /// When the window that converged began, once the run has converged.
+    pub fn converged_at(&self) -> Option<f64> {
+        self.below_since.filter(|_| self.converged)
+    }
+}
+
 /// How a run ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Ending {
@@ -148,21 +194,14 @@ pub fn fly(scenario: &Scenario, convergence: &Convergence) -> Result<Verdict, Sc
     s.duration_secs = convergence.time_limit_secs;
     let mut sim = Simulation::new(&s)?;
     let mut tally = Tally::new(&sim.sample());
-    let mut below_since: Option<f64> = None;
+    let mut watch = Watch::new(convergence.tolerance_m, convergence.hold_secs, s.dt_secs);
     let mut e1 = f64::NAN;
-    // Half a step of slack, so that a hold of k steps is exactly k steps of the fixed dt.
-    let slack = 0.5 * s.dt_secs;
     let ending = loop {
         let t = sim.time_secs();
         if let Ok(out) = sim.control_output() {
             e1 = out.e1.length();
-            if e1 < convergence.tolerance_m {
-                let since = *below_since.get_or_insert(t);
-                if t - since >= convergence.hold_secs - slack {
-                    break Ending::Converged;
-                }
-            } else {
-                below_since = None;
+            if watch.observe(t, e1) {
+                break Ending::Converged;
             }
         }
         let before = sim.sample();
@@ -181,11 +220,12 @@ pub fn fly(scenario: &Scenario, convergence: &Convergence) -> Result<Verdict, Sc
     }
     Ok(Verdict {
         ending,
-        convergence_secs: match ending {
-            Ending::Converged => below_since,
-            _ => None,
+        convergence_secs: watch.converged_at(),
+        // dopri5's last step may end past the time limit; such a run ends at the limit.
+        end_secs: match ending {
+            Ending::TimeLimit => sim.time_secs().min(s.duration_secs),
+            _ => sim.time_secs(),
         },
-        end_secs: sim.time_secs(),
         final_e1_m: e1,
         peak_thrust_n: tally.peak_thrust,
         peak_rate_radps: tally.peak_rate,
@@ -241,6 +281,22 @@ mod tests {
             v.peak_thrust_n
         );
         assert!(v.altitude_lost_m >= 0.0);
+    }
+
+    #[test]
+    fn the_watch_converges_at_the_start_of_the_first_window_held_long_enough() {
+        let mut w = Watch::new(0.01, 0.003, 0.001);
+        let e1 = [1.0, 0.005, 0.005, 0.5, 0.005, 0.005, 0.005, 0.005, 1.0];
+        let done: Vec<bool> = e1
+            .iter()
+            .enumerate()
+            .map(|(i, &e)| w.observe(i as f64 * 0.001, e))
+            .collect();
+        assert_eq!(
+            done,
+            [false, false, false, false, false, false, false, true, true]
+        );
+        assert_eq!(w.converged_at(), Some(0.004));
     }
 
     #[test]

@@ -36,7 +36,7 @@ use rotorpath_core::math::{SplitMix64, orthonormality_error, rpy_from_world_from
 use rotorpath_core::scenario::SHIPPED;
 use rotorpath_core::sim::{DIVERGED_POSITION_ERROR, DIVERGED_RATE, DIVERGED_SPEED};
 use rotorpath_core::{
-    ControlError, ControlInput, Controller, DesiredSpeed, Gains, Initial, Path, PathSpec,
+    ControlError, ControlInput, Controller, DesiredSpeed, Gains, Initial, Method, Path, PathSpec,
     Saturation, Scenario, Simulation, StopReason, Vehicle, YawLaw,
 };
 
@@ -157,6 +157,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                     gamma,
                     gamma_dot,
                 },
+                integrator: Default::default(),
             },
         )
 }
@@ -320,7 +321,12 @@ proptest! {
     #[test]
     fn simulation_steps_to_a_typed_stop_with_finite_samples(s in scenario()) {
         let mut sim = Simulation::new(&s).expect("the strategy draws valid scenarios");
-        let limit = (s.duration_secs / s.dt_secs).round() as u64;
+        // RK4 takes exactly duration / dt steps; dopri5's steps are at most dt (and at least
+        // MIN_STEP_SECS), so bound it generously.
+        let limit = match s.integrator.method {
+            Method::Rk4 => (s.duration_secs / s.dt_secs).round() as u64,
+            Method::Dopri5 => 1_000_000,
+        };
         let mut steps = 0u64;
         let reason = loop {
             let sample = sim.sample();
@@ -348,10 +354,17 @@ proptest! {
         let t = sim.time_secs();
         let x = sim.state().body;
         match reason {
-            StopReason::Completed => prop_assert!(
-                steps + 1 == limit && (t - s.duration_secs).abs() < 0.5 * s.dt_secs,
-                "completed after {} of {limit} steps, at t = {t} of {}", steps + 1, s.duration_secs
-            ),
+            StopReason::Completed => match s.integrator.method {
+                Method::Rk4 => prop_assert!(
+                    steps + 1 == limit && (t - s.duration_secs).abs() < 0.5 * s.dt_secs,
+                    "completed after {} of {limit} steps, at t = {t} of {}", steps + 1, s.duration_secs
+                ),
+                // dopri5's last step may end past the duration (the sample there is dense output).
+                Method::Dopri5 => prop_assert!(
+                    t >= s.duration_secs - 1e-9 && t < s.duration_secs + s.dt_secs + 1e-9,
+                    "completed at t = {t} of {}", s.duration_secs
+                ),
+            },
             StopReason::Diverged => prop_assert!(
                 sim.sample().e1.length() > DIVERGED_POSITION_ERROR
                     || x.velocity_body.length() > DIVERGED_SPEED
@@ -359,7 +372,8 @@ proptest! {
                 "diverged at t = {t} within every limit: ‖v‖ = {}, ‖ω‖ = {}",
                 x.velocity_body.length(), x.omega_body.length()
             ),
-            StopReason::StepTooCoarse | StopReason::NonFinite | StopReason::ThrustUndefined => {
+            StopReason::StepTooCoarse | StopReason::NonFinite | StopReason::ThrustUndefined
+            | StopReason::StepTooSmall => {
                 prop_assert!(t < s.duration_secs, "{reason} at t = {t}, past the duration");
                 // Where the controller itself failed at the state kept, the stop names its error.
                 if let Err(e) = sim.control_output() {

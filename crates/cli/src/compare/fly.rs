@@ -2,13 +2,14 @@
 //! measured at every RK4 step.
 
 use std::io::{BufWriter, Write};
+use std::ops::ControlFlow;
 use std::path::Path;
 
 use rotorpath_core::contender::Contender;
 use rotorpath_core::csv::{HEADER, push_row};
 use rotorpath_core::{Sample, Scenario, Simulation, StopReason};
 
-use crate::convergence::{Convergence, Watch};
+use crate::convergence::Convergence;
 
 /// One output row of the figure: what the four panels plot.
 #[derive(Clone, Copy, Debug)]
@@ -123,9 +124,8 @@ pub fn fly(
     })
 }
 
-/// Run `sim` to its end, writing the CSV to `w` exactly as [`Simulation::run_with`] emits
-/// samples for `rotorpath simulate` (at `t = 0`, every `output_every`, and at an early stop,
-/// never twice for one step), while measuring every step.
+/// Run `sim` to its end, writing the CSV to `w` exactly as `rotorpath simulate` does (the
+/// samples of [`Simulation::run_observed`]), while judging every state it steps through.
 fn measure(
     sim: &mut Simulation,
     convergence: &Convergence,
@@ -133,8 +133,7 @@ fn measure(
 ) -> std::io::Result<Measured> {
     let warning = sim.timing_conditions().and_then(|tc| tc.message());
     let dt = sim.clock().dt_secs;
-    let per_output = sim.steps_per_output();
-    let mut watch = Watch::new(convergence, dt);
+    let mut watch = convergence.watch(dt);
     let altitude0 = -sim.state().body.position_world.z;
     let mut m = Measured {
         stop: StopReason::Completed,
@@ -152,40 +151,48 @@ fn measure(
     };
     writeln!(w, "{HEADER}")?;
     let mut line = String::with_capacity(1024);
-    let mut negative_steps = 0u64;
-    let mut last_emitted = None;
-    let mut stopped = None;
-    let stop = loop {
-        let index = sim.step_index();
-        let s = sim.sample();
-        m.altitude_lost_m = m.altitude_lost_m.max(altitude0 + s.position_world.z);
-        m.peak_thrust_n = m.peak_thrust_n.max(s.thrust.abs());
-        m.peak_tau_radps2 = m.peak_tau_radps2.max(s.tau.length());
-        m.peak_torque_nm = m.peak_torque_nm.max(s.torque.length());
-        // The controller's e1 at this state, as the sweep reads it (absent once stopped).
-        if let Ok(out) = sim.control_output() {
-            m.final_e1_m = out.e1.length();
-            watch.observe(index, m.final_e1_m);
-        }
-        if (stopped.is_some() || index.is_multiple_of(per_output)) && last_emitted != Some(index) {
-            last_emitted = Some(index);
+    let mut points = Vec::new();
+    // The state before the step being taken: its time and whether T < 0 there.
+    let mut previous: Option<(f64, bool)> = None;
+    let flow = sim.run_observed(
+        |sim| {
+            let t = sim.time_secs();
+            let s = sim.sample();
+            m.altitude_lost_m = m.altitude_lost_m.max(altitude0 + s.position_world.z);
+            m.peak_thrust_n = m.peak_thrust_n.max(s.thrust.abs());
+            m.peak_tau_radps2 = m.peak_tau_radps2.max(s.tau.length());
+            m.peak_torque_nm = m.peak_torque_nm.max(s.torque.length());
+            // The controller's e1 at this state, as the sweep reads it (absent once stopped).
+            if let Ok(out) = sim.control_output() {
+                m.final_e1_m = out.e1.length();
+                watch.observe(t, m.final_e1_m);
+            }
+            if let Some((t0, true)) = previous {
+                m.negative_thrust_secs += t - t0;
+            }
+            previous = Some((t, s.thrust < 0.0));
+        },
+        |s| {
             line.clear();
-            push_row(&s, &mut line);
+            push_row(s, &mut line);
             line.push('\n');
-            w.write_all(line.as_bytes())?;
-            m.points.push(Point::of(&s));
-        }
-        if let Some(reason) = stopped {
-            break reason;
-        }
-        stopped = sim.step();
-        if sim.step_index() > index && s.thrust < 0.0 {
-            negative_steps += 1;
-        }
+            points.push(Point::of(s));
+            match w.write_all(line.as_bytes()) {
+                Ok(()) => ControlFlow::Continue(()),
+                Err(e) => ControlFlow::Break(e),
+            }
+        },
+    );
+    m.stop = match flow {
+        ControlFlow::Continue(stop) => stop,
+        ControlFlow::Break(e) => return Err(e),
     };
-    m.stop = stop;
-    m.end_secs = sim.time_secs();
-    m.convergence_secs = watch.converged_step().map(|i| i as f64 * dt);
-    m.negative_thrust_secs = negative_steps as f64 * dt;
+    m.points = points;
+    // dopri5's last step may end past the duration; a completed run ends at the duration.
+    m.end_secs = match m.stop {
+        StopReason::Completed => sim.time_secs().min(sim.clock().duration_secs),
+        _ => sim.time_secs(),
+    };
+    m.convergence_secs = watch.converged_at();
     Ok(m)
 }

@@ -1,9 +1,9 @@
 //! Simulating one run of a sweep until it has converged, stopped, or run out of time.
 
-use rotorpath_core::{Sample, Simulation, StopReason};
+use rotorpath_core::{Sample, Simulation, StepStats, StopReason};
 
 use super::start::Start;
-use crate::convergence::{Convergence, Watch};
+use crate::convergence::Convergence;
 
 /// How a run ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -53,8 +53,11 @@ pub struct Outcome {
     pub end_secs: f64,
     /// `‖e1‖` at the end, m.
     pub final_e1_m: f64,
-    /// RK4 step the run used, s (finer than `--dt` after a refinement).
+    /// dt the run used (RK4's step, dopri5's largest), s (finer than `--dt` after a
+    /// refinement).
     pub dt_secs: f64,
+    /// What the integrator did: steps accepted and rejected, the smallest, the error estimate.
+    pub steps: StepStats,
     /// Peak `‖ω‖`, rad/s.
     pub peak_rate_radps: f64,
     /// Peak `|T|`, N.
@@ -96,7 +99,7 @@ pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, Str
     let s0 = sim.sample();
     let r3d0 = sim.control_output().map(|o| o.r3d[0]).ok();
     let dt = start.scenario.dt_secs;
-    let mut watch = Watch::new(convergence, dt);
+    let mut watch = convergence.watch(dt);
     let mut peaks = Peaks {
         rate: 0.0,
         thrust: 0.0,
@@ -110,7 +113,7 @@ pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, Str
         // The controller's e1 at the current state (absent only once the run has stopped).
         if let Ok(out) = sim.control_output() {
             e1 = out.e1.length();
-            if watch.observe(sim.step_index(), e1) {
+            if watch.observe(sim.time_secs(), e1) {
                 break Ending::Converged;
             }
         }
@@ -124,7 +127,7 @@ pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, Str
         }
     };
     let convergence_secs = match ending {
-        Ending::Converged => watch.converged_step().map(|i| i as f64 * dt),
+        Ending::Converged => watch.converged_at(),
         _ => None,
     };
     Ok(Outcome {
@@ -142,6 +145,7 @@ pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, Str
         end_secs: sim.time_secs(),
         final_e1_m: e1,
         dt_secs: dt,
+        steps: sim.step_stats(),
         peak_rate_radps: peaks.rate,
         peak_thrust_n: peaks.thrust,
         peak_tau_radps2: peaks.tau,
