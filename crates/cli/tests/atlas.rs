@@ -280,3 +280,48 @@ fn bad_grids_and_shards_get_one_line_and_exit_1() {
         );
     }
 }
+
+/// The cells at the default integrator (dopri5 at 1e-9, 5 ms largest step) against a much
+/// tighter rerun (1e-12, 1 ms): the same stop and the same convergence time to 0.01 s — the
+/// accuracy the atlas's columns claim.
+#[test]
+fn cells_at_defaults_match_a_tight_tolerance_rerun() {
+    let dir = scratch("tight");
+    let (loose, tight) = (dir.join("loose.csv"), dir.join("tight.csv"));
+    ok(&atlas(&["--out", loose.to_str().expect("utf-8")]));
+    ok(&atlas(&[
+        "--integrator-tolerance",
+        "1e-12",
+        "--dt",
+        "0.001",
+        "--out",
+        tight.to_str().expect("utf-8"),
+    ]));
+    let rows = |p: &Path| -> Vec<Vec<String>> {
+        read(p)
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .skip(1)
+            .map(|l| l.split(',').map(str::to_string).collect())
+            .collect()
+    };
+    let (a, b) = (rows(&loose), rows(&tight));
+    assert_eq!(a.len(), 12);
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(&x[..6], &y[..6], "cell and stop differ: {x:?} vs {y:?}");
+        assert_eq!(x[12], "dopri5", "method column: {x:?}");
+        let accepted: u64 = x[13].parse().expect("accepted_steps");
+        assert!(accepted > 0, "{x:?}");
+        if x[5] == "converged" {
+            let (t1, t2): (f64, f64) = (
+                x[6].parse().expect("convergence_secs"),
+                y[6].parse().expect("convergence_secs"),
+            );
+            assert!(
+                (t1 - t2).abs() <= 0.01,
+                "{}: {t1} s vs {t2} s at 1e-12",
+                x[..3].join(",")
+            );
+        }
+    }
+}

@@ -274,7 +274,7 @@ pub struct Cell {
 }
 
 /// The CSV columns of one row.
-pub const COLUMNS: &str = "controller,ix,iy,x,y,stop,convergence_secs,peak_thrust_n,peak_rate_radps,altitude_lost_m,negative_thrust_secs,dt_secs";
+pub const COLUMNS: &str = "controller,ix,iy,x,y,stop,convergence_secs,peak_thrust_n,peak_rate_radps,altitude_lost_m,negative_thrust_secs,dt_secs,method,accepted_steps,rejected_steps,min_step_secs,error_estimate";
 
 impl Atlas {
     /// Check the axes and the settings (an axis twice, no controller, a bad convergence rule).
@@ -358,7 +358,7 @@ impl Atlas {
             .unwrap_or_else(|e| e.to_string());
         let c = &self.convergence;
         format!(
-            "# rotorpath atlas v1\n# scenario: {} (fnv1a64 {:#018x})\n# x: {}\n# y: {}\n# controllers: {}\n# convergence: tolerance_m {} hold_secs {} time_limit_secs {} dt_secs {} refine {}\n",
+            "# rotorpath atlas v1\n# scenario: {} (fnv1a64 {:#018x})\n# x: {}\n# y: {}\n# controllers: {}\n# convergence: tolerance_m {} hold_secs {} time_limit_secs {} dt_secs {} refine {}\n# integrator: {} tolerance {}\n",
             self.scenario.name.replace('\n', " "),
             fnv1a64(toml.as_bytes()),
             self.x,
@@ -372,7 +372,9 @@ impl Atlas {
             c.hold_secs,
             c.time_limit_secs,
             self.scenario.dt_secs,
-            self.refine
+            self.refine,
+            self.scenario.integrator.method.as_str(),
+            self.scenario.integrator.tolerance
         )
     }
 
@@ -395,7 +397,7 @@ impl Cell {
         );
         match &self.verdict {
             Ok(v) => format!(
-                "{head},{},{},{},{},{},{},{}",
+                "{head},{},{},{},{},{},{},{},{},{},{},{},{}",
                 v.ending.as_str(),
                 v.convergence_secs
                     .map(|t| t.to_string())
@@ -404,9 +406,14 @@ impl Cell {
                 v.peak_rate_radps,
                 v.altitude_lost_m,
                 v.negative_thrust_secs,
-                v.dt_secs
+                v.dt_secs,
+                v.steps.method.as_str(),
+                v.steps.accepted,
+                v.steps.rejected,
+                v.steps.min_step_secs,
+                v.steps.error_estimate
             ),
-            Err(reason) => format!("{head},{reason},,,,,,"),
+            Err(reason) => format!("{head},{reason},,,,,,,,,,,"),
         }
     }
 }

@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::integrator::StepStats;
 use crate::scenario::{Scenario, ScenarioError};
 use crate::sim::{Sample, Simulation, StopReason};
 
@@ -148,8 +149,12 @@ pub struct Verdict {
     pub altitude_lost_m: f64,
     /// Simulated time with `T < 0`, s (each step counted by its start).
     pub negative_thrust_secs: f64,
-    /// The step the run used, s (finer than the scenario's after a refinement).
+    /// The step the run used, s (finer than the scenario's after a refinement; dopri5: the
+    /// largest step).
     pub dt_secs: f64,
+    /// What the integrator did: method, accepted and rejected steps, the smallest step, the
+    /// summed error estimate.
+    pub steps: StepStats,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -233,6 +238,7 @@ pub fn fly(scenario: &Scenario, convergence: &Convergence) -> Result<Verdict, Sc
         altitude_lost_m: (tally.start_altitude - tally.lowest_altitude).max(0.0),
         negative_thrust_secs: tally.negative_secs,
         dt_secs: s.dt_secs,
+        steps: sim.step_stats(),
     })
 }
 

@@ -51,9 +51,13 @@ pub struct AtlasArgs {
     /// Give up on a cell after this much simulated time, s.
     #[arg(long, default_value_t = 60.0)]
     pub time_limit: f64,
-    /// RK4 step, s (the sweep's default; cells whose integration fails are refined).
+    /// dt, s: dopri5's largest step (RK4's step with --method rk4); the sweep's default. Cells
+    /// whose integration fails are refined.
     #[arg(long, default_value_t = 0.005)]
     pub dt: f64,
+    /// The integrator (default: the scenario's, dopri5 at 1e-9 unless it says otherwise).
+    #[command(flatten)]
+    pub integrator: crate::load::IntegratorArgs,
     /// Where the integration fails, re-run the cell with dt / 5, up to this many times.
     #[arg(long, default_value_t = 2)]
     pub refine: u32,
@@ -82,6 +86,7 @@ pub fn parse_shard(text: &str) -> Result<(usize, usize), String> {
 impl AtlasArgs {
     fn atlas(&self) -> Result<Atlas, String> {
         let mut scenario = crate::load::scenario(&self.scenario, None, Some(self.dt))?;
+        self.integrator.apply(&mut scenario)?;
         scenario.duration_secs = self.time_limit;
         let controllers = self
             .controller
