@@ -98,6 +98,35 @@ async fn web_handle_runs_on_a_canvas() {
     assert!(handle.set("k1".into(), 1e308.into()).is_string());
     assert!(handle.set("k1".into(), 5e-324.into()).is_string());
     assert!(handle.load_scenario("[[nonsense".into()).is_string());
+    // Lee's bad inputs through the page: one line naming the key, the flight untouched.
+    let case1 = rotorpath_core::scenario::SHIPPED
+        .iter()
+        .find(|(name, _)| *name == "lee-case1")
+        .expect("lee-case1 shipped")
+        .1;
+    let before = handle.get("k1".into());
+    for (from, to, key) in [
+        ("kind = \"lee\"", "kind = \"pid\"", "controller.kind"),
+        ("kx = 69.44", "kx = -1.0", "controller.kx"),
+        (
+            "b1d = [\"cos(pi*s)\", \"sin(pi*s)\", \"0\"]",
+            "b1d = [0.0, 0.0, 0.0]",
+            "controller.b1d",
+        ),
+        ("x = \"0.4*s\"", "x = \"0.4*(s\"", "path.x"),
+    ] {
+        let bad = case1.replacen(from, to, 1);
+        let msg = handle
+            .load_scenario(bad.into())
+            .as_string()
+            .unwrap_or_default();
+        assert!(msg.contains(key) && !msg.contains('\n'), "{key}: {msg:?}");
+    }
+    assert_eq!(
+        handle.get("k1".into()).as_f64(),
+        before.as_f64(),
+        "a refused file changed the flight"
+    );
     let checked = handle.check_scenario("[gains]\nk1 = \"x\"\n".into());
     assert!(
         field(&checked, "error").is_string(),
