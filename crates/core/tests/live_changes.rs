@@ -120,8 +120,11 @@ fn a_callback_that_breaks_stops_the_run_where_it_is() {
         core::ops::ControlFlow::Break(0.02),
         "the third sample is at 0.02 s"
     );
+    // The sample at 0.02 s comes from the step that reached it (dopri5: its dense output), so
+    // the state is at most one step (dt) past it.
+    let dt = sim.clock().dt_secs;
     assert!(
-        (sim.time_secs() - 0.02).abs() < 1e-12,
+        sim.time_secs() >= 0.02 - 1e-12 && sim.time_secs() < 0.02 + dt,
         "the run went on to {} s after the callback stopped it",
         sim.time_secs()
     );

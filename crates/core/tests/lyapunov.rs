@@ -29,7 +29,7 @@ mod common;
 use common::shipped;
 use glam::DVec3;
 use rotorpath_core::control::lyapunov::{self, v4_decrease_claimed};
-use rotorpath_core::{ControlOutput, Path, Saturation, Scenario, Simulation};
+use rotorpath_core::{ControlOutput, IntegratorSpec, Path, Saturation, Scenario, Simulation};
 
 /// The RK4 step of these runs: fine enough that central differences resolve the rates.
 const H: f64 = 2e-4;
@@ -66,8 +66,10 @@ fn instant(sim: &Simulation) -> Instant {
     )
 }
 
-/// Fly `scenario` for `seconds` at step `H`, checking every interior instant.
+/// Fly `scenario` for `seconds` by RK4 at the fixed step `H` (the differences need evenly spaced
+/// states), checking every interior instant.
 fn fly_and_check(name: &str, mut scenario: Scenario, seconds: f64) -> Stats {
+    scenario.integrator = IntegratorSpec::rk4();
     scenario.dt_secs = H;
     scenario.output_every_secs = H;
     scenario.duration_secs = seconds;
