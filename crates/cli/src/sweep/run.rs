@@ -5,27 +5,9 @@ use rotorpath_core::{Sample, Simulation, StepStats, StopReason};
 use super::start::Start;
 use crate::convergence::Convergence;
 
-/// How a run ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Ending {
-    /// `‖e1‖` stayed below the tolerance for the hold time.
-    Converged,
-    /// The time limit came first.
-    TimeLimit,
-    /// The simulator stopped early (diverged, step too coarse, non-finite, thrust undefined).
-    Stopped(StopReason),
-}
-
-impl Ending {
-    /// The CSV's `stop` column.
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            Ending::Converged => "converged",
-            Ending::TimeLimit => "time_limit",
-            Ending::Stopped(r) => r.as_str(),
-        }
-    }
-}
+/// How a run ended: the core's verdict (`converged`, `time_limit`, or the stop reason), the
+/// one the atlas writes too.
+pub use rotorpath_core::outcome::Ending;
 
 /// What one run measured.
 #[derive(Clone, Debug)]
