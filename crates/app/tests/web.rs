@@ -34,10 +34,17 @@ fn flight_steps_whole_dt_and_rejects_bad_params() {
     let mut flight = Flight::new(Scenario::paper()).expect("paper scenario");
     let dt = flight.scenario().dt_secs;
     flight.step_n(1000);
+    // step(n) flies n·dt of simulated time in whole steps (dopri5's last may end past it); the
+    // state reports the sample on the output grid there.
     let t = flight.sim().time_secs();
     assert!(
-        (t - 1000.0 * dt).abs() < 1e-9,
+        t >= 1000.0 * dt - 1e-9 && t < 1001.0 * dt,
         "1000 steps of {dt} s gave t = {t}"
+    );
+    let sample_t = flight.state().sample.t;
+    assert!(
+        (sample_t - 1000.0 * dt).abs() < 1e-9,
+        "state at t = {sample_t}"
     );
     let s = flight.state();
     assert!(
@@ -137,8 +144,9 @@ async fn web_handle_runs_on_a_canvas() {
     handle.step(100.0.into());
     let after = field(&handle.state(), "t").as_f64().expect("t");
     let dt = field(&handle.state(), "dt").as_f64().expect("dt");
+    // The reported t is the latest sample on the output grid (0.01 s for the paper scenario).
     assert!(
-        (after - before - 100.0 * dt).abs() < 1e-9,
+        (after - before - 100.0 * dt).abs() <= 0.01 + 1e-9,
         "step(100): {before} → {after}"
     );
 
