@@ -42,19 +42,10 @@ pub struct AtlasArgs {
     /// Compute only shard K of N (rows k with k mod N = K); `rotorpath merge` joins them.
     #[arg(long)]
     pub shard: Option<String>,
-    /// Converged when ‖e1‖ stays below this, m ...
-    #[arg(long, default_value_t = 0.01)]
-    pub tolerance: f64,
-    /// ... for this long, s.
-    #[arg(long, default_value_t = 1.0)]
-    pub hold: f64,
-    /// Give up on a cell after this much simulated time, s.
-    #[arg(long, default_value_t = 60.0)]
-    pub time_limit: f64,
-    /// dt, s: dopri5's largest step (RK4's step with --method rk4); the sweep's default. Cells
-    /// whose integration fails are refined.
-    #[arg(long, default_value_t = 0.005)]
-    pub dt: f64,
+    /// Tolerance, hold, time limit and step (dt: dopri5's largest step, RK4's step with
+    /// --method rk4; cells whose integration fails are refined).
+    #[command(flatten)]
+    pub run: crate::convergence::JudgeArgs,
     /// The integrator (default: the scenario's, dopri5 at 1e-9 unless it says otherwise).
     #[command(flatten)]
     pub integrator: crate::load::IntegratorArgs,
@@ -85,9 +76,9 @@ pub fn parse_shard(text: &str) -> Result<(usize, usize), String> {
 
 impl AtlasArgs {
     fn atlas(&self) -> Result<Atlas, String> {
-        let mut scenario = crate::load::scenario(&self.scenario, None, Some(self.dt))?;
+        let mut scenario = crate::load::scenario(&self.scenario, None, Some(self.run.dt))?;
         self.integrator.apply(&mut scenario)?;
-        scenario.duration_secs = self.time_limit;
+        scenario.duration_secs = self.run.time_limit;
         let controllers = self
             .controller
             .iter()
@@ -108,9 +99,9 @@ impl AtlasArgs {
             y: self.y.parse::<Axis>().map_err(|e| format!("--y: {e}"))?,
             controllers,
             convergence: Convergence {
-                tolerance_m: self.tolerance,
-                hold_secs: self.hold,
-                time_limit_secs: self.time_limit,
+                tolerance_m: self.run.tolerance,
+                hold_secs: self.run.hold,
+                time_limit_secs: self.run.time_limit,
             },
             refine: self.refine,
         };

@@ -68,20 +68,9 @@ pub struct SweepArgs {
     /// Near-antipodal means r3 within this angle of −r3d(0), degrees (0 = exactly opposite).
     #[arg(long, default_value_t = 1.0)]
     pub antipodal_deg: f64,
-    /// Converged when ‖e1‖ stays below this, m ...
-    #[arg(long, default_value_t = 0.01)]
-    pub tolerance: f64,
-    /// ... for this long, s.
-    #[arg(long, default_value_t = 1.0)]
-    pub hold: f64,
-    /// Give up on a run after this much simulated time, s.
-    #[arg(long, default_value_t = 60.0)]
-    pub time_limit: f64,
-    /// dt, s: dopri5's largest step (RK4's step with --method rk4). 5 ms keeps k3·dt = 0.05
-    /// (paper gains) well inside RK4's stability region and costs a fifth of the scenario's
-    /// 1 ms; under RK4 the rare start that spins up too fast for it is refined (--refine).
-    #[arg(long, default_value_t = 0.005)]
-    pub dt: f64,
+    /// Tolerance, hold, time limit and step.
+    #[command(flatten)]
+    pub run: crate::convergence::JudgeArgs,
     /// Integrator overrides (default: the scenario's, dopri5 at 1e-9 unless it says otherwise).
     #[command(flatten)]
     pub integrator: crate::load::IntegratorArgs,
@@ -127,23 +116,23 @@ impl SweepArgs {
 
     fn check(&self) -> Result<(), String> {
         for (flag, x) in [
-            ("--tolerance", self.tolerance),
-            ("--time-limit", self.time_limit),
-            ("--dt", self.dt),
+            ("--tolerance", self.run.tolerance),
+            ("--time-limit", self.run.time_limit),
+            ("--dt", self.run.dt),
         ] {
             if !(x.is_finite() && x > 0.0) {
                 return Err(format!("{flag}: must be a finite number > 0 (got {x})"));
             }
         }
-        if self.dt > rotorpath_core::scenario::MAX_DT_SECS {
+        if self.run.dt > rotorpath_core::scenario::MAX_DT_SECS {
             return Err(format!(
                 "--dt: must be at most {} s (got {})",
                 rotorpath_core::scenario::MAX_DT_SECS,
-                self.dt
+                self.run.dt
             ));
         }
         for (flag, x) in [
-            ("--hold", self.hold),
+            ("--hold", self.run.hold),
             ("--secs-per-metre", self.secs_per_metre),
         ] {
             if !(x.is_finite() && x >= 0.0) {
@@ -202,14 +191,11 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
         .map_err(|e| format!("{}: {e}", args.scenario.display()))?;
     let bounds = args.bounds();
     let timing = RunLength {
-        dt_secs: args.dt,
-        time_limit_secs: args.time_limit,
+        dt_secs: args.run.dt,
+        time_limit_secs: args.run.time_limit,
         secs_per_metre: args.secs_per_metre,
     };
-    let convergence = Convergence {
-        tolerance_m: args.tolerance,
-        hold_secs: args.hold,
-    };
+    let convergence = args.run.convergence();
 
     let sweep = Sweep {
         base: &base,
@@ -276,7 +262,7 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
     }
     if let Some(path) = &args.plot {
         if bounds.distances_m.is_empty() {
-            plot::convergence(path, &outcomes, args.time_limit)?;
+            plot::convergence(path, &outcomes, args.run.time_limit)?;
         } else {
             plot::actuation(path, &outcomes)?;
         }
