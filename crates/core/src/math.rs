@@ -146,6 +146,20 @@ impl SplitMix64 {
         lo + (hi - lo) * self.uniform()
     }
 
+    /// A standard normal draw (Box–Muller; two uniforms per draw, the second root discarded so
+    /// that every draw consumes the same bits on every platform).
+    pub fn gaussian(&mut self) -> f64 {
+        // 1 − u lies in (0, 1], so the logarithm is finite.
+        let u1 = 1.0 - self.uniform();
+        let u2 = self.uniform();
+        (-2.0 * ln(u1)).sqrt() * sin_cos(core::f64::consts::TAU * u2).1
+    }
+
+    /// `sigma` times a standard normal draw per component.
+    pub fn gaussian_vec3(&mut self, sigma: f64) -> DVec3 {
+        DVec3::new(self.gaussian(), self.gaussian(), self.gaussian()) * sigma
+    }
+
     /// Uniform on the unit sphere.
     pub fn unit_vector(&mut self) -> DVec3 {
         let z = self.range(-1.0, 1.0);
@@ -188,6 +202,38 @@ mod tests {
     use super::*;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn gaussian_draws_have_unit_variance_and_zero_mean() {
+        let mut rng = SplitMix64::new(7);
+        let n = 200_000;
+        let (mut sum, mut sum2, mut beyond3) = (0.0, 0.0, 0);
+        for _ in 0..n {
+            let x = rng.gaussian();
+            assert!(x.is_finite(), "a Gaussian draw was {x}");
+            sum += x;
+            sum2 += x * x;
+            if x.abs() > 3.0 {
+                beyond3 += 1;
+            }
+        }
+        let mean = sum / n as f64;
+        let var = sum2 / n as f64 - mean * mean;
+        assert!(
+            mean.abs() < 0.01,
+            "mean of {n} standard normal draws was {mean}"
+        );
+        assert!(
+            (var - 1.0).abs() < 0.015,
+            "variance of {n} standard normal draws was {var}"
+        );
+        // P(|x| > 3) = 0.27 %.
+        let share = beyond3 as f64 / n as f64;
+        assert!(
+            (share - 0.0027).abs() < 0.0006,
+            "share beyond 3σ was {share}"
+        );
+    }
 
     #[test]
     fn skew_is_the_cross_product() {
