@@ -78,7 +78,9 @@ pub fn scenario(path: &Path, duration: Option<f64>, dt: Option<f64>) -> Result<S
         scenario.duration_secs = d;
     }
     if let Some(dt) = dt {
+        // `--dt` is the step: RK4's, and dopri5's largest.
         scenario.dt_secs = dt;
+        scenario.integrator.max_step = Some(dt);
         // A finer step keeps the scenario's output spacing; a coarser one than it widens it.
         scenario.output_every_secs = scenario.output_every_secs.max(dt);
     }

@@ -31,7 +31,7 @@ enum Command {
     Sweep(sweep::SweepArgs),
     /// Map convergence over a grid of two start conditions or gains, per controller.
     Atlas(atlas::AtlasArgs),
-    /// Join the shards of one atlas (`atlas --shard K/N`) into the whole.
+    /// Join the shards of one atlas or sweep (`--shard K/N`) into the whole.
     Merge(atlas::MergeArgs),
     /// Fly one start under the paper's and Lee's controllers: a CSV each, one figure, a table.
     ///

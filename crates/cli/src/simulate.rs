@@ -19,7 +19,8 @@ pub struct SimulateArgs {
     /// Override the scenario's duration, s.
     #[arg(long)]
     pub duration: Option<f64>,
-    /// Override the scenario's dt (RK4's step, dopri5's largest step), s.
+    /// The step, s: overrides the scenario's dt (RK4's step) and integrator.max_step (dopri5's
+    /// largest step).
     #[arg(long)]
     pub dt: Option<f64>,
     /// Integrator overrides.

@@ -120,7 +120,9 @@ fn a_cell_is_the_cores_verdict_for_that_start() {
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenarios/paper.toml"),
     ))
     .expect("paper.toml");
+    // What `--dt 0.005` sets: RK4's step and dopri5's largest.
     scenario.dt_secs = 0.005;
+    scenario.integrator.max_step = Some(0.005);
     scenario.duration_secs = 20.0;
     let a = Atlas {
         scenario,

@@ -402,3 +402,110 @@ fn the_default_sweep_agrees_with_a_tight_tolerance_rerun() {
         assert!(e.is_finite() && e >= 0.0);
     }
 }
+
+/// `sweep --shard K/N` for every K, then `merge`: the bytes the unsharded `--out` writes. And
+/// merge refuses shards that do not make one sweep, writing nothing.
+#[test]
+fn sweep_shards_merge_to_the_unsharded_file_byte_for_byte() {
+    let dir = scratch("shards");
+    let common = ["--runs", "9", "--seed", "3", "--time-limit", "8"];
+    let whole = dir.join("whole.csv");
+    stdout_of(&sweep(
+        &[&common[..], &["--out", whole.to_str().expect("utf-8 path")]].concat(),
+    ));
+    let mut shards = Vec::new();
+    for k in 0..3 {
+        let f = dir.join(format!("shard{k}.csv"));
+        let kn = format!("{k}/3");
+        let out = stdout_of(&sweep(
+            &[
+                &common[..],
+                &["--shard", &kn, "--out", f.to_str().expect("utf-8 path")],
+            ]
+            .concat(),
+        ));
+        assert!(
+            out.starts_with(&format!("shard {k}/3 (3 of 9 runs): ")),
+            "{out}"
+        );
+        shards.push(f.to_str().expect("utf-8 path").to_string());
+    }
+    let merge = |files: &[&str], out: &Path| {
+        bin()
+            .arg("merge")
+            .args(files)
+            .arg("--out")
+            .arg(out)
+            .output()
+            .expect("merge runs")
+    };
+    let merged = dir.join("merged.csv");
+    // Any order of the shard files.
+    let o = merge(&[&shards[2], &shards[0], &shards[1]], &merged);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        std::fs::read(&merged).expect("merged"),
+        std::fs::read(&whole).expect("whole"),
+        "merged sweep shards differ from the unsharded run"
+    );
+
+    // A shard of another sweep (another seed), a shard missing, a shard twice.
+    let other = dir.join("other.csv");
+    stdout_of(&sweep(&[
+        "--runs",
+        "9",
+        "--seed",
+        "4",
+        "--time-limit",
+        "8",
+        "--shard",
+        "1/3",
+        "--out",
+        other.to_str().expect("utf-8 path"),
+    ]));
+    for (files, what) in [
+        (
+            vec![
+                shards[0].as_str(),
+                other.to_str().expect("utf-8 path"),
+                shards[2].as_str(),
+            ],
+            "another sweep",
+        ),
+        (vec![shards[0].as_str(), shards[1].as_str()], "missing"),
+        (
+            vec![shards[0].as_str(), shards[1].as_str(), shards[1].as_str()],
+            "both are shard 1/3",
+        ),
+    ] {
+        let out = dir.join("refused.csv");
+        let o = merge(&files, &out);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{files:?} merged: {err}");
+        assert!(err.contains(what), "{files:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(!out.exists(), "{files:?}: a merge was written");
+    }
+
+    // --shard needs --out, and does not go with --plot.
+    for (args, what) in [
+        (&["--shard", "0/2"][..], "--shard needs --out"),
+        (&["--shard", "2/2", "--out", "/tmp/x.csv"][..], "--shard"),
+        (
+            &[
+                "--shard",
+                "0/2",
+                "--out",
+                "/tmp/x.csv",
+                "--plot",
+                "/tmp/x.png",
+            ][..],
+            "--plot",
+        ),
+    ] {
+        let o = sweep(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains(what), "{args:?}: {err}");
+    }
+}

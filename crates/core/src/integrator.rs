@@ -25,7 +25,8 @@ use crate::scenario::ScenarioError;
 pub enum Method {
     /// Fixed-step classical RK4 at `dt` (the integrator before 2025; bit for bit the same).
     Rk4,
-    /// Dormand–Prince 5(4) with step-size control; `dt` is the largest step.
+    /// Dormand–Prince 5(4) with step-size control; `max_step` (default `output_every`) is the
+    /// largest step.
     #[default]
     Dopri5,
 }
@@ -74,6 +75,11 @@ pub struct IntegratorSpec {
     pub method: Method,
     /// Mixed absolute/relative tolerance per component (dopri5 only), default 1e-9.
     pub tolerance: f64,
+    /// dopri5's largest step, s (`max_step`); `None` (the default): the scenario's
+    /// `output_every`, so that no step spans more than one output sample. Not read by RK4, whose
+    /// step is `dt`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_step: Option<f64>,
 }
 
 impl Default for IntegratorSpec {
@@ -81,6 +87,7 @@ impl Default for IntegratorSpec {
         IntegratorSpec {
             method: Method::Dopri5,
             tolerance: DEFAULT_TOLERANCE,
+            max_step: None,
         }
     }
 }
@@ -99,11 +106,29 @@ impl IntegratorSpec {
         IntegratorSpec {
             method: Method::Dopri5,
             tolerance,
+            max_step: None,
         }
     }
 
-    /// A finite tolerance within `[MIN_TOLERANCE, MAX_TOLERANCE]`.
+    /// dopri5's largest step for a run whose output spacing is `output_every_secs`.
+    pub fn max_step_secs(&self, output_every_secs: f64) -> f64 {
+        self.max_step.unwrap_or(output_every_secs)
+    }
+
+    /// A finite tolerance within `[MIN_TOLERANCE, MAX_TOLERANCE]`, and a `max_step` (when
+    /// given) that leaves room for steps above the floor.
     pub fn validate(&self) -> Result<(), ScenarioError> {
+        if let Some(h) = self.max_step {
+            let floor = 1e3 * MIN_STEP_SECS;
+            if !h.is_finite() || h < floor {
+                return Err(ScenarioError::invalid(
+                    "integrator.max_step",
+                    format!(
+                        "unusable as dopri5's largest step: a finite number of seconds, at least {floor} (got {h})"
+                    ),
+                ));
+            }
+        }
         let t = self.tolerance;
         let key = "integrator.tolerance";
         if !t.is_finite() {

@@ -243,7 +243,8 @@ pub fn fly(scenario: &Scenario, convergence: &Convergence) -> Result<Verdict, Sc
 }
 
 /// [`fly`], and where the integration broke down (a step threw R off SO(3), or a value turned
-/// non-finite) the same start again at dt / 5, up to `refine` times: the sweep's rule.
+/// non-finite) the same start again at dt / 5 (and dopri5's largest step / 5), up to `refine`
+/// times: the sweep's rule.
 pub fn fly_refined(
     scenario: &Scenario,
     convergence: &Convergence,
@@ -255,6 +256,7 @@ pub fn fly_refined(
         if !verdict.ending.is_numerical_failure() {
             break;
         }
+        s.integrator.max_step = Some(s.max_step_secs() / 5.0);
         s.dt_secs /= 5.0;
         s.output_every_secs = s.output_every_secs.max(s.dt_secs);
         verdict = fly(&s, convergence)?;

@@ -71,7 +71,8 @@ pub struct Scenario {
     /// The start.
     pub initial: Initial,
     /// How the run is integrated (`[integrator]`, optional: Dormand–Prince 5(4) at 1e-9 with
-    /// `dt` the largest step; `method = "rk4"` is the old fixed step `dt`).
+    /// `max_step` (default `output_every`) the largest step; `method = "rk4"` is the old fixed
+    /// step `dt`).
     #[serde(default)]
     pub integrator: IntegratorSpec,
 }
@@ -217,25 +218,32 @@ impl Scenario {
         Ok(())
     }
 
-    /// The tolerance, and (dopri5) `dt` as the largest step: it must leave room for steps
-    /// above the floor and not exceed `output_every`, which it did as RK4's step anyway.
+    /// The tolerance, and (dopri5) the largest step: it must leave room for steps above the
+    /// floor (`integrator.max_step` when given, else `output_every`).
     fn validate_integrator(&self) -> Result<(), ScenarioError> {
         let spec = &self.integrator;
         spec.validate()?;
-        if spec.method == Method::Dopri5 {
-            let floor = crate::integrator::MIN_STEP_SECS;
-            if self.dt_secs < 1e3 * floor {
+        if spec.method == Method::Dopri5 && spec.max_step.is_none() {
+            let floor = 1e3 * crate::integrator::MIN_STEP_SECS;
+            if self.output_every_secs < floor {
                 return Err(ScenarioError::invalid(
-                    "dt",
+                    "output_every",
                     format!(
-                        "unusable as dopri5's largest step: at least {} s (got {})",
-                        1e3 * floor,
-                        self.dt_secs
+                        "unusable as dopri5's largest step (set integrator.max_step): at least {floor} s (got {})",
+                        self.output_every_secs
                     ),
                 ));
             }
         }
         Ok(())
+    }
+
+    /// dopri5's largest step, s: `integrator.max_step`, else `output_every` (RK4: `dt`).
+    pub fn max_step_secs(&self) -> f64 {
+        match self.integrator.method {
+            Method::Rk4 => self.dt_secs,
+            Method::Dopri5 => self.integrator.max_step_secs(self.output_every_secs),
+        }
     }
 
     fn validate_controller(&self) -> Result<(), ScenarioError> {

@@ -296,7 +296,8 @@ pub struct Sample {
 pub struct Clock {
     /// Simulated time, s.
     pub duration_secs: f64,
-    /// RK4's step, or dopri5's largest step, s.
+    /// RK4's step, s (dopri5: the stiffness threshold is `dt · STIFF_STEP_RATIO`, and the page
+    /// flies `step(n)` as `n · dt`; its largest step is `integrator.max_step`).
     pub dt_secs: f64,
     /// Spacing of output samples, s (a whole number of steps, at least one).
     pub output_every_secs: f64,
@@ -437,16 +438,19 @@ impl<P: Path + Clone> Simulation<P> {
     }
 
     /// The same simulation, not yet stepped, integrated by `spec` (validated: the tolerance,
-    /// and for dopri5 `dt` as its largest step).
+    /// and for dopri5 its largest step, `max_step` or `output_every`).
     pub fn with_integrator(mut self, spec: IntegratorSpec) -> Result<Self, ScenarioError> {
         spec.validate()?;
-        if spec.method == Method::Dopri5 && self.clock.dt_secs < 1e3 * MIN_STEP_SECS {
+        let floor = 1e3 * MIN_STEP_SECS;
+        if spec.method == Method::Dopri5
+            && spec.max_step.is_none()
+            && self.clock.output_every_secs < floor
+        {
             return Err(ScenarioError::invalid(
-                "dt",
+                "output_every",
                 format!(
-                    "unusable as dopri5's largest step: at least {} s (got {})",
-                    1e3 * MIN_STEP_SECS,
-                    self.clock.dt_secs
+                    "unusable as dopri5's largest step (set integrator.max_step): at least {floor} s (got {})",
+                    self.clock.output_every_secs
                 ),
             ));
         }
@@ -459,6 +463,14 @@ impl<P: Path + Clone> Simulation<P> {
         self.integrator = spec;
         self.stats = StepStats::new(spec.method);
         Ok(self)
+    }
+
+    /// dopri5's largest step, s: `integrator.max_step`, else `output_every` (RK4: `dt`).
+    pub fn max_step_secs(&self) -> f64 {
+        match self.integrator.method {
+            Method::Rk4 => self.clock.dt_secs,
+            Method::Dopri5 => self.integrator.max_step_secs(self.clock.output_every_secs),
+        }
     }
 
     /// The integrator.
@@ -727,7 +739,7 @@ impl<P: Path + Clone> Simulation<P> {
     /// One accepted Dormand–Prince step from the current state (`command0` its first stage).
     fn dopri5(&mut self, command0: &Command) -> Result<(), StopReason> {
         let tol = self.integrator.tolerance;
-        let hmax = self.clock.dt_secs;
+        let hmax = self.max_step_secs();
         let x0 = self.state;
         let y0 = pack(&x0);
         let k1 = pack_rate(&self.rate(&x0, command0));
@@ -771,7 +783,7 @@ impl<P: Path + Clone> Simulation<P> {
                     self.h_next = Some(next_step(h, tr.err, rejected));
                     self.current = Ok(out);
                     self.last_good = Some(out);
-                    if h < hmax * STIFF_STEP_RATIO {
+                    if h < self.clock.dt_secs * STIFF_STEP_RATIO {
                         self.stiff_run += 1;
                         if self.stiff_run >= STIFF_STEPS {
                             return Err(StopReason::StepTooSmall);

@@ -19,7 +19,8 @@ fn flying_an_expression_path_allocates_nothing_per_step() {
     // Deep enough to use the largest evaluator stack (more than 8 pending operands).
     let nested = "0.1*s + 0*(s*(s*(s*(s*(s*(s*(s*(s*(s*s)))))))))";
     s.path = PathSpec::expression("20*cos(0.1*s)", "10*sin(0.2*s)", nested).expect("valid");
-    s.duration_secs = 20.0;
+    // 2000 steps of up to `max_step` (10 ms) must fit in the duration.
+    s.duration_secs = 60.0;
     let mut sim = Simulation::new(&s).expect("valid");
     while sim.time_secs() < 1.0 {
         assert_eq!(sim.step(), None);

@@ -20,21 +20,23 @@ use rotorpath_core::{IntegratorSpec, Simulation, StopReason};
 
 type Table = [(&'static str, u64, usize, StopReason); 10];
 
-/// Under the default integrator (dopri5, tolerance 1e-9, dt the largest step): re-pinned
-/// deliberately when dopri5 became the default (every trajectory moved at the 1e-9 level), with
-/// the core's libm functions.
+/// Under the default integrator (dopri5, tolerance 1e-9): re-pinned deliberately when dopri5
+/// became the default (every trajectory moved at the 1e-9 level), with the core's libm
+/// functions, and again when its largest step became `integrator.max_step`, by default
+/// `output_every` (10 ms in every shipped file) instead of `dt` (1 ms): positions moved by at
+/// most 2.8e-9 m (`far`; `climb` 2.5e-9), under 2.5e-10 m in the others.
 #[rustfmt::skip]
 const GOLDEN: Table = [
-    ("paper", 0x068ba7d5470d9922, 1001, StopReason::Completed),
-    ("inverted", 0x091e8356147a7e10, 2001, StopReason::Completed),
-    ("far", 0xce476ffe5186fdb3, 40001, StopReason::Completed),
-    ("circle", 0x34272e12d9966d02, 3001, StopReason::Completed),
-    ("helix", 0xc90031bf03adcbc3, 3001, StopReason::Completed),
-    ("line", 0x6c9d810afba41391, 3001, StopReason::Completed),
-    ("climb", 0xaea56fb07bd6d974, 3001, StopReason::Completed),
-    ("lemniscate", 0x04153892b12f7d03, 4001, StopReason::Completed),
-    ("lee-case1", 0xd459b93810a7465b, 1001, StopReason::Completed),
-    ("lee-case2", 0x07fc31f6ecec5bf2, 1001, StopReason::Completed),
+    ("paper", 0x551b20ed134de68a, 1001, StopReason::Completed),
+    ("inverted", 0xade9e7d2cec1c9b7, 2001, StopReason::Completed),
+    ("far", 0x5d4890d0b97d526e, 40001, StopReason::Completed),
+    ("circle", 0xb24a8aada01df3b4, 3001, StopReason::Completed),
+    ("helix", 0xa3dfdc2857f47966, 3001, StopReason::Completed),
+    ("line", 0x99bcda8ebaed4e2a, 3001, StopReason::Completed),
+    ("climb", 0xc41eac00ee2eba04, 3001, StopReason::Completed),
+    ("lemniscate", 0xa41ff2bf5cadd6c9, 4001, StopReason::Completed),
+    ("lee-case1", 0x19dbcd3442f94b48, 1001, StopReason::Completed),
+    ("lee-case2", 0x4156e19db4f21359, 1001, StopReason::Completed),
 ];
 
 /// (file stem, digest of the whole CSV, rows, stop reason) under `method = "rk4"`: the pins

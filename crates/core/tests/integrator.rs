@@ -239,6 +239,12 @@ fn bad_integrator_keys_name_the_key() {
         ),
         ("tolerance = \"x\"", "integrator.tolerance", "invalid type"),
         ("step = 1", "integrator.step", "unknown field"),
+        ("max_step = 0.0", "integrator.max_step", "largest step"),
+        ("max_step = -0.01", "integrator.max_step", "largest step"),
+        ("max_step = 1e-12", "integrator.max_step", "at least"),
+        ("max_step = inf", "integrator.max_step", "finite"),
+        ("max_step = nan", "integrator.max_step", "finite"),
+        ("max_step = \"x\"", "integrator.max_step", "invalid type"),
     ] {
         let text = format!("{paper}\n[integrator]\n{table}\n");
         let e = Scenario::from_toml_str(&text).expect_err(table);
@@ -249,9 +255,50 @@ fn bad_integrator_keys_name_the_key() {
     let text = format!("{paper}\n[integrator]\nmethod = \"rk4\"\n");
     let s = Scenario::from_toml_str(&text).expect("rk4");
     assert_eq!(s.integrator, IntegratorSpec::rk4());
+    // Without `max_step`, dopri5's largest step is `output_every`, which must be usable as one.
     let text = paper
         .replace("dt = 0.001", "dt = 1e-12")
+        .replace("output_every = 0.01", "output_every = 1e-12")
         .replace("duration = 10.0", "duration = 1e-6");
-    let e = Scenario::from_toml_str(&text).expect_err("dt too small a largest step");
-    assert_eq!(e.key(), Some("dt"), "{e}");
+    let e = Scenario::from_toml_str(&text).expect_err("output_every too small a largest step");
+    assert_eq!(e.key(), Some("output_every"), "{e}");
+    assert!(e.to_string().contains("integrator.max_step"), "{e}");
+}
+
+/// dopri5's largest step is `integrator.max_step`, by default `output_every` (not `dt`, which
+/// is RK4's step): the paper's smooth flight takes 10 ms steps where `dt` is 1 ms.
+#[test]
+fn the_largest_step_is_max_step_or_output_every() {
+    let s = Scenario::paper();
+    assert_eq!((s.dt_secs, s.output_every_secs), (0.001, 0.01));
+    let largest = |s: &Scenario| {
+        let mut sim = Simulation::new(s).expect("valid");
+        assert_eq!(sim.run(|_| ()), StopReason::Completed);
+        (sim.max_step_secs(), sim.step_stats())
+    };
+    let (cap, stats) = largest(&s);
+    assert_eq!(cap, 0.01);
+    assert_eq!(
+        stats.max_step_secs, 0.01,
+        "the paper's flight is smooth enough for the cap to bind: {stats:?}"
+    );
+    assert!(
+        stats.accepted < 1500,
+        "10 s in steps of up to 10 ms: {stats:?}"
+    );
+    for max_step in [0.001, 0.004] {
+        let mut c = s.clone();
+        c.integrator.max_step = Some(max_step);
+        let (cap, stats) = largest(&c);
+        assert_eq!(cap, max_step);
+        assert!(
+            stats.max_step_secs <= max_step && stats.max_step_secs > 0.5 * max_step,
+            "max_step {max_step}: {stats:?}"
+        );
+    }
+    // RK4 ignores it: its step is dt.
+    let mut r = s.clone();
+    r.integrator = IntegratorSpec::rk4();
+    r.integrator.max_step = Some(0.004);
+    assert_eq!(largest(&r).1.max_step_secs, 0.001);
 }

@@ -77,10 +77,10 @@ fn a_finished_run_goes_on_when_its_duration_grows() {
         "a longer duration should resume the run"
     );
     while sim.step().is_none() {}
-    // dopri5 ends on the step that reaches the duration (at most dt past it; the sample at the
-    // duration itself comes from the dense output).
+    // dopri5 ends on the step that reaches the duration (at most one largest step past it; the
+    // sample at the duration itself comes from the dense output).
     assert!(
-        (1.0..1.0 + s.dt_secs).contains(&sim.time_secs()),
+        (1.0..1.0 + sim.max_step_secs()).contains(&sim.time_secs()),
         "stopped at {}",
         sim.time_secs()
     );
@@ -89,7 +89,7 @@ fn a_finished_run_goes_on_when_its_duration_grows() {
 #[test]
 fn a_duration_shorter_than_the_time_flown_stops_the_run_at_once() {
     let mut sim = Simulation::new(&Scenario::paper()).expect("valid");
-    for _ in 0..2000 {
+    while sim.time_secs() < 2.0 {
         assert_eq!(sim.step(), None);
     }
     let t = sim.time_secs();

@@ -1,5 +1,6 @@
 //! `rotorpath merge`: join the shards of one atlas into the file the unsharded run writes,
-//! byte for byte — or refuse, naming the file that does not belong.
+//! byte for byte — or refuse, naming the file that does not belong. (Sweep shards go to
+//! [`crate::sweep::merge`].)
 
 use std::path::PathBuf;
 
@@ -8,7 +9,7 @@ use clap::Args;
 /// Arguments of `rotorpath merge`.
 #[derive(Debug, Args)]
 pub struct MergeArgs {
-    /// The shard files (`rotorpath atlas --shard K/N --out F`), every K of one N once.
+    /// The shard files (`rotorpath atlas|sweep --shard K/N --out F`), every K of one N once.
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
     /// Write the merged atlas here.
@@ -75,8 +76,15 @@ fn sort_key(controllers: &[&str], row: &str) -> Result<(usize, usize, usize), St
     Ok((c, ix, iy))
 }
 
-/// `rotorpath merge`.
+/// `rotorpath merge`: sweep shards (`# rotorpath sweep v1`) or atlas shards.
 pub fn run(args: &MergeArgs) -> Result<(), String> {
+    if args
+        .files
+        .first()
+        .is_some_and(|f| crate::sweep::merge::is_sweep_file(f))
+    {
+        return crate::sweep::merge::run(&args.files, &args.out);
+    }
     let shards = args
         .files
         .iter()

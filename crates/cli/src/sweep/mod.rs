@@ -10,6 +10,7 @@
 //! Any run can be written out as a scenario file with `--replay INDEX --write-scenario FILE`
 //! (same scenario, same flags, same `--seed`): the sweep simulates exactly that scenario.
 
+pub mod merge;
 mod plot;
 mod run;
 mod start;
@@ -89,6 +90,10 @@ pub struct SweepArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Run only shard K of N (runs i with i mod N = K) and write them with a header naming the
+    /// sweep; `rotorpath merge` joins the N shard files into what the unsharded `--out` writes.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
     /// Do not draw the progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -142,7 +147,58 @@ impl SweepArgs {
         if self.runs == 0 && self.replay.is_none() {
             return Err("--runs: must be at least 1".into());
         }
+        if self.shard.is_some() {
+            if self.out.is_none() {
+                return Err("--shard needs --out (the shard's rows go to a file for merge)".into());
+            }
+            if self.plot.is_some() {
+                return Err(
+                    "--plot draws the whole sweep: merge the shards, then plot from the merge"
+                        .into(),
+                );
+            }
+            if self.replay.is_some() {
+                return Err("--shard and --replay: a replay is one run, not a shard".into());
+            }
+        }
         self.bounds().validate()
+    }
+
+    /// The lines that identify this sweep (everything a row depends on), written at the top of
+    /// a shard file so that `merge` joins only shards of one sweep.
+    fn identity(&self, base: &rotorpath_core::Scenario) -> Result<String, String> {
+        let toml = base
+            .to_toml_string()
+            .map_err(|e| format!("{}: {e}", self.scenario.display()))?;
+        let distances = self
+            .distances
+            .iter()
+            .map(f64::to_string)
+            .collect::<Vec<_>>()
+            .join(",");
+        Ok(format!(
+            "{}\n# scenario: {} (fnv1a64 {:#018x})\n{}{}\n# starts: seed {} radius {} speed {} rate {} gamma_span {} gamma_dot_max {} antipodal_fraction {} antipodal_deg {} distances [{}] secs_per_metre {}\n# convergence: tolerance_m {} hold_secs {} time_limit_secs {} dt_secs {} refine {}\n",
+            merge::MAGIC,
+            base.name,
+            rotorpath_core::csv::fnv1a64(toml.as_bytes()),
+            merge::RUNS,
+            self.runs,
+            self.seed,
+            self.radius,
+            self.speed,
+            self.rate,
+            self.gamma_span,
+            self.gamma_dot_max,
+            self.antipodal_fraction,
+            self.antipodal_deg,
+            distances,
+            self.secs_per_metre,
+            self.run.tolerance,
+            self.run.hold,
+            self.run.time_limit,
+            self.run.dt,
+            self.refine,
+        ))
     }
 }
 
@@ -229,6 +285,18 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
         return Ok(());
     }
 
+    let shard = args
+        .shard
+        .as_deref()
+        .map(crate::atlas::parse_shard)
+        .transpose()?;
+    let indices: Vec<u64> = match shard {
+        None => (0..args.runs).collect(),
+        Some((k, n)) => (0..args.runs)
+            .filter(|i| i % n as u64 == k as u64)
+            .collect(),
+    };
+
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
         if let Some(n) = args.threads {
@@ -236,13 +304,13 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
         }
         b.build().map_err(|e| format!("--threads: {e}"))?
     };
-    let bar = progress_bar(args.runs, args.quiet);
+    let bar = progress_bar(indices.len() as u64, args.quiet);
     let converged = AtomicU64::new(0);
     let started = Instant::now();
     let results: Vec<Result<Outcome, String>> = pool.install(|| {
-        (0..args.runs)
-            .into_par_iter()
-            .map(|i| {
+        indices
+            .par_iter()
+            .map(|&i| {
                 let outcome = sweep.run_one(i).map(|(_, o)| o);
                 if matches!(&outcome, Ok(o) if o.ending == Ending::Converged) {
                     converged.fetch_add(1, Ordering::Relaxed);
@@ -258,7 +326,11 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
     let outcomes = results.into_iter().collect::<Result<Vec<_>, String>>()?;
 
     if let Some(path) = &args.out {
-        write_csv(path, &outcomes)?;
+        let identity = match shard {
+            None => String::new(),
+            Some((k, n)) => format!("{}# shard: {k}/{n}\n", args.identity(&base)?),
+        };
+        write_csv(path, &identity, &outcomes)?;
     }
     if let Some(path) = &args.plot {
         if bounds.distances_m.is_empty() {
@@ -267,10 +339,15 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
             plot::actuation(path, &outcomes)?;
         }
     }
-    println!(
-        "{}",
-        summary(&outcomes, args.seed, elapsed, pool.current_num_threads())
-    );
+    let line = summary(&outcomes, args.seed, elapsed, pool.current_num_threads());
+    match shard {
+        None => println!("{line}"),
+        Some((k, n)) => println!(
+            "shard {k}/{n} ({} of {} runs): {line}",
+            outcomes.len(),
+            args.runs
+        ),
+    }
     Ok(())
 }
 
@@ -321,11 +398,13 @@ fn progress_bar(len: u64, quiet: bool) -> ProgressBar {
     bar
 }
 
-fn write_csv(path: &Path, outcomes: &[Outcome]) -> Result<(), String> {
+/// The CSV: `identity` (a shard's `# ` lines, empty for a whole sweep), the header, a row per run.
+fn write_csv(path: &Path, identity: &str, outcomes: &[Outcome]) -> Result<(), String> {
     let file = std::fs::File::create(path)
         .map_err(|e| format!("{}: cannot create: {e}", path.display()))?;
     let mut w = BufWriter::new(file);
     let mut write = || -> std::io::Result<()> {
+        w.write_all(identity.as_bytes())?;
         writeln!(w, "{HEADER}")?;
         for o in outcomes {
             writeln!(w, "{}", row(o))?;

@@ -144,6 +144,7 @@ pub fn draw(
     let mut scenario = base.clone();
     scenario.name = format!("{}: sweep run {index} (seed {seed})", base.name);
     scenario.dt_secs = timing.dt_secs;
+    scenario.integrator.max_step = Some(timing.dt_secs);
     scenario.output_every_secs = scenario.output_every_secs.max(timing.dt_secs);
     scenario.duration_secs =
         timing.time_limit_secs + distance.unwrap_or(0.0) * timing.secs_per_metre;
