@@ -231,6 +231,17 @@ fn on_the_paper_start_only_the_unlimited_paper_controller_thrusts_negative() {
         !dir.join("lee.csv").exists(),
         "--controllers flew lee anyway"
     );
+    // Clipped to non-negative rotor forces, the inverted vehicle's commanded T < 0 leaves no
+    // force at all: it falls freely from rest vertically, g t²/2 over the 10 s, and not a
+    // millimetre more (dopri5's last step may end past the duration; that state is not judged).
+    let lost: f64 = rows[1].1["altitude_lost_m"].parse().expect("number");
+    let free_fall = 0.5 * 9.81 * 10.0 * 10.0;
+    assert!(
+        (lost - free_fall).abs() < 1e-6,
+        "paper-limited lost {lost} m in 10 s, free fall is {free_fall} m"
+    );
+    let end: f64 = rows[1].1["end_secs"].parse().expect("number");
+    assert_eq!(end, 10.0, "a completed run ends at its duration");
 }
 
 #[test]

@@ -213,8 +213,11 @@ pub fn fly(scenario: &Scenario, convergence: &Convergence) -> Result<Verdict, Sc
         match sim.step() {
             None => tally.update(&before, sim.time_secs() - t),
             Some(StopReason::Completed) => {
-                tally.update(&before, sim.time_secs() - t);
-                tally.update(&sim.sample(), 0.0);
+                // Judged up to the time limit, not where dopri5's last step ended past it.
+                let end = sim.end_sample();
+                tally.update(&before, end.t - t);
+                tally.update(&end, 0.0);
+                e1 = end.e1.length();
                 break Ending::TimeLimit;
             }
             Some(reason) => break Ending::Stopped(reason),
@@ -267,6 +270,27 @@ pub fn fly_refined(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A run that reaches its time limit is judged up to the limit: paper-limited from the
+    /// paper's inverted start has no force at all (every rotor clips to zero), so it falls
+    /// g t²/2 and not a millimetre more, although dopri5's last step ends past the limit.
+    #[test]
+    fn a_time_limit_run_is_judged_up_to_the_limit_not_past_it() {
+        let s = crate::contender::Contender::PaperLimited.scenario(&Scenario::paper());
+        let c = Convergence {
+            time_limit_secs: 10.0,
+            ..Convergence::default()
+        };
+        let v = fly(&s, &c).expect("valid");
+        assert_eq!(v.ending, Ending::TimeLimit);
+        assert_eq!(v.end_secs, 10.0);
+        let free_fall = 0.5 * crate::math::GRAVITY * 100.0;
+        assert!(
+            (v.altitude_lost_m - free_fall).abs() < 1e-6,
+            "lost {} m in 10 s, free fall is {free_fall} m",
+            v.altitude_lost_m
+        );
+    }
 
     #[test]
     fn the_paper_start_converges_with_negative_thrust_first() {

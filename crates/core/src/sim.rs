@@ -833,6 +833,22 @@ impl<P: Path + Clone> Simulation<P> {
         self.sample_of(&self.state, &out, self.time_secs())
     }
 
+    /// The record where the run ends: for a completed dopri5 run whose last step went past the
+    /// duration, the record at the duration (from that step's dense output, as the CSV's last
+    /// row); otherwise [`Simulation::sample`]. What a caller that judges states (peaks, the
+    /// final error) should read last, so nothing past the duration is counted.
+    pub fn end_sample(&self) -> Sample {
+        let end = self.clock.duration_secs;
+        if self.stop == Some(StopReason::Completed)
+            && self.integrator.method == Method::Dopri5
+            && self.t > end
+        {
+            self.sample_interpolated(end)
+        } else {
+            self.sample()
+        }
+    }
+
     /// dopri5: the record at `t` within the last accepted step, from its dense output (R
     /// projected onto SO(3), the controller evaluated there).
     fn sample_interpolated(&self, t: f64) -> Sample {

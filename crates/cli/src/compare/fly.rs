@@ -65,7 +65,8 @@ pub struct Measured {
     pub peak_tau_radps2: f64,
     /// Peak `‖n‖`, the applied torque (after rotor limits), N m.
     pub peak_torque_nm: f64,
-    /// Time with `T < 0`: the steps that started with negative applied thrust, times dt, s.
+    /// Time with `T < 0`: the summed length of the steps that started with negative applied thrust,
+    /// up to the end, s.
     pub negative_thrust_secs: f64,
     /// The timing-condition warning `simulate` would print, if any.
     pub warning: Option<String>,
@@ -156,14 +157,24 @@ fn measure(
     let mut previous: Option<(f64, bool)> = None;
     let flow = sim.run_observed(
         |sim| {
-            let t = sim.time_secs();
-            let s = sim.sample();
+            // A completed run is judged up to its duration, not where dopri5's last step
+            // ended past it.
+            let completed = sim.stop_reason() == Some(StopReason::Completed);
+            let s = if completed {
+                sim.end_sample()
+            } else {
+                sim.sample()
+            };
+            let t = s.t;
             m.altitude_lost_m = m.altitude_lost_m.max(altitude0 + s.position_world.z);
             m.peak_thrust_n = m.peak_thrust_n.max(s.thrust.abs());
             m.peak_tau_radps2 = m.peak_tau_radps2.max(s.tau.length());
             m.peak_torque_nm = m.peak_torque_nm.max(s.torque.length());
             // The controller's e1 at this state, as the sweep reads it (absent once stopped).
-            if let Ok(out) = sim.control_output() {
+            if completed {
+                m.final_e1_m = s.e1.length();
+                watch.observe(t, m.final_e1_m);
+            } else if let Ok(out) = sim.control_output() {
                 m.final_e1_m = out.e1.length();
                 watch.observe(t, m.final_e1_m);
             }

@@ -102,7 +102,10 @@ pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, Str
         match sim.step() {
             None => peaks.update(&sim.sample()),
             Some(StopReason::Completed) => {
-                peaks.update(&sim.sample());
+                // The state at the time limit, not past it where dopri5's last step ended.
+                let end = sim.end_sample();
+                peaks.update(&end);
+                e1 = end.e1.length();
                 break Ending::TimeLimit;
             }
             Some(reason) => break Ending::Stopped(reason),
@@ -124,7 +127,10 @@ pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, Str
         speed_mps: s0.velocity_world.length(),
         rate_radps: s0.omega_body.length(),
         convergence_secs,
-        end_secs: sim.time_secs(),
+        end_secs: match ending {
+            Ending::TimeLimit => sim.time_secs().min(start.scenario.duration_secs),
+            _ => sim.time_secs(),
+        },
         final_e1_m: e1,
         dt_secs: dt,
         steps: sim.step_stats(),
