@@ -36,10 +36,12 @@ fn flight_steps_whole_dt_and_rejects_bad_params() {
     flight.step_n(1000);
     // step(n) flies n·dt of simulated time in whole steps (dopri5's last may end past it); the
     // state reports the sample on the output grid there.
+    // (dopri5's steps are up to `integrator.max_step` long, `output_every` by default.)
     let t = flight.sim().time_secs();
+    let largest = flight.sim().max_step_secs();
     assert!(
-        t >= 1000.0 * dt - 1e-9 && t < 1001.0 * dt,
-        "1000 steps of {dt} s gave t = {t}"
+        t >= 1000.0 * dt - 1e-9 && t < 1000.0 * dt + largest,
+        "1000 steps of {dt} s gave t = {t} (largest step {largest} s)"
     );
     let sample_t = flight.state().sample.t;
     assert!(
