@@ -13,8 +13,10 @@ Runs `simulate SCENARIO --out F.csv` with both binaries for every `*.toml` in
 - `scaled`: max |old − new| / max |old| over the column (the difference relative to the
   column's scale).
 
-The row count, the `t` column and the integrator's summary line (dopri5: steps accepted and
-rejected) must match, else the pair is reported as DIFFERENT. Exit status 0 when every file
+It also counts the fields whose text differs at all (`fields`), and of those the ones that
+differ only in the sign of a zero (`-0` against `0`, equal as numbers). The row count, the `t`
+column and the integrator's summary line (dopri5: steps accepted and rejected) must match,
+else the pair is reported as DIFFERENT. Exit status 0 when every file
 matched row for row (whatever the size of the differences), 1 otherwise. Standard library only.
 """
 
@@ -38,10 +40,26 @@ def run(binary, scenario, method, out):
     return p.stderr.strip()
 
 
-def read(path):
+def read_text(path):
     with open(path, newline="") as f:
-        rows = list(csv.reader(f))
+        return list(csv.reader(f))
+
+
+def read(path):
+    rows = read_text(path)
     return rows[0], [[float(x) for x in r] for r in rows[1:]]
+
+
+def text_differences(old_csv, new_csv):
+    """(fields whose text differs, of which only the sign of a zero differs)."""
+    fields = zeros = 0
+    for ra, rb in zip(read_text(old_csv), read_text(new_csv)):
+        for a, b in zip(ra, rb):
+            if a != b:
+                fields += 1
+                if float(a) == 0.0 and float(b) == 0.0:
+                    zeros += 1
+    return fields, zeros
 
 
 def compare(old_csv, new_csv):
@@ -87,7 +105,7 @@ def main():
     worst = (0.0, "", "")
     worst_scaled = (0.0, "", "")
     ok = True
-    print(f"{'scenario':<12} {'method':<7} {'max rel':>10} {'(column)':<12} {'max scaled':>10} {'(column)':<12}")
+    print(f"{'scenario':<12} {'method':<7} {'max rel':>10} {'(column)':<12} {'max scaled':>10} {'(column)':<12} {'fields':>8} {'(±0)':>6}")
     for stem in stems:
         scenario = os.path.join(args.scenarios, stem + ".toml")
         for method in (None, "rk4"):
@@ -106,7 +124,12 @@ def main():
                 print(f"{stem:<12} {tag:<7} DIFFERENT step counts:\n  old: {s_old}\n  new: {s_new}")
             name_r, rel, _ = max(res, key=lambda c: c[1])
             name_s, _, scaled = max(res, key=lambda c: c[2])
-            print(f"{stem:<12} {tag:<7} {rel:>10.2e} {name_r:<12} {scaled:>10.2e} {name_s:<12}")
+            if rel == 0.0:
+                name_r = "-"
+            if scaled == 0.0:
+                name_s = "-"
+            fields, zeros = text_differences(f_old, f_new)
+            print(f"{stem:<12} {tag:<7} {rel:>10.2e} {name_r:<12} {scaled:>10.2e} {name_s:<12} {fields:>8} {zeros:>6}")
             worst = max(worst, (rel, f"{stem}/{tag}", name_r))
             worst_scaled = max(worst_scaled, (scaled, f"{stem}/{tag}", name_s))
     print(f"largest relative difference: {worst[0]:.2e} ({worst[1]}, column {worst[2]})")

@@ -106,6 +106,17 @@ impl<const N: usize> Jet<N> {
         self.c.iter().all(|x| x.is_finite())
     }
 
+    /// The first `M ≤ N` coefficients: the same signal to a lower order (its coefficients
+    /// are the ones a pass of order `M` computes, bit for bit, since the k-th coefficient of
+    /// every operation depends only on its operands' first k).
+    #[inline(always)]
+    pub fn truncate<const M: usize>(self) -> Jet<M> {
+        const { assert!(M >= 1 && M <= N, "truncate to 1 <= M <= N coefficients") };
+        let mut c = [0.0; M];
+        c.copy_from_slice(&self.c[..M]);
+        Jet { c }
+    }
+
     /// `1 / self`.
     #[inline(always)]
     pub fn recip(self) -> Self {
@@ -135,8 +146,9 @@ impl<const N: usize> Jet<N> {
         y[0] = 1.0 / self.c[0].sqrt();
         let inv = 1.0 / self.c[0];
         for k in 1..N {
-            let mut acc = 0.0;
-            for j in 1..=k {
+            // The first term starts the sum (not `0.0 +`, which costs an add per term).
+            let mut acc = (-0.5 - (k - 1) as f64) * self.c[1] * y[k - 1];
+            for j in 2..=k {
                 acc += (-0.5 * j as f64 - (k - j) as f64) * self.c[j] * y[k - j];
             }
             y[k] = acc * inv / k as f64;
@@ -150,8 +162,8 @@ impl<const N: usize> Jet<N> {
         let mut e = [0.0; N];
         e[0] = math::exp(self.c[0]);
         for k in 1..N {
-            let mut acc = 0.0;
-            for i in 1..=k {
+            let mut acc = self.c[1] * e[k - 1];
+            for i in 2..=k {
                 acc += i as f64 * self.c[i] * e[k - i];
             }
             e[k] = acc / k as f64;
@@ -166,9 +178,9 @@ impl<const N: usize> Jet<N> {
         let mut c = [0.0; N];
         (s[0], c[0]) = math::sin_cos(self.c[0]);
         for k in 1..N {
-            let mut acc_s = 0.0;
-            let mut acc_c = 0.0;
-            for i in 1..=k {
+            let mut acc_s = self.c[1] * c[k - 1];
+            let mut acc_c = -(self.c[1] * s[k - 1]);
+            for i in 2..=k {
                 let w = i as f64 * self.c[i];
                 acc_s += w * c[k - i];
                 acc_c -= w * s[k - i];
@@ -215,8 +227,8 @@ impl<const N: usize> Jet<N> {
         y[0] = math::powf(self.c[0], b);
         let inv = 1.0 / self.c[0];
         for k in 1..N {
-            let mut acc = 0.0;
-            for j in 1..=k {
+            let mut acc = (b - (k - 1) as f64) * self.c[1] * y[k - 1];
+            for j in 2..=k {
                 acc += (b * j as f64 - (k - j) as f64) * self.c[j] * y[k - j];
             }
             y[k] = acc * inv / k as f64;
@@ -301,13 +313,14 @@ impl<const N: usize> Neg for Jet<N> {
 
 impl<const N: usize> Mul for Jet<N> {
     type Output = Self;
-    /// Cauchy product, truncated.
+    /// Cauchy product, truncated. Each sum starts from its first term: `0.0 + x` is not `x` for
+    /// `x = −0.0`, so the compiler would have to keep that add, one per coefficient.
     #[inline(always)]
     fn mul(self, rhs: Self) -> Self {
         let mut c = [0.0; N];
         for k in 0..N {
-            let mut acc = 0.0;
-            for i in 0..=k {
+            let mut acc = self.c[0] * rhs.c[k];
+            for i in 1..=k {
                 acc += self.c[i] * rhs.c[k - i];
             }
             c[k] = acc;
@@ -446,6 +459,27 @@ impl<const N: usize> JVec3<N> {
     #[inline(always)]
     pub fn is_finite(&self) -> bool {
         self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
+    }
+
+    /// The same signal with `d` added to its k-th time derivative (unchanged if `k ≥ N`): for
+    /// a term the pass that built it could not know yet, and that enters linearly.
+    #[inline(always)]
+    pub fn add_derivative(self, k: usize, d: DVec3) -> Self {
+        if k >= N {
+            return self;
+        }
+        let f = 1.0 / FACTORIAL[k];
+        let (mut x, mut y, mut z) = (self.x.c, self.y.c, self.z.c);
+        x[k] += d.x * f;
+        y[k] += d.y * f;
+        z[k] += d.z * f;
+        Self::new(Jet { c: x }, Jet { c: y }, Jet { c: z })
+    }
+
+    /// The first `M ≤ N` coefficients of each component ([`Jet::truncate`]).
+    #[inline(always)]
+    pub fn truncate<const M: usize>(self) -> JVec3<M> {
+        JVec3::new(self.x.truncate(), self.y.truncate(), self.z.truncate())
     }
 
     /// Dot product.

@@ -665,15 +665,16 @@ impl<P: Path + Clone> Simulation<P> {
         if self.stop.is_some() {
             return self.stop;
         }
-        let out0 = match self.current {
-            Ok(o) => o,
+        let command0 = match &self.current {
+            Ok(o) => o.command,
             Err(e) => {
+                let e = *e;
                 self.stop = Some(e.into());
                 return self.stop;
             }
         };
         if self.integrator.method == Method::Dopri5 {
-            if let Err(reason) = self.dopri5(&out0.command) {
+            if let Err(reason) = self.dopri5(&command0) {
                 self.stop = Some(reason);
                 return self.stop;
             }
@@ -681,7 +682,7 @@ impl<P: Path + Clone> Simulation<P> {
             self.stop = self.check_limits();
             return self.stop;
         }
-        match self.rk4(&out0.command) {
+        match self.rk4(&command0) {
             Ok(next) => {
                 self.state = next;
                 self.step_index += 1;

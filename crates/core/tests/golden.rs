@@ -25,16 +25,16 @@ type Table = [(&'static str, u64, usize, StopReason); 10];
 /// the core's libm functions.
 #[rustfmt::skip]
 const GOLDEN: Table = [
-    ("paper", 0x068ba7d5470d9922, 1001, StopReason::Completed),
-    ("inverted", 0x091e8356147a7e10, 2001, StopReason::Completed),
-    ("far", 0xce476ffe5186fdb3, 40001, StopReason::Completed),
-    ("circle", 0x34272e12d9966d02, 3001, StopReason::Completed),
-    ("helix", 0xc90031bf03adcbc3, 3001, StopReason::Completed),
-    ("line", 0x6c9d810afba41391, 3001, StopReason::Completed),
-    ("climb", 0xaea56fb07bd6d974, 3001, StopReason::Completed),
-    ("lemniscate", 0x04153892b12f7d03, 4001, StopReason::Completed),
-    ("lee-case1", 0xd459b93810a7465b, 1001, StopReason::Completed),
-    ("lee-case2", 0x07fc31f6ecec5bf2, 1001, StopReason::Completed),
+    ("paper", 0x2247efda38e1c645, 1001, StopReason::Completed),
+    ("inverted", 0x9063fc54f86c4b07, 2001, StopReason::Completed),
+    ("far", 0xf3feae6283040eda, 40001, StopReason::Completed),
+    ("circle", 0xe617a94e3bb2062e, 3001, StopReason::Completed),
+    ("helix", 0x613f2d0140083923, 3001, StopReason::Completed),
+    ("line", 0xdd592472282dccd6, 3001, StopReason::Completed),
+    ("climb", 0xe7215972f263cf29, 3001, StopReason::Completed),
+    ("lemniscate", 0x11dcfee36b609e17, 4001, StopReason::Completed),
+    ("lee-case1", 0x3995809ea19a876e, 1001, StopReason::Completed),
+    ("lee-case2", 0x66f34972e7065408, 1001, StopReason::Completed),
 ];
 
 /// (file stem, digest of the whole CSV, rows, stop reason) under `method = "rk4"`: the pins
@@ -42,16 +42,16 @@ const GOLDEN: Table = [
 /// ulps onto what wasm computed already).
 #[rustfmt::skip]
 const GOLDEN_RK4: Table = [
-    ("paper", 0xc016aa6e0cede96d, 1001, StopReason::Completed),
-    ("inverted", 0xeee97e6bb5926b8a, 2001, StopReason::Completed),
-    ("far", 0x6540fa2ca592df7d, 40001, StopReason::Completed),
-    ("circle", 0xb67279f996b4d9ed, 3001, StopReason::Completed),
-    ("helix", 0x73143e3f21ad3036, 3001, StopReason::Completed),
-    ("line", 0x93e6a246026a06a7, 3001, StopReason::Completed),
-    ("climb", 0x204cc93aa2e62580, 3001, StopReason::Completed),
-    ("lemniscate", 0xaf3147769cf586c0, 4001, StopReason::Completed),
-    ("lee-case1", 0xbf0acfaeaf7d36bf, 1001, StopReason::Completed),
-    ("lee-case2", 0x3c0af7f6debc2850, 1001, StopReason::Completed),
+    ("paper", 0xc62068c275d0baca, 1001, StopReason::Completed),
+    ("inverted", 0xff786d8548635224, 2001, StopReason::Completed),
+    ("far", 0x185ba434668beacd, 40001, StopReason::Completed),
+    ("circle", 0x78bf2ebe01ad24b0, 3001, StopReason::Completed),
+    ("helix", 0xd68cda3bfc43b3a0, 3001, StopReason::Completed),
+    ("line", 0x39712c5b5cb82632, 3001, StopReason::Completed),
+    ("climb", 0x7d948435f76cb989, 3001, StopReason::Completed),
+    ("lemniscate", 0x58fdf1dfb647b4ee, 4001, StopReason::Completed),
+    ("lee-case1", 0x9a0cdf1b32fe8c51, 1001, StopReason::Completed),
+    ("lee-case2", 0x647754978a0a63dc, 1001, StopReason::Completed),
 ];
 
 fn digest(stem: &str, rk4: bool) -> (u64, usize, StopReason) {

@@ -41,6 +41,10 @@ pub struct PassOutput<const N: usize> {
     pub td: Jet<N>,
     /// `r3d = a/‖a‖` (15).
     pub r3d: JVec3<N>,
+    /// `w = k1²k2 e2 + k1 σ̇(e1) − γ̇² p_d''`: `a` before gravity and the timing law's `γ̈`.
+    pub w: JVec3<N>,
+    /// `1/‖a‖`.
+    pub inv_norm: Jet<N>,
 }
 
 /// `‖a‖` below this (m/s²) leaves `r3d` undefined.
@@ -90,7 +94,71 @@ pub fn pass<const N: usize, P: Path>(
         gamma_ddot,
         td: norm * mass,
         r3d: a * inv_norm,
+        w,
+        inv_norm,
     })
+}
+
+/// What `r̈3d` lacks when the pass ran with zeros for `p⃛` and `γ⃛`:
+/// `∂r3d/∂ṗ · p⃛ + ∂r3d/∂γ̇ · γ⃛`, at the values of `out`.
+///
+/// [`Controller::evaluate`](super::Controller::evaluate) runs its order-2 pass before `p⃛` and
+/// `γ⃛` are known: they come out of that pass's own first derivatives (`Ṫ` and `γ̈`'s rate). A
+/// jet's second coefficient is affine in its inputs' second coefficients, with the Jacobian at
+/// the values as the slope, and its values and first coefficients do not depend on them at all;
+/// so of everything the pass returns only the second derivatives of `a` and `r3d` (and of `Td`,
+/// `e2`, `γ̈`, which the controller does not read) miss a term, and it is this linear one.
+/// `ṗ` and `γ̇` enter `a` (14) only through `ė1 = ṗ − p_d' γ̇` (in `e2` (13) and `σ̇`), through
+/// `γ̇² p_d''` and through the timing law's `γ̈` ((28)/(29), a function of `w` and `γ̇`):
+///
+/// ```text
+/// δė1 = p⃛ − p_d' γ⃛
+/// δw  = k1²k2 δė1/k1 + k1 Dσ(e1) δė1 − 2 γ̇ γ⃛ p_d''
+/// δγ̈  = ∂γ̈/∂w δw + ∂γ̈/∂γ̇ γ⃛           (the timing law on dual numbers)
+/// δa  = δw − p_d' δγ̈
+/// δr3d = (δa − r3d (r3dᵀ δa)) / ‖a‖     (the derivative of a/‖a‖)
+/// ```
+///
+/// `Dσ(e1) δė1` and the timing law's derivative are the pass's own functions
+/// ([`sigma_and_rate`] is linear in its rate argument; [`gamma_ddot`] on first-order jets), so
+/// the two cannot drift apart.
+#[allow(clippy::too_many_arguments)]
+pub fn r3d_ddot_response<const N: usize>(
+    law: TimingLaw,
+    gains: &Gains,
+    out: &PassOutput<N>,
+    gamma_dot: f64,
+    jerk: DVec3,
+    gamma_dddot: f64,
+) -> DVec3 {
+    let pd1 = out.path.pd1.value();
+    let pd2 = out.path.pd2.value();
+    let e1_dot = jerk - pd1 * gamma_dddot;
+    let (_, sigma_rate) = sigma_and_rate(
+        gains.saturation,
+        gains.pmax,
+        JVec3::<1>::constant(out.e1.value()),
+        JVec3::constant(e1_dot),
+    );
+    let w = e1_dot / gains.k1 * (gains.k1 * gains.k1 * gains.k2) + sigma_rate.value() * gains.k1
+        - pd2 * (2.0 * gamma_dot * gamma_dddot);
+    let path = PathJets::<2> {
+        pd: JVec3::constant(out.path.pd.value()),
+        pd1: JVec3::constant(pd1),
+        pd2: JVec3::constant(pd2),
+    };
+    let gamma_ddot = gamma_ddot(
+        law,
+        gains,
+        &path,
+        JVec3::from_derivatives(&[out.w.value(), w]),
+        Jet::from_derivatives(&[gamma_dot, gamma_dddot]),
+        Jet::constant(out.gamma_dot_d.value()),
+    )
+    .derivative(1);
+    let a = w - pd1 * gamma_ddot;
+    let r3d = out.r3d.value();
+    (a - r3d * r3d.dot(a)) * out.inv_norm.value()
 }
 
 /// `S(u3) x = u3 × x = [−x2, x1, 0]`.

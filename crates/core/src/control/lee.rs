@@ -16,11 +16,14 @@
 //! ```
 //!
 //! The applied torque `n = J τ + ω × J ω` is then Lee's (16). The derivatives `Ṙ_c, R̈_c` come
-//! from the same three jet passes as the paper's controller (baseline.md, "Derivatives"):
-//! pass 0 (plain numbers) gives `A`, `f` and `p̈ = g u3 − (f/m) r3`; pass 1 (first-order jets)
-//! gives `ḟ` (with `ṙ3 = R S(ω) u3`) and `p⃛ = −(ḟ/m) r3 − (f/m) ṙ3`; pass 2 (second-order jets)
-//! gives `b1c, b2c, b3c` with two derivatives each, hence `R_c, Ṙ_c, R̈_c`, `Ω_c` and `Ω̇_c`.
-//! `x_d`'s derivatives come from the path on the jet `[γ, c, 0]`. Nothing depends on `τ`.
+//! from jets (baseline.md, "Derivatives"): `A` with two time derivatives, from one pass of
+//! second-order jets run before `p̈` and `p⃛` are known. `A` is affine in `p` and `ṗ`
+//! (`∂A/∂p = −k_x`, `∂A/∂ṗ = −k_v`), so their slots start at zero and their terms are added
+//! as they become known: `A`'s value gives `f` and `p̈ = g u3 − (f/m) r3`, so `Ȧ += −k_v p̈`;
+//! that gives `ḟ` (with `ṙ3 = R S(ω) u3`) and `p⃛ = −(ḟ/m) r3 − (f/m) ṙ3`, so
+//! `Ä += −k_x p̈ − k_v p⃛` — the numbers baseline.md's three passes give, up to rounding. Then
+//! `b1c, b2c, b3c` with two derivatives each, hence `R_c, Ṙ_c, R̈_c`, `Ω_c` and `Ω̇_c`. `x_d`'s
+//! derivatives come from the path on the jet `[γ, c, 0]`. Nothing depends on `τ`.
 
 use glam::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
@@ -199,7 +202,8 @@ impl<P: Path> LeeController<P> {
         }
     }
 
-    /// The full evaluation (baseline.md, "The law"): three jet passes, then `e_R`, `e_Ω`, `τ`.
+    /// The full evaluation (baseline.md, "The law"): one jet pass (see the module doc), then
+    /// `e_R`, `e_Ω`, `τ`.
     ///
     /// The output's columns (baseline.md, last paragraph): `command.thrust = f` as applied,
     /// `command.tau = τ`, `command.gamma_ddot = 0`; `td = ‖A‖`, `td_dot = d‖A‖/dt`,
@@ -230,13 +234,12 @@ impl<P: Path> LeeController<P> {
         let r3 = r.z_axis;
         let r3_dot = r * w.cross(U3);
 
-        // Pass 0: A, f → p̈.
-        let p0 = self.force_pass::<1>(
-            JVec3::constant(p),
-            JVec3::constant(v),
-            Jet::constant(x.gamma),
-        );
-        let a = p0.a.value();
+        // One pass of second-order jets, with the slots of p̈ (in p and ṗ) and p⃛ (in ṗ) zero:
+        // exact values, and A's derivatives short by the linear terms added below.
+        let gamma = Jet::from_derivatives(&[x.gamma, c]);
+        let pass =
+            self.force_pass::<3>(JVec3::from_derivatives(&[p, v]), JVec3::constant(v), gamma);
+        let a = pass.a.value();
         let a_squared = a.length_squared();
         if !a_squared.is_finite() {
             return Err(ControlError::NonFinite);
@@ -249,34 +252,27 @@ impl<P: Path> LeeController<P> {
         let thrust = if clipped { 0.0 } else { signed };
         let accel = GRAVITY * U3 - (thrust / m) * r3;
 
-        // Pass 1: ḟ = −(Ȧᵀ r3 + Aᵀ ṙ3) → p⃛.
-        let p1 = self.force_pass::<2>(
-            JVec3::from_derivatives(&[p, v]),
-            JVec3::from_derivatives(&[v, accel]),
-            Jet::from_derivatives(&[x.gamma, c]),
-        );
+        // Ȧ (ė_v = ... + p̈): ḟ = −(Ȧᵀ r3 + Aᵀ ṙ3) → p⃛.
+        let a_jet = pass.a.add_derivative(1, -g.kv * accel);
+        let e_v = pass.e_v.add_derivative(1, accel);
         let thrust_dot = if clipped {
             0.0
         } else {
-            -p1.a
+            -a_jet
+                .truncate::<2>()
                 .dot(JVec3::from_derivatives(&[r3, r3_dot]))
                 .derivative(1)
         };
         let jerk = -(thrust_dot / m) * r3 - (thrust / m) * r3_dot;
 
-        // Pass 2: b3c, b1d, b2c, b1c with two derivatives each.
-        let gamma = Jet::from_derivatives(&[x.gamma, c]);
-        let p2 = self.force_pass::<3>(
-            JVec3::from_derivatives(&[p, v, accel]),
-            JVec3::from_derivatives(&[v, accel, jerk]),
-            gamma,
-        );
-        let a_squared = p2.a.length_squared();
+        // Ä; then b3c, b1d, b2c, b1c with two derivatives each.
+        let a_jet = a_jet.add_derivative(2, -g.kx * accel - g.kv * jerk);
+        let a_squared = a_jet.length_squared();
         let inv_norm = a_squared.rsqrt();
         let a_norm = a_squared * inv_norm;
-        let b3c = -p2.a * inv_norm;
+        let b3c = -a_jet * inv_norm;
         let b1d = self
-            .heading_jet(&p2.path, gamma)
+            .heading_jet(&pass.path, gamma)
             .ok_or(ControlError::HeadingUndefined)?;
         let normal = b3c.cross(b1d);
         let normal_squared = normal.length_squared();
@@ -328,13 +324,13 @@ impl<P: Path> LeeController<P> {
             td_dot: a_norm.derivative(1),
             thrust_dot,
             r3d: [b3, b3_dot, b3_ddot],
-            e1: p - p0.path.pd.value(),
-            e2: [p2.e_v.value(), p2.e_v.derivative(1)],
+            e1: p - pass.path.pd.value(),
+            e2: [e_v.value(), e_v.derivative(1)],
             e3: e_r,
             e4: e_omega,
             gamma_dddot: 0.0,
             gamma_dot_d: c,
-            reference: p0.path.pd.value(),
+            reference: pass.path.pd.value(),
             acceleration_world: accel,
             jerk_world: jerk,
             v4: psi,
@@ -353,6 +349,70 @@ impl<P: Path> LeeController<P> {
             Ok((out, frame))
         } else {
             Err(ControlError::NonFinite)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The one pass with `p̈`, `p⃛` added afterwards against baseline.md's three passes.
+    use super::*;
+    use crate::control::AnyController;
+    use crate::scenario::{SHIPPED, Scenario};
+    use crate::sim::Simulation;
+    use crate::{IntegratorSpec, PathSpec};
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    /// `A` with two derivatives from a pass given `p̈` and `p⃛` (from `out`).
+    fn force_with_known_jerk(
+        c: &LeeController<PathSpec>,
+        x: &ControlInput,
+        out: &ControlOutput,
+    ) -> JVec3<3> {
+        let (p, v) = (x.position_world, x.velocity_world);
+        let (accel, jerk) = (out.acceleration_world, out.jerk_world);
+        c.force_pass::<3>(
+            JVec3::from_derivatives(&[p, v, accel]),
+            JVec3::from_derivatives(&[v, accel, jerk]),
+            Jet::from_derivatives(&[x.gamma, c.cruise]),
+        )
+        .a
+    }
+
+    #[test]
+    fn one_pass_gives_the_derivatives_of_three() {
+        for stem in ["lee-case1", "lee-case2"] {
+            let text = SHIPPED.iter().find(|(n, _)| *n == stem).expect("shipped").1;
+            let mut s = Scenario::from_toml_str(text).expect("parses");
+            s.integrator = IntegratorSpec::rk4();
+            let mut sim = Simulation::new(&s).expect("valid");
+            let AnyController::Lee(c) = sim.controller().clone() else {
+                panic!("{stem}: not Lee's controller")
+            };
+            for k in 0..3000 {
+                if k % 50 == 0 {
+                    let x = sim.state().control_input();
+                    let (out, frame) = c.evaluate_with_frame(&x).expect("defined");
+                    let a = force_with_known_jerk(&c, &x, &out);
+                    let b3c = -a.normalize();
+                    let want = [b3c.value(), b3c.derivative(1), b3c.derivative(2)];
+                    let got = [
+                        frame.world_from_desired[0].z_axis,
+                        frame.world_from_desired[1].z_axis,
+                        frame.world_from_desired[2].z_axis,
+                    ];
+                    for (order, (g, w)) in got.iter().zip(want).enumerate() {
+                        let err = (*g - w).length() / w.length().max(1e-3);
+                        assert!(
+                            err < 1e-12,
+                            "{stem}, step {k}: b3c derivative {order} {g:?} against {w:?} \
+                             from three passes (relative {err:e})"
+                        );
+                    }
+                }
+                assert_eq!(sim.step(), None, "{stem}: stopped at step {k}");
+            }
         }
     }
 }

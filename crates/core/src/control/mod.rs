@@ -1,9 +1,12 @@
 //! The path-following controller: one generic pass evaluated on jets of rising order.
 //!
 //! controller.md, "Derivatives": pass 0 (plain numbers) gives `γ̈, Td, r3d, T` and so `p̈`;
-//! pass 1 (first-order jets of `p, ṗ, γ, γ̇`) gives `Ṫ`, `γ⃛` and so `p⃛`; pass 2 (second-order
-//! jets) gives `ṙ3d, r̈3d, Ṫd, ė2` and the yaw frame's derivatives. Nothing depends on `τ`, so
-//! there is no loop.
+//! pass 2 (second-order jets of `p, ṗ, γ, γ̇`) gives `ṙ3d, Ṫd, ė2`, and `Ṫ`, `γ⃛` and so `p⃛`,
+//! and `r̈3d` and the yaw frame's derivatives. It runs before `p⃛` and `γ⃛` are known, with
+//! zeros in their slots: that leaves its values and first derivatives exact, and `r̈3d` short by
+//! a term linear in `p⃛, γ⃛`, which [`backstepping::r3d_ddot_response`] adds (the first-order
+//! "pass 1" of controller.md is thereby folded into pass 2). Nothing depends on `τ`, so there
+//! is no loop.
 
 pub mod backstepping;
 pub mod gains;
@@ -25,7 +28,7 @@ pub use timing::TimingConditions;
 use crate::jet::{JVec3, Jet};
 use crate::math::{GRAVITY, U3};
 use crate::path::{Path, TimingLaw};
-use backstepping::{AttitudeInputs, Signals, e4_and_tau, pass};
+use backstepping::{AttitudeInputs, Signals, e4_and_tau, pass, r3d_ddot_response};
 
 /// The controller's inputs at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -162,7 +165,8 @@ impl<P: Path> Controller<P> {
         )
     }
 
-    /// The full evaluation: three passes, the torque law and the yaw law.
+    /// The full evaluation: two passes (values, then second-order jets), the torque law and
+    /// the yaw law.
     pub fn evaluate(&self, x: &ControlInput) -> Result<ControlOutput, ControlError> {
         let m = self.mass;
         let r = x.world_from_body;
@@ -180,27 +184,25 @@ impl<P: Path> Controller<P> {
         let thrust = p0.td.value() * p0.r3d.value().dot(r3);
         let accel = GRAVITY * U3 - (thrust / m) * r3;
 
-        // Pass 1: Ṫ (with ṙ3 = R S(ω) u3) and γ⃛ → p⃛.
-        let p1 = self.pass::<2>(&Signals {
-            position: JVec3::from_derivatives(&[x.position_world, x.velocity_world]),
-            velocity: JVec3::from_derivatives(&[x.velocity_world, accel]),
-            gamma: Jet::from_derivatives(&[x.gamma, x.gamma_dot]),
-            gamma_dot: Jet::from_derivatives(&[x.gamma_dot, gamma_ddot]),
-        })?;
-        let r3_jet = JVec3::<2>::from_derivatives(&[r3, r3_dot]);
-        let thrust_jet = p1.td * p1.r3d.dot(r3_jet);
-        let thrust_dot = thrust_jet.derivative(1);
-        let gamma_dddot = p1.gamma_ddot.derivative(1);
-        let jerk = -(thrust_dot / m) * r3 - (thrust / m) * r3_dot;
-
-        // Pass 2: ṙ3d, r̈3d, Ṫd, ė2 and the yaw frame.
+        // Pass 2: ṙ3d, r̈3d, Ṫd, ė2 and the yaw frame, with the slots of p⃛ and γ⃛ (not
+        // known yet) zero: its values and first derivatives are exact all the same.
         let p2 = self.pass::<3>(&Signals {
             position: JVec3::from_derivatives(&[x.position_world, x.velocity_world, accel]),
-            velocity: JVec3::from_derivatives(&[x.velocity_world, accel, jerk]),
+            velocity: JVec3::from_derivatives(&[x.velocity_world, accel]),
             gamma: Jet::from_derivatives(&[x.gamma, x.gamma_dot, gamma_ddot]),
-            gamma_dot: Jet::from_derivatives(&[x.gamma_dot, gamma_ddot, gamma_dddot]),
+            gamma_dot: Jet::from_derivatives(&[x.gamma_dot, gamma_ddot]),
         })?;
-        let r3d = [p2.r3d.value(), p2.r3d.derivative(1), p2.r3d.derivative(2)];
+        // Ṫ (with ṙ3 = R S(ω) u3) and γ⃛ → p⃛, from the first derivatives (the numbers a
+        // separate first-order pass computes, bit for bit).
+        let r3_jet = JVec3::<2>::from_derivatives(&[r3, r3_dot]);
+        let thrust_jet = p2.td.truncate::<2>() * p2.r3d.truncate::<2>().dot(r3_jet);
+        let thrust_dot = thrust_jet.derivative(1);
+        let gamma_dddot = p2.gamma_ddot.derivative(1);
+        let jerk = -(thrust_dot / m) * r3 - (thrust / m) * r3_dot;
+        // r̈3d: the pass's, plus its linear response to p⃛ and γ⃛.
+        let r3d_ddot = p2.r3d.derivative(2)
+            + r3d_ddot_response(self.law, &self.gains, &p2, x.gamma_dot, jerk, gamma_dddot);
+        let r3d = [p2.r3d.value(), p2.r3d.derivative(1), r3d_ddot];
         let td = [p2.td.value(), p2.td.derivative(1)];
         let e2 = [p2.e2.value(), p2.e2.derivative(1)];
         let (e4, mut tau) = e4_and_tau(
@@ -214,7 +216,13 @@ impl<P: Path> Controller<P> {
                 e2,
             },
         );
-        tau.z = yaw::tau3(&self.gains, r, x.omega_body, p2.r3d, p2.path.pd1);
+        tau.z = yaw::tau3(
+            &self.gains,
+            r,
+            x.omega_body,
+            JVec3::from_derivatives(&r3d),
+            p2.path.pd1,
+        );
 
         let e1 = p2.e1.value();
         let e3 = r3 - r3d[0];
@@ -249,7 +257,7 @@ impl<P: Path> Controller<P> {
         }
     }
 
-    /// Only what the simulator integrates. Same three passes (τ needs all of them).
+    /// Only what the simulator integrates. Same passes (τ needs all of them).
     pub fn command(&self, x: &ControlInput) -> Result<Command, ControlError> {
         self.evaluate(x).map(|o| o.command)
     }
@@ -325,5 +333,128 @@ impl<P: Path> AnyController<P> {
             AnyController::Paper(_) => scenario_gamma_dot,
             AnyController::Lee(c) => c.cruise,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The folded first-order pass: [`Controller::evaluate`]'s one order-2 pass with `p⃛` and
+    //! `γ⃛` left zero, plus [`backstepping::r3d_ddot_response`], against an order-2 pass given
+    //! the true `p⃛` and `γ⃛` (controller.md's passes 1 and 2, as run before the fold).
+    use super::*;
+    use crate::path::PathSpec;
+    use crate::scenario::{SHIPPED, Scenario};
+    use crate::{IntegratorSpec, Simulation};
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    /// `r̈3d` from a pass that is given `p⃛` and `γ⃛` (from `out`, whose values and first
+    /// derivatives do not depend on them).
+    fn r3d_ddot_with_known_jerk(
+        c: &Controller<PathSpec>,
+        x: &ControlInput,
+        out: &ControlOutput,
+    ) -> DVec3 {
+        let (accel, gamma_ddot) = (out.acceleration_world, out.command.gamma_ddot);
+        let p2 = c
+            .pass::<3>(&Signals {
+                position: JVec3::from_derivatives(&[x.position_world, x.velocity_world, accel]),
+                velocity: JVec3::from_derivatives(&[x.velocity_world, accel, out.jerk_world]),
+                gamma: Jet::from_derivatives(&[x.gamma, x.gamma_dot, gamma_ddot]),
+                gamma_dot: Jet::from_derivatives(&[x.gamma_dot, gamma_ddot, out.gamma_dddot]),
+            })
+            .expect("defined where evaluate is");
+        p2.r3d.derivative(2)
+    }
+
+    /// Flies `s` under RK4 for `steps` steps and compares `r̈3d` every 25 steps; returns how
+    /// many compared states had the bump of (28) active and how large the response was at most
+    /// (relative to `r̈3d`), so that each case shows it exercised what it is for.
+    fn check(name: &str, s: &Scenario, steps: usize) -> (usize, f64) {
+        let mut s = s.clone();
+        s.integrator = IntegratorSpec::rk4();
+        let mut sim = Simulation::new(&s).expect("valid scenario");
+        let AnyController::Paper(c) = sim.controller().clone() else {
+            panic!("{name}: not the paper's controller")
+        };
+        let (mut in_bump, mut largest_response) = (0, 0.0f64);
+        for k in 0..steps {
+            if k % 25 == 0 {
+                let x = sim.state().control_input();
+                let out = c.evaluate(&x).expect("defined along the run");
+                let want = r3d_ddot_with_known_jerk(&c, &x, &out);
+                let got = out.r3d[2];
+                let scale = want.length().max(1e-3);
+                let err = (got - want).length() / scale;
+                assert!(
+                    err < 1e-12,
+                    "{name}, step {k}: r̈3d {got:?} against {want:?} with p⃛, γ⃛ given \
+                     (relative difference {err:e}): the response to p⃛ and γ⃛ is wrong"
+                );
+                let p0 = c.pass::<1>(&Signals {
+                    position: JVec3::constant(x.position_world),
+                    velocity: JVec3::constant(x.velocity_world),
+                    gamma: Jet::constant(x.gamma),
+                    gamma_dot: Jet::constant(x.gamma_dot),
+                });
+                let p0 = p0.expect("defined");
+                let path = p0.path;
+                let (_, b) = timing::tangent_binormal(path.pd1, path.pd2);
+                let xb = b.dot(p0.w).value() + b.z.value() * GRAVITY;
+                if c.timing_law() == TimingLaw::BinormalVertical && xb.abs() < c.gains.epsilon {
+                    in_bump += 1;
+                }
+                let response = backstepping::r3d_ddot_response(
+                    c.timing_law(),
+                    &c.gains,
+                    &p0,
+                    x.gamma_dot,
+                    out.jerk_world,
+                    out.gamma_dddot,
+                );
+                largest_response = largest_response.max(response.length() / scale);
+            }
+            assert_eq!(sim.step(), None, "{name}: stopped at step {k}");
+        }
+        (in_bump, largest_response)
+    }
+
+    fn shipped(stem: &str) -> Scenario {
+        let text = SHIPPED.iter().find(|(n, _)| *n == stem).expect("shipped").1;
+        Scenario::from_toml_str(text).expect("parses")
+    }
+
+    #[test]
+    fn one_pass_and_the_response_give_the_r3d_ddot_of_known_jerk() {
+        // The paper's start (upside down, far): (28) outside its bump.
+        let (_, response) = check("paper", &shipped("paper"), 3000);
+        assert!(
+            response > 1e-3,
+            "paper: the response should matter ({response:e})"
+        );
+        // Smooth saturation.
+        let mut smooth = shipped("paper");
+        smooth.gains.saturation = Saturation::Smooth;
+        check("paper, smooth σ", &smooth, 1000);
+        // (29) on a steep line.
+        check("climb", &shipped("climb"), 1500);
+        // Thrown upward past a horizontal line: (28) inside its bump (tests/integrator.rs).
+        let mut bump = Scenario::paper();
+        bump.path = PathSpec::Line {
+            origin: [0.0, 0.0, -10.0],
+            direction: [1.0, 0.0, 0.0],
+        };
+        let r = crate::math::world_from_body_rpy(30f64.to_radians(), 0.0, 0.0);
+        bump.initial.position = [0.0, 0.0, -3.0];
+        bump.initial.attitude_rpy_deg = [30.0, 0.0, 0.0];
+        bump.initial.velocity_body = (r.transpose() * DVec3::new(0.0, 0.0, -12.0)).to_array();
+        bump.initial.gamma = 0.0;
+        bump.initial.gamma_dot = 0.0;
+        bump.gains.yaw = YawLaw::Damping;
+        let (in_bump, _) = check("bump start", &bump, 2000);
+        assert!(
+            in_bump >= 5,
+            "bump start: only {in_bump} states in the bump of (28)"
+        );
     }
 }

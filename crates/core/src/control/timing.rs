@@ -55,7 +55,12 @@ pub fn gamma_ddot<const N: usize>(
     let speed_error = sigma_gamma(gamma_dot - gamma_dot_d) * gains.kgamma;
     match law {
         TimingLaw::BinormalVertical => {
-            // (28)
+            // (28). Ψε(x) = 0 wherever |x| ≥ ε, and there (28) is the speed term alone
+            // (Φε = 1): the frame's jets are built only inside the bump, which the values of x
+            // decide (the same values as the full jets' first coefficients).
+            if bump_is_zero(path, w, gains.epsilon) {
+                return -speed_error;
+            }
             let (t, inv_speed) = tangent_and_inverse_speed(path.pd1);
             let b = binormal(path.pd1, path.pd2, t);
             let v1 = t.dot(w);
@@ -70,6 +75,16 @@ pub fn gamma_ddot<const N: usize>(
             -speed_error + path.pd1.dot(w)
         }
     }
+}
+
+/// Whether `x = bᵀw + b_z g` of (28) lies outside the bump, `x² ≥ ε²` (so `Ψε(x) = 0`), from
+/// values alone. A NaN is not outside: it goes on to the full law, which carries it.
+fn bump_is_zero<const N: usize>(path: &PathJets<N>, w: JVec3<N>, epsilon: f64) -> bool {
+    let pd1 = path.pd1.truncate::<1>();
+    let (t, _) = tangent_and_inverse_speed(pd1);
+    let b = binormal(pd1, path.pd2.truncate::<1>(), t);
+    let x = (b.dot(w.truncate::<1>()) + b.z * GRAVITY).value();
+    x * x >= epsilon * epsilon
 }
 
 /// The timing law's requirement on the path, and whether it holds.

@@ -31,8 +31,9 @@ pub fn tau3(
     }
     // (30): r1d ∝ −S(r3d)² p_d' = p_d' − (r3dᵀp_d') r3d, r2d ∝ S(r3d) p_d'.
     let r1d = (pd1 - r3d * r3d.dot(pd1)).normalize();
-    // r3d ⟂ r1d, both unit: their cross product is the unit r2d ∝ S(r3d) p_d' of (30).
-    let r2d = r3d.cross(r1d);
+    // r3d ⟂ r1d, both unit: their cross product is the unit r2d ∝ S(r3d) p_d' of (30)
+    // (to first order: r̈2d is not needed).
+    let r2d = r3d.truncate::<2>().cross(r1d.truncate::<2>());
     let (r1d_dot, r1d_ddot) = (r1d.derivative(1), r1d.derivative(2));
     let (r2d_v, r2d_dot) = (r2d.value(), r2d.derivative(1));
     let omega3d = r2d_v.dot(r1d_dot);
