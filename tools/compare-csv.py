@@ -13,6 +13,10 @@ Runs `simulate SCENARIO --out F.csv` with both binaries for every `*.toml` in
 - `scaled`: max |old − new| / max |old| over the column (the difference relative to the
   column's scale).
 
+The summary also gives the largest `scaled` over the state columns alone (`t` … `gamma_dot`:
+p, v, r3, γ, γ̇), which derived columns such as e4 (a small residual of large terms) can
+exceed by orders of magnitude.
+
 It also counts the fields whose text differs at all (`fields`), and of those the ones that
 differ only in the sign of a zero (`-0` against `0`, equal as numbers). The row count, the `t`
 column and the integrator's summary line (dopri5: steps accepted and rejected) must match,
@@ -27,6 +31,8 @@ import subprocess
 import sys
 import tempfile
 
+# t, px, py, pz, vx, vy, vz, r3x, r3y, r3z, gamma, gamma_dot: the state the integrator carries.
+STATE_COLUMNS = 12
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
@@ -104,6 +110,7 @@ def main():
     stems = sorted(f[:-5] for f in os.listdir(args.scenarios) if f.endswith(".toml"))
     worst = (0.0, "", "")
     worst_scaled = (0.0, "", "")
+    worst_state = (0.0, "", "")
     ok = True
     print(f"{'scenario':<12} {'method':<7} {'max rel':>10} {'(column)':<12} {'max scaled':>10} {'(column)':<12} {'fields':>8} {'(±0)':>6}")
     for stem in stems:
@@ -132,9 +139,14 @@ def main():
             print(f"{stem:<12} {tag:<7} {rel:>10.2e} {name_r:<12} {scaled:>10.2e} {name_s:<12} {fields:>8} {zeros:>6}")
             worst = max(worst, (rel, f"{stem}/{tag}", name_r))
             worst_scaled = max(worst_scaled, (scaled, f"{stem}/{tag}", name_s))
+            state = res[: STATE_COLUMNS]
+            name_x, _, state_scaled = max(state, key=lambda c: c[2])
+            worst_state = max(worst_state, (state_scaled, f"{stem}/{tag}", name_x))
     print(f"largest relative difference: {worst[0]:.2e} ({worst[1]}, column {worst[2]})")
     print(f"largest difference relative to the column's scale: {worst_scaled[0]:.2e} "
           f"({worst_scaled[1]}, column {worst_scaled[2]})")
+    print(f"largest difference in a state column (t … gamma_dot) relative to its scale: "
+          f"{worst_state[0]:.2e} ({worst_state[1]}, column {worst_state[2]})")
     print(f"CSVs in {work}")
     sys.exit(0 if ok else 1)
 
