@@ -1,9 +1,9 @@
 //! Speed of the controller and the simulator (numbers go in the README).
 //!
-//! - `controller/evaluate`: one full evaluation (three AD passes, torque law, yaw law) at the
+//! - `controller/evaluate`: one full evaluation (two AD passes, torque law, yaw law) at the
 //!   paper's start.
 //! - `controller/lee evaluate`: Lee's SE(3) controller (baseline.md) at the same two states, on
-//!   the paper's path with the tangent heading and with a curve heading (three jet passes,
+//!   the paper's path with the tangent heading and with a curve heading (one jet pass,
 //!   `e_R`, `e_Ω`, `τ`).
 //! - `simulate/paper_10s`: the paper's Section V, 10 s at dt = 1 ms (10,000 RK4 steps, 40,000
 //!   evaluations), no output.
