@@ -24,19 +24,21 @@ type Table = [(&'static str, u64, usize, StopReason); 10];
 /// became the default (every trajectory moved at the 1e-9 level), with the core's libm
 /// functions, and again when its largest step became `integrator.max_step`, by default
 /// `output_every` (10 ms in every shipped file) instead of `dt` (1 ms): positions moved by at
-/// most 2.8e-9 m (`far`; `climb` 2.5e-9), under 2.5e-10 m in the others.
+/// most 2.8e-9 m (`far`; `climb` 2.5e-9), under 2.5e-10 m in the others; and once more when
+/// the controller folded its first-order pass into the second-order one (rounding only: every
+/// column within 2.4e-12 of its scale, `tools/compare-csv.py`).
 #[rustfmt::skip]
 const GOLDEN: Table = [
-    ("paper", 0x551b20ed134de68a, 1001, StopReason::Completed),
-    ("inverted", 0xade9e7d2cec1c9b7, 2001, StopReason::Completed),
-    ("far", 0x5d4890d0b97d526e, 40001, StopReason::Completed),
-    ("circle", 0xb24a8aada01df3b4, 3001, StopReason::Completed),
-    ("helix", 0xa3dfdc2857f47966, 3001, StopReason::Completed),
-    ("line", 0x99bcda8ebaed4e2a, 3001, StopReason::Completed),
-    ("climb", 0xc41eac00ee2eba04, 3001, StopReason::Completed),
-    ("lemniscate", 0xa41ff2bf5cadd6c9, 4001, StopReason::Completed),
-    ("lee-case1", 0x19dbcd3442f94b48, 1001, StopReason::Completed),
-    ("lee-case2", 0x4156e19db4f21359, 1001, StopReason::Completed),
+    ("paper", 0xfa55c4e34fa80d43, 1001, StopReason::Completed),
+    ("inverted", 0x2f1b1ecff8f4bae2, 2001, StopReason::Completed),
+    ("far", 0x51c8696c051675f2, 40001, StopReason::Completed),
+    ("circle", 0x3e3f77f6df9fc259, 3001, StopReason::Completed),
+    ("helix", 0xe1e118e1789bc664, 3001, StopReason::Completed),
+    ("line", 0x92608d33039ce5e0, 3001, StopReason::Completed),
+    ("climb", 0x4f126a0741d9ef1c, 3001, StopReason::Completed),
+    ("lemniscate", 0x7f05cd1bd6a7b2a7, 4001, StopReason::Completed),
+    ("lee-case1", 0x59e5c6654136424b, 1001, StopReason::Completed),
+    ("lee-case2", 0x565394ef732caefd, 1001, StopReason::Completed),
 ];
 
 /// (file stem, digest of the whole CSV, rows, stop reason) under `method = "rk4"`: the pins
@@ -44,16 +46,16 @@ const GOLDEN: Table = [
 /// ulps onto what wasm computed already).
 #[rustfmt::skip]
 const GOLDEN_RK4: Table = [
-    ("paper", 0xc016aa6e0cede96d, 1001, StopReason::Completed),
-    ("inverted", 0xeee97e6bb5926b8a, 2001, StopReason::Completed),
-    ("far", 0x6540fa2ca592df7d, 40001, StopReason::Completed),
-    ("circle", 0xb67279f996b4d9ed, 3001, StopReason::Completed),
-    ("helix", 0x73143e3f21ad3036, 3001, StopReason::Completed),
-    ("line", 0x93e6a246026a06a7, 3001, StopReason::Completed),
-    ("climb", 0x204cc93aa2e62580, 3001, StopReason::Completed),
-    ("lemniscate", 0xaf3147769cf586c0, 4001, StopReason::Completed),
-    ("lee-case1", 0xbf0acfaeaf7d36bf, 1001, StopReason::Completed),
-    ("lee-case2", 0x3c0af7f6debc2850, 1001, StopReason::Completed),
+    ("paper", 0xc62068c275d0baca, 1001, StopReason::Completed),
+    ("inverted", 0xff786d8548635224, 2001, StopReason::Completed),
+    ("far", 0x185ba434668beacd, 40001, StopReason::Completed),
+    ("circle", 0x78bf2ebe01ad24b0, 3001, StopReason::Completed),
+    ("helix", 0xd68cda3bfc43b3a0, 3001, StopReason::Completed),
+    ("line", 0x39712c5b5cb82632, 3001, StopReason::Completed),
+    ("climb", 0x7d948435f76cb989, 3001, StopReason::Completed),
+    ("lemniscate", 0x58fdf1dfb647b4ee, 4001, StopReason::Completed),
+    ("lee-case1", 0x9a0cdf1b32fe8c51, 1001, StopReason::Completed),
+    ("lee-case2", 0x647754978a0a63dc, 1001, StopReason::Completed),
 ];
 
 fn digest(stem: &str, rk4: bool) -> (u64, usize, StopReason) {
