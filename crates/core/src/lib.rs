@@ -24,6 +24,7 @@ pub mod atlas;
 pub mod contender;
 pub mod control;
 pub mod csv;
+pub mod environment;
 pub mod expr;
 pub mod integrator;
 pub mod jet;

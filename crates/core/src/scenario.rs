@@ -13,6 +13,7 @@ use crate::control::{
     AnyController, Controller, ControllerKind, ControllerSpec, DesiredSpeed, Gains, Heading,
     HeadingSpec, LeeController,
 };
+use crate::environment::EnvironmentSpec;
 use crate::integrator::{IntegratorSpec, Method};
 use crate::jet::Jet;
 use crate::model::Vehicle;
@@ -74,6 +75,10 @@ pub struct Scenario {
     /// `dt` the largest step; `method = "rk4"` is the old fixed step `dt`).
     #[serde(default)]
     pub integrator: IntegratorSpec,
+    /// Wind, turbulence, gust and the ground (`[environment]`, optional: none of it by default;
+    /// [`crate::environment`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub environment: Option<EnvironmentSpec>,
 }
 
 /// What is wrong with a scenario. Displays as one line naming the key.
@@ -137,6 +142,7 @@ impl Scenario {
                 gamma_dot: 0.0,
             },
             integrator: IntegratorSpec::default(),
+            environment: None,
         }
     }
 
@@ -176,7 +182,7 @@ impl Scenario {
                 self.path.clone(),
                 self.gains,
                 self.timing,
-                self.vehicle.mass,
+                self.controller_mass(),
             ))),
             ControllerKind::Lee => {
                 let heading = match &spec.b1d {
@@ -186,15 +192,31 @@ impl Scenario {
                 };
                 Ok(AnyController::Lee(LeeController {
                     path: self.path.clone(),
-                    gains: spec.lee_gains(self.vehicle.mass),
+                    gains: spec.lee_gains(self.controller_mass()),
                     thrust: spec.thrust.unwrap_or_default(),
                     heading,
                     cruise: self.timing.cruise,
-                    mass: self.vehicle.mass,
-                    inertia: self.vehicle.inertia_body(),
+                    mass: self.controller_mass(),
+                    inertia: DVec3::from_array(self.controller_inertia()),
                 }))
             }
         }
+    }
+
+    /// The mass the controller believes the vehicle has: `controller.mass`, else
+    /// `vehicle.mass`, kg.
+    pub fn controller_mass(&self) -> f64 {
+        self.controller.mass.unwrap_or(self.vehicle.mass)
+    }
+
+    /// The inertia the controller believes: `controller.inertia`, else `vehicle.inertia`, kg m².
+    pub fn controller_inertia(&self) -> [f64; 3] {
+        self.controller.inertia.unwrap_or(self.vehicle.inertia)
+    }
+
+    /// The start's altitude, m (`−initial.position[2]`: NED).
+    pub fn start_altitude(&self) -> f64 {
+        -self.initial.position[2]
     }
 
     /// Check every value: finite numbers, positive physical constants and gains, `dt` within
@@ -214,6 +236,9 @@ impl Scenario {
         vec3("initial.omega_body", i.omega_body)?;
         finite("initial.gamma", i.gamma)?;
         finite("initial.gamma_dot", i.gamma_dot)?;
+        if let Some(env) = &self.environment {
+            env.validate(self.start_altitude())?;
+        }
         Ok(())
     }
 
@@ -240,6 +265,14 @@ impl Scenario {
 
     fn validate_controller(&self) -> Result<(), ScenarioError> {
         let spec = &self.controller;
+        if let Some(m) = spec.mass {
+            positive("controller.mass", m)?;
+        }
+        if let Some(j) = spec.inertia {
+            for (i, x) in j.iter().enumerate() {
+                positive(&format!("controller.inertia[{i}]"), *x)?;
+            }
+        }
         match spec.kind {
             ControllerKind::Paper => {
                 if let Some(key) = spec.lee_keys_set().first() {
@@ -256,7 +289,7 @@ impl Scenario {
                     .map_err(|m| ScenarioError::invalid("path", m))
             }
             ControllerKind::Lee => {
-                let g = spec.lee_gains(self.vehicle.mass);
+                let g = spec.lee_gains(self.controller_mass());
                 for (key, x) in [
                     ("controller.kx", g.kx),
                     ("controller.kv", g.kv),
@@ -435,7 +468,7 @@ fn heading_curve(e: &[String; 3]) -> Result<PathSpec, ScenarioError> {
     })
 }
 
-fn positive(key: &str, x: f64) -> Result<(), ScenarioError> {
+pub(crate) fn positive(key: &str, x: f64) -> Result<(), ScenarioError> {
     finite(key, x)?;
     if x > 0.0 {
         Ok(())
@@ -447,14 +480,26 @@ fn positive(key: &str, x: f64) -> Result<(), ScenarioError> {
     }
 }
 
-fn vec3(key: &str, v: [f64; 3]) -> Result<(), ScenarioError> {
+pub(crate) fn non_negative(key: &str, x: f64) -> Result<(), ScenarioError> {
+    finite(key, x)?;
+    if x >= 0.0 {
+        Ok(())
+    } else {
+        Err(ScenarioError::invalid(
+            key,
+            format!("must be ≥ 0 (got {x})"),
+        ))
+    }
+}
+
+pub(crate) fn vec3(key: &str, v: [f64; 3]) -> Result<(), ScenarioError> {
     for (i, x) in v.iter().enumerate() {
         finite(&format!("{key}[{i}]"), *x)?;
     }
     Ok(())
 }
 
-fn finite(key: &str, x: f64) -> Result<(), ScenarioError> {
+pub(crate) fn finite(key: &str, x: f64) -> Result<(), ScenarioError> {
     if x.is_finite() {
         Ok(())
     } else {

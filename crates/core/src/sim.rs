@@ -19,9 +19,10 @@ use crate::control::{
     AnyController, Command, ControlError, ControlInput, ControlOutput, ControllerSpec,
     DesiredSpeed, Gains, Heading, HeadingSpec, TimingConditions,
 };
+use crate::environment::{Environment, EnvironmentSpec};
 use crate::integrator::{
-    Dense, IntegratorSpec, MIN_STEP_SECS, Method, STIFF_STEP_RATIO, STIFF_STEPS, StepStats,
-    initial_step, next_step, quantize_step, trial,
+    C as STAGE_TIMES, Dense, IntegratorSpec, MIN_STEP_SECS, Method, STIFF_STEP_RATIO, STIFF_STEPS,
+    StepStats, initial_step, next_step, quantize_step, trial,
 };
 use crate::math::{orthonormality_error, orthonormalize, world_from_body_rpy};
 use crate::model::{RigidBody, RigidBodyRate, Vehicle, torque_for_angular_acceleration};
@@ -61,11 +62,14 @@ pub enum StopReason {
     /// [`crate::integrator::MIN_STEP_SECS`] (singular), or the steps stayed below `dt / 1000`
     /// for [`crate::integrator::STIFF_STEPS`] steps in a row (stiff, or too sharp to follow).
     StepTooSmall,
+    /// The vehicle touched the ground: altitude `−z` at or below `environment.ground_altitude`
+    /// after a step.
+    Crashed,
 }
 
 impl StopReason {
     /// A short identifier (`completed`, `non_finite`, `diverged`, `step_too_coarse`, `thrust_undefined`,
-    /// `heading_undefined`, `step_too_small`).
+    /// `heading_undefined`, `step_too_small`, `crashed`).
     pub fn as_str(&self) -> &'static str {
         match self {
             StopReason::Completed => "completed",
@@ -75,6 +79,7 @@ impl StopReason {
             StopReason::ThrustUndefined => "thrust_undefined",
             StopReason::HeadingUndefined => "heading_undefined",
             StopReason::StepTooSmall => "step_too_small",
+            StopReason::Crashed => "crashed",
         }
     }
 }
@@ -97,6 +102,7 @@ impl fmt::Display for StopReason {
             StopReason::StepTooSmall => {
                 "stopped: the step fell below 1e-12 s, or stayed under dt/1000 for 1000 steps (singular or stiff)"
             }
+            StopReason::Crashed => "stopped: the vehicle hit the ground",
         })
     }
 }
@@ -339,6 +345,11 @@ pub struct Simulation<P: Path = PathSpec> {
     stiff_run: u32,
     /// Time of the last sample emitted by [`Simulation::step_sampled`] or `run`.
     last_emitted: Option<f64>,
+    /// Wind, turbulence, gust, ground (`None`: still air, no ground).
+    environment: Option<Environment>,
+    /// The vehicle as the controller believes it (`[controller] mass, inertia`): its inertia
+    /// turns the commanded angular acceleration into a torque (9).
+    controller_vehicle: Vehicle,
 }
 
 impl Simulation<PathSpec> {
@@ -352,14 +363,16 @@ impl Simulation<PathSpec> {
             scenario.clock(),
             scenario.initial,
         )?
-        .with_integrator(scenario.integrator)
+        .with_integrator(scenario.integrator)?
+        .with_controller_inertia(scenario.controller_inertia())?
+        .with_environment(scenario.environment.clone())
     }
 
     /// The scenario as currently set: live gain, timing and duration changes included, the
     /// start as it was given. (A Lee scenario's `[gains]` are not read; the paper's defaults
     /// stand there.)
     pub fn scenario(&self) -> Scenario {
-        let (controller, gains, timing) = match &self.controller {
+        let (mut controller, gains, timing) = match &self.controller {
             AnyController::Paper(c) => (ControllerSpec::default(), c.gains, c.timing),
             AnyController::Lee(c) => (
                 {
@@ -378,6 +391,12 @@ impl Simulation<PathSpec> {
                 },
             ),
         };
+        if self.controller.mass() != self.vehicle.mass {
+            controller.mass = Some(self.controller.mass());
+        }
+        if self.controller_vehicle.inertia != self.vehicle.inertia {
+            controller.inertia = Some(self.controller_vehicle.inertia);
+        }
         Scenario {
             name: self.name.clone(),
             duration_secs: self.clock.duration_secs,
@@ -390,6 +409,7 @@ impl Simulation<PathSpec> {
             path: self.controller.path().clone(),
             initial: self.initial,
             integrator: self.integrator,
+            environment: self.environment.as_ref().map(|e| e.spec().clone()),
         }
     }
 }
@@ -430,6 +450,8 @@ impl<P: Path + Clone> Simulation<P> {
             next_output: 0,
             stiff_run: 0,
             last_emitted: None,
+            environment: None,
+            controller_vehicle: vehicle,
         };
         sim.update_step_counts();
         sim.refresh();
@@ -459,6 +481,67 @@ impl<P: Path + Clone> Simulation<P> {
         self.integrator = spec;
         self.stats = StepStats::new(spec.method);
         Ok(self)
+    }
+
+    /// The same simulation, not yet stepped, in the environment `spec` describes (validated
+    /// for this start; `None`: still air, no ground).
+    pub fn with_environment(
+        mut self,
+        spec: Option<EnvironmentSpec>,
+    ) -> Result<Self, ScenarioError> {
+        self.check_not_started("environment")?;
+        let start_altitude = -self.initial.position[2];
+        self.environment = match spec {
+            None => None,
+            Some(spec) => {
+                spec.validate(start_altitude)?;
+                let mut env = Environment::new(&spec, start_altitude);
+                env.prepare(0.0, self.clock.dt_secs);
+                Some(env)
+            }
+        };
+        Ok(self)
+    }
+
+    /// The same simulation, not yet stepped, whose controller believes the inertia is
+    /// `inertia` (kg m²) when it turns angular accelerations into torques (9).
+    pub fn with_controller_inertia(mut self, inertia: [f64; 3]) -> Result<Self, ScenarioError> {
+        self.check_not_started("controller.inertia")?;
+        let believed = Vehicle {
+            inertia,
+            ..self.vehicle
+        };
+        believed.validate().map_err(|e| match e {
+            ScenarioError::Invalid { message, .. } => {
+                ScenarioError::invalid("controller.inertia", message)
+            }
+            other => other,
+        })?;
+        self.controller_vehicle = believed;
+        Ok(self)
+    }
+
+    fn check_not_started(&self, key: &str) -> Result<(), ScenarioError> {
+        if self.step_index != 0 {
+            return Err(ScenarioError::invalid(
+                key,
+                "cannot change once the run has started",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The environment, if the scenario has one.
+    pub fn environment(&self) -> Option<&Environment> {
+        self.environment.as_ref()
+    }
+
+    /// The air's velocity now (wind, turbulence and gust), m/s inertial; `None` without an
+    /// environment.
+    pub fn air_velocity_world(&self) -> Option<DVec3> {
+        self.environment
+            .as_ref()
+            .map(|e| e.air_velocity_world(self.time_secs()))
     }
 
     /// The integrator.
@@ -637,24 +720,41 @@ impl<P: Path + Clone> Simulation<P> {
 
     /// What the rotors deliver for a command at state `x`: thrust `T`, torque `n` (9) and the
     /// rotor forces, after the rotor limits if any.
+    /// (The torque (9) is computed with the inertia the controller believes.)
     fn actuation(&self, x: &SimState, command: &Command) -> (f64, DVec3, [f64; 4]) {
-        let vehicle = &self.vehicle;
-        let torque = torque_for_angular_acceleration(vehicle, x.body.omega_body, command.tau);
-        vehicle.actuate(command.thrust, torque)
+        let torque = torque_for_angular_acceleration(
+            &self.controller_vehicle,
+            x.body.omega_body,
+            command.tau,
+        );
+        self.vehicle.actuate(command.thrust, torque)
     }
 
-    fn rate(&self, x: &SimState, command: &Command) -> Rate {
+    /// The state's rate at time `t` (s) under `command`: the model (1)–(9), plus the drag force
+    /// of the environment if there is one.
+    fn rate(&self, t: f64, x: &SimState, command: &Command) -> Rate {
         let (thrust, torque, _) = self.actuation(x, command);
+        let mut body = x.body.rate(&self.vehicle, thrust, torque);
+        if let Some(env) = &self.environment {
+            let b = &x.body;
+            env.add_drag(
+                t,
+                b.world_from_body,
+                b.velocity_world(),
+                self.vehicle.mass,
+                &mut body,
+            );
+        }
         Rate {
-            body: x.body.rate(&self.vehicle, thrust, torque),
+            body,
             gamma: x.gamma_dot,
             gamma_dot: command.gamma_ddot,
         }
     }
 
-    fn stage(&self, x: &SimState) -> Result<Rate, StopReason> {
+    fn stage(&self, t: f64, x: &SimState) -> Result<Rate, StopReason> {
         let command = self.controller.command(&x.control_input())?;
-        Ok(self.rate(x, &command))
+        Ok(self.rate(t, x, &command))
     }
 
     /// Advance one step: RK4, one `dt`; dopri5, one accepted step (trial steps whose error is
@@ -672,6 +772,10 @@ impl<P: Path + Clone> Simulation<P> {
                 return self.stop;
             }
         };
+        let (t, dt) = (self.time_secs(), self.clock.dt_secs);
+        if let Some(env) = &mut self.environment {
+            env.prepare(t, t + dt);
+        }
         if self.integrator.method == Method::Dopri5 {
             if let Err(reason) = self.dopri5(&out0.command) {
                 self.stop = Some(reason);
@@ -700,11 +804,12 @@ impl<P: Path + Clone> Simulation<P> {
 
     fn rk4(&self, command0: &Command) -> Result<SimState, StopReason> {
         let h = self.clock.dt_secs;
+        let t = self.time_secs();
         let x = self.state;
-        let k1 = self.rate(&x, command0);
-        let k2 = self.stage(&x.advanced(&k1, 0.5 * h))?;
-        let k3 = self.stage(&x.advanced(&k2, 0.5 * h))?;
-        let k4 = self.stage(&x.advanced(&k3, h))?;
+        let k1 = self.rate(t, &x, command0);
+        let k2 = self.stage(t + 0.5 * h, &x.advanced(&k1, 0.5 * h))?;
+        let k3 = self.stage(t + 0.5 * h, &x.advanced(&k2, 0.5 * h))?;
+        let k4 = self.stage(t + h, &x.advanced(&k3, h))?;
         // x + h/6 (k1 + 2 k2 + 2 k3 + k4)
         let slope = k1.plus(&k2, 2.0).plus(&k3, 2.0).plus(&k4, 1.0);
         let mut next = x.advanced(&slope, h / 6.0);
@@ -729,12 +834,14 @@ impl<P: Path + Clone> Simulation<P> {
         let tol = self.integrator.tolerance;
         let hmax = self.clock.dt_secs;
         let x0 = self.state;
+        let t0 = self.t;
         let y0 = pack(&x0);
-        let k1 = pack_rate(&self.rate(&x0, command0));
+        let k1 = pack_rate(&self.rate(t0, &x0, command0));
+        // The first step's size is estimated from a probe stage, taken at t0 (an estimate only).
         let mut h = match self.h_next {
             Some(h) => h,
             None => initial_step(&y0, &k1, tol, hmax, |y| {
-                self.stage(&unpack(y)).map(|r| pack_rate(&r))
+                self.stage(t0, &unpack(y)).map(|r| pack_rate(&r))
             }),
         }
         .min(hmax);
@@ -752,12 +859,14 @@ impl<P: Path + Clone> Simulation<P> {
                 tol,
                 |i, y| {
                     let x = unpack(y);
+                    // Stage i (1-based) lies at t0 + c_i h.
+                    let t = t0 + STAGE_TIMES[i - 1] * h;
                     if i == 7 {
                         let out = self.controller.evaluate(&x.control_input())?;
                         out7 = Some(out);
-                        Ok(pack_rate(&self.rate(&x, &out.command)))
+                        Ok(pack_rate(&self.rate(t, &x, &out.command)))
                     } else {
-                        Ok(pack_rate(&self.stage(&x)?))
+                        Ok(pack_rate(&self.stage(t, &x)?))
                     }
                 },
                 finish,
@@ -803,6 +912,13 @@ impl<P: Path + Clone> Simulation<P> {
             || b.omega_body.length() > DIVERGED_RATE
         {
             return Some(StopReason::Diverged);
+        }
+        if self
+            .environment
+            .as_ref()
+            .is_some_and(|env| env.crashed(b.position_world))
+        {
+            return Some(StopReason::Crashed);
         }
         if self.reached_end() {
             return Some(StopReason::Completed);

@@ -382,6 +382,8 @@ proptest! {
             }
             // Lee's controller only: the paper's never leaves the heading undefined.
             StopReason::HeadingUndefined => prop_assert!(false, "{reason} from the paper's controller"),
+            // These scenarios have no ground.
+            StopReason::Crashed => prop_assert!(false, "{reason} without a ground"),
         }
         prop_assert_eq!(sim.step(), Some(reason), "a stopped run must stay stopped");
         let after = sim.sample();

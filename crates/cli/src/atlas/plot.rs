@@ -10,7 +10,7 @@ use rotorpath_core::atlas::{Atlas, Cell};
 const FONT: &str = "sans-serif";
 
 /// Colours of the endings that are not a convergence.
-const FAILURES: [(&str, RGBColor); 8] = [
+const FAILURES: [(&str, RGBColor); 9] = [
     ("time_limit", RGBColor(150, 150, 150)),
     ("diverged", RGBColor(214, 39, 40)),
     ("step_too_coarse", RGBColor(255, 127, 14)),
@@ -18,6 +18,7 @@ const FAILURES: [(&str, RGBColor); 8] = [
     ("non_finite", RGBColor(227, 119, 194)),
     ("thrust_undefined", RGBColor(0, 0, 0)),
     ("heading_undefined", RGBColor(140, 86, 75)),
+    ("crashed", RGBColor(188, 189, 34)),
     ("cannot_fly", RGBColor(255, 255, 255)),
 ];
 

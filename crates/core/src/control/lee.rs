@@ -159,6 +159,8 @@ impl<P: Path> LeeController<P> {
                 Heading::Curve(_) => None,
             },
             thrust: Some(self.thrust),
+            mass: None,
+            inertia: None,
         }
     }
 

@@ -95,6 +95,14 @@ pub struct ControllerSpec {
     /// `thrust`: `"signed"` (default) or `"nonnegative"` (Lee).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thrust: Option<LeeThrust>,
+    /// `mass`, kg: what the controller believes the vehicle's mass is (either controller).
+    /// Default: `vehicle.mass`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
+    /// `inertia = [Jx, Jy, Jz]`, kg m²: what the controller believes (it turns its angular
+    /// acceleration into a torque with it, (9)). Default: `vehicle.inertia`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia: Option<[f64; 3]>,
 }
 
 impl ControllerSpec {
