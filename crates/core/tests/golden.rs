@@ -110,3 +110,46 @@ fn every_shipped_scenario_flies_its_pinned_trajectory() {
 fn under_rk4_every_shipped_scenario_flies_its_old_pinned_trajectory() {
     check(&GOLDEN_RK4, true);
 }
+
+/// `wind/hold.toml` (steady wind, drag, a ground) with moderate Dryden turbulence (seed 1) and
+/// a gust, for 3 s: the turbulence grid and the drag force fly the same bits natively and in
+/// wasm. Pinned when the environment came in.
+const GOLDEN_ENVIRONMENT: (u64, usize, StopReason) =
+    (0xf211ae86d25b9106, 301, StopReason::Completed);
+
+#[test]
+fn an_environment_scenario_flies_its_pinned_trajectory() {
+    use rotorpath_core::Scenario;
+    use rotorpath_core::environment::{GustSpec, Intensity, TurbulenceSpec};
+    let mut scenario =
+        Scenario::from_toml_str(include_str!("../scenarios/wind/hold.toml")).expect("valid");
+    scenario.duration_secs = 3.0;
+    let env = scenario.environment.as_mut().expect("has [environment]");
+    env.turbulence = Some(TurbulenceSpec {
+        airspeed: Some(5.0),
+        ..TurbulenceSpec::of_intensity(Intensity::Moderate)
+    });
+    env.gust = Some(GustSpec {
+        start: 1.0,
+        duration: 1.0,
+        peak: [0.0, 3.0, -1.0],
+    });
+    let mut sim = Simulation::new(&scenario).expect("valid");
+    let mut h = Fnv1a64::default();
+    h.update(HEADER.as_bytes());
+    h.update(b"\n");
+    let (mut line, mut rows) = (String::new(), 0);
+    let reason = sim.run(|s| {
+        line.clear();
+        push_row(s, &mut line);
+        line.push('\n');
+        h.update(line.as_bytes());
+        rows += 1;
+    });
+    let got = (h.finish(), rows, reason);
+    assert_eq!(
+        got, GOLDEN_ENVIRONMENT,
+        "the environment scenario moved: digest {:#018x}",
+        got.0
+    );
+}
