@@ -87,14 +87,19 @@ impl Intensity {
     }
 }
 
-/// `[environment.turbulence]`: an `intensity`, or explicit `sigma` (then `length_scales`
-/// default to the low-altitude ones at `altitude`).
+/// `[environment.turbulence]`: one of `intensity`, `w20_knots` (MIL-F-8785C's own parameter,
+/// of which the intensities are three values) or explicit `sigma` (then `length_scales` default
+/// to the low-altitude ones at `altitude`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TurbulenceSpec {
     /// `intensity`: `"light"`, `"moderate"` or `"severe"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub intensity: Option<Intensity>,
+    /// `w20_knots`: the wind speed at 20 ft, knots (instead of `intensity`; 15, 30, 45 are
+    /// light, moderate, severe).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub w20_knots: Option<f64>,
     /// `sigma = [σu, σv, σw]`, m/s (instead of `intensity`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sigma: Option<[f64; 3]>,
@@ -124,6 +129,7 @@ impl TurbulenceSpec {
     pub fn of_intensity(intensity: Intensity) -> Self {
         Self {
             intensity: Some(intensity),
+            w20_knots: None,
             sigma: None,
             length_scales: None,
             altitude: None,
@@ -464,7 +470,11 @@ impl EnvironmentSpec {
         let altitude = turbulence
             .altitude
             .unwrap_or(start_altitude - self.ground_altitude.unwrap_or(0.0));
-        let w20 = turbulence.intensity.map_or(0.0, Intensity::w20);
+        let w20 = match (turbulence.intensity, turbulence.w20_knots) {
+            (Some(i), _) => i.w20(),
+            (None, Some(knots)) => knots * KNOT,
+            (None, None) => 0.0,
+        };
         let (sigma, length) = DrydenParams::low_altitude(w20, altitude);
         let wind = DVec3::from_array(self.wind).length();
         DrydenParams {
@@ -493,20 +503,33 @@ impl EnvironmentSpec {
             }
         }
         if let Some(t) = &self.turbulence {
-            match (t.intensity, t.sigma) {
-                (Some(_), Some(_)) => {
-                    return Err(ScenarioError::invalid(
-                        "environment.turbulence.sigma",
-                        "give intensity or sigma, not both",
-                    ));
-                }
-                (None, None) => {
+            let given = [
+                ("intensity", t.intensity.is_some()),
+                ("w20_knots", t.w20_knots.is_some()),
+                ("sigma", t.sigma.is_some()),
+            ];
+            match given.iter().filter(|(_, set)| *set).count() {
+                0 => {
                     return Err(ScenarioError::invalid(
                         "environment.turbulence.intensity",
-                        "missing: give intensity (\"light\", \"moderate\", \"severe\") or sigma = [σu, σv, σw]",
+                        "missing: give intensity (\"light\", \"moderate\", \"severe\"), w20_knots or sigma = [σu, σv, σw]",
                     ));
                 }
-                _ => {}
+                1 => {}
+                _ => {
+                    let second = given
+                        .iter()
+                        .filter(|(_, set)| *set)
+                        .nth(1)
+                        .map_or("sigma", |g| g.0);
+                    return Err(ScenarioError::invalid(
+                        format!("environment.turbulence.{second}"),
+                        "give one of intensity, w20_knots and sigma, not two",
+                    ));
+                }
+            }
+            if let Some(knots) = t.w20_knots {
+                non_negative("environment.turbulence.w20_knots", knots)?;
             }
             if let Some(sigma) = t.sigma {
                 for (i, s) in sigma.iter().enumerate() {

@@ -165,6 +165,28 @@ fn low_altitude_intensities_follow_mil_f_8785c() {
             length[0]
         );
     }
+    // `w20_knots = 30` is "moderate"; the default altitude is the start's above the ground.
+    let spec = EnvironmentSpec {
+        ground_altitude: Some(2.0),
+        ..EnvironmentSpec::default()
+    };
+    let moderate = TurbulenceSpec::of_intensity(Intensity::Moderate);
+    let knots = TurbulenceSpec {
+        intensity: None,
+        w20_knots: Some(30.0),
+        ..moderate
+    };
+    let (a, b) = (spec.dryden(&moderate, 17.0), spec.dryden(&knots, 17.0));
+    assert!(
+        (a.sigma[2] - b.sigma[2]).abs() < 1e-12 && a.length == b.length,
+        "{a:?} vs {b:?}"
+    );
+    assert_eq!(
+        a.length,
+        DrydenParams::low_altitude(1.0, 15.0).1,
+        "altitude 17 − 2 m"
+    );
+    assert_eq!(a.airspeed, 1.0, "no wind: the airspeed floor");
     // Clamped to 10…1000 ft.
     assert_eq!(
         DrydenParams::low_altitude(1.0, 0.0),
@@ -373,7 +395,20 @@ fn bad_environment_values_name_their_key() {
     expect_error(
         turb(|t| t.sigma = Some([1.0, -1.0, 1.0])),
         "environment.turbulence.sigma",
-        "not both",
+        "not two",
+    );
+    expect_error(
+        turb(|t| t.w20_knots = Some(20.0)),
+        "environment.turbulence.w20_knots",
+        "not two",
+    );
+    expect_error(
+        turb(|t| {
+            t.intensity = None;
+            t.w20_knots = Some(-1.0);
+        }),
+        "environment.turbulence.w20_knots",
+        "≥ 0",
     );
     expect_error(
         turb(|t| {
