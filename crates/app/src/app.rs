@@ -235,7 +235,12 @@ impl RotorApp {
         } else {
             1.0
         };
-        mesh::ground_grid(&mut g, mid, min_y - 1.0, cell, 24);
+        // The scenario's ground (environment.ground_altitude) where it has one, drawn as a
+        // plane; else a grid under everything.
+        match sim.environment().and_then(|e| e.spec().ground_altitude) {
+            Some(ground) => mesh::ground_plane(&mut g, mid, ground as f32, cell, 24),
+            None => mesh::ground_grid(&mut g, mid, min_y - 1.0, cell, 24),
+        }
 
         g.octahedron(
             render_from_ned(s.reference),
@@ -265,6 +270,19 @@ impl RotorApp {
                 colors::THRUST
             };
             g.arrow(pos, dir * len, arm * self.view.model_scale * 0.05, color);
+        }
+
+        // The air's velocity at the vehicle (wind, turbulence, gust): 0.5 m of arrow per m/s
+        // at model scale 1, capped at 20 m/s.
+        if let Some(air) = sim.air_velocity_world().filter(|a| a.length() > 1e-6) {
+            let dir = render_from_ned(air).normalize_or_zero();
+            let len = (air.length().min(20.0) * 0.5) as f32 * self.view.model_scale * 0.5;
+            g.arrow(
+                pos,
+                dir * len,
+                arm * self.view.model_scale * 0.04,
+                colors::WIND,
+            );
         }
 
         // The comparison's ghost last: translucent triangles blend over what is drawn before

@@ -583,6 +583,7 @@ impl Flight {
                 self.sim.set_timing(timing)?;
             }
             Slot::Start(field) => self.edit_start(|s| *field(&mut s.initial) = value)?,
+            Slot::World { write, .. } => self.edit_start(|s| write(s, value))?,
             Slot::Speed => {
                 self.speed = value;
                 if let Some(f) = self.compare_flight_mut() {
@@ -1029,5 +1030,61 @@ mod tests {
         f.set_rotor_limits(false).expect("off");
         f.set_rotor_limits(true).expect("on");
         assert_eq!(f.rotor_limits(), Some([0.0, 30.0]));
+    }
+
+    #[test]
+    fn the_real_world_rows_restart_the_flight_in_the_scenarios_environment() {
+        let mut f = paper();
+        f.step_n(200);
+        f.set_param("wind_speed", 4.0).expect("wind");
+        f.set_param("drag", 0.4).expect("drag");
+        assert_eq!(f.sim().time_secs(), 0.0, "restarted");
+        let env = f.scenario().environment.expect("an [environment] now");
+        assert!(
+            (env.wind[0] - 4.0).abs() < 1e-12 && env.drag == 0.4,
+            "{env:?}"
+        );
+        assert_eq!(f.param("wind_speed"), Some(4.0));
+        let air = f.sim().air_velocity_world().expect("air");
+        assert!((air.x - 4.0).abs() < 1e-12, "{air:?}");
+        // What the page flies is what the CLI flies from the same file.
+        f.set_param("turbulence_kn", 30.0).expect("moderate");
+        f.set_param("mass_mismatch_pct", 10.0).expect("mismatch");
+        f.set_fly_on(false);
+        let text = f.scenario_toml();
+        assert!(
+            text.contains("intensity = \"moderate\"") && text.contains("mass = 5.236"),
+            "{text}"
+        );
+        f.step_n(300);
+        let mut alone =
+            Simulation::new(&Scenario::from_toml_str(&text).expect("reads back")).expect("valid");
+        while alone.time_secs() < f.sim().time_secs() {
+            alone.step();
+        }
+        assert_eq!(
+            alone.sample(),
+            f.sim().sample(),
+            "page and file fly the same bits"
+        );
+        // Bad values: one line naming the parameter, nothing changes.
+        let before = snapshot(&f);
+        for (name, bad) in [
+            ("drag", -0.1),
+            ("wind_speed", f64::NAN),
+            ("ground_clearance", -1.0),
+        ] {
+            let msg = f.set_param(name, bad).expect_err(name).to_string();
+            assert!(msg.starts_with(name) && !msg.contains('\n'), "{msg}");
+            assert_eq!(snapshot(&f), before, "{name}");
+        }
+        // The ground: 3 m below an upside-down start with fixed-pitch rotors: crashed.
+        f.set_param("turbulence_kn", 0.0).expect("off");
+        f.set_param("ground_clearance", 3.0).expect("ground");
+        f.set_rotor_limits(true).expect("limits");
+        assert_eq!(f.param("ground_clearance"), Some(3.0));
+        f.step_n(5_000);
+        assert_eq!(f.sim().stop_reason(), Some(StopReason::Crashed));
+        assert_eq!(f.state().status, "stopped: the vehicle hit the ground");
     }
 }

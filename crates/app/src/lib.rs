@@ -15,6 +15,7 @@ pub mod telemetry;
 pub mod ui;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
+pub mod world;
 
 pub use app::RotorApp;
 pub use flight::{Flight, FlightState};

@@ -16,6 +16,8 @@ use std::fmt;
 
 use rotorpath_core::{DesiredSpeed, Gains, Initial, Scenario, ScenarioError};
 
+use crate::world;
+
 /// The speed factor a flight starts with (simulated seconds per wall-clock second).
 pub const DEFAULT_SPEED: f64 = 1.0;
 
@@ -30,6 +32,14 @@ pub enum Slot {
     Start(fn(&mut Initial) -> &mut f64),
     /// The wall-clock speed factor: the page's, not the scenario's.
     Speed,
+    /// The environment or what the controller believes ([`crate::world`]): a number read off
+    /// the scenario and written back into it; setting it restarts the flight.
+    World {
+        /// The value in a scenario.
+        read: fn(&Scenario) -> f64,
+        /// Write a value into a scenario.
+        write: fn(&mut Scenario, f64),
+    },
 }
 
 /// Which panel section shows a parameter's slider.
@@ -45,6 +55,8 @@ pub enum Group {
     Start,
     /// Next to the flight buttons.
     Clock,
+    /// "Real world (restarts the flight)".
+    World,
 }
 
 /// One named parameter.
@@ -242,6 +254,104 @@ pub const PARAMS: &[Param] = &[
         doc: "Simulated seconds per wall-clock second; physics still steps in whole dt",
         slot: Slot::Speed,
     },
+    Param {
+        name: "wind_speed",
+        label: "wind m/s",
+        unit: "m/s",
+        range: (0.0, 50.0),
+        slider: (0.0, 15.0),
+        logarithmic: false,
+        group: Group::World,
+        doc: "Horizontal wind speed (environment.wind); the force is drag·(wind + turbulence − ṗ), unknown to the controllers. Restarts the flight",
+        slot: Slot::World {
+            read: world::wind_speed,
+            write: world::set_wind_speed,
+        },
+    },
+    Param {
+        name: "wind_dir_deg",
+        label: "wind toward °",
+        unit: "°",
+        range: (-180.0, 180.0),
+        slider: (-180.0, 180.0),
+        logarithmic: false,
+        group: Group::World,
+        doc: "Direction the wind blows toward, clockwise from north (0 pushes north, 90 east). Restarts the flight",
+        slot: Slot::World {
+            read: world::wind_direction_deg,
+            write: world::set_wind_direction_deg,
+        },
+    },
+    Param {
+        name: "drag",
+        label: "drag N·s/m",
+        unit: "N·s/m",
+        range: (0.0, 100.0),
+        slider: (0.0, 2.0),
+        logarithmic: false,
+        group: Group::World,
+        doc: "Linear drag coefficient (environment.drag): p̈ = g u3 − (T/m) r3 + (drag/m)(wind + turbulence − ṗ). Restarts the flight",
+        slot: Slot::World {
+            read: world::drag,
+            write: world::set_drag,
+        },
+    },
+    Param {
+        name: "turbulence_kn",
+        label: "turbulence W20 kn",
+        unit: "kn",
+        range: (0.0, 100.0),
+        slider: (0.0, 45.0),
+        logarithmic: false,
+        group: Group::World,
+        doc: "Dryden turbulence (MIL-F-8785C low altitude) by the wind at 20 ft W20: 0 off, 15 light, 30 moderate, 45 severe; acts through drag. Restarts the flight",
+        slot: Slot::World {
+            read: world::turbulence_knots,
+            write: world::set_turbulence_knots,
+        },
+    },
+    Param {
+        name: "mass_mismatch_pct",
+        label: "believed mass %",
+        unit: "%",
+        range: (-90.0, 900.0),
+        slider: (-50.0, 50.0),
+        logarithmic: false,
+        group: Group::World,
+        doc: "Controller's mass (controller.mass) off the vehicle's by this much; the paper's T (17) scales with it. Restarts the flight",
+        slot: Slot::World {
+            read: world::mass_mismatch_pct,
+            write: world::set_mass_mismatch_pct,
+        },
+    },
+    Param {
+        name: "inertia_mismatch_pct",
+        label: "believed inertia %",
+        unit: "%",
+        range: (-90.0, 900.0),
+        slider: (-50.0, 50.0),
+        logarithmic: false,
+        group: Group::World,
+        doc: "Controller's inertia (controller.inertia) off the vehicle's by this much; the torque n = Ĵτ + ω×Ĵω (9) uses it. Restarts the flight",
+        slot: Slot::World {
+            read: world::inertia_mismatch_pct,
+            write: world::set_inertia_mismatch_pct,
+        },
+    },
+    Param {
+        name: "ground_clearance",
+        label: "ground below start m",
+        unit: "m",
+        range: (0.0, 10000.0),
+        slider: (0.0, 30.0),
+        logarithmic: false,
+        group: Group::World,
+        doc: "The ground this far below the start (environment.ground_altitude); 0 = no ground. Touching it stops the run as crashed. Restarts the flight",
+        slot: Slot::World {
+            read: world::ground_clearance,
+            write: world::set_ground_clearance,
+        },
+    },
 ];
 
 /// The parameter called `name`.
@@ -288,6 +398,7 @@ impl Param {
             Slot::DesiredSpeed(field) => Some(*field(&mut { scenario.timing })),
             Slot::Start(field) => Some(*field(&mut { scenario.initial })),
             Slot::Speed => None,
+            Slot::World { read, .. } => Some(read(scenario)),
         }
     }
 
@@ -303,6 +414,7 @@ impl Param {
             Slot::DesiredSpeed(field) => *field(&mut scenario.timing) = value,
             Slot::Start(field) => *field(&mut scenario.initial) = value,
             Slot::Speed => {}
+            Slot::World { write, .. } => write(scenario, value),
         }
         Ok(())
     }

@@ -51,6 +51,9 @@ impl Contender {
     ///   `k_R = 8.81`, `k_Ω = 2.54`, `b1d = "tangent"`), `c = timing.cruise`, and the thrust
     ///   mode the name says. Rotor limits are removed (the thrust mode is the comparison).
     ///
+    /// Every contender keeps the scenario's `[environment]` and what its controller believes
+    /// (`controller.mass`, `controller.inertia`): the comparison is flown in the same world.
+    ///
     /// The result is not validated here: a path the contender cannot fly is the caller's
     /// error to report ([`Scenario::validate`]).
     pub fn scenario(&self, scenario: &Scenario) -> Scenario {
@@ -81,6 +84,8 @@ impl Contender {
                 s.vehicle.thrust_limits = None;
             }
         }
+        s.controller.mass = scenario.controller.mass;
+        s.controller.inertia = scenario.controller.inertia;
         s.name = format!("{} ({})", scenario.name, self.as_str());
         s
     }
@@ -152,5 +157,28 @@ mod tests {
             "paper-limited keeps the scenario's own limits"
         );
         assert_eq!(Contender::Paper.scenario(&own).vehicle.thrust_limits, None);
+    }
+
+    #[test]
+    fn every_contender_flies_in_the_same_world_with_the_same_beliefs() {
+        let mut base = Scenario::paper();
+        base.environment = Some(crate::environment::EnvironmentSpec {
+            wind: [1.0, 2.0, 0.0],
+            drag: 0.3,
+            ..Default::default()
+        });
+        base.controller.mass = Some(5.0);
+        base.controller.inertia = Some([0.1, 0.1, 0.2]);
+        for c in Contender::ALL {
+            let s = c.scenario(&base);
+            assert_eq!(s.environment, base.environment, "{c}");
+            assert_eq!(
+                (s.controller.mass, s.controller.inertia),
+                (base.controller.mass, base.controller.inertia),
+                "{c}"
+            );
+            let sim = Simulation::new(&s).unwrap_or_else(|e| panic!("{c}: {e}"));
+            assert_eq!(sim.controller().mass(), 5.0, "{c}");
+        }
     }
 }

@@ -241,6 +241,12 @@ pub mod colors {
     pub const GRID: Rgba = [0.32, 0.34, 0.38, 1.0];
     /// Grid axes through the origin.
     pub const GRID_AXIS: Rgba = [0.5, 0.52, 0.58, 1.0];
+    /// The scenario's ground: its plane and its grid lines.
+    pub const GROUND: Rgba = rgb(70, 58, 42);
+    /// See [`GROUND`].
+    pub const GROUND_LINE: Rgba = rgb(150, 125, 90);
+    /// The air's velocity at the vehicle.
+    pub const WIND: Rgba = rgb(235, 235, 255);
 }
 
 /// The colours of one quadrotor model.
@@ -352,6 +358,45 @@ pub fn ground_grid(g: &mut Geometry, center: Vec3, y: f32, cell: f32, half_cells
             Vec3::new(cx - extent, y, z),
             Vec3::new(cx + extent, y, z),
             color_z,
+        );
+    }
+}
+
+/// The scenario's ground at height `y`: an opaque square under a grid like [`ground_grid`]'s,
+/// in earth colours.
+pub fn ground_plane(g: &mut Geometry, center: Vec3, y: f32, cell: f32, half_cells: i32) {
+    let cx = (center.x / cell).round() * cell;
+    let cz = (center.z / cell).round() * cell;
+    let e = cell * half_cells as f32;
+    let below = y - 0.01 * cell;
+    let corner = |sx: f32, sz: f32| Vec3::new(cx + sx * e, below, cz + sz * e);
+    let up = Vec3::Y;
+    g.tri(
+        corner(-1.0, -1.0),
+        corner(1.0, 1.0),
+        corner(1.0, -1.0),
+        up,
+        colors::GROUND,
+    );
+    g.tri(
+        corner(-1.0, -1.0),
+        corner(-1.0, 1.0),
+        corner(1.0, 1.0),
+        up,
+        colors::GROUND,
+    );
+    for i in -half_cells..=half_cells {
+        let o = i as f32 * cell;
+        let (x, z) = (cx + o, cz + o);
+        g.line(
+            Vec3::new(x, y, cz - e),
+            Vec3::new(x, y, cz + e),
+            colors::GROUND_LINE,
+        );
+        g.line(
+            Vec3::new(cx - e, y, z),
+            Vec3::new(cx + e, y, z),
+            colors::GROUND_LINE,
         );
     }
 }

@@ -251,6 +251,8 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
     ui.separator();
     start_editor(app, ui);
     ui.separator();
+    section(app, ui, "Real world (restarts the flight)", Group::World);
+    ui.separator();
     view(app, ui);
 }
 
