@@ -13,6 +13,7 @@ use web_time::Instant;
 
 use crate::params::{self, DEFAULT_SPEED, ParamError, Slot};
 use crate::telemetry::Telemetry;
+use crate::world;
 
 /// Longest wall-clock frame the simulation catches up on (slower frames lose time rather than
 /// stall the page).
@@ -116,6 +117,9 @@ pub struct Flight {
     own_thrust_limits: Option<[f64; 2]>,
     /// The second vehicle, if one is chosen. Boxed: it is a `Flight` itself (with none).
     compare: Option<Box<Comparison>>,
+    /// `wind_dir_deg`: kept here too, since a scenario without wind has no direction to hold
+    /// it (the wind speed slider then starts from it).
+    wind_toward_deg: f64,
 }
 
 /// The names `set("compare", …)` takes, space-separated.
@@ -149,6 +153,7 @@ impl Flight {
         let sim = Simulation::new(&scenario)?;
         let timing_conditions = sim.timing_conditions();
         let mut flight = Self {
+            wind_toward_deg: world::wind_direction_deg(&scenario),
             timing_conditions,
             own_thrust_limits: scenario.vehicle.thrust_limits,
             compare: None,
@@ -295,8 +300,10 @@ impl Flight {
     /// The core's validation error (one line naming the key); the current flight is kept.
     pub fn load(&mut self, scenario: Scenario) -> Result<(), ScenarioError> {
         let own_thrust_limits = scenario.vehicle.thrust_limits;
+        let wind_toward_deg = world::wind_direction_deg(&scenario);
         self.restart_from(scenario)?;
         self.own_thrust_limits = own_thrust_limits;
+        self.wind_toward_deg = wind_toward_deg;
         Ok(())
     }
 
@@ -556,7 +563,11 @@ impl Flight {
     #[must_use]
     pub fn param(&self, name: &str) -> Option<f64> {
         let p = params::find(name)?;
-        Some(p.read(&self.sim.scenario()).unwrap_or(self.speed))
+        let scenario = self.sim.scenario();
+        if p.name == "wind_dir_deg" && world::wind_speed(&scenario) == 0.0 {
+            return Some(self.wind_toward_deg);
+        }
+        Some(p.read(&scenario).unwrap_or(self.speed))
     }
 
     /// Set the parameter called `name` ([`params::PARAMS`]). Gains and timing act live,
@@ -583,7 +594,16 @@ impl Flight {
                 self.sim.set_timing(timing)?;
             }
             Slot::Start(field) => self.edit_start(|s| *field(&mut s.initial) = value)?,
-            Slot::World { write, .. } => self.edit_start(|s| write(s, value))?,
+            Slot::World { write, .. } => {
+                let direction = self.wind_toward_deg;
+                self.edit_start(|s| match p.name {
+                    "wind_speed" => world::set_wind(s, value, direction),
+                    _ => write(s, value),
+                })?;
+                if p.name == "wind_dir_deg" {
+                    self.wind_toward_deg = value;
+                }
+            }
             Slot::Speed => {
                 self.speed = value;
                 if let Some(f) = self.compare_flight_mut() {

@@ -56,7 +56,9 @@ pub fn set_wind_direction_deg(s: &mut Scenario, degrees: f64) {
     set_wind(s, speed, degrees);
 }
 
-fn set_wind(s: &mut Scenario, speed: f64, degrees: f64) {
+/// Set the horizontal wind to `speed` m/s toward `degrees` (clockwise from north), keeping its
+/// vertical part.
+pub fn set_wind(s: &mut Scenario, speed: f64, degrees: f64) {
     // The core's sin and cos (libm): the same wind natively and in wasm.
     let (sin, cos) = math::sin_cos(degrees.to_radians());
     let e = env(s);
