@@ -222,7 +222,7 @@ fn the_gust_is_a_one_cosine_pulse() {
     // In flight: the drag force follows the gust (still air otherwise, the vehicle held).
     let mut s = hold([0.0; 3]);
     s.duration_secs = 4.0;
-    s.environment.as_mut().unwrap().gust = Some(gust);
+    s.environment.as_mut().expect("as built").gust = Some(gust);
     let mut sim = Simulation::new(&s).expect("valid");
     let mut pushed = 0.0_f64;
     sim.run(|x| pushed = pushed.max(x.e1.y));
@@ -235,11 +235,11 @@ fn the_gust_is_a_one_cosine_pulse() {
 #[test]
 fn mismatch_changes_what_the_controller_commands() {
     let base = hold([0.0; 3]);
-    let start = Simulation::new(&base).unwrap().sample();
+    let start = Simulation::new(&base).expect("as built").sample();
     // Believed mass 10 % high: T (17) scales with it at the same state.
     let mut heavy = base.clone();
     heavy.controller.mass = Some(1.1 * 4.76);
-    let t_heavy = Simulation::new(&heavy).unwrap().sample().thrust;
+    let t_heavy = Simulation::new(&heavy).expect("as built").sample().thrust;
     assert!(
         (t_heavy / start.thrust - 1.1).abs() < 1e-12,
         "thrust {t_heavy} vs {} with the true mass",
@@ -258,10 +258,10 @@ fn mismatch_changes_what_the_controller_commands() {
     // Believed inertia 20 % high: the same commanded angular acceleration, 20 % more torque.
     let mut tilted = base.clone();
     tilted.initial.attitude_rpy_deg = [30.0, 0.0, 0.0];
-    let true_j = Simulation::new(&tilted).unwrap().sample();
+    let true_j = Simulation::new(&tilted).expect("as built").sample();
     let mut wrong_j = tilted.clone();
     wrong_j.controller.inertia = Some(tilted.vehicle.inertia.map(|j| 1.2 * j));
-    let believed = Simulation::new(&wrong_j).unwrap().sample();
+    let believed = Simulation::new(&wrong_j).expect("as built").sample();
     assert_eq!(believed.tau, true_j.tau, "τ does not depend on the inertia");
     assert!(
         true_j.torque.length() > 0.1 && (believed.torque - 1.2 * true_j.torque).length() < 1e-9,
@@ -270,7 +270,7 @@ fn mismatch_changes_what_the_controller_commands() {
         true_j.torque
     );
     // And the scenario round-trips what the controller believes.
-    let back = Simulation::new(&wrong_j).unwrap().scenario();
+    let back = Simulation::new(&wrong_j).expect("as built").scenario();
     assert_eq!(back.controller.inertia, wrong_j.controller.inertia);
     assert_eq!(back.controller.mass, None);
 }
@@ -291,7 +291,7 @@ fn touching_the_ground_ends_the_run_as_crashed() {
         -x.position_world.z
     );
     // The same start without a ground just falls through z = 0.
-    s.environment.as_mut().unwrap().ground_altitude = None;
+    s.environment.as_mut().expect("as built").ground_altitude = None;
     s.duration_secs = 3.0;
     assert_eq!(last_sample(&s).1, StopReason::Completed);
 }
@@ -312,7 +312,7 @@ fn csv_digest(s: &Scenario) -> u64 {
 fn turbulence_is_seeded_same_seed_same_bits() {
     let mut s = hold([3.0, -2.0, 0.0]);
     s.duration_secs = 3.0;
-    let env = s.environment.as_mut().unwrap();
+    let env = s.environment.as_mut().expect("as built");
     env.turbulence = Some(TurbulenceSpec {
         airspeed: Some(5.0),
         ..TurbulenceSpec::of_intensity(Intensity::Moderate)
@@ -323,10 +323,10 @@ fn turbulence_is_seeded_same_seed_same_bits() {
     other
         .environment
         .as_mut()
-        .unwrap()
+        .expect("as built")
         .turbulence
         .as_mut()
-        .unwrap()
+        .expect("as built")
         .seed = 2;
     assert_ne!(
         a,
@@ -338,9 +338,9 @@ fn turbulence_is_seeded_same_seed_same_bits() {
     rk4.integrator = rotorpath_core::IntegratorSpec::rk4();
     assert_eq!(csv_digest(&rk4), csv_digest(&rk4));
     // The file form reads back to the same scenario, and so the same flight.
-    let text = s.to_toml_string().unwrap();
+    let text = s.to_toml_string().expect("as built");
     assert_eq!(
-        Scenario::from_toml_str(&text).unwrap(),
+        Scenario::from_toml_str(&text).expect("as built"),
         s,
         "round trip:\n{text}"
     );
@@ -363,7 +363,7 @@ fn expect_error(edit: impl FnOnce(&mut Scenario), key: &str, what: &str) {
 }
 
 fn env(s: &mut Scenario) -> &mut EnvironmentSpec {
-    s.environment.as_mut().unwrap()
+    s.environment.as_mut().expect("as built")
 }
 
 #[test]
