@@ -13,6 +13,7 @@ use web_time::Instant;
 
 use crate::params::{self, DEFAULT_SPEED, ParamError, Slot};
 use crate::telemetry::Telemetry;
+use crate::world;
 
 /// Longest wall-clock frame the simulation catches up on (slower frames lose time rather than
 /// stall the page).
@@ -116,6 +117,9 @@ pub struct Flight {
     own_thrust_limits: Option<[f64; 2]>,
     /// The second vehicle, if one is chosen. Boxed: it is a `Flight` itself (with none).
     compare: Option<Box<Comparison>>,
+    /// `wind_dir_deg`: kept here too, since a scenario without wind has no direction to hold
+    /// it (the wind speed slider then starts from it).
+    wind_toward_deg: f64,
 }
 
 /// The names `set("compare", …)` takes, space-separated.
@@ -149,6 +153,7 @@ impl Flight {
         let sim = Simulation::new(&scenario)?;
         let timing_conditions = sim.timing_conditions();
         let mut flight = Self {
+            wind_toward_deg: world::wind_direction_deg(&scenario),
             timing_conditions,
             own_thrust_limits: scenario.vehicle.thrust_limits,
             compare: None,
@@ -295,8 +300,10 @@ impl Flight {
     /// The core's validation error (one line naming the key); the current flight is kept.
     pub fn load(&mut self, scenario: Scenario) -> Result<(), ScenarioError> {
         let own_thrust_limits = scenario.vehicle.thrust_limits;
+        let wind_toward_deg = world::wind_direction_deg(&scenario);
         self.restart_from(scenario)?;
         self.own_thrust_limits = own_thrust_limits;
+        self.wind_toward_deg = wind_toward_deg;
         Ok(())
     }
 
@@ -556,7 +563,11 @@ impl Flight {
     #[must_use]
     pub fn param(&self, name: &str) -> Option<f64> {
         let p = params::find(name)?;
-        Some(p.read(&self.sim.scenario()).unwrap_or(self.speed))
+        let scenario = self.sim.scenario();
+        if p.name == "wind_dir_deg" && world::wind_speed(&scenario) == 0.0 {
+            return Some(self.wind_toward_deg);
+        }
+        Some(p.read(&scenario).unwrap_or(self.speed))
     }
 
     /// Set the parameter called `name` ([`params::PARAMS`]). Gains and timing act live,
@@ -583,6 +594,16 @@ impl Flight {
                 self.sim.set_timing(timing)?;
             }
             Slot::Start(field) => self.edit_start(|s| *field(&mut s.initial) = value)?,
+            Slot::World { write, .. } => {
+                let direction = self.wind_toward_deg;
+                self.edit_start(|s| match p.name {
+                    "wind_speed" => world::set_wind(s, value, direction),
+                    _ => write(s, value),
+                })?;
+                if p.name == "wind_dir_deg" {
+                    self.wind_toward_deg = value;
+                }
+            }
             Slot::Speed => {
                 self.speed = value;
                 if let Some(f) = self.compare_flight_mut() {
@@ -1029,5 +1050,61 @@ mod tests {
         f.set_rotor_limits(false).expect("off");
         f.set_rotor_limits(true).expect("on");
         assert_eq!(f.rotor_limits(), Some([0.0, 30.0]));
+    }
+
+    #[test]
+    fn the_real_world_rows_restart_the_flight_in_the_scenarios_environment() {
+        let mut f = paper();
+        f.step_n(200);
+        f.set_param("wind_speed", 4.0).expect("wind");
+        f.set_param("drag", 0.4).expect("drag");
+        assert_eq!(f.sim().time_secs(), 0.0, "restarted");
+        let env = f.scenario().environment.expect("an [environment] now");
+        assert!(
+            (env.wind[0] - 4.0).abs() < 1e-12 && env.drag == 0.4,
+            "{env:?}"
+        );
+        assert_eq!(f.param("wind_speed"), Some(4.0));
+        let air = f.sim().air_velocity_world().expect("air");
+        assert!((air.x - 4.0).abs() < 1e-12, "{air:?}");
+        // What the page flies is what the CLI flies from the same file.
+        f.set_param("turbulence_kn", 30.0).expect("moderate");
+        f.set_param("mass_mismatch_pct", 10.0).expect("mismatch");
+        f.set_fly_on(false);
+        let text = f.scenario_toml();
+        assert!(
+            text.contains("intensity = \"moderate\"") && text.contains("mass = 5.236"),
+            "{text}"
+        );
+        f.step_n(300);
+        let mut alone =
+            Simulation::new(&Scenario::from_toml_str(&text).expect("reads back")).expect("valid");
+        while alone.time_secs() < f.sim().time_secs() {
+            alone.step();
+        }
+        assert_eq!(
+            alone.sample(),
+            f.sim().sample(),
+            "page and file fly the same bits"
+        );
+        // Bad values: one line naming the parameter, nothing changes.
+        let before = snapshot(&f);
+        for (name, bad) in [
+            ("drag", -0.1),
+            ("wind_speed", f64::NAN),
+            ("ground_clearance", -1.0),
+        ] {
+            let msg = f.set_param(name, bad).expect_err(name).to_string();
+            assert!(msg.starts_with(name) && !msg.contains('\n'), "{msg}");
+            assert_eq!(snapshot(&f), before, "{name}");
+        }
+        // The ground: 3 m below an upside-down start with fixed-pitch rotors: crashed.
+        f.set_param("turbulence_kn", 0.0).expect("off");
+        f.set_param("ground_clearance", 3.0).expect("ground");
+        f.set_rotor_limits(true).expect("limits");
+        assert_eq!(f.param("ground_clearance"), Some(3.0));
+        f.step_n(5_000);
+        assert_eq!(f.sim().stop_reason(), Some(StopReason::Crashed));
+        assert_eq!(f.state().status, "stopped: the vehicle hit the ground");
     }
 }

@@ -162,6 +162,8 @@ impl<P: Path> LeeController<P> {
                 Heading::Curve(_) => None,
             },
             thrust: Some(self.thrust),
+            mass: None,
+            inertia: None,
         }
     }
 
