@@ -361,7 +361,21 @@ pub fn initial_step<const N: usize, Er>(
     hmax: f64,
     f: impl FnOnce(&[f64; N]) -> StageResult<[f64; N], Er>,
 ) -> f64 {
-    let n = N as f64;
+    initial_step_over(N, y0, f0, tol, hmax, f)
+}
+
+/// [`initial_step`] for a state whose components past the first `active` are zero and stay
+/// zero (the simulator's rotor-force slots without rotor lag): the norms are means over the
+/// `active` components, so the step is the one the shorter state would get, bit for bit.
+pub fn initial_step_over<const N: usize, Er>(
+    active: usize,
+    y0: &[f64; N],
+    f0: &[f64; N],
+    tol: f64,
+    hmax: f64,
+    f: impl FnOnce(&[f64; N]) -> StageResult<[f64; N], Er>,
+) -> f64 {
+    let n = active.clamp(1, N) as f64;
     let (mut dnf, mut dny) = (0.0, 0.0);
     for i in 0..N {
         let sk = tol * (1.0 + y0[i].abs());

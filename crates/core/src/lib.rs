@@ -16,7 +16,7 @@
 //! Modules: [`jet`] (automatic differentiation in time), [`expr`] (expressions in `s` on jets),
 //! [`math`], [`model`] (1)–(9), [`path`], [`control`] (11)–(33), [`sim`] (RK4), [`scenario`]
 //! (TOML files), [`csv`] (the flight CSV every front end writes), [`contender`] (the controllers
-//! compared), [`outcome`] (a start flown to a verdict), [`atlas`] (grids of verdicts).
+//! compared), [`sensors`] (what the controller reads: sample-and-hold, seeded noise), [`outcome`] (a start flown to a verdict), [`atlas`] (grids of verdicts).
 
 #![warn(missing_docs)]
 
@@ -32,6 +32,7 @@ pub mod model;
 pub mod outcome;
 pub mod path;
 pub mod scenario;
+pub mod sensors;
 pub mod sim;
 
 pub use control::{

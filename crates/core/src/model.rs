@@ -27,6 +27,12 @@ pub struct Vehicle {
     /// Per-rotor force limits `[min, max]`, N. Off by default: the paper lets `T` go negative.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thrust_limits: Option<[f64; 2]>,
+    /// First-order rotor lag `τ`, s: each produced rotor force follows its command by
+    /// `τ dFᵢ/dt = Fᵢ,cmd − Fᵢ` (the command clipped to `thrust_limits` first), so the four
+    /// produced forces become states of the simulator. Off by default (the rotors deliver the
+    /// command at once, as in the paper).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotor_time_constant: Option<f64>,
 }
 
 impl Vehicle {
@@ -48,6 +54,7 @@ impl Vehicle {
             arm: Self::default_arm(),
             drag_ratio: Self::default_drag_ratio(),
             thrust_limits: None,
+            rotor_time_constant: None,
         }
     }
 
@@ -85,7 +92,9 @@ impl Vehicle {
     }
 
     /// What the rotors actually deliver for a commanded `(T, n)`: the commanded values unless
-    /// rotor limits are set, in which case each rotor force is clipped to its limits.
+    /// rotor limits are set, in which case each rotor force is clipped to its limits. (Without
+    /// lag; with [`Vehicle::rotor_time_constant`] these are the forces the rotors are driven
+    /// towards, see [`Vehicle::rotor_forces_dot`].)
     pub fn actuate(&self, thrust: f64, torque_body: DVec3) -> (f64, DVec3, [f64; 4]) {
         let mut forces = self.rotor_forces(thrust, torque_body);
         match self.thrust_limits {
@@ -97,6 +106,16 @@ impl Vehicle {
                 let (t, n) = self.thrust_and_torque(forces);
                 (t, n, forces)
             }
+        }
+    }
+
+    /// The rotor lag: `dFᵢ/dt = (Fᵢ,cmd − Fᵢ) / τ` for the produced forces `produced` and the
+    /// commanded ones `commanded` (already clipped to the limits, so the produced forces stay
+    /// within them). Zero without a time constant.
+    pub fn rotor_forces_dot(&self, commanded: [f64; 4], produced: [f64; 4]) -> [f64; 4] {
+        match self.rotor_time_constant {
+            None => [0.0; 4],
+            Some(tau) => core::array::from_fn(|i| (commanded[i] - produced[i]) / tau),
         }
     }
 }

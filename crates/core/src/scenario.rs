@@ -17,7 +17,8 @@ use crate::integrator::{IntegratorSpec, Method};
 use crate::jet::Jet;
 use crate::model::Vehicle;
 use crate::path::{Path, PathSpec};
-use crate::sim::Clock;
+use crate::sensors::SensorSpec;
+use crate::sim::{Clock, check_rotor_lag};
 
 /// Largest RK4 step a scenario may ask for, s.
 pub const MAX_DT_SECS: f64 = 0.05;
@@ -74,6 +75,9 @@ pub struct Scenario {
     /// `dt` the largest step; `method = "rk4"` is the old fixed step `dt`).
     #[serde(default)]
     pub integrator: IntegratorSpec,
+    /// What the controller reads (`[sensors]`, optional: the true state, continuously).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensors: Option<SensorSpec>,
 }
 
 /// What is wrong with a scenario. Displays as one line naming the key.
@@ -137,6 +141,7 @@ impl Scenario {
                 gamma_dot: 0.0,
             },
             integrator: IntegratorSpec::default(),
+            sensors: None,
         }
     }
 
@@ -222,6 +227,10 @@ impl Scenario {
     fn validate_integrator(&self) -> Result<(), ScenarioError> {
         let spec = &self.integrator;
         spec.validate()?;
+        check_rotor_lag(&self.vehicle, self.dt_secs, spec.method)?;
+        if let Some(sensors) = &self.sensors {
+            sensors.validate(self.dt_secs, spec.method)?;
+        }
         if spec.method == Method::Dopri5 {
             let floor = crate::integrator::MIN_STEP_SECS;
             if self.dt_secs < 1e3 * floor {
@@ -378,6 +387,9 @@ impl Vehicle {
         }
         positive("vehicle.arm", self.arm)?;
         positive("vehicle.drag_ratio", self.drag_ratio)?;
+        if let Some(tau) = self.rotor_time_constant {
+            positive("vehicle.rotor_time_constant", tau)?;
+        }
         if let Some([lo, hi]) = self.thrust_limits {
             finite("vehicle.thrust_limits[0]", lo)?;
             finite("vehicle.thrust_limits[1]", hi)?;

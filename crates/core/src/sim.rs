@@ -21,12 +21,13 @@ use crate::control::{
 };
 use crate::integrator::{
     Dense, IntegratorSpec, MIN_STEP_SECS, Method, STIFF_STEP_RATIO, STIFF_STEPS, StepStats,
-    initial_step, next_step, quantize_step, trial,
+    initial_step_over, next_step, quantize_step, trial,
 };
 use crate::math::{orthonormality_error, orthonormalize, world_from_body_rpy};
 use crate::model::{RigidBody, RigidBodyRate, Vehicle, torque_for_angular_acceleration};
 use crate::path::{Path, PathSpec};
 use crate::scenario::{Initial, Scenario, ScenarioError};
+use crate::sensors::{SensorSpec, Sensors};
 
 /// Position error (m), speed (m/s) or rate (rad/s) beyond which a run counts as diverged.
 pub const DIVERGED_POSITION_ERROR: f64 = 1e7;
@@ -121,6 +122,9 @@ pub struct SimState {
     pub gamma: f64,
     /// `γ̇`, 1/s.
     pub gamma_dot: f64,
+    /// `F1..F4` as the rotors produce them, N: a state only when the vehicle has a
+    /// `rotor_time_constant` (first-order lag behind the command), `None` otherwise.
+    pub rotor_forces: Option<[f64; 4]>,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -128,6 +132,8 @@ struct Rate {
     body: RigidBodyRate,
     gamma: f64,
     gamma_dot: f64,
+    /// `dFᵢ/dt` of the lagged rotor forces (zero without lag).
+    rotor_forces: [f64; 4],
 }
 
 impl Rate {
@@ -137,12 +143,22 @@ impl Rate {
             body: self.body.plus(&other.body, w),
             gamma: self.gamma + w * other.gamma,
             gamma_dot: self.gamma_dot + w * other.gamma_dot,
+            rotor_forces: core::array::from_fn(|i| {
+                self.rotor_forces[i] + w * other.rotor_forces[i]
+            }),
         }
     }
 }
 
-/// The state as the integrator's flat vector: p, v, R (columns), ω, γ, γ̇.
-const N: usize = 20;
+/// The state as the integrator's flat vector: p, v, R (columns), ω, γ, γ̇, then the four
+/// lagged rotor forces. Without rotor lag the last four stay zero with zero rates: they add
+/// nothing to the error norm (a maximum), the interpolant or the other components, and the
+/// starting step is computed over the first [`N_RIGID`] only, so such a run is bit for bit the
+/// 20-component integration.
+const N: usize = 24;
+
+/// The components integrated without rotor lag.
+const N_RIGID: usize = 20;
 
 fn pack(x: &SimState) -> [f64; N] {
     let b = &x.body;
@@ -153,10 +169,14 @@ fn pack(x: &SimState) -> [f64; N] {
     y[15..18].copy_from_slice(&b.omega_body.to_array());
     y[18] = x.gamma;
     y[19] = x.gamma_dot;
+    if let Some(f) = x.rotor_forces {
+        y[20..24].copy_from_slice(&f);
+    }
     y
 }
 
-fn unpack(y: &[f64; N]) -> SimState {
+/// The state of `y`; `lagged`: whether its last four components are rotor forces.
+fn unpack(y: &[f64; N], lagged: bool) -> SimState {
     let v3 = |i: usize| DVec3::new(y[i], y[i + 1], y[i + 2]);
     let mut r = [0.0; 9];
     r.copy_from_slice(&y[6..15]);
@@ -169,6 +189,7 @@ fn unpack(y: &[f64; N]) -> SimState {
         },
         gamma: y[18],
         gamma_dot: y[19],
+        rotor_forces: lagged.then(|| [y[20], y[21], y[22], y[23]]),
     }
 }
 
@@ -181,6 +202,7 @@ fn pack_rate(r: &Rate) -> [f64; N] {
     y[15..18].copy_from_slice(&b.omega_dot_body.to_array());
     y[18] = r.gamma;
     y[19] = r.gamma_dot;
+    y[20..24].copy_from_slice(&r.rotor_forces);
     y
 }
 
@@ -189,7 +211,7 @@ fn finish(y: &mut [f64; N]) -> Result<(), StopReason> {
     if !y.iter().all(|v| v.is_finite()) {
         return Err(StopReason::NonFinite);
     }
-    let mut x = unpack(y);
+    let mut x = unpack(y, false);
     if orthonormality_error(x.body.world_from_body) > MAX_STEP_ATTITUDE_DRIFT {
         return Err(StopReason::StepTooCoarse);
     }
@@ -208,10 +230,23 @@ impl SimState {
             body: self.body.advanced(&rate.body, h),
             gamma: self.gamma + rate.gamma * h,
             gamma_dot: self.gamma_dot + rate.gamma_dot * h,
+            rotor_forces: self
+                .rotor_forces
+                .map(|f| core::array::from_fn(|i| f[i] + rate.rotor_forces[i] * h)),
         }
     }
 
-    /// What the controller reads of this state.
+    /// Whether every number in the state is finite.
+    fn is_finite(&self) -> bool {
+        self.body.is_finite()
+            && self.gamma.is_finite()
+            && self.gamma_dot.is_finite()
+            && self
+                .rotor_forces
+                .is_none_or(|f| f.iter().all(|x| x.is_finite()))
+    }
+
+    /// What the controller reads of this state when it sees the truth.
     pub fn control_input(&self) -> ControlInput {
         ControlInput {
             position_world: self.body.position_world,
@@ -236,6 +271,7 @@ impl SimState {
             },
             gamma: initial.gamma,
             gamma_dot,
+            rotor_forces: None,
         }
     }
 }
@@ -289,6 +325,9 @@ pub struct Sample {
     pub rotor_forces: [f64; 4],
     /// `p_d(γ)`, m.
     pub reference: DVec3,
+    /// `p̃`, the position the controller was reading (its held measurement), m; `None`
+    /// without `[sensors]`.
+    pub measured_position: Option<DVec3>,
 }
 
 /// How long and how finely a run is simulated.
@@ -339,6 +378,8 @@ pub struct Simulation<P: Path = PathSpec> {
     stiff_run: u32,
     /// Time of the last sample emitted by [`Simulation::step_sampled`] or `run`.
     last_emitted: Option<f64>,
+    /// `[sensors]`: what the controller reads (`None`: the true state).
+    sensors: Option<Sensors>,
 }
 
 impl Simulation<PathSpec> {
@@ -352,7 +393,8 @@ impl Simulation<PathSpec> {
             scenario.clock(),
             scenario.initial,
         )?
-        .with_integrator(scenario.integrator)
+        .with_integrator(scenario.integrator)?
+        .with_sensors(scenario.sensors)
     }
 
     /// The scenario as currently set: live gain, timing and duration changes included, the
@@ -390,6 +432,7 @@ impl Simulation<PathSpec> {
             path: self.controller.path().clone(),
             initial: self.initial,
             integrator: self.integrator,
+            sensors: self.sensors.as_ref().map(|s| *s.spec()),
         }
     }
 }
@@ -430,10 +473,76 @@ impl<P: Path + Clone> Simulation<P> {
             next_output: 0,
             stiff_run: 0,
             last_emitted: None,
+            sensors: None,
         };
         sim.update_step_counts();
         sim.refresh();
+        sim.start_rotor_lag();
         Ok(sim)
+    }
+
+    /// With rotor lag, the rotors start out producing what the controller commands at the
+    /// start (clipped to the limits): the lag acts on changes of the command, not on a spin-up.
+    fn start_rotor_lag(&mut self) {
+        if self.vehicle.rotor_time_constant.is_none() {
+            self.state.rotor_forces = None;
+            return;
+        }
+        let commanded = match self.current {
+            Ok(out) => self.commanded_rotor_forces(&self.state, &out.command),
+            Err(_) => [0.0; 4],
+        };
+        self.state.rotor_forces = Some(commanded);
+    }
+
+    /// The same simulation, not yet stepped, with the rotors producing `forces` (N) at the
+    /// start instead of the initial command: a step of the command for the rotor lag to follow.
+    /// Only for a vehicle with a `rotor_time_constant`.
+    pub fn with_rotor_forces(mut self, forces: [f64; 4]) -> Result<Self, ScenarioError> {
+        let key = "vehicle.rotor_time_constant";
+        if self.vehicle.rotor_time_constant.is_none() {
+            return Err(ScenarioError::invalid(
+                key,
+                "not set: the rotor forces are no state without a lag",
+            ));
+        }
+        if self.step_index != 0 {
+            return Err(ScenarioError::invalid(
+                key,
+                "the rotor forces can only be set before the first step",
+            ));
+        }
+        if !forces.iter().all(|f| f.is_finite()) {
+            return Err(ScenarioError::invalid(
+                key,
+                format!("the initial rotor forces must be finite (got {forces:?})"),
+            ));
+        }
+        self.state.rotor_forces = Some(forces);
+        Ok(self)
+    }
+
+    /// The same simulation, not yet stepped, whose controller reads `[sensors]` (validated
+    /// against `dt` and the integrator: set the integrator first); `None` reads the truth.
+    pub fn with_sensors(mut self, spec: Option<SensorSpec>) -> Result<Self, ScenarioError> {
+        if self.step_index != 0 || self.t != 0.0 {
+            return Err(ScenarioError::invalid(
+                "sensors",
+                "cannot change once the run has started",
+            ));
+        }
+        if let Some(spec) = spec {
+            spec.validate(self.clock.dt_secs, self.integrator.method)?;
+        }
+        self.sensors = spec.map(|spec| Sensors::new(spec, &self.state.body));
+        self.refresh();
+        self.start_rotor_lag();
+        Ok(self)
+    }
+
+    /// The sensors, if the controller reads any.
+    pub fn sensors(&self) -> Option<&Sensors> {
+        self.sensors.as_ref()
     }
 
     /// The same simulation, not yet stepped, integrated by `spec` (validated: the tolerance,
@@ -455,6 +564,10 @@ impl<P: Path + Clone> Simulation<P> {
                 "integrator",
                 "cannot change once the run has started",
             ));
+        }
+        check_rotor_lag(&self.vehicle, self.clock.dt_secs, spec.method)?;
+        if let Some(s) = &self.sensors {
+            s.spec().validate(self.clock.dt_secs, spec.method)?;
         }
         self.integrator = spec;
         self.stats = StepStats::new(spec.method);
@@ -502,7 +615,7 @@ impl<P: Path + Clone> Simulation<P> {
 
     /// Re-evaluate the controller at the current state (after a state or gain change).
     fn refresh(&mut self) {
-        self.current = self.controller.evaluate(&self.state.control_input());
+        self.current = self.controller.evaluate(&self.input(&self.state));
         match self.current {
             Ok(out) => self.last_good = Some(out),
             Err(e) => {
@@ -635,26 +748,95 @@ impl<P: Path + Clone> Simulation<P> {
         self.refresh();
     }
 
-    /// What the rotors deliver for a command at state `x`: thrust `T`, torque `n` (9) and the
-    /// rotor forces, after the rotor limits if any.
-    fn actuation(&self, x: &SimState, command: &Command) -> (f64, DVec3, [f64; 4]) {
+    /// What the controller reads at state `x`: the truth, or with `[sensors]` the held
+    /// measurement (and the exact `γ, γ̇`).
+    fn input(&self, x: &SimState) -> ControlInput {
+        match &self.sensors {
+            None => x.control_input(),
+            Some(s) => s.held().control_input(x.gamma, x.gamma_dot),
+        }
+    }
+
+    /// [`Simulation::input`] at time `t` within the last step (dense-output samples).
+    fn input_at(&self, x: &SimState, t: f64) -> ControlInput {
+        match &self.sensors {
+            None => x.control_input(),
+            Some(s) => s.held_at(t).control_input(x.gamma, x.gamma_dot),
+        }
+    }
+
+    /// The commanded rotor forces for a command at state `x`, after the rotor limits: the
+    /// torque (9) from the angular rate the controller reads.
+    fn commanded_rotor_forces(&self, x: &SimState, command: &Command) -> [f64; 4] {
+        self.commanded(x, command).2
+    }
+
+    fn commanded(&self, x: &SimState, command: &Command) -> (f64, DVec3, [f64; 4]) {
         let vehicle = &self.vehicle;
-        let torque = torque_for_angular_acceleration(vehicle, x.body.omega_body, command.tau);
+        let omega = self.input(x).omega_body;
+        let torque = torque_for_angular_acceleration(vehicle, omega, command.tau);
         vehicle.actuate(command.thrust, torque)
+    }
+
+    /// What the rotors deliver for a command at state `x`: thrust `T`, torque `n` (9) and the
+    /// rotor forces — after the rotor limits if any, or with rotor lag the forces of the state.
+    fn actuation(&self, x: &SimState, command: &Command) -> (f64, DVec3, [f64; 4]) {
+        match x.rotor_forces {
+            None => self.commanded(x, command),
+            Some(f) => {
+                let (thrust, torque) = self.vehicle.thrust_and_torque(f);
+                (thrust, torque, f)
+            }
+        }
     }
 
     fn rate(&self, x: &SimState, command: &Command) -> Rate {
         let (thrust, torque, _) = self.actuation(x, command);
+        let rotor_forces = match x.rotor_forces {
+            None => [0.0; 4],
+            Some(f) => self
+                .vehicle
+                .rotor_forces_dot(self.commanded_rotor_forces(x, command), f),
+        };
         Rate {
             body: x.body.rate(&self.vehicle, thrust, torque),
             gamma: x.gamma_dot,
             gamma_dot: command.gamma_ddot,
+            rotor_forces,
         }
     }
 
     fn stage(&self, x: &SimState) -> Result<Rate, StopReason> {
-        let command = self.controller.command(&x.control_input())?;
+        let command = self.controller.command(&self.input(x))?;
         Ok(self.rate(x, &command))
+    }
+
+    /// Whether the state carries the lagged rotor forces.
+    fn lagged(&self) -> bool {
+        self.state.rotor_forces.is_some()
+    }
+
+    /// RK4 with `[sensors]`: whether the step just taken ended on a sample instant (the
+    /// period is a whole number of steps, checked when the sensors were set).
+    fn rk4_sample_due(&self) -> bool {
+        match &self.sensors {
+            None => false,
+            Some(s) => {
+                let every = (s.spec().period_secs() / self.clock.dt_secs)
+                    .round()
+                    .max(1.0) as u64;
+                self.step_index.is_multiple_of(every)
+            }
+        }
+    }
+
+    /// Take the next sample's measurement of the current state (the controller's input jumps
+    /// here; the caller re-evaluates it).
+    fn take_measurement(&mut self) {
+        let body = self.state.body;
+        if let Some(s) = &mut self.sensors {
+            s.sample(&body);
+        }
     }
 
     /// Advance one step: RK4, one `dt`; dopri5, one accepted step (trial steps whose error is
@@ -685,6 +867,9 @@ impl<P: Path + Clone> Simulation<P> {
             Ok(next) => {
                 self.state = next;
                 self.step_index += 1;
+                if self.rk4_sample_due() {
+                    self.take_measurement();
+                }
             }
             Err(reason) => {
                 self.stop = Some(reason);
@@ -708,7 +893,7 @@ impl<P: Path + Clone> Simulation<P> {
         // x + h/6 (k1 + 2 k2 + 2 k3 + k4)
         let slope = k1.plus(&k2, 2.0).plus(&k3, 2.0).plus(&k4, 1.0);
         let mut next = x.advanced(&slope, h / 6.0);
-        if !(next.body.is_finite() && next.gamma.is_finite() && next.gamma_dot.is_finite()) {
+        if !next.is_finite() {
             return Err(StopReason::NonFinite);
         }
         // One step that moves R this far off SO(3) means dt is far too coarse for the rates
@@ -728,19 +913,31 @@ impl<P: Path + Clone> Simulation<P> {
     fn dopri5(&mut self, command0: &Command) -> Result<(), StopReason> {
         let tol = self.integrator.tolerance;
         let hmax = self.clock.dt_secs;
+        let lagged = self.lagged();
+        let active = if lagged { N } else { N_RIGID };
         let x0 = self.state;
         let y0 = pack(&x0);
         let k1 = pack_rate(&self.rate(&x0, command0));
         let mut h = match self.h_next {
             Some(h) => h,
-            None => initial_step(&y0, &k1, tol, hmax, |y| {
-                self.stage(&unpack(y)).map(|r| pack_rate(&r))
+            None => initial_step_over(active, &y0, &k1, tol, hmax, |y| {
+                self.stage(&unpack(y, lagged)).map(|r| pack_rate(&r))
             }),
         }
         .min(hmax);
+        // With [sensors], never step across a sample instant: land on it.
+        let instant = self.sensors.as_ref().map(|s| s.next_instant_secs());
         let mut rejected = false;
         let mut failure = None;
         loop {
+            let mut landing = false;
+            if let Some(ti) = instant {
+                let remaining = ti - self.t;
+                if h >= remaining * (1.0 - 1e-9) {
+                    h = remaining;
+                    landing = true;
+                }
+            }
             if h.is_nan() || h < MIN_STEP_SECS {
                 return Err(failure.unwrap_or(StopReason::StepTooSmall));
             }
@@ -751,9 +948,9 @@ impl<P: Path + Clone> Simulation<P> {
                 h,
                 tol,
                 |i, y| {
-                    let x = unpack(y);
+                    let x = unpack(y, lagged);
                     if i == 7 {
-                        let out = self.controller.evaluate(&x.control_input())?;
+                        let out = self.controller.evaluate(&self.input(&x))?;
                         out7 = Some(out);
                         Ok(pack_rate(&self.rate(&x, &out.command)))
                     } else {
@@ -765,12 +962,20 @@ impl<P: Path + Clone> Simulation<P> {
             match (result, out7) {
                 (Ok(tr), Some(out)) if tr.err <= 1.0 => {
                     self.dense = Some(Dense::new(self.t, h, &y0, &tr.y, &tr.k));
-                    self.state = unpack(&tr.y);
+                    self.state = unpack(&tr.y, lagged);
                     self.t += h;
                     self.stats.accept(h, tr.err * tol);
                     self.h_next = Some(next_step(h, tr.err, rejected));
                     self.current = Ok(out);
                     self.last_good = Some(out);
+                    if let (true, Some(ti)) = (landing, instant) {
+                        self.t = ti;
+                        self.take_measurement();
+                        self.refresh();
+                        if let Err(e) = self.current {
+                            return Err(e.into());
+                        }
+                    }
                     if h < hmax * STIFF_STEP_RATIO {
                         self.stiff_run += 1;
                         if self.stiff_run >= STIFF_STEPS {
@@ -827,9 +1032,12 @@ impl<P: Path + Clone> Simulation<P> {
         let Some(dense) = &self.dense else {
             return self.sample();
         };
-        let mut x = unpack(&dense.at(t));
+        let mut x = unpack(&dense.at(t), self.lagged());
         x.body.world_from_body = orthonormalize(x.body.world_from_body);
-        let out = match (self.controller.evaluate(&x.control_input()), self.last_good) {
+        let out = match (
+            self.controller.evaluate(&self.input_at(&x, t)),
+            self.last_good,
+        ) {
             (Ok(o), _) | (Err(_), Some(o)) => o,
             (Err(_), None) => ControlOutput::default(),
         };
@@ -862,6 +1070,7 @@ impl<P: Path + Clone> Simulation<P> {
             torque,
             rotor_forces,
             reference: out.reference,
+            measured_position: self.sensors.as_ref().map(|s| s.held_at(t).position_world),
         }
     }
 
@@ -997,4 +1206,36 @@ impl<P: Path + Clone> Simulation<P> {
         }
         ControlFlow::Continue(stopped)
     }
+}
+
+/// The rotor lag against the integrator: a finite, positive time constant, and under RK4 at
+/// least `dt` (RK4 is stable on `dF/dt = −F/τ` only for `dt/τ < 2.79`; one `dt` keeps a margin
+/// and the lag resolved). dopri5 follows any lag with its step, down to `dt / 100`: below that
+/// a run would crawl at steps the stiff-run rule stops.
+pub fn check_rotor_lag(
+    vehicle: &Vehicle,
+    dt_secs: f64,
+    method: Method,
+) -> Result<(), ScenarioError> {
+    let Some(tau) = vehicle.rotor_time_constant else {
+        return Ok(());
+    };
+    let key = "vehicle.rotor_time_constant";
+    if !tau.is_finite() || tau <= 0.0 {
+        return Err(ScenarioError::invalid(
+            key,
+            format!("must be a finite number > 0, s (got {tau})"),
+        ));
+    }
+    let (floor, why) = match method {
+        Method::Rk4 => (dt_secs, "dt under rk4"),
+        Method::Dopri5 => (dt_secs / 100.0, "dt/100 under dopri5"),
+    };
+    if tau < floor {
+        return Err(ScenarioError::invalid(
+            key,
+            format!("must be at least {why} = {floor} s (got {tau})"),
+        ));
+    }
+    Ok(())
 }
