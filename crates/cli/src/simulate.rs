@@ -5,7 +5,7 @@ use std::ops::ControlFlow;
 use std::path::PathBuf;
 
 use clap::Args;
-use rotorpath_core::csv::{HEADER, push_row};
+use rotorpath_core::csv::{header, push_row};
 use rotorpath_core::{Simulation, StopReason};
 
 /// Arguments of `rotorpath simulate`.
@@ -33,7 +33,7 @@ pub struct SimulateArgs {
 /// Simulate, writing the CSV ([`rotorpath_core::csv`]) to `w`; returns why the run ended. A
 /// write error stops the simulation at once.
 pub fn write_csv(sim: &mut Simulation, w: &mut dyn Write) -> Result<StopReason, String> {
-    writeln!(w, "{HEADER}").map_err(|e| e.to_string())?;
+    writeln!(w, "{}", header(sim.sensors().is_some())).map_err(|e| e.to_string())?;
     let mut line = String::with_capacity(1024);
     let flow = sim.run_with(|s| {
         line.clear();

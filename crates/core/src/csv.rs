@@ -9,7 +9,23 @@ use crate::sim::Sample;
 /// The header: time, state, thrust, errors, V4, then torques, rotor forces and extras.
 pub const HEADER: &str = "t,px,py,pz,vx,vy,vz,r3x,r3y,r3z,gamma,gamma_dot,T,Td,e1x,e1y,e1z,e2x,e2y,e2z,e3x,e3y,e3z,e4x,e4y,e4z,V4,n1,n2,n3,F1,F2,F3,F4,tau1,tau2,tau3,V4_dot,gamma_dot_d,r3dx,r3dy,r3dz,pdx,pdy,pdz";
 
-/// Append one row for `s` to `out` (no newline).
+/// The columns a run with `[sensors]` adds at the end of each row: the position the controller
+/// was reading (its held, noisy measurement `p̃`), m. Runs without sensors write [`HEADER`]
+/// alone, as before.
+pub const MEASURED_COLUMNS: &str = "pmx,pmy,pmz";
+
+/// The header of a run's CSV: [`HEADER`], and [`MEASURED_COLUMNS`] when the samples carry a
+/// measured position (`[sensors]` set).
+pub fn header(measured: bool) -> String {
+    if measured {
+        format!("{HEADER},{MEASURED_COLUMNS}")
+    } else {
+        HEADER.to_string()
+    }
+}
+
+/// Append one row for `s` to `out` (no newline): [`HEADER`]'s columns, then
+/// [`MEASURED_COLUMNS`] if the sample has a measured position.
 pub fn push_row(s: &Sample, out: &mut String) {
     let start = out.len();
     let mut put = |x: f64| {
@@ -47,6 +63,11 @@ pub fn push_row(s: &Sample, out: &mut String) {
     put(s.v4_dot);
     put(s.gamma_dot_d);
     for v in [s.r3d, s.reference] {
+        put(v.x);
+        put(v.y);
+        put(v.z);
+    }
+    if let Some(v) = s.measured_position {
         put(v.x);
         put(v.y);
         put(v.z);

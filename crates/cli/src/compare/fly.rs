@@ -6,7 +6,7 @@ use std::ops::ControlFlow;
 use std::path::Path;
 
 use rotorpath_core::contender::Contender;
-use rotorpath_core::csv::{HEADER, push_row};
+use rotorpath_core::csv::{header, push_row};
 use rotorpath_core::{Sample, Scenario, Simulation, StopReason};
 
 use crate::convergence::Convergence;
@@ -149,7 +149,7 @@ fn measure(
         warning,
         points: Vec::new(),
     };
-    writeln!(w, "{HEADER}")?;
+    writeln!(w, "{}", header(sim.sensors().is_some()))?;
     let mut line = String::with_capacity(1024);
     let mut points = Vec::new();
     // The state before the step being taken: its time and whether T < 0 there.
