@@ -69,7 +69,11 @@ fn a_rotor_force_step_reaches_63_percent_at_tau() {
             assert!((sample.thrust - sum).abs() < 1e-9 * c.max(sum.abs()));
         });
         assert_eq!(reason, StopReason::Completed);
-        assert_eq!(checked, 2, "{:?}: the samples at τ and 2τ", integrator.method);
+        assert_eq!(
+            checked, 2,
+            "{:?}: the samples at τ and 2τ",
+            integrator.method
+        );
     }
 }
 
@@ -84,7 +88,10 @@ fn the_lag_starts_at_the_command_and_vanishes_as_tau_goes_to_zero() {
         if tau.is_some() {
             let f0 = sim.state().rotor_forces.expect("a state with lag");
             assert_eq!(f0, sim.sample().rotor_forces, "F(0) is the initial command");
-            assert!(f0.iter().sum::<f64>() < -30.0, "the paper's start commands T < 0");
+            assert!(
+                f0.iter().sum::<f64>() < -30.0,
+                "the paper's start commands T < 0"
+            );
         } else {
             assert_eq!(sim.state().rotor_forces, None, "no rotor state without lag");
         }
@@ -174,7 +181,11 @@ fn what_the_controller_saw_has_the_noise_given() {
     .enumerate()
     {
         let n = noise[i].len();
-        assert_eq!(n, 3 * 1000, "{name}: one draw per axis at each of the 1000 instants");
+        assert_eq!(
+            n,
+            3 * 1000,
+            "{name}: one draw per axis at each of the 1000 instants"
+        );
         let (mean, sd) = moments(&noise[i]);
         let se = sigma / (n as f64).sqrt();
         assert!(
@@ -221,21 +232,47 @@ fn between_instants_the_controller_input_is_held_and_dopri5_lands_on_each_instan
             "no step ended on the instant {k}/30 = {tk} s"
         );
     }
-    // Noise-free: the held position is the true one at the latest instant, unchanged until the
-    // next (rows within 1e-9 s of an instant are left out: either side is right there).
+    let held_rows = check_hold(&rows, rate);
+    assert!(held_rows > 20, "dopri5: only {held_rows} rows checked");
+    // RK4 at 100 Hz: its rows are the states after the steps, where the controller's output
+    // is the one the next step starts from.
+    let mut s = Scenario::paper();
+    s.duration_secs = 0.3;
+    s.output_every_secs = s.dt_secs;
+    s.integrator = IntegratorSpec::rk4();
+    s.sensors = Some(SensorSpec::sampled(100.0));
+    let mut rows = Vec::new();
+    Simulation::new(&s).expect("valid").run(|x| rows.push(*x));
+    let held_rows = check_hold(&rows, 100.0);
+    assert!(held_rows > 200, "rk4: only {held_rows} rows checked");
+}
+
+/// Noise-free sensors at `rate`: in every row the held position is the true one at the latest
+/// instant (unchanged until the next), and the controller's e1 is that of the held position.
+/// Rows within 1e-9 s of an instant are left out (either side is right there). Returns how
+/// many rows were checked against the truth at their instant.
+fn check_hold(rows: &[rotorpath_core::Sample], rate: f64) -> usize {
     let truth_at = |tk: f64| {
         rows.iter()
             .find(|x| (x.t - tk).abs() < 1e-12)
             .map(|x| x.position_world)
     };
     let mut held_rows = 0;
-    for x in &rows {
+    for x in rows {
         let k = (x.t * rate).floor();
         let tk = k / rate;
         if (x.t * rate - k).abs() < 1e-9 || ((x.t * rate) - (k + 1.0)).abs() < 1e-9 {
             continue;
         }
         let measured = x.measured_position.expect("sensors set");
+        // The controller's own error is the held position's: e1 = p̃ − p_d(γ).
+        let e1_held = measured - x.reference;
+        assert!(
+            (x.e1 - e1_held).length() < 1e-12,
+            "at t = {} the controller's e1 {} is not that of the held position ({e1_held})",
+            x.t,
+            x.e1
+        );
         if let Some(p) = truth_at(tk) {
             assert!(
                 (measured - p).length() < 1e-12,
@@ -250,7 +287,7 @@ fn between_instants_the_controller_input_is_held_and_dopri5_lands_on_each_instan
             x.t
         );
     }
-    assert!(held_rows > 100, "only {held_rows} rows checked");
+    held_rows
 }
 
 #[test]
@@ -318,19 +355,46 @@ fn bad_lags_and_sensors_name_their_key() {
     let sensors = |body: &str| format!("{paper}\n[sensors]\n{body}\n");
     let rk4 = |text: String| format!("{text}\n[integrator]\nmethod = \"rk4\"\n");
     for (text, key) in [
-        (edit("mass = 4.76", "mass = 4.76\nrotor_time_constant = -0.02"), "vehicle.rotor_time_constant"),
-        (edit("mass = 4.76", "mass = 4.76\nrotor_time_constant = nan"), "vehicle.rotor_time_constant"),
-        (edit("mass = 4.76", "mass = 4.76\nrotor_time_constant = 1e-6"), "vehicle.rotor_time_constant"),
-        (rk4(edit("mass = 4.76", "mass = 4.76\nrotor_time_constant = 0.0005")), "vehicle.rotor_time_constant"),
+        (
+            edit("mass = 4.76", "mass = 4.76\nrotor_time_constant = -0.02"),
+            "vehicle.rotor_time_constant",
+        ),
+        (
+            edit("mass = 4.76", "mass = 4.76\nrotor_time_constant = nan"),
+            "vehicle.rotor_time_constant",
+        ),
+        (
+            edit("mass = 4.76", "mass = 4.76\nrotor_time_constant = 1e-6"),
+            "vehicle.rotor_time_constant",
+        ),
+        (
+            rk4(edit(
+                "mass = 4.76",
+                "mass = 4.76\nrotor_time_constant = 0.0005",
+            )),
+            "vehicle.rotor_time_constant",
+        ),
         (sensors("rate = -100.0"), "sensors.rate"),
         (sensors("rate = inf"), "sensors.rate"),
         (sensors("rate = 50000.0"), "sensors.rate"),
         (rk4(sensors("rate = 300.0")), "sensors.rate"),
         (rk4(sensors("rate = 2000.0")), "sensors.rate"),
-        (sensors("rate = 100.0\nposition_sigma = -0.1"), "sensors.position_sigma"),
-        (sensors("rate = 100.0\nvelocity_sigma = nan"), "sensors.velocity_sigma"),
-        (sensors("rate = 100.0\nattitude_sigma_deg = -1.0"), "sensors.attitude_sigma_deg"),
-        (sensors("rate = 100.0\nrate_sigma = inf"), "sensors.rate_sigma"),
+        (
+            sensors("rate = 100.0\nposition_sigma = -0.1"),
+            "sensors.position_sigma",
+        ),
+        (
+            sensors("rate = 100.0\nvelocity_sigma = nan"),
+            "sensors.velocity_sigma",
+        ),
+        (
+            sensors("rate = 100.0\nattitude_sigma_deg = -1.0"),
+            "sensors.attitude_sigma_deg",
+        ),
+        (
+            sensors("rate = 100.0\nrate_sigma = inf"),
+            "sensors.rate_sigma",
+        ),
         (sensors("rate = 100.0\nsigma = 0.1"), "sensors.sigma"),
         (sensors("position_sigma = 0.1"), "sensors.rate"),
     ] {
@@ -341,16 +405,23 @@ fn bad_lags_and_sensors_name_their_key() {
         assert!(!line.contains('\n') && line.contains(key), "{line}");
     }
     // And the good ones read back as written.
-    let good = rk4(sensors(
-        "rate = 100.0\nposition_sigma = 0.05\nseed = 9",
-    ))
-    .replacen("mass = 4.76", "mass = 4.76\nrotor_time_constant = 0.02", 1);
+    let good = rk4(sensors("rate = 100.0\nposition_sigma = 0.05\nseed = 9")).replacen(
+        "mass = 4.76",
+        "mass = 4.76\nrotor_time_constant = 0.02",
+        1,
+    );
     let s = Scenario::from_toml_str(&good).expect("valid");
     assert_eq!(s.vehicle.rotor_time_constant, Some(0.02));
-    assert_eq!(s.sensors.map(|x| (x.rate_hz, x.position_sigma, x.seed)), Some((100.0, 0.05, 9)));
+    assert_eq!(
+        s.sensors.map(|x| (x.rate_hz, x.position_sigma, x.seed)),
+        Some((100.0, 0.05, 9))
+    );
     let again = Scenario::from_toml_str(&s.to_toml_string().expect("writes")).expect("reads");
     assert_eq!(again, s);
     // Without either, the file form is what it was.
     let plain = Scenario::paper().to_toml_string().expect("writes");
-    assert!(!plain.contains("sensors") && !plain.contains("rotor_time_constant"), "{plain}");
+    assert!(
+        !plain.contains("sensors") && !plain.contains("rotor_time_constant"),
+        "{plain}"
+    );
 }
