@@ -583,6 +583,11 @@ impl Flight {
                 self.sim.set_timing(timing)?;
             }
             Slot::Start(field) => self.edit_start(|s| *field(&mut s.initial) = value)?,
+            Slot::Restart { write, .. } => {
+                let mut scenario = self.to_scenario();
+                write(&mut scenario, value)?;
+                self.restart_from(scenario)?;
+            }
             Slot::Speed => {
                 self.speed = value;
                 if let Some(f) = self.compare_flight_mut() {
@@ -1029,5 +1034,65 @@ mod tests {
         f.set_rotor_limits(false).expect("off");
         f.set_rotor_limits(true).expect("on");
         assert_eq!(f.rotor_limits(), Some([0.0, 30.0]));
+    }
+
+    #[test]
+    fn rotor_lag_noise_and_rotor_presets_restart_the_flight_or_change_nothing() {
+        let mut f = paper();
+        f.step_n(50);
+        f.set_param("rotor_lag", 0.05).expect("a 50 ms lag");
+        assert_eq!(f.sim().time_secs(), 0.0, "rotor_lag restarts the flight");
+        assert_eq!(f.sim().vehicle().rotor_time_constant, Some(0.05));
+        assert_eq!(f.param("rotor_lag"), Some(0.05));
+        assert!(
+            f.sim().state().rotor_forces.is_some(),
+            "the rotor forces are states"
+        );
+        f.set_param("noise", 2.0).expect("noise");
+        let sensors = f.to_scenario().sensors.expect("[sensors] on");
+        assert_eq!(sensors.rate_hz, params::NOISE_RATE_HZ);
+        assert_eq!(sensors.position_sigma, 2.0 * params::NOISE_BASE[0]);
+        assert_eq!(f.param("noise"), Some(2.0));
+        f.step_n(100);
+        let s = f.state().sample;
+        assert!(
+            s.measured_position.is_some_and(|p| p != s.position_world),
+            "the controller reads a noisy position"
+        );
+        f.set_param("rotor_preset", 2.0).expect("fixed pitch");
+        let [lo, hi] = f.rotor_limits().expect("limits on");
+        assert_eq!([lo, hi], default_rotor_limits(4.76));
+        f.set_param("rotor_preset", 1.0).expect("bidirectional");
+        assert_eq!(f.rotor_limits(), Some([-hi, hi]));
+        assert_eq!(f.param("rotor_preset"), Some(1.0));
+        // Refused: nothing changes.
+        f.step_n(20);
+        let before = snapshot(&f);
+        for (name, value, says) in [
+            ("rotor_lag", 1e-7, "vehicle.rotor_time_constant"),
+            ("rotor_lag", -0.1, "rotor_lag"),
+            ("rotor_lag", f64::NAN, "rotor_lag"),
+            ("noise", -1.0, "noise"),
+            ("noise", f64::INFINITY, "noise"),
+            ("rotor_preset", 1.5, "rotor_preset"),
+            ("rotor_preset", 3.0, "rotor_preset"),
+        ] {
+            let e = f
+                .set_param(name, value)
+                .expect_err(&format!("{name} = {value} must be refused"))
+                .to_string();
+            assert!(
+                e.contains(says) && !e.contains('\n'),
+                "{name} = {value}: {e}"
+            );
+            assert_eq!(snapshot(&f), before, "{name} = {value} changed the flight");
+        }
+        // Off again: the flight is the plain one.
+        for name in ["rotor_lag", "noise", "rotor_preset"] {
+            f.set_param(name, 0.0).expect("off");
+        }
+        let plain = f.to_scenario();
+        assert_eq!(plain.vehicle, Scenario::paper().vehicle);
+        assert_eq!(plain.sensors, None);
     }
 }

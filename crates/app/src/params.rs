@@ -14,6 +14,8 @@
 
 use std::fmt;
 
+use rotorpath_core::contender::default_rotor_limits;
+use rotorpath_core::sensors::SensorSpec;
 use rotorpath_core::{DesiredSpeed, Gains, Initial, Scenario, ScenarioError};
 
 /// The speed factor a flight starts with (simulated seconds per wall-clock second).
@@ -30,6 +32,16 @@ pub enum Slot {
     Start(fn(&mut Initial) -> &mut f64),
     /// The wall-clock speed factor: the page's, not the scenario's.
     Speed,
+    /// A property of the flown scenario beyond the gains and the start (actuators, sensors):
+    /// setting it restarts the flight.
+    Restart {
+        /// The value in a scenario.
+        read: fn(&Scenario) -> f64,
+        /// Write a value already within the range; on error the scenario is unchanged.
+        write: fn(&mut Scenario, f64) -> Result<(), ParamError>,
+        /// Whole numbers only (a choice among presets; the slider steps by 1).
+        whole: bool,
+    },
 }
 
 /// Which panel section shows a parameter's slider.
@@ -45,6 +57,8 @@ pub enum Group {
     Start,
     /// Next to the flight buttons.
     Clock,
+    /// "Actuators and sensors (restart the flight)".
+    RealWorld,
 }
 
 /// One named parameter.
@@ -72,6 +86,80 @@ pub struct Param {
 
 /// Gains: positive, six decades around the paper's values (see the module doc).
 const GAIN_RANGE: (f64, f64) = (1e-3, 1e3);
+
+/// The noise of `noise = 1`, per axis: position σ (m), velocity σ (m/s), attitude σ (°),
+/// rate σ (rad/s). Powers of two where the unit allows, so that `level × base` reads back as
+/// the same `level` bit for bit.
+pub const NOISE_BASE: [f64; 4] = [0.0625, 0.125, 1.0, 0.0625];
+
+/// The sensor rate `noise > 0` turns on when the scenario has no `[sensors]` of its own, Hz.
+pub const NOISE_RATE_HZ: f64 = 100.0;
+
+/// `rotor_lag`: the scenario's `vehicle.rotor_time_constant`, 0 when off.
+fn read_rotor_lag(s: &Scenario) -> f64 {
+    s.vehicle.rotor_time_constant.unwrap_or(0.0)
+}
+
+fn write_rotor_lag(s: &mut Scenario, tau: f64) -> Result<(), ParamError> {
+    s.vehicle.rotor_time_constant = (tau > 0.0).then_some(tau);
+    Ok(())
+}
+
+/// `noise`: the sensors' position σ in units of [`NOISE_BASE`], 0 without `[sensors]`.
+fn read_noise(s: &Scenario) -> f64 {
+    s.sensors.map_or(0.0, |x| x.position_sigma / NOISE_BASE[0])
+}
+
+fn write_noise(s: &mut Scenario, level: f64) -> Result<(), ParamError> {
+    if level == 0.0 {
+        s.sensors = None;
+        return Ok(());
+    }
+    let own = s
+        .sensors
+        .unwrap_or_else(|| SensorSpec::sampled(NOISE_RATE_HZ));
+    s.sensors = Some(SensorSpec {
+        position_sigma: level * NOISE_BASE[0],
+        velocity_sigma: level * NOISE_BASE[1],
+        attitude_sigma_deg: level * NOISE_BASE[2],
+        rate_sigma: level * NOISE_BASE[3],
+        ..own
+    });
+    Ok(())
+}
+
+/// The rotor-limit presets `rotor_preset` chooses among, by number.
+pub const ROTOR_PRESETS: [&str; 3] = [
+    "0 (no limits)",
+    "1 (bidirectional, variable pitch: [−m g/2, m g/2] N per rotor)",
+    "2 (fixed pitch, min 0: [0, m g/2] N per rotor)",
+];
+
+/// `rotor_preset`: 0 without limits, 1 for limits below zero, 2 for limits from zero up.
+fn read_rotor_preset(s: &Scenario) -> f64 {
+    match s.vehicle.thrust_limits {
+        None => 0.0,
+        Some([lo, _]) if lo < 0.0 => 1.0,
+        Some(_) => 2.0,
+    }
+}
+
+fn write_rotor_preset(s: &mut Scenario, choice: f64) -> Result<(), ParamError> {
+    let [_, max] = default_rotor_limits(s.vehicle.mass);
+    s.vehicle.thrust_limits = match choice {
+        0.0 => None,
+        1.0 => Some([-max, max]),
+        2.0 => Some([0.0, max]),
+        _ => {
+            return Err(ParamError::Choice {
+                name: "rotor_preset",
+                value: format!("{choice:?}"),
+                choices: ROTOR_PRESETS.join(", "),
+            });
+        }
+    };
+    Ok(())
+}
 
 /// Every named parameter, in the order the handle and the README list them.
 pub const PARAMS: &[Param] = &[
@@ -242,6 +330,51 @@ pub const PARAMS: &[Param] = &[
         doc: "Simulated seconds per wall-clock second; physics still steps in whole dt",
         slot: Slot::Speed,
     },
+    Param {
+        name: "rotor_lag",
+        label: "rotor lag τ",
+        unit: "s",
+        range: (0.0, 1.0),
+        slider: (0.0, 0.2),
+        logarithmic: false,
+        group: Group::RealWorld,
+        doc: "First-order rotor lag vehicle.rotor_time_constant: τ dFi/dt = Fi,cmd − Fi for each rotor force, mixing (4)–(7); 0 is off (at least dt/100 under dopri5, dt under RK4). Restarts the flight",
+        slot: Slot::Restart {
+            read: read_rotor_lag,
+            write: write_rotor_lag,
+            whole: false,
+        },
+    },
+    Param {
+        name: "noise",
+        label: "sensor noise ×",
+        unit: "×",
+        range: (0.0, 16.0),
+        slider: (0.0, 4.0),
+        logarithmic: false,
+        group: Group::RealWorld,
+        doc: "Sensor noise level: [sensors] with σ = level × (6.25 cm, 12.5 cm/s, 1°, 0.0625 rad/s) on position, velocity, attitude and rate, sampled and held at the scenario's sensors.rate (else 100 Hz); 0 is off (the controller reads the truth). Restarts the flight",
+        slot: Slot::Restart {
+            read: read_noise,
+            write: write_noise,
+            whole: false,
+        },
+    },
+    Param {
+        name: "rotor_preset",
+        label: "rotor limits preset",
+        unit: "",
+        range: (0.0, 2.0),
+        slider: (0.0, 2.0),
+        logarithmic: false,
+        group: Group::RealWorld,
+        doc: "Rotor-force limits vehicle.thrust_limits: 0 none, 1 bidirectional (variable pitch) [−m g/2, m g/2] N per rotor, 2 fixed pitch (min 0) [0, m g/2] N per rotor. Restarts the flight",
+        slot: Slot::Restart {
+            read: read_rotor_preset,
+            write: write_rotor_preset,
+            whole: true,
+        },
+    },
 ];
 
 /// The parameter called `name`.
@@ -288,6 +421,7 @@ impl Param {
             Slot::DesiredSpeed(field) => Some(*field(&mut { scenario.timing })),
             Slot::Start(field) => Some(*field(&mut { scenario.initial })),
             Slot::Speed => None,
+            Slot::Restart { read, .. } => Some(read(scenario)),
         }
     }
 
@@ -303,6 +437,7 @@ impl Param {
             Slot::DesiredSpeed(field) => *field(&mut scenario.timing) = value,
             Slot::Start(field) => *field(&mut scenario.initial) = value,
             Slot::Speed => {}
+            Slot::Restart { write, .. } => write(scenario, value)?,
         }
         Ok(())
     }
@@ -343,7 +478,7 @@ pub enum ParamError {
         /// The value refused.
         value: f64,
     },
-    /// A switch that takes one of a few names got another.
+    /// A switch that takes one of a few names (or numbers) got another.
     Choice {
         /// The switch's name.
         name: &'static str,

@@ -203,8 +203,8 @@ pub fn fly(scenario: &Scenario, convergence: &Convergence) -> Result<Verdict, Sc
     let mut e1 = f64::NAN;
     let ending = loop {
         let t = sim.time_secs();
-        if let Ok(out) = sim.control_output() {
-            e1 = out.e1.length();
+        if let Ok(e) = sim.tracking_error() {
+            e1 = e.length();
             if watch.observe(t, e1) {
                 break Ending::Converged;
             }

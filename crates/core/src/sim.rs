@@ -1079,6 +1079,17 @@ impl<P: Path + Clone> Simulation<P> {
         self.current
     }
 
+    /// The position error a run's convergence is judged on, at the current state: the
+    /// controller's `e1` when it reads the truth; with `[sensors]` the true `p − p_d(γ)` (the
+    /// controller's own `e1` is off by its measurement noise then). Why there is none, as
+    /// [`Simulation::control_output`].
+    pub fn tracking_error(&self) -> Result<DVec3, ControlError> {
+        self.current.map(|out| match self.sensors {
+            None => out.e1,
+            Some(_) => self.state.body.position_world - out.reference,
+        })
+    }
+
     /// Run to the end, calling `on_sample` at `t = 0`, every `output_every`, and at an early
     /// stop. Returns why the run ended.
     pub fn run(&mut self, mut on_sample: impl FnMut(&Sample)) -> StopReason {

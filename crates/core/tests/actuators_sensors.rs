@@ -425,3 +425,22 @@ fn bad_lags_and_sensors_name_their_key() {
         "{plain}"
     );
 }
+
+#[test]
+fn convergence_is_judged_on_the_true_error_not_the_noisy_one() {
+    let mut sim = Simulation::new(&noisy(100.0, 3)).expect("valid");
+    for _ in 0..250 {
+        assert_eq!(sim.step(), None);
+    }
+    let out = sim.control_output().expect("defined");
+    let truth = sim.state().body.position_world - out.reference;
+    let judged = sim.tracking_error().expect("defined");
+    assert_eq!(judged, truth, "with sensors the judged error is p − p_d(γ)");
+    assert!(
+        (out.e1 - truth).length() > 1e-3,
+        "the controller's own e1 carries the position noise (σ = 0.1 m)"
+    );
+    // Without sensors it is the controller's e1, bit for bit.
+    let plain = Simulation::new(&Scenario::paper()).expect("valid");
+    assert_eq!(plain.tracking_error(), plain.control_output().map(|o| o.e1));
+}

@@ -19,13 +19,15 @@ fn param_slider(app: &mut RotorApp, ui: &mut egui::Ui, p: &Param) {
     };
     let (lo, hi) = p.slider;
     let enabled = !(app.flight.is_lee() && matches!(p.slot, Slot::Gain(_)));
+    let mut slider = egui::Slider::new(&mut value, lo..=hi)
+        .logarithmic(p.logarithmic)
+        .text(p.label);
+    // A choice among presets takes whole numbers only.
+    if matches!(p.slot, Slot::Restart { whole: true, .. }) {
+        slider = slider.step_by(1.0);
+    }
     let response = ui
-        .add_enabled(
-            enabled,
-            egui::Slider::new(&mut value, lo..=hi)
-                .logarithmic(p.logarithmic)
-                .text(p.label),
-        )
+        .add_enabled(enabled, slider)
         .on_hover_text(format!("{}\n{}: {}", p.doc, p.name, p.range_text()))
         .on_disabled_hover_text(NOT_FOR_LEE);
     if response.changed() {
@@ -248,6 +250,12 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
     section(app, ui, gains, Group::Gains);
     section(app, ui, "Timing law (live)", Group::DesiredSpeed);
     section(app, ui, "Yaw (live)", Group::Yaw);
+    section(
+        app,
+        ui,
+        "Actuators and sensors (restart the flight)",
+        Group::RealWorld,
+    );
     ui.separator();
     start_editor(app, ui);
     ui.separator();

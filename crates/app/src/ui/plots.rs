@@ -139,7 +139,19 @@ fn altitude_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
         .color(TD_COLOR)
         .style(LineStyle::dashed_loose());
     let compare = compare_line(app, "altitude", altitude);
+    // With [sensors]: the altitude the controller was reading (held, noisy), beside the truth.
+    let measured = app.flight.sim().sensors().is_some().then(|| {
+        Line::new(
+            "measured altitude",
+            series(app, |s| -s.measured_position.unwrap_or(s.position_world).z),
+        )
+        .color(T_COLOR.gamma_multiply(0.5))
+        .width(1.0)
+    });
     plot("altitude", "altitude −z [m]", height).show(ui, |p| {
+        if let Some(l) = measured {
+            p.line(l);
+        }
         p.line(main);
         p.line(reference);
         if let Some(l) = compare {

@@ -163,8 +163,8 @@ fn measure(
             m.peak_tau_radps2 = m.peak_tau_radps2.max(s.tau.length());
             m.peak_torque_nm = m.peak_torque_nm.max(s.torque.length());
             // The controller's e1 at this state, as the sweep reads it (absent once stopped).
-            if let Ok(out) = sim.control_output() {
-                m.final_e1_m = out.e1.length();
+            if let Ok(e) = sim.tracking_error() {
+                m.final_e1_m = e.length();
                 watch.observe(t, m.final_e1_m);
             }
             if let Some((t0, true)) = previous {

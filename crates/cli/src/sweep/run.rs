@@ -92,9 +92,10 @@ pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, Str
     peaks.update(&s0);
     let mut e1 = s0.e1.length();
     let ending = loop {
-        // The controller's e1 at the current state (absent only once the run has stopped).
-        if let Ok(out) = sim.control_output() {
-            e1 = out.e1.length();
+        // The controller's e1 at the current state (with sensors the true error; absent only
+        // once the run has stopped).
+        if let Ok(e) = sim.tracking_error() {
+            e1 = e.length();
             if watch.observe(sim.time_secs(), e1) {
                 break Ending::Converged;
             }

@@ -151,6 +151,11 @@ pub fn draw(
     scenario.initial.gamma = gamma;
     scenario.initial.gamma_dot = gamma_dot;
     scenario.initial.omega_body = omega_body.to_array();
+    // Each run its own sensor noise (the run's scenario file carries the seed, so a replay
+    // draws the same).
+    if let Some(sensors) = &mut scenario.sensors {
+        sensors.seed = sensors.seed.wrapping_add(seed);
+    }
 
     let world_from_body = if antipodal {
         // r3d(0) does not depend on R once the inertial velocity is fixed (a of (14) reads ṗ,
