@@ -1051,7 +1051,11 @@ mod tests {
         f.set_param("noise", 2.0).expect("noise");
         let sensors = f.to_scenario().sensors.expect("[sensors] on");
         assert_eq!(sensors.rate_hz, params::NOISE_RATE_HZ);
-        assert_eq!(sensors.position_sigma, 2.0 * params::NOISE_BASE[0]);
+        assert_eq!(
+            sensors.position_sigma,
+            2.0 * params::NOISE_BASE[0],
+            "noise = 2 sets the position σ to twice the base"
+        );
         assert_eq!(f.param("noise"), Some(2.0));
         f.step_n(100);
         let s = f.state().sample;
