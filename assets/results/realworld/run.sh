@@ -15,7 +15,8 @@ for s in paper lag-20ms lag-50ms lag-100ms sampled-50hz noise-0.25 noise-1 noise
   "$bin" sweep "$f" --runs 400 --tolerance 0.05 --out "$out/sweep-$s.csv" 2>/dev/null | tail -n 1
 done
 for s in bidirectional fixed-pitch lag-100ms noise-4; do
-  "$bin" compare "$dir/$s.toml" --controllers paper --out-dir "$out/compare-$s" >/dev/null 2>&1
-  printf '%s (compare, the paper start): ' "$s"
+  ctl=paper; case $s in bidirectional|fixed-pitch) ctl=paper-limited;; esac  # paper drops the limits
+  "$bin" compare "$dir/$s.toml" --controllers "$ctl" --out-dir "$out/compare-$s" >/dev/null 2>&1
+  printf "%s (compare %s, the paper start): " "$s" "$ctl"
   tail -n 1 "$out/compare-$s/summary.csv"
 done

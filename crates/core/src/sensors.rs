@@ -11,7 +11,9 @@
 //! with `nᵢ` independent standard normal 3-vectors drawn in that order (p, v, R, ω) at every
 //! instant. The path parameter `γ, γ̇` is the controller's own state and is read exactly. Since
 //! the controller's input jumps at each instant, the integrators never step across one (dopri5
-//! clips its step to land on it; RK4 needs the sample period to be a whole number of `dt`), and
+//! clips its step to land on it — stretching it by at most 0.1 % past `dt` to do so, and splitting
+//! the last two steps evenly rather than leave a sliver; RK4 needs the sample period to be a whole
+//! number of `dt`), and
 //! the noise depends on the instant's index only — never on a stage or a step size — so the same
 //! seed gives the same run, bit for bit, natively and in wasm.
 

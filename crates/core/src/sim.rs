@@ -933,9 +933,14 @@ impl<P: Path + Clone> Simulation<P> {
             let mut landing = false;
             if let Some(ti) = instant {
                 let remaining = ti - self.t;
-                if h >= remaining * (1.0 - 1e-9) {
+                // Stretched by at most 0.1 % (more than the 2⁻¹² the step's quantization
+                // takes off) to land, and split evenly when a full step would leave a sliver
+                // before the instant.
+                if h >= remaining * (1.0 - 1e-3) {
                     h = remaining;
                     landing = true;
+                } else if h > 0.5 * remaining {
+                    h = 0.5 * remaining;
                 }
             }
             if h.is_nan() || h < MIN_STEP_SECS {

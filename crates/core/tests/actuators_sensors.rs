@@ -324,7 +324,7 @@ fn csv_digest(s: &Scenario) -> u64 {
 }
 
 /// A short run with lag and every noise: its CSV's digest (the same natively and in wasm).
-const NOISY_LAGGED_DIGEST: u64 = 0x10105b7daed95fa9;
+const NOISY_LAGGED_DIGEST: u64 = 0x9394d94c914a0c9f;
 
 #[test]
 fn the_same_seed_flies_the_same_csv_bit_for_bit() {
