@@ -18,7 +18,8 @@ use crate::integrator::{IntegratorSpec, Method};
 use crate::jet::Jet;
 use crate::model::Vehicle;
 use crate::path::{Path, PathSpec};
-use crate::sim::Clock;
+use crate::sensors::SensorSpec;
+use crate::sim::{Clock, check_rotor_lag};
 
 /// Largest RK4 step a scenario may ask for, s.
 pub const MAX_DT_SECS: f64 = 0.05;
@@ -80,6 +81,9 @@ pub struct Scenario {
     /// [`crate::environment`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub environment: Option<EnvironmentSpec>,
+    /// What the controller reads (`[sensors]`, optional: the true state, continuously).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensors: Option<SensorSpec>,
 }
 
 /// What is wrong with a scenario. Displays as one line naming the key.
@@ -144,6 +148,7 @@ impl Scenario {
             },
             integrator: IntegratorSpec::default(),
             environment: None,
+            sensors: None,
         }
     }
 
@@ -248,6 +253,10 @@ impl Scenario {
     fn validate_integrator(&self) -> Result<(), ScenarioError> {
         let spec = &self.integrator;
         spec.validate()?;
+        check_rotor_lag(&self.vehicle, self.dt_secs, spec.method)?;
+        if let Some(sensors) = &self.sensors {
+            sensors.validate(self.dt_secs, spec.method)?;
+        }
         if spec.method == Method::Dopri5 && spec.max_step.is_none() {
             let floor = 1e3 * crate::integrator::MIN_STEP_SECS;
             if self.output_every_secs < floor {
@@ -419,6 +428,9 @@ impl Vehicle {
         }
         positive("vehicle.arm", self.arm)?;
         positive("vehicle.drag_ratio", self.drag_ratio)?;
+        if let Some(tau) = self.rotor_time_constant {
+            positive("vehicle.rotor_time_constant", tau)?;
+        }
         if let Some([lo, hi]) = self.thrust_limits {
             finite("vehicle.thrust_limits[0]", lo)?;
             finite("vehicle.thrust_limits[1]", hi)?;

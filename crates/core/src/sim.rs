@@ -22,12 +22,13 @@ use crate::control::{
 use crate::environment::{Environment, EnvironmentSpec};
 use crate::integrator::{
     C as STAGE_TIMES, Dense, IntegratorSpec, MIN_STEP_SECS, Method, STIFF_STEP_RATIO, STIFF_STEPS,
-    StepStats, initial_step, next_step, quantize_step, trial,
+    StepStats, initial_step_over, next_step, quantize_step, trial,
 };
 use crate::math::{orthonormality_error, orthonormalize, world_from_body_rpy};
 use crate::model::{RigidBody, RigidBodyRate, Vehicle, torque_for_angular_acceleration};
 use crate::path::{Path, PathSpec};
 use crate::scenario::{Initial, Scenario, ScenarioError};
+use crate::sensors::{SensorSpec, Sensors};
 
 /// Position error (m), speed (m/s) or rate (rad/s) beyond which a run counts as diverged.
 pub const DIVERGED_POSITION_ERROR: f64 = 1e7;
@@ -127,6 +128,9 @@ pub struct SimState {
     pub gamma: f64,
     /// `γ̇`, 1/s.
     pub gamma_dot: f64,
+    /// `F1..F4` as the rotors produce them, N: a state only when the vehicle has a
+    /// `rotor_time_constant` (first-order lag behind the command), `None` otherwise.
+    pub rotor_forces: Option<[f64; 4]>,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -134,6 +138,8 @@ struct Rate {
     body: RigidBodyRate,
     gamma: f64,
     gamma_dot: f64,
+    /// `dFᵢ/dt` of the lagged rotor forces (zero without lag).
+    rotor_forces: [f64; 4],
 }
 
 impl Rate {
@@ -143,12 +149,22 @@ impl Rate {
             body: self.body.plus(&other.body, w),
             gamma: self.gamma + w * other.gamma,
             gamma_dot: self.gamma_dot + w * other.gamma_dot,
+            rotor_forces: core::array::from_fn(|i| {
+                self.rotor_forces[i] + w * other.rotor_forces[i]
+            }),
         }
     }
 }
 
-/// The state as the integrator's flat vector: p, v, R (columns), ω, γ, γ̇.
-const N: usize = 20;
+/// The state as the integrator's flat vector: p, v, R (columns), ω, γ, γ̇, then the four
+/// lagged rotor forces. Without rotor lag the last four stay zero with zero rates: they add
+/// nothing to the error norm (a maximum), the interpolant or the other components, and the
+/// starting step is computed over the first [`N_RIGID`] only, so such a run is bit for bit the
+/// 20-component integration.
+const N: usize = 24;
+
+/// The components integrated without rotor lag.
+const N_RIGID: usize = 20;
 
 fn pack(x: &SimState) -> [f64; N] {
     let b = &x.body;
@@ -159,10 +175,14 @@ fn pack(x: &SimState) -> [f64; N] {
     y[15..18].copy_from_slice(&b.omega_body.to_array());
     y[18] = x.gamma;
     y[19] = x.gamma_dot;
+    if let Some(f) = x.rotor_forces {
+        y[20..24].copy_from_slice(&f);
+    }
     y
 }
 
-fn unpack(y: &[f64; N]) -> SimState {
+/// The state of `y`; `lagged`: whether its last four components are rotor forces.
+fn unpack(y: &[f64; N], lagged: bool) -> SimState {
     let v3 = |i: usize| DVec3::new(y[i], y[i + 1], y[i + 2]);
     let mut r = [0.0; 9];
     r.copy_from_slice(&y[6..15]);
@@ -175,6 +195,7 @@ fn unpack(y: &[f64; N]) -> SimState {
         },
         gamma: y[18],
         gamma_dot: y[19],
+        rotor_forces: lagged.then(|| [y[20], y[21], y[22], y[23]]),
     }
 }
 
@@ -187,6 +208,7 @@ fn pack_rate(r: &Rate) -> [f64; N] {
     y[15..18].copy_from_slice(&b.omega_dot_body.to_array());
     y[18] = r.gamma;
     y[19] = r.gamma_dot;
+    y[20..24].copy_from_slice(&r.rotor_forces);
     y
 }
 
@@ -195,7 +217,7 @@ fn finish(y: &mut [f64; N]) -> Result<(), StopReason> {
     if !y.iter().all(|v| v.is_finite()) {
         return Err(StopReason::NonFinite);
     }
-    let mut x = unpack(y);
+    let mut x = unpack(y, false);
     if orthonormality_error(x.body.world_from_body) > MAX_STEP_ATTITUDE_DRIFT {
         return Err(StopReason::StepTooCoarse);
     }
@@ -214,10 +236,23 @@ impl SimState {
             body: self.body.advanced(&rate.body, h),
             gamma: self.gamma + rate.gamma * h,
             gamma_dot: self.gamma_dot + rate.gamma_dot * h,
+            rotor_forces: self
+                .rotor_forces
+                .map(|f| core::array::from_fn(|i| f[i] + rate.rotor_forces[i] * h)),
         }
     }
 
-    /// What the controller reads of this state.
+    /// Whether every number in the state is finite.
+    fn is_finite(&self) -> bool {
+        self.body.is_finite()
+            && self.gamma.is_finite()
+            && self.gamma_dot.is_finite()
+            && self
+                .rotor_forces
+                .is_none_or(|f| f.iter().all(|x| x.is_finite()))
+    }
+
+    /// What the controller reads of this state when it sees the truth.
     pub fn control_input(&self) -> ControlInput {
         ControlInput {
             position_world: self.body.position_world,
@@ -242,6 +277,7 @@ impl SimState {
             },
             gamma: initial.gamma,
             gamma_dot,
+            rotor_forces: None,
         }
     }
 }
@@ -295,6 +331,9 @@ pub struct Sample {
     pub rotor_forces: [f64; 4],
     /// `p_d(γ)`, m.
     pub reference: DVec3,
+    /// `p̃`, the position the controller was reading (its held measurement), m; `None`
+    /// without `[sensors]`.
+    pub measured_position: Option<DVec3>,
 }
 
 /// How long and how finely a run is simulated.
@@ -351,6 +390,8 @@ pub struct Simulation<P: Path = PathSpec> {
     /// The vehicle as the controller believes it (`[controller] mass, inertia`): its inertia
     /// turns the commanded angular acceleration into a torque (9).
     controller_vehicle: Vehicle,
+    /// `[sensors]`: what the controller reads (`None`: the true state).
+    sensors: Option<Sensors>,
 }
 
 impl Simulation<PathSpec> {
@@ -366,7 +407,8 @@ impl Simulation<PathSpec> {
         )?
         .with_integrator(scenario.integrator)?
         .with_controller_inertia(scenario.controller_inertia())?
-        .with_environment(scenario.environment.clone())
+        .with_environment(scenario.environment.clone())?
+        .with_sensors(scenario.sensors)
     }
 
     /// The scenario as currently set: live gain, timing and duration changes included, the
@@ -411,6 +453,7 @@ impl Simulation<PathSpec> {
             initial: self.initial,
             integrator: self.integrator,
             environment: self.environment.as_ref().map(|e| e.spec().clone()),
+            sensors: self.sensors.as_ref().map(|s| *s.spec()),
         }
     }
 }
@@ -453,10 +496,76 @@ impl<P: Path + Clone> Simulation<P> {
             last_emitted: None,
             environment: None,
             controller_vehicle: vehicle,
+            sensors: None,
         };
         sim.update_step_counts();
         sim.refresh();
+        sim.start_rotor_lag();
         Ok(sim)
+    }
+
+    /// With rotor lag, the rotors start out producing what the controller commands at the
+    /// start (clipped to the limits): the lag acts on changes of the command, not on a spin-up.
+    fn start_rotor_lag(&mut self) {
+        if self.vehicle.rotor_time_constant.is_none() {
+            self.state.rotor_forces = None;
+            return;
+        }
+        let commanded = match self.current {
+            Ok(out) => self.commanded_rotor_forces(&self.state, &out.command),
+            Err(_) => [0.0; 4],
+        };
+        self.state.rotor_forces = Some(commanded);
+    }
+
+    /// The same simulation, not yet stepped, with the rotors producing `forces` (N) at the
+    /// start instead of the initial command: a step of the command for the rotor lag to follow.
+    /// Only for a vehicle with a `rotor_time_constant`.
+    pub fn with_rotor_forces(mut self, forces: [f64; 4]) -> Result<Self, ScenarioError> {
+        let key = "vehicle.rotor_time_constant";
+        if self.vehicle.rotor_time_constant.is_none() {
+            return Err(ScenarioError::invalid(
+                key,
+                "not set: the rotor forces are no state without a lag",
+            ));
+        }
+        if self.step_index != 0 {
+            return Err(ScenarioError::invalid(
+                key,
+                "the rotor forces can only be set before the first step",
+            ));
+        }
+        if !forces.iter().all(|f| f.is_finite()) {
+            return Err(ScenarioError::invalid(
+                key,
+                format!("the initial rotor forces must be finite (got {forces:?})"),
+            ));
+        }
+        self.state.rotor_forces = Some(forces);
+        Ok(self)
+    }
+
+    /// The same simulation, not yet stepped, whose controller reads `[sensors]` (validated
+    /// against `dt` and the integrator: set the integrator first); `None` reads the truth.
+    pub fn with_sensors(mut self, spec: Option<SensorSpec>) -> Result<Self, ScenarioError> {
+        if self.step_index != 0 || self.t != 0.0 {
+            return Err(ScenarioError::invalid(
+                "sensors",
+                "cannot change once the run has started",
+            ));
+        }
+        if let Some(spec) = spec {
+            spec.validate(self.clock.dt_secs, self.integrator.method)?;
+        }
+        self.sensors = spec.map(|spec| Sensors::new(spec, &self.state.body));
+        self.refresh();
+        self.start_rotor_lag();
+        Ok(self)
+    }
+
+    /// The sensors, if the controller reads any.
+    pub fn sensors(&self) -> Option<&Sensors> {
+        self.sensors.as_ref()
     }
 
     /// The same simulation, not yet stepped, integrated by `spec` (validated: the tolerance,
@@ -481,6 +590,10 @@ impl<P: Path + Clone> Simulation<P> {
                 "integrator",
                 "cannot change once the run has started",
             ));
+        }
+        check_rotor_lag(&self.vehicle, self.clock.dt_secs, spec.method)?;
+        if let Some(s) = &self.sensors {
+            s.spec().validate(self.clock.dt_secs, spec.method)?;
         }
         self.integrator = spec;
         self.stats = StepStats::new(spec.method);
@@ -597,7 +710,7 @@ impl<P: Path + Clone> Simulation<P> {
 
     /// Re-evaluate the controller at the current state (after a state or gain change).
     fn refresh(&mut self) {
-        self.current = self.controller.evaluate(&self.state.control_input());
+        self.current = self.controller.evaluate(&self.input(&self.state));
         match self.current {
             Ok(out) => self.last_good = Some(out),
             Err(e) => {
@@ -730,20 +843,52 @@ impl<P: Path + Clone> Simulation<P> {
         self.refresh();
     }
 
-    /// What the rotors deliver for a command at state `x`: thrust `T`, torque `n` (9) and the
-    /// rotor forces, after the rotor limits if any.
-    /// (The torque (9) is computed with the inertia the controller believes.)
-    fn actuation(&self, x: &SimState, command: &Command) -> (f64, DVec3, [f64; 4]) {
-        let torque = torque_for_angular_acceleration(
-            &self.controller_vehicle,
-            x.body.omega_body,
-            command.tau,
-        );
+    /// What the controller reads at state `x`: the truth, or with `[sensors]` the held
+    /// measurement (and the exact `γ, γ̇`).
+    fn input(&self, x: &SimState) -> ControlInput {
+        match &self.sensors {
+            None => x.control_input(),
+            Some(s) => s.held().control_input(x.gamma, x.gamma_dot),
+        }
+    }
+
+    /// [`Simulation::input`] at time `t` within the last step (dense-output samples).
+    fn input_at(&self, x: &SimState, t: f64) -> ControlInput {
+        match &self.sensors {
+            None => x.control_input(),
+            Some(s) => s.held_at(t).control_input(x.gamma, x.gamma_dot),
+        }
+    }
+
+    /// The commanded rotor forces for a command at state `x`, after the rotor limits: the
+    /// torque (9) from the angular rate the controller reads.
+    fn commanded_rotor_forces(&self, x: &SimState, command: &Command) -> [f64; 4] {
+        self.commanded(x, command).2
+    }
+
+    /// Thrust, torque and rotor forces the controller commands at state `x`: the torque (9)
+    /// from the angular rate it reads and the inertia it believes (`[controller] inertia`),
+    /// mixed onto the real vehicle's rotors and limits.
+    fn commanded(&self, x: &SimState, command: &Command) -> (f64, DVec3, [f64; 4]) {
+        let omega = self.input(x).omega_body;
+        let torque = torque_for_angular_acceleration(&self.controller_vehicle, omega, command.tau);
         self.vehicle.actuate(command.thrust, torque)
     }
 
+    /// What the rotors deliver for a command at state `x`: thrust `T`, torque `n` (9) and the
+    /// rotor forces — after the rotor limits if any, or with rotor lag the forces of the state.
+    fn actuation(&self, x: &SimState, command: &Command) -> (f64, DVec3, [f64; 4]) {
+        match x.rotor_forces {
+            None => self.commanded(x, command),
+            Some(f) => {
+                let (thrust, torque) = self.vehicle.thrust_and_torque(f);
+                (thrust, torque, f)
+            }
+        }
+    }
+
     /// The state's rate at time `t` (s) under `command`: the model (1)–(9), plus the drag force
-    /// of the environment if there is one.
+    /// of the environment if there is one, and the rotor lag if there is one.
     fn rate(&self, t: f64, x: &SimState, command: &Command) -> Rate {
         let (thrust, torque, _) = self.actuation(x, command);
         let mut body = x.body.rate(&self.vehicle, thrust, torque);
@@ -757,16 +902,51 @@ impl<P: Path + Clone> Simulation<P> {
                 &mut body,
             );
         }
+        let rotor_forces = match x.rotor_forces {
+            None => [0.0; 4],
+            Some(f) => self
+                .vehicle
+                .rotor_forces_dot(self.commanded_rotor_forces(x, command), f),
+        };
         Rate {
             body,
             gamma: x.gamma_dot,
             gamma_dot: command.gamma_ddot,
+            rotor_forces,
         }
     }
 
     fn stage(&self, t: f64, x: &SimState) -> Result<Rate, StopReason> {
-        let command = self.controller.command(&x.control_input())?;
+        let command = self.controller.command(&self.input(x))?;
         Ok(self.rate(t, x, &command))
+    }
+
+    /// Whether the state carries the lagged rotor forces.
+    fn lagged(&self) -> bool {
+        self.state.rotor_forces.is_some()
+    }
+
+    /// RK4 with `[sensors]`: whether the step just taken ended on a sample instant (the
+    /// period is a whole number of steps, checked when the sensors were set).
+    fn rk4_sample_due(&self) -> bool {
+        match &self.sensors {
+            None => false,
+            Some(s) => {
+                let every = (s.spec().period_secs() / self.clock.dt_secs)
+                    .round()
+                    .max(1.0) as u64;
+                self.step_index.is_multiple_of(every)
+            }
+        }
+    }
+
+    /// Take the next sample's measurement of the current state (the controller's input jumps
+    /// here; the caller re-evaluates it).
+    fn take_measurement(&mut self) {
+        let body = self.state.body;
+        if let Some(s) = &mut self.sensors {
+            s.sample(&body);
+        }
     }
 
     /// Advance one step: RK4, one `dt`; dopri5, one accepted step (trial steps whose error is
@@ -803,6 +983,9 @@ impl<P: Path + Clone> Simulation<P> {
             Ok(next) => {
                 self.state = next;
                 self.step_index += 1;
+                if self.rk4_sample_due() {
+                    self.take_measurement();
+                }
             }
             Err(reason) => {
                 self.stop = Some(reason);
@@ -827,7 +1010,7 @@ impl<P: Path + Clone> Simulation<P> {
         // x + h/6 (k1 + 2 k2 + 2 k3 + k4)
         let slope = k1.plus(&k2, 2.0).plus(&k3, 2.0).plus(&k4, 1.0);
         let mut next = x.advanced(&slope, h / 6.0);
-        if !(next.body.is_finite() && next.gamma.is_finite() && next.gamma_dot.is_finite()) {
+        if !next.is_finite() {
             return Err(StopReason::NonFinite);
         }
         // One step that moves R this far off SO(3) means dt is far too coarse for the rates
@@ -847,6 +1030,8 @@ impl<P: Path + Clone> Simulation<P> {
     fn dopri5(&mut self, command0: &Command) -> Result<(), StopReason> {
         let tol = self.integrator.tolerance;
         let hmax = self.max_step_secs();
+        let lagged = self.lagged();
+        let active = if lagged { N } else { N_RIGID };
         let x0 = self.state;
         let t0 = self.t;
         let y0 = pack(&x0);
@@ -854,14 +1039,29 @@ impl<P: Path + Clone> Simulation<P> {
         // The first step's size is estimated from a probe stage, taken at t0 (an estimate only).
         let mut h = match self.h_next {
             Some(h) => h,
-            None => initial_step(&y0, &k1, tol, hmax, |y| {
-                self.stage(t0, &unpack(y)).map(|r| pack_rate(&r))
+            None => initial_step_over(active, &y0, &k1, tol, hmax, |y| {
+                self.stage(t0, &unpack(y, lagged)).map(|r| pack_rate(&r))
             }),
         }
         .min(hmax);
+        // With [sensors], never step across a sample instant: land on it.
+        let instant = self.sensors.as_ref().map(|s| s.next_instant_secs());
         let mut rejected = false;
         let mut failure = None;
         loop {
+            let mut landing = false;
+            if let Some(ti) = instant {
+                let remaining = ti - self.t;
+                // Stretched by at most 0.1 % (more than the 2⁻¹² the step's quantization
+                // takes off) to land, and split evenly when a full step would leave a sliver
+                // before the instant.
+                if h >= remaining * (1.0 - 1e-3) {
+                    h = remaining;
+                    landing = true;
+                } else if h > 0.5 * remaining {
+                    h = 0.5 * remaining;
+                }
+            }
             if h.is_nan() || h < MIN_STEP_SECS {
                 return Err(failure.unwrap_or(StopReason::StepTooSmall));
             }
@@ -872,11 +1072,11 @@ impl<P: Path + Clone> Simulation<P> {
                 h,
                 tol,
                 |i, y| {
-                    let x = unpack(y);
+                    let x = unpack(y, lagged);
                     // Stage i (1-based) lies at t0 + c_i h.
                     let t = t0 + STAGE_TIMES[i - 1] * h;
                     if i == 7 {
-                        let out = self.controller.evaluate(&x.control_input())?;
+                        let out = self.controller.evaluate(&self.input(&x))?;
                         out7 = Some(out);
                         Ok(pack_rate(&self.rate(t, &x, &out.command)))
                     } else {
@@ -888,12 +1088,20 @@ impl<P: Path + Clone> Simulation<P> {
             match (result, out7) {
                 (Ok(tr), Some(out)) if tr.err <= 1.0 => {
                     self.dense = Some(Dense::new(self.t, h, &y0, &tr.y, &tr.k));
-                    self.state = unpack(&tr.y);
+                    self.state = unpack(&tr.y, lagged);
                     self.t += h;
                     self.stats.accept(h, tr.err * tol);
                     self.h_next = Some(next_step(h, tr.err, rejected));
                     self.current = Ok(out);
                     self.last_good = Some(out);
+                    if let (true, Some(ti)) = (landing, instant) {
+                        self.t = ti;
+                        self.take_measurement();
+                        self.refresh();
+                        if let Err(e) = self.current {
+                            return Err(e.into());
+                        }
+                    }
                     if h < self.clock.dt_secs * STIFF_STEP_RATIO {
                         self.stiff_run += 1;
                         if self.stiff_run >= STIFF_STEPS {
@@ -973,9 +1181,12 @@ impl<P: Path + Clone> Simulation<P> {
         let Some(dense) = &self.dense else {
             return self.sample();
         };
-        let mut x = unpack(&dense.at(t));
+        let mut x = unpack(&dense.at(t), self.lagged());
         x.body.world_from_body = orthonormalize(x.body.world_from_body);
-        let out = match (self.controller.evaluate(&x.control_input()), self.last_good) {
+        let out = match (
+            self.controller.evaluate(&self.input_at(&x, t)),
+            self.last_good,
+        ) {
             (Ok(o), _) | (Err(_), Some(o)) => o,
             (Err(_), None) => ControlOutput::default(),
         };
@@ -1008,12 +1219,24 @@ impl<P: Path + Clone> Simulation<P> {
             torque,
             rotor_forces,
             reference: out.reference,
+            measured_position: self.sensors.as_ref().map(|s| s.held_at(t).position_world),
         }
     }
 
     /// The controller output at the current state, or why there is none.
     pub fn control_output(&self) -> Result<ControlOutput, ControlError> {
         self.current
+    }
+
+    /// The position error a run's convergence is judged on, at the current state: the
+    /// controller's `e1` when it reads the truth; with `[sensors]` the true `p − p_d(γ)` (the
+    /// controller's own `e1` is off by its measurement noise then). Why there is none, as
+    /// [`Simulation::control_output`].
+    pub fn tracking_error(&self) -> Result<DVec3, ControlError> {
+        self.current.map(|out| match self.sensors {
+            None => out.e1,
+            Some(_) => self.state.body.position_world - out.reference,
+        })
     }
 
     /// Run to the end, calling `on_sample` at `t = 0`, every `output_every`, and at an early
@@ -1143,4 +1366,36 @@ impl<P: Path + Clone> Simulation<P> {
         }
         ControlFlow::Continue(stopped)
     }
+}
+
+/// The rotor lag against the integrator: a finite, positive time constant, and under RK4 at
+/// least `dt` (RK4 is stable on `dF/dt = −F/τ` only for `dt/τ < 2.79`; one `dt` keeps a margin
+/// and the lag resolved). dopri5 follows any lag with its step, down to `dt / 100`: below that
+/// a run would crawl at steps the stiff-run rule stops.
+pub fn check_rotor_lag(
+    vehicle: &Vehicle,
+    dt_secs: f64,
+    method: Method,
+) -> Result<(), ScenarioError> {
+    let Some(tau) = vehicle.rotor_time_constant else {
+        return Ok(());
+    };
+    let key = "vehicle.rotor_time_constant";
+    if !tau.is_finite() || tau <= 0.0 {
+        return Err(ScenarioError::invalid(
+            key,
+            format!("must be a finite number > 0, s (got {tau})"),
+        ));
+    }
+    let (floor, why) = match method {
+        Method::Rk4 => (dt_secs, "dt under rk4"),
+        Method::Dopri5 => (dt_secs / 100.0, "dt/100 under dopri5"),
+    };
+    if tau < floor {
+        return Err(ScenarioError::invalid(
+            key,
+            format!("must be at least {why} = {floor} s (got {tau})"),
+        ));
+    }
+    Ok(())
 }

@@ -6,7 +6,7 @@ use std::ops::ControlFlow;
 use std::path::Path;
 
 use rotorpath_core::contender::Contender;
-use rotorpath_core::csv::{HEADER, push_row};
+use rotorpath_core::csv::{header, push_row};
 use rotorpath_core::{Sample, Scenario, Simulation, StopReason};
 
 use crate::convergence::Convergence;
@@ -150,7 +150,7 @@ fn measure(
         warning,
         points: Vec::new(),
     };
-    writeln!(w, "{HEADER}")?;
+    writeln!(w, "{}", header(sim.sensors().is_some()))?;
     let mut line = String::with_capacity(1024);
     let mut points = Vec::new();
     // The state before the step being taken: its time and whether T < 0 there.
@@ -171,11 +171,12 @@ fn measure(
             m.peak_tau_radps2 = m.peak_tau_radps2.max(s.tau.length());
             m.peak_torque_nm = m.peak_torque_nm.max(s.torque.length());
             // The controller's e1 at this state, as the sweep reads it (absent once stopped).
+            // At the duration (a completed run): the record's e1, interpolated there.
             if completed {
                 m.final_e1_m = s.e1.length();
                 watch.observe(t, m.final_e1_m);
-            } else if let Ok(out) = sim.control_output() {
-                m.final_e1_m = out.e1.length();
+            } else if let Ok(e) = sim.tracking_error() {
+                m.final_e1_m = e.length();
                 watch.observe(t, m.final_e1_m);
             }
             if let Some((t0, true)) = previous {
