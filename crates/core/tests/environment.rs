@@ -8,6 +8,7 @@ use rotorpath_core::csv::{Fnv1a64, push_row};
 use rotorpath_core::environment::{
     DrydenGenerator, DrydenParams, EnvironmentSpec, GustSpec, Intensity, TurbulenceSpec,
 };
+use rotorpath_core::math;
 use rotorpath_core::{Sample, Scenario, Simulation, StopReason};
 
 const HOLD: &str = include_str!("../scenarios/wind/hold.toml");
@@ -102,11 +103,15 @@ fn dryden_samples_have_the_models_variance_and_autocorrelation() {
     let dt = 0.01;
     let mut generator = DrydenGenerator::new(params, dt, 7);
     let n = 1_000_000;
-    let mut series = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
-    for k in 0..n {
-        let s = generator.next_sample();
-        for i in 0..3 {
-            series[i][k] = s[i];
+    let mut series = [
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    ];
+    for _ in 0..n {
+        let sample = generator.next_sample();
+        for (component, x) in series.iter_mut().zip(sample) {
+            component.push(x);
         }
     }
     for (i, x) in series.iter().enumerate() {
@@ -153,14 +158,14 @@ fn low_altitude_intensities_follow_mil_f_8785c() {
             sigma[2]
         );
         assert!(
-            (sigma[0] - sigma_w / q.powf(0.4)).abs() < 1e-9,
+            (sigma[0] - sigma_w / math::powf(q, 0.4)).abs() < 1e-9,
             "{intensity:?}: σu {}",
             sigma[0]
         );
         assert_eq!(sigma[0], sigma[1]);
         assert!((length[2] - h_m).abs() < 1e-9, "Lw {}", length[2]);
         assert!(
-            (length[0] - h_m / q.powf(1.2)).abs() < 1e-9,
+            (length[0] - h_m / math::powf(q, 1.2)).abs() < 1e-9,
             "Lu {}",
             length[0]
         );

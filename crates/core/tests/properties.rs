@@ -158,6 +158,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                     gamma_dot,
                 },
                 integrator: Default::default(),
+                environment: None,
             },
         )
 }
