@@ -159,6 +159,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                 },
                 integrator: Default::default(),
                 sensors: None,
+                environment: None,
             },
         )
 }
