@@ -4,7 +4,11 @@
 // set("k1", …) changes the flight; load_scenario(paper) matches the native CSV; bad input gives
 // error strings, never a panic; set("compare", "lee") flies a second vehicle whose state is
 // finite, at the same time and elsewhere, and whose trail shows on the canvas; no request
-// leaves the origin. Saves out/screenshot-<backend>.png
+// leaves the origin; the drawing section (below): the path's segments stay on the GPU while the
+// flight goes on and the trail ring holds every sample, the vehicle is readable at 1280×800
+// and its thrust arrow red while T < 0 and green after, space/r/s drive the flight from the
+// keyboard, and at a 390×844 phone viewport the page shows the scene, a finger drag turns the
+// camera and a pinch zooms it (out/screenshot-<backend>-phone.png). Saves out/screenshot-<backend>.png
 // (web/screenshot.png with ROTORPATH_UPDATE_SCREENSHOT=1) and
 // writes measurements to out/e2e-<backend>.json.
 //
@@ -98,7 +102,7 @@ async function pixelCounts(page, png) {
     const g = c.getContext("2d");
     g.drawImage(img, 0, 0);
     const d = g.getImageData(0, 0, c.width, c.height).data;
-    let rotor = 0, pathPx = 0, v4 = 0, compare = 0, lit = 0;
+    let rotor = 0, pathPx = 0, v4 = 0, compare = 0, lit = 0, thrustNeg = 0, thrustPos = 0;
     for (let i = 0; i < d.length; i += 4) {
       const r = d[i], gg = d[i + 1], b = d[i + 2];
       // Front rotors (255,110,20), shaded 45–100 %.
@@ -109,9 +113,12 @@ async function pixelCounts(page, png) {
       if (Math.abs(r - 230) < 30 && Math.abs(gg - 60) < 35 && Math.abs(b - 230) < 30) v4++;
       // The comparison's trail (255,90,170), unlit (also its plot lines: count with plots off).
       if (r > 235 && gg > 70 && gg < 110 && b > 150 && b < 190) compare++;
+      // Thrust arrow, T < 0 (255,0,60) and T ≥ 0 (120,255,160), shaded 45–100 %.
+      if (r > 100 && gg < 0.06 * r && b > 0.15 * r && b < 0.33 * r) thrustNeg++;
+      if (gg > 100 && r > 0.38 * gg && r < 0.56 * gg && b > 0.53 * gg && b < 0.72 * gg) thrustPos++;
       if (r + gg + b > 60) lit++;
     }
-    return { rotor, path: pathPx, v4, compare, lit, total: d.length / 4 };
+    return { rotor, path: pathPx, v4, compare, lit, thrustNeg, thrustPos, total: d.length / 4 };
   }, png.toString("base64"));
 }
 
@@ -153,6 +160,120 @@ async function measureFrames(page) {
       sim_plus_plots_ms_at_60fps: median(ui.slice(2)) + (perStep * 1000) / 60,
     };
 });
+}
+
+// ---- Drawing, the vehicle, any screen (issue 11, items 6–8) ----
+// The path's segments are uploaded once and stay on the GPU while the flight goes on; the
+// trail ring holds every telemetry sample; the vehicle is large enough to read at 1280×800 and
+// its thrust arrow shows the sign (red while T < 0 at the paper's start, green once it lifts);
+// space, r and s drive the flight from the keyboard; at 390×844 the page shows the scene, a
+// finger drag turns the camera and a pinch zooms.
+async function drawingChecks(page, context, backend, results) {
+  // The GPU's copies follow the flight: a few frames of flying, then compare.
+  await page.evaluate(() => { window.rotorpath.reset(); window.rotorpath.play(); });
+  await sleep(600);
+  const v0 = await page.evaluate(() => window.rotorpath.view());
+  await sleep(1500);
+  await page.evaluate(() => window.rotorpath.pause());
+  await sleep(400);
+  const v1 = await page.evaluate(() => window.rotorpath.view());
+  results.gpu_held = { before: v0, after: v1 };
+  check(
+    `${backend}: the path's segments stay on the GPU while the flight goes on`,
+    v1.path_version === v1.path_segments_version && v1.path_version === v0.path_version && v1.path_version >= 1,
+    `GPU holds path v${v1.path_version} (app v${v1.path_segments_version}; v${v0.path_version} 1.5 s before)`,
+  );
+  check(
+    `${backend}: the trail ring on the GPU holds every sample`,
+    v1.trail_pushed === v1.telemetry_pushed && v1.telemetry_pushed > v0.telemetry_pushed,
+    `${v1.trail_pushed} of ${v1.telemetry_pushed} samples (${v0.telemetry_pushed} before)`,
+  );
+
+  // The vehicle at the start (T(0) < 0): plots off so that no plot line shares a colour.
+  await page.evaluate(() => { const r = window.rotorpath; r.reset(); r.set("plots", 0); });
+  await sleep(700);
+  const t0 = await page.evaluate(() => window.rotorpath.state());
+  const startPx = await pixelCounts(page, await page.screenshot({ path: path.join(OUT, `screenshot-${backend}-start.png`) }));
+  await page.evaluate(() => window.rotorpath.step(3000));
+  await sleep(700);
+  const t3 = await page.evaluate(() => window.rotorpath.state());
+  const laterPx = await pixelCounts(page, await page.screenshot());
+  await page.evaluate(() => window.rotorpath.set("plots", 1));
+  results.vehicle_pixels = { start: startPx, at_3s: laterPx };
+  check(
+    `${backend}: the vehicle is readable at 1280×800`,
+    startPx.rotor > 250,
+    `${startPx.rotor} front-rotor px (main view and close-up)`,
+  );
+  check(
+    `${backend}: the thrust arrow is red while T < 0`,
+    t0.T < 0 && startPx.thrustNeg > 30 && startPx.thrustPos < 10,
+    `T = ${t0.T.toFixed(1)} N: ${startPx.thrustNeg} red px, ${startPx.thrustPos} green px`,
+  );
+  check(
+    `${backend}: the thrust arrow is green once T > 0`,
+    t3.T > 0 && laterPx.thrustPos > 30 && laterPx.thrustNeg < 10,
+    `T = ${t3.T.toFixed(1)} N at t = ${t3.t.toFixed(2)} s: ${laterPx.thrustPos} green px, ${laterPx.thrustNeg} red px`,
+  );
+
+  // Keyboard: with the scene clicked (no widget focused), space plays/pauses, r resets, s steps.
+  await page.mouse.click(700, 200);
+  const keys = [];
+  const readKey = async (key) => {
+    await page.keyboard.press(key);
+    await sleep(400);
+    const s = await page.evaluate(() => window.rotorpath.state());
+    keys.push({ key, running: s.running, t: s.t, steps: s.steps });
+    return s;
+  };
+  const before = await page.evaluate(() => window.rotorpath.state());
+  const afterSpace = await readKey("Space");
+  const afterSpace2 = await readKey("Space");
+  const afterR = await readKey("r");
+  const afterS = await readKey("s");
+  results.keyboard = keys;
+  check(
+    `${backend}: keyboard: space plays and pauses, r resets, s steps`,
+    !before.running && afterSpace.running && !afterSpace2.running && afterR.t === 0 && afterR.steps === 0 && afterS.steps === 1 && !afterS.running,
+    keys.map((k) => `${k.key}: ${k.running ? "running" : "paused"} t=${k.t} steps=${k.steps}`).join(", "),
+  );
+
+  // A phone: 390×844 with touch, in a page of its own.
+  const phone = await context.newPage();
+  try {
+    await phone.setViewportSize({ width: 390, height: 844 });
+    await phone.goto(ORIGIN + "/", { waitUntil: "load" });
+    await phone.waitForFunction(() => window.rotorpath && window.rotorpathFirstFrameMs !== undefined, null, { timeout: 60000 });
+    await phone.evaluate(() => window.rotorpath.pause());
+    await sleep(800);
+    const shot = await phone.screenshot({ path: path.join(OUT, `screenshot-${backend}-phone.png`) });
+    const px = await pixelCounts(phone, shot);
+    results.phone_pixels = px;
+    check(`${backend}: at 390×844 the scene shows the vehicle and the path`, px.rotor > 40 && px.path > 100, `${px.rotor} front-rotor px, ${px.path} path px`);
+    const cdp = await context.newCDPSession(phone);
+    await cdp.send("Emulation.setTouchEmulationEnabled", { enabled: true, maxTouchPoints: 5 });
+    const touch = async (type, points) => {
+      await cdp.send("Input.dispatchTouchEvent", { type, touchPoints: points.map(([x, y], id) => ({ x, y, id })) });
+      await sleep(60);
+    };
+    const cam0 = await phone.evaluate(() => window.rotorpath.view());
+    await touch("touchStart", [[150, 400]]);
+    for (let k = 1; k <= 6; k++) await touch("touchMove", [[150 + 20 * k, 400]]);
+    await touch("touchEnd", []);
+    await sleep(300);
+    const cam1 = await phone.evaluate(() => window.rotorpath.view());
+    await touch("touchStart", [[195, 380], [195, 420]]);
+    for (let k = 1; k <= 6; k++) await touch("touchMove", [[195, 380 - 15 * k], [195, 420 + 15 * k]]);
+    await touch("touchEnd", []);
+    await sleep(300);
+    const cam2 = await phone.evaluate(() => window.rotorpath.view());
+    results.touch = { cam0, cam1, cam2 };
+    check(`${backend}: a finger drag turns the camera`, Math.abs(cam1.yaw - cam0.yaw) > 0.2, `yaw ${cam0.yaw.toFixed(3)} → ${cam1.yaw.toFixed(3)}`);
+    check(`${backend}: a pinch apart zooms in`, cam2.distance < cam1.distance * 0.8, `distance ${cam1.distance.toFixed(1)} → ${cam2.distance.toFixed(1)} m`);
+    check(`${backend}: the phone page did not panic`, !(await phone.evaluate(() => window.rotorpath.has_panicked())));
+  } finally {
+    await phone.close();
+  }
 }
 
 async function runBackend(backend, server) {
@@ -361,6 +482,8 @@ async function runBackend(backend, server) {
       withPx.compare > 100 && withoutPx.compare < 10,
       `${withPx.compare} px with compare=lee, ${withoutPx.compare} px without`,
     );
+
+    await drawingChecks(page, context, backend, results);
 
     check(`${backend}: no panic`, !(await page.evaluate(() => window.rotorpath.has_panicked())));
     check(`${backend}: no request left the origin`, foreign.length === 0, foreign.slice(0, 3).join(" "));

@@ -41,6 +41,7 @@ function expose(handle) {
     check_scenario: guard(handle, (toml) => handle.check_scenario(toml)),
     params: guard(handle, () => handle.params(), null),
     scenario_toml: guard(handle, () => handle.scenario_toml(), null),
+    view: guard(handle, () => handle.view(), null),
     has_panicked: () => handle.has_panicked(),
     panic_message: () => handle.panic_message() ?? null,
     destroy: () => handle.destroy(),

@@ -1,6 +1,6 @@
 //! The eframe app: the flight, the camera and the panels.
 
-use std::sync::Arc;
+use std::sync::OnceLock;
 
 use eframe::egui_wgpu::{self, wgpu};
 use rotorpath_core::Scenario;
@@ -8,10 +8,31 @@ use web_time::Instant;
 
 use crate::flight::Flight;
 use crate::render::camera::{OrbitCamera, render_from_ned};
-use crate::render::mesh::{self, Geometry, QuadColors, colors};
+use crate::render::frame::{self, Grid, SceneState, ThrustArrow};
 use crate::render::scene::{DEPTH_FORMAT, SceneCallback, SceneResources};
-use crate::render::uniforms::Uniforms;
 use crate::ui;
+
+/// The core's shipped scenarios, parsed once (the preset menu reads them every frame).
+#[must_use]
+pub fn presets() -> &'static [Scenario] {
+    static PRESETS: OnceLock<Vec<Scenario>> = OnceLock::new();
+    PRESETS.get_or_init(rotorpath_core::scenario::presets)
+}
+
+/// Below this width (points) the page lays out for a phone: one pane at a time.
+pub const NARROW_WIDTH: f32 = 700.0;
+
+/// The pane a narrow screen shows below the status bar.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Pane {
+    /// The 3D view.
+    #[default]
+    Scene,
+    /// The live plots.
+    Plots,
+    /// The controls.
+    Controls,
+}
 
 /// Frame-rate and frame-cost statistics (exponential moving averages).
 #[derive(Clone, Copy, Debug, Default)]
@@ -70,6 +91,10 @@ pub struct ViewSettings {
     pub model_scale: f32,
     /// Show the plots panel.
     pub show_plots: bool,
+    /// Show the close-up inset of the vehicle in the 3D view.
+    pub inset: bool,
+    /// What a narrow screen shows ([`NARROW_WIDTH`]).
+    pub pane: Pane,
 }
 
 impl Default for ViewSettings {
@@ -78,6 +103,8 @@ impl Default for ViewSettings {
             follow: false,
             model_scale: 4.0,
             show_plots: true,
+            inset: true,
+            pane: Pane::Scene,
         }
     }
 }
@@ -103,7 +130,8 @@ pub struct RotorApp {
     pub show_toml: bool,
     /// The wgpu backend in use (`BrowserWebGpu`, `Gl`, `Vulkan`, …), or `none`.
     pub backend: String,
-    has_scene: bool,
+    /// The 3D view's CPU side (`None` without wgpu).
+    pub scene: Option<SceneState>,
     last_time: Option<f64>,
     ctx: egui::Context,
 }
@@ -123,12 +151,15 @@ impl RotorApp {
         cc: &eframe::CreationContext<'_>,
         depth: Option<wgpu::TextureFormat>,
     ) -> Self {
-        let (has_scene, backend) = if let Some(rs) = cc.wgpu_render_state.as_ref() {
-            SceneResources::install(rs, depth);
-            (true, format!("{:?}", rs.adapter.get_info().backend))
+        let (scene, backend) = if let Some(rs) = cc.wgpu_render_state.as_ref() {
+            let held = SceneResources::install(rs, depth);
+            (
+                Some(SceneState::new(held)),
+                format!("{:?}", rs.adapter.get_info().backend),
+            )
         } else {
             log::warn!("rotorpath: no wgpu render state; the 3D view is off");
-            (false, "none".to_owned())
+            (None, "none".to_owned())
         };
         cc.egui_ctx.set_theme(egui::Theme::Dark);
         let flight = Flight::new(Scenario::paper()).unwrap_or_else(|e| {
@@ -145,7 +176,7 @@ impl RotorApp {
             stats: FrameStats::default(),
             preset: 0,
             show_toml: false,
-            has_scene,
+            scene,
             backend,
             last_time: None,
             ctx: cc.egui_ctx.clone(),
@@ -187,132 +218,61 @@ impl RotorApp {
         }
     }
 
-    /// Build this frame's 3D geometry.
-    fn geometry(&self, eye: glam::Vec3) -> Geometry {
-        let mut g = Geometry::default();
-        let sim = self.flight.sim();
-        let s = sim.sample();
-        let pos = render_from_ned(s.position_world);
-        let ribbon_width = (self.camera.distance * 0.0035).clamp(0.03, 2.0);
-
-        // The path around the reference, sampled evenly in length.
-        let path = path_polyline(|gamma| render_from_ned(sim.path_position(gamma)), s.gamma);
-        g.ribbon(&path, eye, ribbon_width, colors::PATH);
-
-        let trail: Vec<glam::Vec3> = self
-            .flight
-            .telemetry()
-            .decimated(1500)
-            .map(|x| render_from_ned(x.position_world))
-            .collect();
-        g.ribbon(&trail, eye, ribbon_width * 0.6, colors::TRAIL);
-        let second = self
-            .flight
-            .comparison()
-            .and_then(crate::flight::Comparison::flight);
-        let second_trail: Vec<glam::Vec3> = second
-            .map(|f| {
-                f.telemetry()
-                    .decimated(1500)
-                    .map(|x| render_from_ned(x.position_world))
-                    .collect()
-            })
-            .unwrap_or_default();
-        g.ribbon(&second_trail, eye, ribbon_width * 0.6, colors::COMPARE);
-
-        let (mut min_y, mut mid) = (pos.y, pos);
-        for p in path.iter().chain(trail.iter()).chain(second_trail.iter()) {
-            min_y = min_y.min(p.y);
-        }
-        if !self.view.follow {
-            mid = self.camera.target;
-        }
-        let span = self.camera.distance.max(10.0);
-        let cell = if span > 150.0 {
-            20.0
-        } else if span > 40.0 {
-            5.0
-        } else {
-            1.0
-        };
-        mesh::ground_grid(&mut g, mid, min_y - 1.0, cell, 24);
-
-        g.octahedron(
-            render_from_ned(s.reference),
-            ribbon_width * 3.0 + 0.15,
-            colors::REFERENCE,
-        );
-
-        let r = s.world_from_body;
-        let world_from_body = glam::Mat3::from_cols(
-            render_from_ned(r.x_axis),
-            render_from_ned(r.y_axis),
-            render_from_ned(r.z_axis),
-        );
-        let arm = sim.scenario().vehicle.arm as f32;
-        mesh::quadrotor(&mut g, pos, world_from_body, arm, self.view.model_scale);
-
-        // Thrust: the force is −T r3; 1 m of arrow per m·g at model scale 1.
-        let m = sim.scenario().vehicle.mass;
-        let weight = m * 9.81;
-        let thrust = s.thrust;
-        if thrust.is_finite() && weight > 0.0 {
-            let len = (thrust.abs() / weight).min(4.0) as f32 * self.view.model_scale * 0.5;
-            let dir = -world_from_body.z_axis * thrust.signum() as f32;
-            let color = if thrust < 0.0 {
-                colors::THRUST_NEGATIVE
-            } else {
-                colors::THRUST
-            };
-            g.arrow(pos, dir * len, arm * self.view.model_scale * 0.05, color);
-        }
-
-        // The comparison's ghost last: translucent triangles blend over what is drawn before
-        // them (mesh.rs).
-        if let Some(f) = second {
-            let c = f.sim().sample();
-            let r = c.world_from_body;
-            let world_from_body = glam::Mat3::from_cols(
-                render_from_ned(r.x_axis),
-                render_from_ned(r.y_axis),
-                render_from_ned(r.z_axis),
-            );
-            g.octahedron(
-                render_from_ned(c.reference),
-                ribbon_width * 2.0 + 0.1,
-                mesh::with_alpha(colors::COMPARE, colors::GHOST_ALPHA),
-            );
-            mesh::quadrotor_with(
-                &mut g,
-                render_from_ned(c.position_world),
-                world_from_body,
-                f.sim().vehicle().arm as f32,
-                self.view.model_scale,
-                &QuadColors::ghost(colors::COMPARE),
-            );
-        }
-        g
-    }
-
-    fn scene(&mut self, ui: &mut egui::Ui) {
-        let rect = ui.available_rect_before_wrap();
-        let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
-        if response.dragged() {
+    /// Camera input: drag (mouse or one finger) turns, wheel or pinch zooms, double-click
+    /// frames the path; with no widget focused, the arrow keys turn and +/- zoom.
+    fn camera_input(&mut self, ui: &egui::Ui, response: &egui::Response) {
+        if response.dragged() && ui.input(|i| i.multi_touch().is_none()) {
             self.camera.drag(response.drag_delta());
         }
-        if response.hovered() {
-            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        if response.contains_pointer() || ui.input(|i| i.multi_touch().is_some()) {
+            let (scroll, pinch) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
             if scroll != 0.0 {
                 self.camera.zoom(scroll);
+            }
+            if pinch != 1.0 {
+                self.camera.pinch(pinch);
             }
         }
         if response.double_clicked() {
             self.frame_camera();
         }
-        if self.view.follow {
-            self.camera.target = render_from_ned(self.flight.sim().sample().position_world);
+        if ui.memory(|m| m.focused().is_none()) && !ui.ctx().egui_wants_keyboard_input() {
+            let (dx, dy, zoom) = ui.input(|i| {
+                let axis = |neg, pos| {
+                    f32::from(u8::from(i.key_down(pos))) - f32::from(u8::from(i.key_down(neg)))
+                };
+                let zoom = if i.key_pressed(egui::Key::Plus) || i.key_pressed(egui::Key::Equals) {
+                    1.25
+                } else if i.key_pressed(egui::Key::Minus) {
+                    0.8
+                } else {
+                    1.0
+                };
+                (
+                    axis(egui::Key::ArrowLeft, egui::Key::ArrowRight),
+                    axis(egui::Key::ArrowUp, egui::Key::ArrowDown),
+                    zoom,
+                )
+            });
+            if dx != 0.0 || dy != 0.0 {
+                self.camera.drag(egui::vec2(dx, dy) * 4.0);
+            }
+            if zoom != 1.0 {
+                self.camera.pinch(zoom);
+            }
         }
-        if !self.has_scene {
+    }
+
+    fn scene(&mut self, ui: &mut egui::Ui) {
+        let rect = ui.available_rect_before_wrap();
+        let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+        self.camera_input(ui, &response);
+        let s = self.flight.sim().sample();
+        let pos = render_from_ned(s.position_world);
+        if self.view.follow {
+            self.camera.target = pos;
+        }
+        let Some(scene) = self.scene.as_mut() else {
             ui.painter().text(
                 rect.center(),
                 egui::Align2::CENTER_CENTER,
@@ -321,75 +281,139 @@ impl RotorApp {
                 ui.visuals().weak_text_color(),
             );
             return;
-        }
+        };
         // The scene's own background: egui's clear colour differs between hosts.
-        ui.painter()
-            .rect_filled(rect, 0.0, egui::Color32::from_rgb(14, 16, 20));
-        let eye = self.camera.eye();
-        let clip_from_world = self.camera.clip_from_world(rect.aspect_ratio());
-        let light = glam::Vec3::new(0.4, 1.0, 0.3).normalize();
-        let uniforms = Uniforms {
-            clip_from_world: clip_from_world.to_cols_array_2d(),
-            light_dir: light.extend(0.0).into(),
+        ui.painter().rect_filled(rect, 0.0, frame::BACKGROUND);
+        let scale = self.view.model_scale;
+        let (upload, ground) = scene.frame(&self.flight, scale);
+        let ppp = ui.ctx().pixels_per_point();
+        let center = if self.view.follow {
+            pos
+        } else {
+            self.camera.target
         };
-        let callback = SceneCallback {
-            uniforms,
-            geometry: Arc::new(self.geometry(eye)),
+        let grid = Grid::around(center, ground, self.camera.distance);
+        let main = SceneCallback {
+            view: 0,
+            uniforms: frame::uniforms(&self.camera, rect.size(), ppp, &grid, frame::BACKGROUND),
+            upload: Some(upload),
         };
         ui.painter()
-            .add(egui_wgpu::Callback::new_paint_callback(rect, callback));
+            .add(egui_wgpu::Callback::new_paint_callback(rect, main));
+        let weak = ui.visuals().weak_text_color();
+        let hint = if rect.width() < NARROW_WIDTH {
+            "drag: turn · pinch: zoom"
+        } else {
+            "drag: turn · wheel: zoom · double-click: frame path · keys: space r s ←→↑↓ +−"
+        };
         ui.painter().text(
             rect.left_bottom() + egui::vec2(8.0, -8.0),
             egui::Align2::LEFT_BOTTOM,
-            "drag: turn · wheel: zoom · double-click: frame path",
+            hint,
+            egui::FontId::proportional(12.0),
+            weak,
+        );
+        if self.view.inset {
+            self.inset(ui, rect, pos, &grid);
+        }
+    }
+
+    /// The close-up of the vehicle in the scene's bottom-right corner, with the thrust's sign.
+    fn inset(&self, ui: &egui::Ui, scene: egui::Rect, pos: glam::Vec3, grid: &Grid) {
+        let width = (scene.width() * 0.34).min(scene.height() * 0.62).min(320.0);
+        if width < 90.0 {
+            return;
+        }
+        let size = egui::vec2(width, width * 0.85);
+        let rect =
+            egui::Rect::from_min_size(scene.right_bottom() - size - egui::vec2(8.0, 8.0), size);
+        let sim = self.flight.sim();
+        let arm = sim.vehicle().arm as f32;
+        let camera = frame::inset_camera(&self.camera, pos, arm, self.view.model_scale);
+        let grid = Grid::around(pos, grid.height, camera.distance);
+        let view = SceneCallback {
+            view: 1,
+            uniforms: frame::uniforms(
+                &camera,
+                size,
+                ui.ctx().pixels_per_point(),
+                &grid,
+                frame::INSET_BACKGROUND,
+            ),
+            upload: None,
+        };
+        let painter = ui.painter();
+        painter.add(egui_wgpu::Callback::new_paint_callback(rect, view));
+        painter.rect_stroke(
+            rect,
+            4.0,
+            egui::Stroke::new(1.0, ui.visuals().widgets.noninteractive.bg_stroke.color),
+            egui::StrokeKind::Outside,
+        );
+        let s = sim.sample();
+        let arrow = ThrustArrow::new(s.thrust, sim.vehicle().mass, glam::Mat3::IDENTITY, 1.0);
+        let [r, g, b, _] = arrow.color();
+        let color =
+            egui::Color32::from_rgb((r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8);
+        let sign = if !s.thrust.is_finite() {
+            "no thrust"
+        } else if s.thrust < 0.0 {
+            "negative: pushes toward the belly"
+        } else {
+            "lifts"
+        };
+        painter.text(
+            rect.left_top() + egui::vec2(6.0, 4.0),
+            egui::Align2::LEFT_TOP,
+            "close-up",
             egui::FontId::proportional(12.0),
             ui.visuals().weak_text_color(),
         );
+        painter.text(
+            rect.left_bottom() + egui::vec2(6.0, -4.0),
+            egui::Align2::LEFT_BOTTOM,
+            format!("T = {} N, {sign}", ui::num(s.thrust, 1)),
+            egui::FontId::proportional(12.0),
+            color,
+        );
     }
-}
 
-/// Sample `path` from up to 60 m of length behind `gamma` to up to 220 m ahead of it (at most
-/// 300 and 1000 points), with points 0.25–1 m apart: the γ step halves where a step covers
-/// more than 1 m and doubles where it covers less than 0.25 m.
-fn path_polyline(path: impl Fn(f64) -> glam::Vec3, gamma: f64) -> Vec<glam::Vec3> {
-    const STEP_M: f32 = 0.5;
-    let walk = |direction: f64, max_len: f32, max_points: usize| {
-        let mut out = Vec::new();
-        let (mut g, mut dg) = (gamma, 0.05 * direction);
-        let mut prev = path(g);
-        let mut len = 0.0;
-        out.push(prev);
-        while out.len() < max_points && len < max_len {
-            let next = path(g + dg);
-            let d = (next - prev).length();
-            if !d.is_finite() {
-                break;
-            }
-            if d > STEP_M * 2.0 && dg.abs() > 1e-6 {
-                dg *= 0.5;
-                continue;
-            }
-            g += dg;
-            len += d;
-            out.push(next);
-            prev = next;
-            if d < STEP_M * 0.5 && dg.abs() < 1e3 {
-                dg *= 2.0;
+    /// Space plays or pauses, r resets, s steps, unless a widget has the keyboard (a focused
+    /// button takes space itself; a text field takes every key).
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let focused = ctx.memory(|m| m.focused().is_some());
+        let (space, reset, step) = ctx.input(|i| {
+            (
+                !focused && i.key_pressed(egui::Key::Space),
+                i.key_pressed(egui::Key::R) && i.modifiers.is_none(),
+                i.key_pressed(egui::Key::S) && i.modifiers.is_none(),
+            )
+        });
+        if space {
+            if self.flight.is_running() {
+                self.flight.pause();
+            } else {
+                self.flight.play();
             }
         }
-        out
-    };
-    let mut back = walk(-1.0, 60.0, 300);
-    back.reverse();
-    back.pop();
-    back.extend(walk(1.0, 220.0, 1000));
-    back
+        if reset {
+            self.flight.reset();
+            self.message = None;
+        }
+        if step {
+            self.flight.pause();
+            self.flight.step_n(1);
+        }
+    }
 }
 
 fn panic_free_fallback() -> Flight {
     // Presets are the core's tested scenarios; take the first one that builds.
-    for scenario in rotorpath_core::scenario::presets() {
-        if let Ok(f) = Flight::new(scenario) {
+    for scenario in presets() {
+        if let Ok(f) = Flight::new(scenario.clone()) {
             return f;
         }
     }
@@ -398,18 +422,9 @@ fn panic_free_fallback() -> Flight {
     panic!("no scenario of rotorpath-core builds")
 }
 
-impl eframe::App for RotorApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        let started = Instant::now();
-        let now = ui.input(|i| i.time);
-        let wall_dt = self.last_time.map_or(0.0, |last| (now - last).max(0.0));
-        self.last_time = Some(now);
-        let t_before = self.flight.sim().time_secs();
-        self.flight.advance(wall_dt);
-        let step_ms = started.elapsed().as_secs_f64() * 1e3;
-        let sim_dt = self.flight.sim().time_secs() - t_before;
-
-        egui::Panel::top("status").show(ui, |ui| ui::status::show(self, ui));
+impl RotorApp {
+    /// Controls left, plots below, the scene in the middle.
+    fn wide_layout(&mut self, ui: &mut egui::Ui) {
         egui::Panel::left("controls")
             .resizable(true)
             .default_size(290.0)
@@ -426,6 +441,69 @@ impl eframe::App for RotorApp {
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| self.scene(ui));
+    }
+
+    /// A phone: a row of tabs, then one pane (scene, plots or controls) filling the rest.
+    fn narrow_layout(&mut self, ui: &mut egui::Ui) {
+        egui::Panel::top("panes").show(ui, |ui| {
+            ui.horizontal(|ui| {
+                for (pane, label) in [
+                    (Pane::Scene, "Scene"),
+                    (Pane::Plots, "Plots"),
+                    (Pane::Controls, "Controls"),
+                ] {
+                    if ui.selectable_label(self.view.pane == pane, label).clicked() {
+                        self.view.pane = pane;
+                    }
+                }
+                let running = self.flight.is_running();
+                if ui.button(if running { "Pause" } else { "Play" }).clicked() {
+                    if running {
+                        self.flight.pause();
+                    } else {
+                        self.flight.play();
+                    }
+                }
+            });
+        });
+        match self.view.pane {
+            Pane::Scene => {
+                egui::CentralPanel::default()
+                    .frame(egui::Frame::NONE)
+                    .show(ui, |ui| self.scene(ui));
+            }
+            Pane::Plots => {
+                egui::CentralPanel::default().show(ui, |ui| {
+                    egui::ScrollArea::vertical().show(ui, |ui| ui::plots::show_narrow(self, ui));
+                });
+            }
+            Pane::Controls => {
+                egui::CentralPanel::default().show(ui, |ui| {
+                    egui::ScrollArea::vertical().show(ui, |ui| ui::controls::show(self, ui));
+                });
+            }
+        }
+    }
+}
+
+impl eframe::App for RotorApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let started = Instant::now();
+        let now = ui.input(|i| i.time);
+        let wall_dt = self.last_time.map_or(0.0, |last| (now - last).max(0.0));
+        self.last_time = Some(now);
+        let t_before = self.flight.sim().time_secs();
+        self.flight.advance(wall_dt);
+        let step_ms = started.elapsed().as_secs_f64() * 1e3;
+        let sim_dt = self.flight.sim().time_secs() - t_before;
+
+        self.shortcuts(ui.ctx());
+        egui::Panel::top("status").show(ui, |ui| ui::status::show(self, ui));
+        if ui.available_width() < NARROW_WIDTH {
+            self.narrow_layout(ui);
+        } else {
+            self.wide_layout(ui);
+        }
         ui::controls::toml_window(self, ui.ctx());
 
         if self.flight.is_running() && !self.flight.is_stopped() {

@@ -2,14 +2,24 @@
 //! memory as a minute.
 
 use std::collections::VecDeque;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use rotorpath_core::Sample;
+
+/// Source of [`Telemetry::generation`]s: unique in the process, never 0.
+static GENERATIONS: AtomicU64 = AtomicU64::new(1);
+
+fn next_generation() -> u64 {
+    GENERATIONS.fetch_add(1, Ordering::Relaxed)
+}
 
 /// A ring buffer of the last `capacity` recorded samples.
 #[derive(Debug, Clone)]
 pub struct Telemetry {
     samples: VecDeque<Sample>,
     capacity: usize,
+    generation: u64,
+    pushed: u64,
 }
 
 impl Telemetry {
@@ -23,7 +33,28 @@ impl Telemetry {
         Self {
             samples: VecDeque::with_capacity(capacity),
             capacity,
+            generation: next_generation(),
+            pushed: 0,
         }
+    }
+
+    /// Names this history: a new number (never 0) at creation and at every [`Self::clear`],
+    /// so a consumer that copied samples (the scene's trail on the GPU) can tell a new flight
+    /// from more of the same one.
+    #[must_use]
+    pub fn generation(&self) -> u64 {
+        self.generation
+    }
+
+    /// Samples pushed since the generation began (dropped ones included).
+    #[must_use]
+    pub fn pushed(&self) -> u64 {
+        self.pushed
+    }
+
+    /// The newest `n` samples (all of them if fewer), oldest first.
+    pub fn newest(&self, n: usize) -> impl Iterator<Item = &Sample> {
+        self.samples.range(self.samples.len().saturating_sub(n)..)
     }
 
     /// Append, dropping the oldest sample when full.
@@ -32,11 +63,14 @@ impl Telemetry {
             self.samples.pop_front();
         }
         self.samples.push_back(sample);
+        self.pushed += 1;
     }
 
     /// Forget everything.
     pub fn clear(&mut self) {
         self.samples.clear();
+        self.generation = next_generation();
+        self.pushed = 0;
     }
 
     /// Number of samples held.

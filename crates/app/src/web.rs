@@ -209,7 +209,7 @@ impl WebHandle {
     }
 
     /// Set a named parameter ([`PARAMS`]: see [`Self::params`] and the README's table), or
-    /// the view switches `plots`, `follow` (0 is off), to a number or a numeric string within
+    /// the view switches `plots`, `follow`, `inset` (0 is off), to a number or a numeric string within
     /// the parameter's range; `rotor_limits` to 1 (the scenario's `vehicle.thrust_limits`, else
     /// `[0, m g / 2]` N per rotor) or 0 (none), which restarts the flight; `compare` to `"lee"`,
     /// `"lee-nonnegative"`, `"paper-limited"`, `"paper"`: a second vehicle from the same start
@@ -219,7 +219,7 @@ impl WebHandle {
     pub fn set(&self, name: JsValue, value: JsValue) -> JsValue {
         let Some(name) = name.as_string() else {
             return JsValue::from_str(&format!(
-                "parameter name must be a string; known: {} plots follow rotor_limits compare",
+                "parameter name must be a string; known: {} plots follow inset rotor_limits compare",
                 params::names()
             ));
         };
@@ -250,6 +250,10 @@ impl WebHandle {
             }
             "follow" => {
                 app.view.follow = number != 0.0;
+                Ok(())
+            }
+            "inset" => {
+                app.view.inset = number != 0.0;
                 Ok(())
             }
             "rotor_limits" if number == 0.0 || number == 1.0 => app
@@ -312,6 +316,60 @@ impl WebHandle {
                 list.push(&obj);
             }
             JsValue::from(list)
+        })
+        .unwrap_or(JsValue::NULL)
+    }
+
+    /// The view: `{yaw, pitch, distance, target: [x, y, z], follow, inset, model_scale, pane,
+    /// path_version, path_segments_version, trail_pushed, telemetry_pushed}` (render space:
+    /// x north, y up, z east; angles in radians). `path_version` is the version of the path's
+    /// segments the GPU holds and `path_segments_version` the app's (equal once drawn);
+    /// `trail_pushed` the samples of the current flight the GPU's trail ring holds and
+    /// `telemetry_pushed` the flight's (equal once drawn). `null` when not running.
+    #[must_use]
+    pub fn view(&self) -> JsValue {
+        self.with_app(|app| {
+            let obj = js_sys::Object::new();
+            let c = app.camera;
+            for (k, v) in [
+                ("yaw", c.yaw),
+                ("pitch", c.pitch),
+                ("distance", c.distance),
+                ("model_scale", app.view.model_scale),
+            ] {
+                set_field(&obj, k, &number(f64::from(v)));
+            }
+            let target = js_sys::Array::new();
+            for x in c.target.to_array() {
+                target.push(&number(f64::from(x)));
+            }
+            set_field(&obj, "target", &target);
+            set_field(&obj, "follow", &JsValue::from_bool(app.view.follow));
+            set_field(&obj, "inset", &JsValue::from_bool(app.view.inset));
+            set_field(
+                &obj,
+                "pane",
+                &JsValue::from_str(&format!("{:?}", app.view.pane)),
+            );
+            let telemetry = app.flight.telemetry();
+            set_field(&obj, "telemetry_pushed", &number(telemetry.pushed() as f64));
+            if let Some(scene) = &app.scene {
+                let gpu = scene.gpu();
+                set_field(&obj, "path_version", &number(gpu.path_version as f64));
+                set_field(
+                    &obj,
+                    "path_segments_version",
+                    &number(scene.path().version() as f64),
+                );
+                let trail = gpu.trails[0];
+                let pushed = if trail.generation == telemetry.generation() {
+                    trail.pushed as f64
+                } else {
+                    -1.0
+                };
+                set_field(&obj, "trail_pushed", &number(pushed));
+            }
+            JsValue::from(obj)
         })
         .unwrap_or(JsValue::NULL)
     }

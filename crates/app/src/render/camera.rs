@@ -53,6 +53,25 @@ impl OrbitCamera {
         self.distance = (self.distance * factor).clamp(1.0, 2000.0);
     }
 
+    /// Zoom by a pinch (or ctrl-scroll) factor: above 1 comes closer, as the fingers part.
+    pub fn pinch(&mut self, factor: f32) {
+        if factor.is_finite() && factor > 0.0 {
+            self.distance = (self.distance / factor).clamp(1.0, 2000.0);
+        }
+    }
+
+    /// Metres per pixel per metre of distance from the eye, in a viewport `height_px` high:
+    /// `2 tan(fov_y / 2) / height_px` (the ribbon shader's `eye.w`).
+    #[must_use]
+    pub fn metres_per_px_per_metre(&self, height_px: f32) -> f32 {
+        let height_px = if height_px.is_finite() && height_px >= 1.0 {
+            height_px
+        } else {
+            1.0
+        };
+        2.0 * (self.fov_y * 0.5).tan() / height_px
+    }
+
     /// The eye position, render space.
     #[must_use]
     pub fn eye(&self) -> Vec3 {
@@ -102,6 +121,39 @@ mod tests {
         let ndc = clip.truncate() / clip.w;
         assert!(ndc.x.abs() < 1e-4 && ndc.y.abs() < 1e-4, "target at {ndc}");
         assert!((0.0..1.0).contains(&ndc.z), "depth {} out of 0..1", ndc.z);
+    }
+
+    #[test]
+    fn a_pinch_apart_comes_closer_and_bad_factors_change_nothing() {
+        let mut cam = OrbitCamera::default();
+        cam.pinch(2.0);
+        assert!(
+            (cam.distance - 27.5).abs() < 1e-4,
+            "distance {}",
+            cam.distance
+        );
+        for bad in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+            cam.pinch(bad);
+            assert!((cam.distance - 27.5).abs() < 1e-4, "pinch({bad}) moved it");
+        }
+    }
+
+    /// A ribbon of w px at distance d is w · d · metres_per_px_per_metre metres wide: check
+    /// that the projection maps that width back to w pixels.
+    #[test]
+    fn pixel_widths_project_to_pixels() {
+        let cam = OrbitCamera::default();
+        let height_px = 500.0;
+        let k = cam.metres_per_px_per_metre(height_px);
+        let d = cam.distance;
+        let up = Vec3::Y * (3.0 * d * k); // 3 px at the target
+        let clip = cam.clip_from_world(1.0);
+        let ndc = |p: Vec3| {
+            let c = clip * p.extend(1.0);
+            c.truncate() / c.w
+        };
+        let px = (ndc(cam.target + up).y - ndc(cam.target).y).abs() * 0.5 * height_px;
+        assert!((px - 3.0 * cam.pitch.cos()).abs() < 0.05, "{px} px");
     }
 
     #[test]

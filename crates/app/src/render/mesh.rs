@@ -1,18 +1,23 @@
-//! CPU-side geometry: the whole scene (path and trail ribbons, ground grid, reference marker,
-//! quadrotor, thrust arrow) is rebuilt every frame as one line list and one triangle list and
-//! uploaded whole by `scene.rs`: up to about 17,000 triangle vertices for the ribbons alone (a
-//! path of ≤ 1,300 and a trail of ≤ 1,500 points, 6 vertices a segment), well under 1 MB.
-//! Simple, and its cost is inside the measured UI time; keeping the static parts on the GPU
-//! with one matrix per batch (rerun's `re_renderer`) would shrink the upload, and is not done.
+//! CPU-side geometry, built so that little is rebuilt per frame:
 //!
-//! Translucency (the comparison's ghost quadrotor, [`QuadColors::ghost`]) is the mesh
-//! pipeline's alpha blending plus order: translucent triangles go last in the list, so they
-//! blend over everything opaque already drawn, and `scene.rs` draws the lines first. No sorting
-//! within the ghost: it is one colour family, so its own overlaps hardly show.
+//! - the quadrotor (and the comparison's ghost) is built once, in its body frame with a unit
+//!   arm ([`quadrotor_body`]), uploaded once by `scene.rs`, and placed each frame by one model
+//!   matrix ([`quad_instance`]: translation · world_from_body · arm × model scale);
+//! - the path and the trails are [`Segment`]s ([`push_polyline`]) that the ribbon shader
+//!   extrudes to a width in pixels: the path is uploaded when it changes, the trails go into
+//!   ring buffers on the GPU segment by segment (`scene.rs`);
+//! - the ground grid is drawn procedurally (`grid.wgsl`), with no geometry at all;
+//! - what is left per frame is a few hundred vertices ([`Geometry`]): the reference markers
+//!   and the thrust arrow.
+//!
+//! Translucency (the comparison's ghost, [`QuadColors::ghost`]) is the mesh pipeline's alpha
+//! blending plus order: `scene.rs` draws every opaque batch first and the translucent ones
+//! ([`Geometry::translucent`], the ghost) last. No sorting within the ghost: it is one colour
+//! family, so its own overlaps hardly show.
 
-use glam::{Mat3, Vec3};
+use glam::{Mat3, Mat4, Vec3};
 
-use super::uniforms::{LineVertex, MeshVertex};
+use super::uniforms::{Instance, MeshVertex, Segment};
 
 /// RGBA colour in the target's (egui gamma) space.
 pub type Rgba = [f32; 4];
@@ -29,13 +34,13 @@ pub const fn with_alpha(color: Rgba, alpha: f32) -> Rgba {
     [color[0], color[1], color[2], alpha]
 }
 
-/// Vertex lists for one frame.
+/// Triangle lists in one frame (render space, or a model frame for [`quadrotor_body`]).
 #[derive(Clone, Debug, Default)]
 pub struct Geometry {
-    /// Line list: pairs of vertices.
-    pub lines: Vec<LineVertex>,
-    /// Triangle list.
+    /// Opaque triangles.
     pub triangles: Vec<MeshVertex>,
+    /// Translucent triangles (alpha < 1): drawn after every opaque batch.
+    pub translucent: Vec<MeshVertex>,
 }
 
 fn finite(v: Vec3) -> bool {
@@ -49,26 +54,17 @@ fn perpendicular(d: Vec3) -> Vec3 {
 }
 
 impl Geometry {
-    /// A line segment.
-    pub fn line(&mut self, a: Vec3, b: Vec3, color: Rgba) {
-        if finite(a) && finite(b) {
-            self.lines.push(LineVertex {
-                position: a.into(),
-                color,
-            });
-            self.lines.push(LineVertex {
-                position: b.into(),
-                color,
-            });
-        }
-    }
-
     fn tri(&mut self, a: Vec3, b: Vec3, c: Vec3, normal: Vec3, color: Rgba) {
         if !(finite(a) && finite(b) && finite(c)) {
             return;
         }
+        let list = if color[3] < 1.0 {
+            &mut self.translucent
+        } else {
+            &mut self.triangles
+        };
         for p in [a, b, c] {
-            self.triangles.push(MeshVertex {
+            list.push(MeshVertex {
                 position: p.into(),
                 normal: normal.into(),
                 color,
@@ -174,21 +170,6 @@ impl Geometry {
                     self.tri(a, b, c, n, color);
                 }
             }
-        }
-    }
-
-    /// A polyline drawn as a flat ribbon of `width` metres that faces the eye at `eye`.
-    pub fn ribbon(&mut self, points: &[Vec3], eye: Vec3, width: f32, color: Rgba) {
-        for pair in points.windows(2) {
-            let (a, b) = (pair[0], pair[1]);
-            let dir = b - a;
-            let to_eye = eye - (a + b) * 0.5;
-            let side = dir.cross(to_eye).normalize_or_zero() * (width * 0.5);
-            if side == Vec3::ZERO {
-                continue;
-            }
-            self.tri(a - side, a + side, b + side, Vec3::ZERO, color);
-            self.tri(a - side, b + side, b - side, Vec3::ZERO, color);
         }
     }
 
@@ -325,34 +306,53 @@ pub fn quadrotor_with(
     }
 }
 
-/// A square grid of `half_cells` cells each side of `center`, `cell` metres apart, at height `y`.
-pub fn ground_grid(g: &mut Geometry, center: Vec3, y: f32, cell: f32, half_cells: i32) {
-    let cx = (center.x / cell).round() * cell;
-    let cz = (center.z / cell).round() * cell;
-    let extent = cell * half_cells as f32;
-    for i in -half_cells..=half_cells {
-        let o = i as f32 * cell;
-        let (x, z) = (cx + o, cz + o);
-        let color_x = if x.abs() < cell * 0.5 {
-            colors::GRID_AXIS
-        } else {
-            colors::GRID
-        };
-        let color_z = if z.abs() < cell * 0.5 {
-            colors::GRID_AXIS
-        } else {
-            colors::GRID
-        };
-        g.line(
-            Vec3::new(x, y, cz - extent),
-            Vec3::new(x, y, cz + extent),
-            color_x,
-        );
-        g.line(
-            Vec3::new(cx - extent, y, z),
-            Vec3::new(cx + extent, y, z),
-            color_z,
-        );
+/// Append the segments of the polyline `points` (render space) as one ribbon of `width_px`
+/// pixels; segments with a non-finite end are left out.
+pub fn push_polyline(out: &mut Vec<Segment>, points: &[Vec3], width_px: f32, color: Rgba) {
+    out.extend(
+        points
+            .windows(2)
+            .filter_map(|pair| segment(pair[0], pair[1], width_px, color)),
+    );
+}
+
+/// One ribbon segment from `a` to `b`, or `None` if either end is not finite.
+#[must_use]
+pub fn segment(a: Vec3, b: Vec3, width_px: f32, color: Rgba) -> Option<Segment> {
+    (finite(a) && finite(b)).then_some(Segment {
+        a: a.into(),
+        width_px,
+        b: b.into(),
+        pad: 0.0,
+        color,
+    })
+}
+
+/// The quadrotor in its body frame (x forward, y right, z down through the belly), arm 1:
+/// built once and placed by [`quad_instance`].
+#[must_use]
+pub fn quadrotor_body(style: &QuadColors) -> Geometry {
+    let mut g = Geometry::default();
+    quadrotor_with(&mut g, Vec3::ZERO, Mat3::IDENTITY, 1.0, 1.0, style);
+    g
+}
+
+/// The model matrix that puts [`quadrotor_body`] at `center` with attitude `world_from_body`
+/// (body axes in render space) and an arm of `arm` metres times `scale`. A non-finite pose
+/// gives a zero matrix, which draws nothing.
+#[must_use]
+pub fn quad_instance(center: Vec3, world_from_body: Mat3, arm: f32, scale: f32) -> Instance {
+    let m = Mat4::from_translation(center)
+        * Mat4::from_mat3(world_from_body)
+        * Mat4::from_scale(Vec3::splat(arm * scale));
+    if m.is_finite() {
+        Instance {
+            world_from_model: m.to_cols_array_2d(),
+        }
+    } else {
+        Instance {
+            world_from_model: [[0.0; 4]; 4],
+        }
     }
 }
 
@@ -380,29 +380,83 @@ mod tests {
 
     #[test]
     fn the_ghost_is_translucent_throughout() {
-        let mut g = Geometry::default();
-        quadrotor_with(
-            &mut g,
-            Vec3::ZERO,
-            Mat3::IDENTITY,
-            0.3,
-            3.0,
-            &QuadColors::ghost(colors::COMPARE),
-        );
-        assert!(!g.triangles.is_empty());
+        let g = quadrotor_body(&QuadColors::ghost(colors::COMPARE));
         assert!(
-            g.triangles
+            g.triangles.is_empty(),
+            "{} ghost vertices in the opaque list",
+            g.triangles.len()
+        );
+        assert!(!g.translucent.is_empty());
+        assert!(
+            g.translucent
                 .iter()
                 .all(|v| v.color[3] == colors::GHOST_ALPHA)
         );
     }
 
+    /// The body-frame mesh placed by its model matrix is the mesh built in place.
+    #[test]
+    fn the_model_matrix_places_the_body_mesh_where_it_was_built() {
+        let center = Vec3::new(3.0, -2.0, 7.5);
+        let world_from_body = Mat3::from_euler(glam::EulerRot::ZYX, 0.7, -0.4, 2.9);
+        let (arm, scale) = (0.3, 4.0);
+        let mut in_place = Geometry::default();
+        quadrotor(&mut in_place, center, world_from_body, arm, scale);
+        let body = quadrotor_body(&QuadColors::MAIN);
+        let m = Mat4::from_cols_array_2d(
+            &quad_instance(center, world_from_body, arm, scale).world_from_model,
+        );
+        assert_eq!(body.triangles.len(), in_place.triangles.len());
+        for (k, (b, w)) in body.triangles.iter().zip(&in_place.triangles).enumerate() {
+            let placed = m.transform_point3(Vec3::from(b.position));
+            let want = Vec3::from(w.position);
+            assert!(
+                placed.distance(want) < 1e-4,
+                "vertex {k}: model matrix puts it at {placed}, built in place at {want}"
+            );
+            let n = m
+                .transform_vector3(Vec3::from(b.normal))
+                .normalize_or_zero();
+            let want_n = Vec3::from(w.normal).normalize_or_zero();
+            assert!(
+                n.distance(want_n) < 1e-3,
+                "vertex {k}: normal {n} vs {want_n}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_non_finite_pose_draws_nothing() {
+        let m = quad_instance(Vec3::NAN, Mat3::IDENTITY, 0.3, 4.0);
+        assert_eq!(m.world_from_model, [[0.0; 4]; 4]);
+    }
+
     #[test]
     fn nan_points_are_dropped() {
         let mut g = Geometry::default();
-        g.line(Vec3::NAN, Vec3::ONE, colors::GRID);
         g.tube(Vec3::ZERO, Vec3::splat(f32::NAN), 0.1, 6, colors::GRID);
-        g.ribbon(&[Vec3::ZERO, Vec3::NAN], Vec3::Z, 0.1, colors::PATH);
-        assert!(g.lines.is_empty() && g.triangles.is_empty());
+        let mut segments = Vec::new();
+        push_polyline(
+            &mut segments,
+            &[Vec3::ZERO, Vec3::NAN, Vec3::ONE, Vec3::X],
+            2.0,
+            colors::PATH,
+        );
+        assert!(g.triangles.is_empty() && g.translucent.is_empty());
+        assert_eq!(segments.len(), 1, "only ONE→X is finite: {segments:?}");
+        assert_eq!(segments[0].a, [1.0, 1.0, 1.0]);
+    }
+
+    /// grid.wgsl spells the grid colours out: they must be these.
+    #[test]
+    fn the_grid_shader_uses_the_grid_colours() {
+        let wgsl = include_str!("grid.wgsl");
+        for (name, c) in [("GRID", colors::GRID), ("GRID_AXIS", colors::GRID_AXIS)] {
+            let want = format!(
+                "const {name}: vec4<f32> = vec4<f32>({:?}, {:?}, {:?}, {:?});",
+                c[0], c[1], c[2], c[3]
+            );
+            assert!(wgsl.contains(&want), "grid.wgsl lacks `{want}`");
+        }
     }
 }

@@ -1,10 +1,15 @@
-// Mesh pipeline: triangles with a simple Lambert term; a zero normal means unlit
-// (camera-facing ribbons of the path and trail).
-// Keep `Uniforms` and `VertexIn` in sync with uniforms.rs.
+// Mesh pipeline: triangles with a simple Lambert term, each batch placed by a per-instance
+// model matrix (the quadrotor is built once in its body frame; world-space batches use the
+// identity); a zero normal means unlit.
+// Keep `Uniforms`, `VertexIn` and `InstanceIn` in sync with uniforms.rs.
 
 struct Uniforms {
     clip_from_world: mat4x4<f32>,
     light_dir: vec4<f32>,
+    eye: vec4<f32>,
+    grid: vec4<f32>,
+    grid_extent: vec4<f32>,
+    backdrop: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
@@ -15,19 +20,29 @@ struct VertexIn {
     @location(2) color: vec4<f32>,
 };
 
+struct InstanceIn {
+    @location(3) c0: vec4<f32>,
+    @location(4) c1: vec4<f32>,
+    @location(5) c2: vec4<f32>,
+    @location(6) c3: vec4<f32>,
+};
+
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) color: vec4<f32>,
 };
 
 @vertex
-fn vs_main(v: VertexIn) -> VertexOut {
+fn vs_main(v: VertexIn, i: InstanceIn) -> VertexOut {
+    let world_from_model = mat4x4<f32>(i.c0, i.c1, i.c2, i.c3);
     var out: VertexOut;
-    out.clip = u.clip_from_world * vec4<f32>(v.position, 1.0);
+    out.clip = u.clip_from_world * (world_from_model * vec4<f32>(v.position, 1.0));
     var shade = 1.0;
     if (dot(v.normal, v.normal) > 0.25) {
+        // Rotation and uniform scale only: the model matrix turns normals as it turns points.
+        let n = normalize((world_from_model * vec4<f32>(v.normal, 0.0)).xyz);
         // Two-sided: thin discs are seen from both sides.
-        shade = 0.45 + 0.55 * abs(dot(normalize(v.normal), u.light_dir.xyz));
+        shade = 0.45 + 0.55 * abs(dot(n, u.light_dir.xyz));
     }
     out.color = vec4<f32>(v.color.rgb * shade, v.color.a);
     return out;

@@ -1,6 +1,7 @@
-//! The wgpu 3D view: camera, CPU geometry, GPU pipelines.
+//! The wgpu 3D view: camera, CPU geometry, what each frame sends, GPU pipelines.
 
 pub mod camera;
+pub mod frame;
 pub mod mesh;
 pub mod scene;
 pub mod uniforms;

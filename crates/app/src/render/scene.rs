@@ -1,27 +1,160 @@
 //! The 3D view: GPU resources built once from eframe's wgpu render state and stored in egui's
-//! `callback_resources`; each frame pushes a [`SceneCallback`] whose `prepare` uploads the
-//! frame's geometry and whose `paint` draws it (egui's `custom3d_wgpu` pattern).
+//! `callback_resources`; each frame pushes one [`SceneCallback`] per view (the main view, then
+//! the close-up inset) whose `prepare` writes that view's uniforms and, for the main view, the
+//! frame's few changes ([`FrameUpload`]), and whose `paint` draws (egui's `custom3d_wgpu`
+//! pattern).
+//!
+//! What lives on the GPU and when it changes:
+//!
+//! | buffer | written |
+//! |---|---|
+//! | the quadrotor and the ghost, body frame | once, at [`SceneResources::install`] |
+//! | three model matrices (identity, vehicle, ghost) | each frame, 192 bytes |
+//! | the path's segments | when the path or its window moves ([`FrameUpload::path`]) |
+//! | the trails' segments, two rings | the new segments only ([`TrailUpdate`]) |
+//! | markers and the thrust arrow | each frame, a few hundred vertices |
+//! | the grid | never: procedural (`grid.wgsl`) |
+//!
+//! What the GPU holds is written back to a [`GpuHeld`] shared with the app, so the app sends
+//! exactly what is missing even when frames are laid out without being drawn (egui_kittest).
 
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, PoisonError};
 
 use eframe::egui_wgpu::{self, wgpu};
+use glam::Vec3;
 
-use super::mesh::Geometry;
-use super::uniforms::{LineVertex, MeshVertex, Uniforms};
+use super::mesh::{Geometry, QuadColors, colors, quadrotor_body};
+use super::uniforms::{Instance, MeshVertex, Segment, Uniforms};
+use crate::telemetry::Telemetry;
 
 /// The depth format eframe creates for `depth_buffer: 24` (see `egui_wgpu::depth_format_from_bits`).
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
 
-/// GPU resources of the scene, one set per render state.
+/// Views drawn per frame: the main one and the close-up inset.
+pub const VIEWS: usize = 2;
+/// Segments each trail ring holds: the telemetry's whole history, one segment per sample.
+pub const TRAIL_CAPACITY: usize = Telemetry::DEFAULT_CAPACITY;
+/// Slots of the model-matrix buffer: [`INSTANCE_IDENTITY`], [`INSTANCE_VEHICLE`],
+/// [`INSTANCE_GHOST`].
+pub const INSTANCE_SLOTS: usize = 3;
+/// Slot of the identity (world-space batches).
+pub const INSTANCE_IDENTITY: usize = 0;
+/// Slot of the main vehicle's model matrix.
+pub const INSTANCE_VEHICLE: usize = 1;
+/// Slot of the comparison's ghost.
+pub const INSTANCE_GHOST: usize = 2;
+
+/// What one trail ring holds on the GPU.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RingHeld {
+    /// The telemetry generation ([`Telemetry::generation`]) its segments come from; 0: empty.
+    pub generation: u64,
+    /// Samples of that generation taken in ([`Telemetry::pushed`]).
+    pub pushed: u64,
+    /// The newest point taken in: the start of the next segment.
+    pub last: Option<Vec3>,
+}
+
+/// What the GPU holds, written by `prepare`, read by the app to send only what is missing.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GpuHeld {
+    /// Version of the path's segments on the GPU (0: none yet).
+    pub path_version: u64,
+    /// The two trails: the main vehicle's and the comparison's.
+    pub trails: [RingHeld; 2],
+}
+
+/// [`GpuHeld`] shared between the app and the render resources.
+pub type SharedHeld = Arc<Mutex<GpuHeld>>;
+
+/// Read the shared state (a poisoned lock still holds valid data: plain numbers).
+#[must_use]
+pub fn held(shared: &SharedHeld) -> GpuHeld {
+    *shared.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+/// New segments for a trail ring.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TrailUpdate {
+    /// Empty the ring first (a new flight, or more new samples than it holds).
+    pub reset: bool,
+    /// Without `reset`: applies only to a ring holding `(generation, base_pushed)`.
+    pub base_pushed: u64,
+    /// The generation after the update (0 with no segments: the trail is gone).
+    pub generation: u64,
+    /// Samples taken in after the update.
+    pub pushed: u64,
+    /// The segments to append, oldest first.
+    pub segments: Vec<Segment>,
+    /// The newest point after the update.
+    pub last: Option<Vec3>,
+}
+
+/// The update that brings a ring holding `held` to the newest samples of `telemetry` (`None`
+/// when it is already there). Without a telemetry (no comparison), an update that empties it.
+#[must_use]
+pub fn trail_update(
+    held: &RingHeld,
+    telemetry: Option<&Telemetry>,
+    width_px: f32,
+    color: super::mesh::Rgba,
+    to_render: impl Fn(&rotorpath_core::Sample) -> Vec3,
+) -> Option<TrailUpdate> {
+    let Some(telemetry) = telemetry else {
+        return (held.generation != 0).then(|| TrailUpdate {
+            reset: true,
+            ..TrailUpdate::default()
+        });
+    };
+    let (generation, pushed) = (telemetry.generation(), telemetry.pushed());
+    if held.generation == generation && held.pushed == pushed {
+        return None;
+    }
+    let continues = held.generation == generation
+        && pushed > held.pushed
+        && held.last.is_some()
+        && usize::try_from(pushed - held.pushed).is_ok_and(|n| n < telemetry.len());
+    let (reset, mut prev, new) = if continues {
+        let n = usize::try_from(pushed - held.pushed).unwrap_or(0);
+        (false, held.last, n)
+    } else {
+        // The whole history, at most one ring of it (plus the point it starts from).
+        (true, None, telemetry.len().min(TRAIL_CAPACITY + 1))
+    };
+    let mut segments = Vec::with_capacity(new);
+    for s in telemetry.newest(new) {
+        let p = to_render(s);
+        if let Some(a) = prev
+            && let Some(seg) = super::mesh::segment(a, p, width_px, color)
+        {
+            segments.push(seg);
+        }
+        prev = Some(p);
+    }
+    Some(TrailUpdate {
+        reset,
+        base_pushed: held.pushed,
+        generation,
+        pushed,
+        segments,
+        last: prev,
+    })
+}
+
+/// The main view's uploads of one frame.
 #[derive(Debug)]
-pub struct SceneResources {
-    line_pipeline: wgpu::RenderPipeline,
-    mesh_pipeline: wgpu::RenderPipeline,
-    uniform_buffer: wgpu::Buffer,
-    bind_group: wgpu::BindGroup,
-    lines: DynamicBuffer,
-    triangles: DynamicBuffer,
+pub struct FrameUpload {
+    /// Model matrices, by slot.
+    pub instances: [Instance; INSTANCE_SLOTS],
+    /// Draw the comparison's ghost.
+    pub ghost: bool,
+    /// Markers and the thrust arrow, render space.
+    pub geometry: Geometry,
+    /// The path's segments and their version, when the GPU holds another version.
+    pub path: Option<(u64, Arc<Vec<Segment>>)>,
+    /// The trails' new segments (main, comparison).
+    pub trails: [Option<TrailUpdate>; 2],
 }
 
 /// A vertex buffer that grows (by powers of two) when a frame needs more room.
@@ -30,22 +163,25 @@ struct DynamicBuffer {
     label: &'static str,
     buffer: wgpu::Buffer,
     capacity: u64,
-    vertex_count: u32,
+    count: u32,
+}
+
+fn vertex_buffer(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
 }
 
 impl DynamicBuffer {
     fn new(device: &wgpu::Device, label: &'static str, capacity: u64) -> Self {
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some(label),
-            size: capacity,
-            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
         Self {
             label,
-            buffer,
+            buffer: vertex_buffer(device, label, capacity),
             capacity,
-            vertex_count: 0,
+            count: 0,
         }
     }
 
@@ -57,16 +193,111 @@ impl DynamicBuffer {
         if !bytes.is_empty() {
             queue.write_buffer(&self.buffer, 0, bytes);
         }
-        self.vertex_count = u32::try_from(count).unwrap_or(0);
+        self.count = u32::try_from(count).unwrap_or(0);
     }
 }
 
-/// What differs between the two pipelines.
+/// A ring of [`Segment`]s on the GPU: appends overwrite the oldest; drawn whole (the trail is
+/// opaque, so the order of its segments does not matter).
+#[derive(Debug)]
+struct SegmentRing {
+    buffer: wgpu::Buffer,
+    capacity: usize,
+    head: usize,
+    filled: usize,
+}
+
+impl SegmentRing {
+    fn new(device: &wgpu::Device, label: &str, capacity: usize) -> Self {
+        Self {
+            buffer: vertex_buffer(device, label, (capacity * size_of::<Segment>()) as u64),
+            capacity,
+            head: 0,
+            filled: 0,
+        }
+    }
+
+    fn reset(&mut self) {
+        self.head = 0;
+        self.filled = 0;
+    }
+
+    fn append(&mut self, queue: &wgpu::Queue, segments: &[Segment]) {
+        let segments = &segments[segments.len().saturating_sub(self.capacity)..];
+        let (first, rest) = segments.split_at(segments.len().min(self.capacity - self.head));
+        let stride = size_of::<Segment>() as u64;
+        if !first.is_empty() {
+            queue.write_buffer(
+                &self.buffer,
+                self.head as u64 * stride,
+                bytemuck::cast_slice(first),
+            );
+        }
+        if !rest.is_empty() {
+            queue.write_buffer(&self.buffer, 0, bytemuck::cast_slice(rest));
+        }
+        self.head = (self.head + segments.len()) % self.capacity;
+        self.filled = (self.filled + segments.len()).min(self.capacity);
+    }
+}
+
+/// A mesh uploaded once.
+#[derive(Debug)]
+struct StaticMesh {
+    buffer: wgpu::Buffer,
+    count: u32,
+}
+
+impl StaticMesh {
+    fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        label: &str,
+        vertices: &[MeshVertex],
+    ) -> Self {
+        let bytes: &[u8] = bytemuck::cast_slice(vertices);
+        let buffer = vertex_buffer(device, label, (bytes.len() as u64).max(64));
+        queue.write_buffer(&buffer, 0, bytes);
+        Self {
+            buffer,
+            count: u32::try_from(vertices.len()).unwrap_or(0),
+        }
+    }
+}
+
+/// One view's uniforms.
+#[derive(Debug)]
+struct ViewGpu {
+    uniforms: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+}
+
+/// GPU resources of the scene, one set per render state.
+#[derive(Debug)]
+pub struct SceneResources {
+    mesh_pipeline: wgpu::RenderPipeline,
+    ribbon_pipeline: wgpu::RenderPipeline,
+    grid_pipeline: wgpu::RenderPipeline,
+    backdrop_pipeline: wgpu::RenderPipeline,
+    views: Vec<ViewGpu>,
+    instances: wgpu::Buffer,
+    quad: StaticMesh,
+    ghost_quad: StaticMesh,
+    ghost: bool,
+    opaque: DynamicBuffer,
+    translucent: DynamicBuffer,
+    path: DynamicBuffer,
+    trails: [SegmentRing; 2],
+    held: SharedHeld,
+}
+
+/// What differs between the pipelines.
 struct PipelineSpec<'a> {
     label: &'a str,
     shader: &'a wgpu::ShaderModule,
     buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
-    topology: wgpu::PrimitiveTopology,
+    /// Depth test and write (`LessEqual`), or write only (`Always`: the backdrop).
+    depth_compare: wgpu::CompareFunction,
 }
 
 fn pipeline(
@@ -76,30 +307,25 @@ fn pipeline(
     target_format: wgpu::TextureFormat,
     depth_format: Option<wgpu::TextureFormat>,
 ) -> wgpu::RenderPipeline {
-    let PipelineSpec {
-        label,
-        shader,
-        buffers,
-        topology,
-    } = *spec;
+    let shader = spec.shader;
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(label),
+        label: Some(spec.label),
         layout: Some(layout),
         vertex: wgpu::VertexState {
             module: shader,
             entry_point: Some("vs_main"),
             compilation_options: wgpu::PipelineCompilationOptions::default(),
-            buffers,
+            buffers: spec.buffers,
         },
         primitive: wgpu::PrimitiveState {
-            topology,
+            topology: wgpu::PrimitiveTopology::TriangleList,
             cull_mode: None,
             ..Default::default()
         },
         depth_stencil: depth_format.map(|format| wgpu::DepthStencilState {
             format,
             depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::LessEqual),
+            depth_compare: Some(spec.depth_compare),
             stencil: wgpu::StencilState::default(),
             bias: wgpu::DepthBiasState::default(),
         }),
@@ -119,22 +345,25 @@ fn pipeline(
     })
 }
 
+fn shader(device: &wgpu::Device, label: &str, source: &'static str) -> wgpu::ShaderModule {
+    device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(label),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    })
+}
+
 impl SceneResources {
-    /// Build pipelines and buffers and store them in the renderer's callback resources.
+    /// Build pipelines and buffers (the quadrotor meshes included) and store them in the
+    /// renderer's callback resources; the returned handle tells the app what the GPU holds.
     ///
     /// `depth_format` must be the format of the depth attachment egui's render pass has
     /// (`Some(DEPTH_FORMAT)` with `depth_buffer: 24` in the options), or `None` without one.
     pub fn install(
         render_state: &egui_wgpu::RenderState,
         depth_format: Option<wgpu::TextureFormat>,
-    ) {
+    ) -> SharedHeld {
         let device = &render_state.device;
-        let uniform_buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("rotorpath scene uniforms"),
-            size: size_of::<Uniforms>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let queue = &render_state.queue;
         let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("rotorpath scene bind group layout"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -148,78 +377,199 @@ impl SceneResources {
                 count: None,
             }],
         });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("rotorpath scene bind group"),
-            layout: &bind_group_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: uniform_buffer.as_entire_binding(),
-            }],
-        });
+        let views = (0..VIEWS)
+            .map(|_| {
+                let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("rotorpath scene uniforms"),
+                    size: size_of::<Uniforms>() as u64,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("rotorpath scene bind group"),
+                    layout: &bind_group_layout,
+                    entries: &[wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: uniforms.as_entire_binding(),
+                    }],
+                });
+                ViewGpu {
+                    uniforms,
+                    bind_group,
+                }
+            })
+            .collect();
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("rotorpath scene pipeline layout"),
             bind_group_layouts: &[Some(&bind_group_layout)],
             immediate_size: 0,
         });
-        let line_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("rotorpath lines.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("lines.wgsl").into()),
-        });
-        let mesh_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("rotorpath mesh.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("mesh.wgsl").into()),
-        });
-        let line_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4];
+        let mesh_shader = shader(device, "rotorpath mesh.wgsl", include_str!("mesh.wgsl"));
+        let ribbon_shader = shader(device, "rotorpath ribbon.wgsl", include_str!("ribbon.wgsl"));
+        let grid_shader = shader(device, "rotorpath grid.wgsl", include_str!("grid.wgsl"));
+        let backdrop_shader = shader(
+            device,
+            "rotorpath backdrop.wgsl",
+            include_str!("backdrop.wgsl"),
+        );
         let mesh_attributes =
             wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
-        let line_buffers = [Some(wgpu::VertexBufferLayout {
-            array_stride: size_of::<LineVertex>() as u64,
-            step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &line_attributes,
+        let instance_attributes = wgpu::vertex_attr_array![
+            3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4
+        ];
+        let segment_attributes = wgpu::vertex_attr_array![
+            0 => Float32x3, 1 => Float32, 2 => Float32x3, 3 => Float32x4
+        ];
+        // `pad` (bytes 28..32 of a Segment) is skipped by the attribute offsets.
+        let segment_attributes = [
+            segment_attributes[0],
+            segment_attributes[1],
+            wgpu::VertexAttribute {
+                offset: 16,
+                ..segment_attributes[2]
+            },
+            wgpu::VertexAttribute {
+                offset: 32,
+                ..segment_attributes[3]
+            },
+        ];
+        let mesh_buffers = [
+            Some(wgpu::VertexBufferLayout {
+                array_stride: size_of::<MeshVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &mesh_attributes,
+            }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: size_of::<Instance>() as u64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &instance_attributes,
+            }),
+        ];
+        let segment_buffers = [Some(wgpu::VertexBufferLayout {
+            array_stride: size_of::<Segment>() as u64,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &segment_attributes,
         })];
-        let mesh_buffers = [Some(wgpu::VertexBufferLayout {
-            array_stride: size_of::<MeshVertex>() as u64,
-            step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &mesh_attributes,
-        })];
-        let line_spec = PipelineSpec {
-            label: "rotorpath line pipeline",
-            shader: &line_shader,
-            buffers: &line_buffers,
-            topology: wgpu::PrimitiveTopology::LineList,
-        };
-        let mesh_spec = PipelineSpec {
-            label: "rotorpath mesh pipeline",
-            shader: &mesh_shader,
-            buffers: &mesh_buffers,
-            topology: wgpu::PrimitiveTopology::TriangleList,
-        };
         let format = render_state.target_format;
-        let line_pipeline = pipeline(device, &layout, &line_spec, format, depth_format);
-        let mesh_pipeline = pipeline(device, &layout, &mesh_spec, format, depth_format);
+        let depth_test = wgpu::CompareFunction::LessEqual;
+        let make = |label, shader, buffers, depth_compare| {
+            let spec = PipelineSpec {
+                label,
+                shader,
+                buffers,
+                depth_compare,
+            };
+            pipeline(device, &layout, &spec, format, depth_format)
+        };
+        let mesh_pipeline = make(
+            "rotorpath mesh pipeline",
+            &mesh_shader,
+            &mesh_buffers,
+            depth_test,
+        );
+        let ribbon_pipeline = make(
+            "rotorpath ribbon pipeline",
+            &ribbon_shader,
+            &segment_buffers,
+            depth_test,
+        );
+        let grid_pipeline = make("rotorpath grid pipeline", &grid_shader, &[], depth_test);
+        let backdrop_pipeline = make(
+            "rotorpath backdrop pipeline",
+            &backdrop_shader,
+            &[],
+            wgpu::CompareFunction::Always,
+        );
+        let quad = quadrotor_body(&QuadColors::MAIN);
+        let ghost = quadrotor_body(&QuadColors::ghost(colors::COMPARE));
+        let instance_bytes = (INSTANCE_SLOTS * size_of::<Instance>()) as u64;
+        let held = SharedHeld::default();
         let resources = Self {
-            line_pipeline,
             mesh_pipeline,
-            uniform_buffer,
-            bind_group,
-            lines: DynamicBuffer::new(device, "rotorpath lines", 1 << 16),
-            triangles: DynamicBuffer::new(device, "rotorpath triangles", 1 << 20),
+            ribbon_pipeline,
+            grid_pipeline,
+            backdrop_pipeline,
+            views,
+            instances: vertex_buffer(device, "rotorpath model matrices", instance_bytes),
+            quad: StaticMesh::new(device, queue, "rotorpath quadrotor", &quad.triangles),
+            ghost_quad: StaticMesh::new(device, queue, "rotorpath ghost", &ghost.translucent),
+            ghost: false,
+            opaque: DynamicBuffer::new(device, "rotorpath markers", 1 << 14),
+            translucent: DynamicBuffer::new(device, "rotorpath translucent markers", 1 << 12),
+            path: DynamicBuffer::new(device, "rotorpath path", 1 << 16),
+            trails: [
+                SegmentRing::new(device, "rotorpath trail", TRAIL_CAPACITY),
+                SegmentRing::new(device, "rotorpath comparison trail", TRAIL_CAPACITY),
+            ],
+            held: Arc::clone(&held),
         };
         render_state
             .renderer
             .write()
             .callback_resources
             .insert(resources);
+        held
+    }
+
+    fn upload(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, frame: &FrameUpload) {
+        queue.write_buffer(&self.instances, 0, bytemuck::cast_slice(&frame.instances));
+        self.ghost = frame.ghost;
+        let g = &frame.geometry;
+        self.opaque.upload(
+            device,
+            queue,
+            bytemuck::cast_slice(&g.triangles),
+            g.triangles.len(),
+        );
+        self.translucent.upload(
+            device,
+            queue,
+            bytemuck::cast_slice(&g.translucent),
+            g.translucent.len(),
+        );
+        let mut held = self.held.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some((version, segments)) = &frame.path {
+            self.path.upload(
+                device,
+                queue,
+                bytemuck::cast_slice(segments),
+                segments.len(),
+            );
+            held.path_version = *version;
+        }
+        for ((ring, held), update) in self
+            .trails
+            .iter_mut()
+            .zip(held.trails.iter_mut())
+            .zip(&frame.trails)
+        {
+            let Some(u) = update else { continue };
+            if u.reset {
+                ring.reset();
+            } else if held.generation != u.generation || held.pushed != u.base_pushed {
+                // Made for another state of the ring: the next frame sends the right one.
+                continue;
+            }
+            ring.append(queue, &u.segments);
+            *held = RingHeld {
+                generation: u.generation,
+                pushed: u.pushed,
+                last: u.last,
+            };
+        }
     }
 }
 
-/// One frame of the scene: what `prepare` uploads and `paint` draws.
+/// One view of one frame: what `prepare` uploads and `paint` draws.
 #[derive(Debug)]
 pub struct SceneCallback {
-    /// Camera and light.
+    /// 0: the main view; 1: the close-up inset (drawn over its own backdrop).
+    pub view: usize,
+    /// Camera, light, grid.
     pub uniforms: Uniforms,
-    /// The frame's vertices.
-    pub geometry: Arc<Geometry>,
+    /// The frame's uploads (the main view's callback carries them; the inset draws the same
+    /// buffers with its own camera).
+    pub upload: Option<FrameUpload>,
 }
 
 static MISSING_LOGGED: AtomicBool = AtomicBool::new(false);
@@ -243,16 +593,13 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
             log_missing_once();
             return Vec::new();
         };
-        queue.write_buffer(&res.uniform_buffer, 0, bytemuck::bytes_of(&self.uniforms));
-        let g = &self.geometry;
-        res.lines
-            .upload(device, queue, bytemuck::cast_slice(&g.lines), g.lines.len());
-        res.triangles.upload(
-            device,
-            queue,
-            bytemuck::cast_slice(&g.triangles),
-            g.triangles.len(),
-        );
+        let Some(view) = res.views.get(self.view) else {
+            return Vec::new();
+        };
+        queue.write_buffer(&view.uniforms, 0, bytemuck::bytes_of(&self.uniforms));
+        if let Some(frame) = &self.upload {
+            res.upload(device, queue, frame);
+        }
         Vec::new()
     }
 
@@ -266,18 +613,55 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
             log_missing_once();
             return;
         };
-        render_pass.set_bind_group(0, &res.bind_group, &[]);
-        // Lines (the opaque grid) first: the triangle list ends with the translucent ghost,
-        // which must blend over everything opaque (mesh.rs).
-        if res.lines.vertex_count > 0 {
-            render_pass.set_pipeline(&res.line_pipeline);
-            render_pass.set_vertex_buffer(0, res.lines.buffer.slice(..));
-            render_pass.draw(0..res.lines.vertex_count, 0..1);
+        let Some(view) = res.views.get(self.view) else {
+            return;
+        };
+        render_pass.set_bind_group(0, &view.bind_group, &[]);
+        if self.view > 0 {
+            render_pass.set_pipeline(&res.backdrop_pipeline);
+            render_pass.draw(0..3, 0..1);
         }
-        if res.triangles.vertex_count > 0 {
-            render_pass.set_pipeline(&res.mesh_pipeline);
-            render_pass.set_vertex_buffer(0, res.triangles.buffer.slice(..));
-            render_pass.draw(0..res.triangles.vertex_count, 0..1);
+        render_pass.set_pipeline(&res.grid_pipeline);
+        render_pass.draw(0..6, 0..1);
+
+        render_pass.set_pipeline(&res.ribbon_pipeline);
+        let path_count = res.path.count;
+        if path_count > 0 {
+            render_pass.set_vertex_buffer(0, res.path.buffer.slice(..));
+            render_pass.draw(0..6, 0..path_count);
+        }
+        for ring in &res.trails {
+            if ring.filled > 0 {
+                render_pass.set_vertex_buffer(0, ring.buffer.slice(..));
+                render_pass.draw(0..6, 0..u32::try_from(ring.filled).unwrap_or(0));
+            }
+        }
+
+        // Opaque meshes, then the translucent ones over them (mesh.rs). The model matrix of a
+        // batch is its slot of the instance buffer, bound at that offset (WebGL2 has no base
+        // instance).
+        render_pass.set_pipeline(&res.mesh_pipeline);
+        let slot = |i: usize| res.instances.slice((i * size_of::<Instance>()) as u64..);
+        let batches = [
+            (&res.opaque.buffer, res.opaque.count, INSTANCE_IDENTITY),
+            (&res.quad.buffer, res.quad.count, INSTANCE_VEHICLE),
+            (
+                &res.translucent.buffer,
+                res.translucent.count,
+                INSTANCE_IDENTITY,
+            ),
+            (
+                &res.ghost_quad.buffer,
+                if res.ghost { res.ghost_quad.count } else { 0 },
+                INSTANCE_GHOST,
+            ),
+        ];
+        for (buffer, count, instance) in batches {
+            if count > 0 {
+                render_pass.set_vertex_buffer(0, buffer.slice(..));
+                render_pass.set_vertex_buffer(1, slot(instance));
+                render_pass.draw(0..count, 0..1);
+            }
         }
     }
 }

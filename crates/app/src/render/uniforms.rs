@@ -1,7 +1,7 @@
 //! GPU-side data layouts. Keep every struct here in sync, field by field, with the WGSL
-//! structs of the same name in `lines.wgsl` and `mesh.wgsl`.
+//! structs of the same name in `mesh.wgsl`, `ribbon.wgsl`, `grid.wgsl` and `backdrop.wgsl`.
 
-/// `struct Uniforms` in both shaders.
+/// `struct Uniforms` in every shader: one per view (the main view and the close-up inset).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Uniforms {
@@ -9,27 +9,25 @@ pub struct Uniforms {
     pub clip_from_world: [[f32; 4]; 4],
     /// Direction *towards* the light in render space (xyz), w unused.
     pub light_dir: [f32; 4],
+    /// The eye in render space (xyz); w: metres per pixel per metre of distance from the eye
+    /// (`2 tan(fov_y / 2) / viewport height in px`), so ribbons keep a width in pixels.
+    pub eye: [f32; 4],
+    /// The ground grid: centre x, height y, centre z (render space, m), cell size (m).
+    pub grid: [f32; 4],
+    /// The grid's half extent (x, m); the backdrop's colour is `backdrop` below.
+    pub grid_extent: [f32; 4],
+    /// Background colour of the view (the inset's backdrop clears to it).
+    pub backdrop: [f32; 4],
 }
 
 // WGSL uniform buffers are laid out in 16-byte slots.
 const _: () = assert!(size_of::<Uniforms>().is_multiple_of(16));
 
-/// One vertex of the line pipeline (`lines.wgsl`, `VertexIn`).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct LineVertex {
-    /// Render-space position (y up), metres.
-    pub position: [f32; 3],
-    /// RGBA in egui's gamma space, written to the target as it is (no conversion in
-    /// `lines.wgsl`).
-    pub color: [f32; 4],
-}
-
-/// One vertex of the mesh pipeline (`mesh.wgsl`, `VertexIn`).
+/// One vertex of the mesh pipeline (`mesh.wgsl`, `VertexIn`), in its model's frame.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct MeshVertex {
-    /// Render-space position (y up), metres.
+    /// Position in the model frame (render space for world-space batches), metres.
     pub position: [f32; 3],
     /// Unit normal, or zero for an unlit (flat-coloured) vertex.
     pub normal: [f32; 3],
@@ -37,5 +35,45 @@ pub struct MeshVertex {
     pub color: [f32; 4],
 }
 
-const _: () = assert!(size_of::<LineVertex>() == 28);
+/// The per-instance model matrix of the mesh pipeline (`mesh.wgsl`, `InstanceIn`):
+/// render space from the model's frame (for the quadrotor: translation · world_from_body ·
+/// scale).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct Instance {
+    /// Column major.
+    pub world_from_model: [[f32; 4]; 4],
+}
+
+impl Instance {
+    /// The identity: for batches already in render space.
+    pub const IDENTITY: Self = Self {
+        world_from_model: [
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+        ],
+    };
+}
+
+/// One segment of a ribbon (`ribbon.wgsl`, `SegmentIn`): an instance drawn as two triangles
+/// of `width_px` pixels that face the eye, extruded in the vertex shader.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct Segment {
+    /// Start, render space, metres.
+    pub a: [f32; 3],
+    /// Width on screen, pixels.
+    pub width_px: f32,
+    /// End, render space, metres.
+    pub b: [f32; 3],
+    /// Padding (keeps `color` 16-byte aligned; unused by the shader).
+    pub pad: f32,
+    /// RGBA, unlit.
+    pub color: [f32; 4],
+}
+
 const _: () = assert!(size_of::<MeshVertex>() == 40);
+const _: () = assert!(size_of::<Instance>() == 64);
+const _: () = assert!(size_of::<Segment>() == 48);

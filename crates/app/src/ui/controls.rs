@@ -124,7 +124,7 @@ fn start_editor(app: &mut RotorApp, ui: &mut egui::Ui) {
 }
 
 fn presets(app: &mut RotorApp, ui: &mut egui::Ui) {
-    let presets = rotorpath_core::scenario::presets();
+    let presets = crate::app::presets();
     let current = presets
         .get(app.preset)
         .map_or_else(|| "—".to_owned(), |s| s.name.clone());
@@ -139,10 +139,10 @@ fn presets(app: &mut RotorApp, ui: &mut egui::Ui) {
             }
         });
     if let Some(i) = chosen
-        && let Some(s) = presets.into_iter().nth(i)
+        && let Some(s) = presets.get(i)
     {
         app.preset = i;
-        let loaded = app.flight.load(s);
+        let loaded = app.flight.load(s.clone());
         app.report(loaded);
         app.frame_camera();
     }
@@ -216,6 +216,8 @@ fn view(app: &mut RotorApp, ui: &mut egui::Ui) {
                     "Enlarge the quadrotor so it stays visible next to a path tens of metres long",
                 );
             ui.checkbox(&mut app.view.show_plots, "plots");
+            ui.checkbox(&mut app.view.inset, "close-up of the vehicle")
+                .on_hover_text("An inset that follows the quadrotor at a few arm lengths, seen from the main camera's side");
         let mut fly_on = app.flight.fly_on();
         if ui
             .checkbox(&mut fly_on, "fly on past the scenario's duration")

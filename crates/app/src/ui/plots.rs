@@ -212,6 +212,43 @@ fn rotor_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
     });
 }
 
+/// The plots for a narrow screen: two columns of fixed height, in the caller's scroll area.
+pub fn show_narrow(app: &RotorApp, ui: &mut egui::Ui) {
+    let height = 150.0;
+    let e1_lines: Vec<Line<'static>> = std::iter::once(
+        Line::new("|e1|", series(app, e1_norm))
+            .color(T_COLOR)
+            .width(1.5),
+    )
+    .chain(compare_line(app, "|e1|", e1_norm))
+    .collect();
+    ui.columns(2, |cols| {
+        vector_plot(
+            app,
+            &mut cols[0],
+            "e1",
+            "Fig. 2: e1 [m]",
+            height,
+            |s| s.e1,
+            e1_lines,
+        );
+        vector_plot(app, &mut cols[1], "e2", "e2", height, |s| s.e2, Vec::new());
+    });
+    ui.columns(2, |cols| {
+        vector_plot(app, &mut cols[0], "e3", "e3", height, |s| s.e3, Vec::new());
+        vector_plot(app, &mut cols[1], "e4", "e4", height, |s| s.e4, Vec::new());
+    });
+    ui.columns(2, |cols| {
+        thrust_plot(app, &mut cols[0], height);
+        altitude_plot(app, &mut cols[1], height);
+    });
+    ui.columns(2, |cols| {
+        gamma_plot(app, &mut cols[0], height);
+        v4_plot(app, &mut cols[1], height);
+    });
+    rotor_plot(app, ui, height);
+}
+
 /// Draw the plots panel: errors e1–e4 on the top row (‖e1‖ with e1), thrust, altitude, γ, V4
 /// and rotors below.
 pub fn show(app: &RotorApp, ui: &mut egui::Ui) {

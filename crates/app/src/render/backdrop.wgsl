@@ -1,0 +1,28 @@
+// Backdrop pipeline: one triangle over the whole viewport at the far plane, depth test off and
+// depth written, so the close-up inset starts from its own background and an empty depth
+// buffer inside its rectangle (the main view's depth is in the same attachment).
+// Keep `Uniforms` in sync with uniforms.rs.
+
+struct Uniforms {
+    clip_from_world: mat4x4<f32>,
+    light_dir: vec4<f32>,
+    eye: vec4<f32>,
+    grid: vec4<f32>,
+    grid_extent: vec4<f32>,
+    backdrop: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> u: Uniforms;
+
+@vertex
+fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
+    let x = select(-1.0, 3.0, index == 1u);
+    let y = select(-1.0, 3.0, index == 2u);
+    // z = w: depth 1, the far plane (wgpu's clip z runs 0..1).
+    return vec4<f32>(x, y, 1.0, 1.0);
+}
+
+@fragment
+fn fs_main() -> @location(0) vec4<f32> {
+    return u.backdrop;
+}

@@ -1,0 +1,53 @@
+// Grid pipeline: the ground grid drawn procedurally, one quad (six vertices from the vertex
+// index, no vertex buffer) whose fragment shader keeps the pixels near a grid line (about
+// one pixel wide at any distance, from the screen-space derivatives) and drops the rest.
+// Keep `Uniforms` in sync with uniforms.rs; the colours are render/mesh.rs colors::GRID and
+// colors::GRID_AXIS.
+
+struct Uniforms {
+    clip_from_world: mat4x4<f32>,
+    light_dir: vec4<f32>,
+    eye: vec4<f32>,
+    grid: vec4<f32>,
+    grid_extent: vec4<f32>,
+    backdrop: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> u: Uniforms;
+
+const GRID: vec4<f32> = vec4<f32>(0.32, 0.34, 0.38, 1.0);
+const GRID_AXIS: vec4<f32> = vec4<f32>(0.5, 0.52, 0.58, 1.0);
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) ground: vec2<f32>,
+};
+
+@vertex
+fn vs_main(@builtin(vertex_index) index: u32) -> VertexOut {
+    let x = select(-1.0, 1.0, index == 1u || index == 2u || index == 4u);
+    let z = select(-1.0, 1.0, index == 2u || index == 4u || index == 5u);
+    let e = u.grid_extent.x;
+    let ground = vec2<f32>(u.grid.x + x * e, u.grid.z + z * e);
+    var out: VertexOut;
+    out.clip = u.clip_from_world * vec4<f32>(ground.x, u.grid.y, ground.y, 1.0);
+    out.ground = ground;
+    return out;
+}
+
+@fragment
+fn fs_main(v: VertexOut) -> @location(0) vec4<f32> {
+    // Derivatives first, in uniform control flow.
+    let cells = v.ground / u.grid.w;
+    let per_px = max(fwidth(cells), vec2<f32>(1e-6));
+    let metres_per_px = max(fwidth(v.ground), vec2<f32>(1e-6));
+    let to_line = abs(fract(cells + 0.5) - 0.5) / per_px;
+    let to_axis = abs(v.ground) / metres_per_px;
+    if (min(to_axis.x, to_axis.y) < 0.75) {
+        return GRID_AXIS;
+    }
+    if (min(to_line.x, to_line.y) < 0.6) {
+        return GRID;
+    }
+    discard;
+}

@@ -1,0 +1,53 @@
+// Ribbon pipeline: polylines (the path, the trails) as one instance per segment, each drawn
+// as two triangles (six vertices, from the vertex index) that face the eye and keep a width
+// in pixels at any distance. The segments live on the GPU: the path is uploaded when it
+// changes, the trails are ring buffers that get only the new segments each frame.
+// Keep `Uniforms` and `SegmentIn` in sync with uniforms.rs.
+
+struct Uniforms {
+    clip_from_world: mat4x4<f32>,
+    light_dir: vec4<f32>,
+    eye: vec4<f32>,
+    grid: vec4<f32>,
+    grid_extent: vec4<f32>,
+    backdrop: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> u: Uniforms;
+
+struct SegmentIn {
+    @location(0) a: vec3<f32>,
+    @location(1) width_px: f32,
+    @location(2) b: vec3<f32>,
+    @location(3) color: vec4<f32>,
+};
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) color: vec4<f32>,
+};
+
+@vertex
+fn vs_main(@builtin(vertex_index) index: u32, s: SegmentIn) -> VertexOut {
+    // Corners (along, side) of the two triangles: (0,-) (0,+) (1,+), (0,-) (1,+) (1,-).
+    let along = select(0.0, 1.0, index == 2u || index == 4u || index == 5u);
+    let side_sign = select(-1.0, 1.0, index == 1u || index == 2u || index == 4u);
+    let p = mix(s.a, s.b, along);
+    let to_eye = u.eye.xyz - p;
+    let side = cross(s.b - s.a, to_eye);
+    let side_len = length(side);
+    var offset = vec3<f32>(0.0);
+    if (side_len > 1e-12) {
+        let half_width = 0.5 * s.width_px * u.eye.w * length(to_eye);
+        offset = side * (side_sign * half_width / side_len);
+    }
+    var out: VertexOut;
+    out.clip = u.clip_from_world * vec4<f32>(p + offset, 1.0);
+    out.color = s.color;
+    return out;
+}
+
+@fragment
+fn fs_main(v: VertexOut) -> @location(0) vec4<f32> {
+    return v.color;
+}
