@@ -51,6 +51,13 @@ pub struct FrameStats {
     pub last_step_ms: f64,
     /// Simulated seconds per wall-clock second, smoothed.
     pub real_time_factor: f64,
+    /// The last frame's milliseconds in the status bar, the controls, the plots and the 3D
+    /// view's CPU side (wide layout; the narrow one fills only the pane it shows).
+    pub sections_ms: [f64; 4],
+}
+
+fn ms_since(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
 }
 
 impl FrameStats {
@@ -425,12 +432,15 @@ fn panic_free_fallback() -> Flight {
 impl RotorApp {
     /// Controls left, plots below, the scene in the middle.
     fn wide_layout(&mut self, ui: &mut egui::Ui) {
+        let t = Instant::now();
         egui::Panel::left("controls")
             .resizable(true)
             .default_size(290.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| ui::controls::show(self, ui));
             });
+        self.stats.sections_ms[1] = ms_since(t);
+        let t = Instant::now();
         if self.view.show_plots {
             // Sized from the window, not from the content, so the plots cannot shrink the panel.
             let height = (ui.available_height() * 0.40).clamp(180.0, 600.0);
@@ -438,9 +448,12 @@ impl RotorApp {
                 .exact_size(height)
                 .show(ui, |ui| ui::plots::show(self, ui));
         }
+        self.stats.sections_ms[2] = ms_since(t);
+        let t = Instant::now();
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| self.scene(ui));
+        self.stats.sections_ms[3] = ms_since(t);
     }
 
     /// A phone: a row of tabs, then one pane (scene, plots or controls) filling the rest.
@@ -498,7 +511,9 @@ impl eframe::App for RotorApp {
         let sim_dt = self.flight.sim().time_secs() - t_before;
 
         self.shortcuts(ui.ctx());
+        let t = Instant::now();
         egui::Panel::top("status").show(ui, |ui| ui::status::show(self, ui));
+        self.stats.sections_ms = [ms_since(t), 0.0, 0.0, 0.0];
         if ui.available_width() < NARROW_WIDTH {
             self.narrow_layout(ui);
         } else {

@@ -172,6 +172,12 @@ impl WebHandle {
             for (k, v) in fields {
                 set_field(&obj, k, &number(v));
             }
+            let sections = js_sys::Array::new();
+            for ms in app.stats.sections_ms {
+                sections.push(&number(ms));
+            }
+            // [status, controls, plots, scene] of the last frame, ms.
+            set_field(&obj, "last_sections_ms", &sections);
             set_field(&obj, "steps", &JsValue::from_f64(st.steps as f64));
             set_field(&obj, "frames", &JsValue::from_f64(app.stats.frames as f64));
             set_field(&obj, "status", &JsValue::from_str(&st.status));
