@@ -250,3 +250,135 @@ fn a_lee_scenario_disables_the_papers_gains_and_offers_the_paper_to_compare() {
         Some(flight.sim().time_secs())
     );
 }
+
+// ---- Drawing, the vehicle, any screen (issue 11, items 6–8) ----
+
+/// After a drawn frame the GPU holds the path's current segments and every sample of the
+/// trail; more flying sends only the new samples (the path stays as it was).
+#[test]
+fn the_gpu_holds_the_path_once_and_the_trail_to_the_last_sample() {
+    let mut h = harness();
+    h.run_steps(4);
+    h.render().expect("render");
+    let app = h.state();
+    let scene = app.scene.as_ref().expect("wgpu scene");
+    let gpu = scene.gpu();
+    let path_version = scene.path().version();
+    assert_eq!(
+        gpu.path_version, path_version,
+        "the path's segments reached the GPU"
+    );
+    let t = app.flight.telemetry();
+    assert_eq!(
+        (gpu.trails[0].generation, gpu.trails[0].pushed),
+        (t.generation(), t.pushed()),
+        "the trail ring holds every sample"
+    );
+    h.run_steps(4);
+    h.render().expect("render");
+    let app = h.state();
+    let gpu = app.scene.as_ref().expect("scene").gpu();
+    assert!(app.flight.telemetry().pushed() > t.pushed(), "it flew on");
+    assert_eq!(gpu.trails[0].pushed, app.flight.telemetry().pushed());
+    assert_eq!(
+        gpu.path_version, path_version,
+        "the path was not sampled again"
+    );
+}
+
+/// Space plays and pauses, r resets, s steps once.
+#[test]
+fn space_r_and_s_drive_the_flight() {
+    let mut h = harness();
+    h.run_steps(2);
+    assert!(h.state().flight.is_running());
+    h.key_press(egui::Key::Space);
+    h.run_steps(1);
+    assert!(!h.state().flight.is_running(), "space pauses");
+    h.key_press(egui::Key::R);
+    h.run_steps(1);
+    assert_eq!(h.state().flight.sim().time_secs(), 0.0, "r resets");
+    h.key_press(egui::Key::S);
+    h.run_steps(1);
+    assert_eq!(h.state().flight.state().steps, 1, "s takes one step");
+    assert!(!h.state().flight.is_running(), "s pauses");
+    h.key_press(egui::Key::Space);
+    h.run_steps(1);
+    assert!(h.state().flight.is_running(), "space plays again");
+}
+
+/// Tab walks the controls: every button, switch and slider of the panel gets the focus.
+#[test]
+fn tab_reaches_every_control() {
+    let mut h = harness();
+    h.run_steps(2);
+    let mut seen = Vec::new();
+    for _ in 0..80 {
+        h.key_press(egui::Key::Tab);
+        h.run_steps(1);
+        if let Some(n) = h
+            .root()
+            .children_recursive()
+            .find(|n| n.accesskit_node().is_focused())
+        {
+            let label = n.accesskit_node().label().unwrap_or_default();
+            if !seen.contains(&label) {
+                seen.push(label);
+            }
+        }
+    }
+    for want in [
+        "Pause",
+        "Step",
+        "Reset",
+        "speed ×",
+        "k1",
+        "pmax",
+        "rotor limits",
+        "roll °",
+        "View",
+    ] {
+        assert!(
+            seen.iter().any(|l| l.contains(want)),
+            "Tab never reached `{want}`; it reached {seen:?}"
+        );
+    }
+}
+
+/// At 390×844 the page shows one pane at a time: the scene (with the vehicle), the plots,
+/// the controls.
+#[test]
+fn a_phone_gets_the_scene_plots_and_controls_one_at_a_time() {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(390.0, 844.0))
+        .wgpu()
+        .build_eframe(|cc| RotorApp::with_depth(cc, None));
+    h.run_steps(4);
+    let image = h.render().expect("render");
+    let rotor = count(&image, |r, g, b| {
+        let (r, g, b) = (f32::from(r), f32::from(g), f32::from(b));
+        r > 100.0 && g > 0.33 * r && g < 0.55 * r && b < 0.2 * r
+    });
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+    image
+        .save(dir.join("rotorpath-app-phone.png"))
+        .expect("save");
+    assert!(rotor > 15, "the vehicle should show on a phone: {rotor} px");
+    assert!(
+        h.query_by_label("Reset").is_none(),
+        "controls hidden behind their tab"
+    );
+    h.get_by_label("Controls").click();
+    h.run_steps(2);
+    assert!(
+        h.query_by_label("Reset").is_some(),
+        "the Controls tab shows them"
+    );
+    h.get_by_label("Plots").click();
+    h.run_steps(2);
+    let image = h.render().expect("render");
+    let v4 = count(&image, |r, g, b| {
+        r.abs_diff(230) < 30 && g.abs_diff(60) < 35 && b.abs_diff(230) < 30
+    });
+    assert!(v4 > 30, "the Plots tab shows the V4 plot: {v4} px");
+}

@@ -223,22 +223,49 @@ impl SegmentRing {
     }
 
     fn append(&mut self, queue: &wgpu::Queue, segments: &[Segment]) {
-        let segments = &segments[segments.len().saturating_sub(self.capacity)..];
-        let (first, rest) = segments.split_at(segments.len().min(self.capacity - self.head));
         let stride = size_of::<Segment>() as u64;
-        if !first.is_empty() {
+        let writes = ring_writes(self.head, self.capacity, segments.len());
+        for w in writes.iter().filter(|w| !w.segments.is_empty()) {
             queue.write_buffer(
                 &self.buffer,
-                self.head as u64 * stride,
-                bytemuck::cast_slice(first),
+                w.slot as u64 * stride,
+                bytemuck::cast_slice(&segments[w.segments.clone()]),
             );
         }
-        if !rest.is_empty() {
-            queue.write_buffer(&self.buffer, 0, bytemuck::cast_slice(rest));
-        }
-        self.head = (self.head + segments.len()) % self.capacity;
+        self.head = writes[1].next_head;
         self.filled = (self.filled + segments.len()).min(self.capacity);
     }
+}
+
+/// One contiguous write into a ring: `segments` (indices into the appended slice) go to
+/// slots from `slot` on; `next_head` is the ring's head after the whole append.
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct RingWrite {
+    slot: usize,
+    segments: std::ops::Range<usize>,
+    next_head: usize,
+}
+
+/// The (at most two) writes that append `n` segments to a ring of `capacity` whose next free
+/// slot is `head`: only the newest `capacity` of them, the part that fits before the end,
+/// then the rest from slot 0.
+fn ring_writes(head: usize, capacity: usize, n: usize) -> [RingWrite; 2] {
+    let skip = n.saturating_sub(capacity);
+    let kept = n - skip;
+    let first = kept.min(capacity - head);
+    let next_head = (head + kept) % capacity.max(1);
+    [
+        RingWrite {
+            slot: head,
+            segments: skip..skip + first,
+            next_head,
+        },
+        RingWrite {
+            slot: 0,
+            segments: skip + first..n,
+            next_head,
+        },
+    ]
 }
 
 /// A mesh uploaded once.
@@ -663,5 +690,130 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
                 render_pass.draw(0..count, 0..1);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use rotorpath_core::{Scenario, Simulation};
+
+    /// A ring of `capacity` slots fed by `ring_writes`, on the CPU: slot → segment number.
+    fn feed(capacity: usize, appends: &[usize]) -> (Vec<Option<usize>>, usize) {
+        let (mut slots, mut head, mut next) = (vec![None; capacity], 0, 0);
+        for &n in appends {
+            let batch: Vec<usize> = (next..next + n).collect();
+            next += n;
+            let writes = ring_writes(head, capacity, n);
+            for w in &writes {
+                for (k, i) in w.segments.clone().enumerate() {
+                    slots[w.slot + k] = Some(batch[i]);
+                }
+            }
+            head = writes[1].next_head;
+        }
+        (slots, head)
+    }
+
+    #[test]
+    fn the_ring_keeps_the_newest_segments_across_the_wrap() {
+        let (slots, head) = feed(5, &[3, 4]);
+        // Segments 0..7 into 5 slots: 5, 6 overwrote 0, 1.
+        assert_eq!(
+            slots,
+            [Some(5), Some(6), Some(2), Some(3), Some(4)],
+            "head {head}"
+        );
+        assert_eq!(head, 2);
+        // More than the ring holds in one go: only the newest five land.
+        let (slots, head) = feed(5, &[2, 12]);
+        let mut held: Vec<usize> = slots.into_iter().flatten().collect();
+        held.sort_unstable();
+        assert_eq!(held, [9, 10, 11, 12, 13], "head {head}");
+    }
+
+    fn telemetry(n: usize) -> Telemetry {
+        let mut sim = Simulation::new(&Scenario::paper()).expect("paper scenario");
+        let mut t = Telemetry::new(50);
+        t.push(sim.sample());
+        while t.pushed() < n as u64 {
+            sim.step_sampled(|s| t.push(*s));
+        }
+        t
+    }
+
+    fn apply(held: &mut RingHeld, u: &TrailUpdate) {
+        *held = RingHeld {
+            generation: u.generation,
+            pushed: u.pushed,
+            last: u.last,
+        };
+    }
+
+    fn to_render(s: &rotorpath_core::Sample) -> Vec3 {
+        super::super::camera::render_from_ned(s.position_world)
+    }
+
+    #[test]
+    fn a_trail_gets_its_history_once_then_only_the_new_segments() {
+        let mut t = telemetry(10);
+        let mut held = RingHeld::default();
+        let first = trail_update(&held, Some(&t), 2.0, colors::TRAIL, to_render).expect("new");
+        assert!(first.reset, "a new flight starts the ring over");
+        assert_eq!(first.segments.len(), 9, "10 samples make 9 segments");
+        apply(&mut held, &first);
+        assert_eq!(
+            trail_update(&held, Some(&t), 2.0, colors::TRAIL, to_render),
+            None,
+            "nothing new, nothing sent"
+        );
+        let mut sim = Simulation::new(&Scenario::paper()).expect("paper");
+        for _ in 0..3 {
+            t.push(sim.sample());
+        }
+        let more = trail_update(&held, Some(&t), 2.0, colors::TRAIL, to_render).expect("more");
+        assert!(!more.reset && more.segments.len() == 3, "{more:?}");
+        assert_eq!(
+            more.segments[0].a,
+            first.last.expect("last point").to_array(),
+            "the new segments continue from the last point held"
+        );
+        assert_eq!(more.base_pushed, 10);
+        apply(&mut held, &more);
+
+        t.clear();
+        t.push(sim.sample());
+        let restart = trail_update(&held, Some(&t), 2.0, colors::TRAIL, to_render).expect("clear");
+        assert!(restart.reset && restart.segments.is_empty(), "{restart:?}");
+        apply(&mut held, &restart);
+
+        let gone = trail_update(&held, None, 2.0, colors::TRAIL, to_render).expect("gone");
+        assert!(gone.reset && gone.generation == 0 && gone.segments.is_empty());
+        apply(&mut held, &gone);
+        assert_eq!(
+            trail_update(&held, None, 2.0, colors::TRAIL, to_render),
+            None
+        );
+    }
+
+    #[test]
+    fn more_new_samples_than_the_history_holds_start_the_ring_over() {
+        let t = telemetry(120);
+        assert_eq!((t.len(), t.pushed()), (50, 120));
+        // The ring last saw this flight 60 samples ago: those points are gone from the history.
+        let held = RingHeld {
+            generation: t.generation(),
+            pushed: t.pushed() - 60,
+            last: Some(Vec3::ZERO),
+        };
+        let u = trail_update(&held, Some(&t), 2.0, colors::TRAIL, to_render).expect("update");
+        assert!(
+            u.reset,
+            "a chord across the lost samples would be drawn otherwise"
+        );
+        assert_eq!(u.segments.len(), 49);
     }
 }

@@ -26,8 +26,8 @@ pub const COMPARE_COLOR: Color32 = Color32::from_rgb(
     (colors::COMPARE[2] * 255.0) as u8,
 );
 
-/// Points per line: more than a plot is wide gains nothing.
-const MAX_POINTS: usize = 300;
+/// Points per line: about a plot's width in pixels at 1280 px (200–250); more gains nothing.
+const MAX_POINTS: usize = 200;
 
 fn series(app: &RotorApp, f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
     series_of(app.flight.telemetry(), f)
