@@ -216,7 +216,8 @@ async function drawingChecks(page, context, backend, results) {
     `T = ${t3.T.toFixed(1)} N at t = ${t3.t.toFixed(2)} s: ${laterPx.thrustPos} green px, ${laterPx.thrustNeg} red px`,
   );
 
-  // Keyboard: with the scene clicked (no widget focused), space plays/pauses, r resets, s steps.
+  // Keyboard: with the scene clicked (no widget focused), space plays/pauses, r resets, s steps
+  // one dt (dopri5 may take it in a few steps of its own; state().t stays on the output grid).
   await page.mouse.click(700, 200);
   const keys = [];
   const readKey = async (key) => {
@@ -234,7 +235,7 @@ async function drawingChecks(page, context, backend, results) {
   results.keyboard = keys;
   check(
     `${backend}: keyboard: space plays and pauses, r resets, s steps`,
-    !before.running && afterSpace.running && !afterSpace2.running && afterR.t === 0 && afterR.steps === 0 && afterS.steps === 1 && !afterS.running,
+    !before.running && afterSpace.running && !afterSpace2.running && afterR.t === 0 && afterR.steps === 0 && afterS.steps >= 1 && afterS.steps <= 3 && !afterS.running,
     keys.map((k) => `${k.key}: ${k.running ? "running" : "paused"} t=${k.t} steps=${k.steps}`).join(", "),
   );
 

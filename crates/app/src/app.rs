@@ -311,7 +311,7 @@ impl RotorApp {
         let hint = if rect.width() < NARROW_WIDTH {
             "drag: turn · pinch: zoom"
         } else {
-            "drag: turn · wheel: zoom · double-click: frame path · keys: space r s ←→↑↓ +−"
+            "drag: turn · wheel: zoom · double-click: frame path · keys: space r s, arrows, + -"
         };
         ui.painter().text(
             rect.left_bottom() + egui::vec2(8.0, -8.0),
@@ -386,9 +386,10 @@ impl RotorApp {
     }
 
     /// Space plays or pauses, r resets, s steps, unless a widget has the keyboard (a focused
-    /// button takes space itself; a text field takes every key).
+    /// button takes space itself; a text field takes every key). Only in a frame's first
+    /// pass: a pass egui discards and lays out again sees the same key presses.
     fn shortcuts(&mut self, ctx: &egui::Context) {
-        if ctx.egui_wants_keyboard_input() {
+        if ctx.egui_wants_keyboard_input() || ctx.current_pass_index() > 0 {
             return;
         }
         let focused = ctx.memory(|m| m.focused().is_some());

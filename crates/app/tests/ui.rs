@@ -274,11 +274,12 @@ fn the_gpu_holds_the_path_once_and_the_trail_to_the_last_sample() {
         (t.generation(), t.pushed()),
         "the trail ring holds every sample"
     );
+    let pushed = t.pushed();
     h.run_steps(4);
     h.render().expect("render");
     let app = h.state();
     let gpu = app.scene.as_ref().expect("scene").gpu();
-    assert!(app.flight.telemetry().pushed() > t.pushed(), "it flew on");
+    assert!(app.flight.telemetry().pushed() > pushed, "it flew on");
     assert_eq!(gpu.trails[0].pushed, app.flight.telemetry().pushed());
     assert_eq!(
         gpu.path_version, path_version,
@@ -286,7 +287,7 @@ fn the_gpu_holds_the_path_once_and_the_trail_to_the_last_sample() {
     );
 }
 
-/// Space plays and pauses, r resets, s steps once.
+/// Space plays and pauses, r resets, s steps one dt.
 #[test]
 fn space_r_and_s_drive_the_flight() {
     let mut h = harness();
@@ -300,7 +301,15 @@ fn space_r_and_s_drive_the_flight() {
     assert_eq!(h.state().flight.sim().time_secs(), 0.0, "r resets");
     h.key_press(egui::Key::S);
     h.run_steps(1);
-    assert_eq!(h.state().flight.state().steps, 1, "s takes one step");
+    // One dt of simulated time (dopri5 may take it in more than one step of its own).
+    let (t, dt) = (
+        h.state().flight.sim().time_secs(),
+        h.state().flight.scenario().dt_secs,
+    );
+    assert!(
+        t >= dt && t < 2.0 * dt,
+        "s steps one dt = {dt} s: t = {t} s"
+    );
     assert!(!h.state().flight.is_running(), "s pauses");
     h.key_press(egui::Key::Space);
     h.run_steps(1);

@@ -49,6 +49,9 @@ fn finite(v: Vec3) -> bool {
 
 /// Any unit vector perpendicular to `d` (which need not be unit).
 fn perpendicular(d: Vec3) -> Vec3 {
+    // On the unit vector: a short `d` along x must not pick x itself (that collapsed the
+    // cones of short arrows along x, the body x axis's head among them).
+    let d = d.normalize_or_zero();
     let other = if d.x.abs() < 0.9 { Vec3::X } else { Vec3::Y };
     d.cross(other).normalize_or_zero()
 }
@@ -394,7 +397,10 @@ mod tests {
         );
     }
 
-    /// The body-frame mesh placed by its model matrix is the mesh built in place.
+    /// The body-frame mesh placed by its model matrix is the mesh built in place: the same
+    /// vertex count, and each part (a colour: front and rear rotors, body, the three axes) has
+    /// the same centroid and the same spread. (Vertex by vertex they differ: a tube's ring
+    /// starts at a perpendicular chosen from its axis in the frame it is built in.)
     #[test]
     fn the_model_matrix_places_the_body_mesh_where_it_was_built() {
         let center = Vec3::new(3.0, -2.0, 7.5);
@@ -407,20 +413,50 @@ mod tests {
             &quad_instance(center, world_from_body, arm, scale).world_from_model,
         );
         assert_eq!(body.triangles.len(), in_place.triangles.len());
-        for (k, (b, w)) in body.triangles.iter().zip(&in_place.triangles).enumerate() {
-            let placed = m.transform_point3(Vec3::from(b.position));
-            let want = Vec3::from(w.position);
+        let parts = |points: Vec<(Vec3, Rgba)>, color: Rgba| {
+            let part: Vec<Vec3> = points
+                .iter()
+                .filter(|(_, c)| *c == color)
+                .map(|(p, _)| *p)
+                .collect();
+            let centroid = part.iter().copied().sum::<Vec3>() / part.len() as f32;
+            let spread = part.iter().map(|p| p.distance(centroid)).sum::<f32>() / part.len() as f32;
+            (centroid, spread)
+        };
+        let placed: Vec<(Vec3, Rgba)> = body
+            .triangles
+            .iter()
+            .map(|v| (m.transform_point3(Vec3::from(v.position)), v.color))
+            .collect();
+        let built: Vec<(Vec3, Rgba)> = in_place
+            .triangles
+            .iter()
+            .map(|v| (Vec3::from(v.position), v.color))
+            .collect();
+        for (name, color) in [
+            ("front rotors", colors::FRONT_ROTOR),
+            ("rear rotors", colors::REAR_ROTOR),
+            ("body", colors::BODY),
+            ("x axis", colors::AXIS_X),
+            ("y axis", colors::AXIS_Y),
+            ("z axis", colors::AXIS_Z),
+        ] {
+            let (c_placed, s_placed) = parts(placed.clone(), color);
+            let (c_built, s_built) = parts(built.clone(), color);
             assert!(
-                placed.distance(want) < 1e-4,
-                "vertex {k}: model matrix puts it at {placed}, built in place at {want}"
+                c_placed.distance(c_built) < 1e-4 && (s_placed - s_built).abs() < 1e-4,
+                "{name}: placed at {c_placed} (spread {s_placed}), built at {c_built} (spread {s_built})"
             );
-            let n = m
-                .transform_vector3(Vec3::from(b.normal))
-                .normalize_or_zero();
-            let want_n = Vec3::from(w.normal).normalize_or_zero();
+        }
+    }
+
+    #[test]
+    fn short_vectors_along_x_have_a_perpendicular() {
+        for d in [Vec3::X * 0.2, Vec3::X * 5.0, Vec3::Y * 0.1, Vec3::new(0.3, 0.01, 0.0)] {
+            let u = perpendicular(d);
             assert!(
-                n.distance(want_n) < 1e-3,
-                "vertex {k}: normal {n} vs {want_n}"
+                (u.length() - 1.0).abs() < 1e-5 && u.dot(d).abs() < 1e-5,
+                "perpendicular({d}) = {u}"
             );
         }
     }
