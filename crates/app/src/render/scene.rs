@@ -775,7 +775,12 @@ mod tests {
             t.push(sim.sample());
         }
         let more = trail_update(&held, Some(&t), 2.0, colors::TRAIL, to_render).expect("more");
-        assert!(!more.reset && more.segments.len() == 3, "{more:?}");
+        assert!(
+            !more.reset && more.segments.len() == 3,
+            "reset {}, {} segments",
+            more.reset,
+            more.segments.len()
+        );
         assert_eq!(
             more.segments[0].a,
             first.last.expect("last point").to_array(),
@@ -787,7 +792,12 @@ mod tests {
         t.clear();
         t.push(sim.sample());
         let restart = trail_update(&held, Some(&t), 2.0, colors::TRAIL, to_render).expect("clear");
-        assert!(restart.reset && restart.segments.is_empty(), "{restart:?}");
+        assert!(
+            restart.reset && restart.segments.is_empty(),
+            "reset {}, {} segments",
+            restart.reset,
+            restart.segments.len()
+        );
         apply(&mut held, &restart);
 
         let gone = trail_update(&held, None, 2.0, colors::TRAIL, to_render).expect("gone");
