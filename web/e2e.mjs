@@ -298,6 +298,11 @@ async function runBackend(backend, server) {
     if (msg.type() === "error") consoleErrors.push(msg.text());
   });
   page.on("pageerror", (err) => consoleErrors.push(String(err)));
+  // WebGPU reports invalid shaders and pipelines as console warnings, and then draws nothing.
+  const gpuErrors = [];
+  page.on("console", (msg) => {
+    if (/Invalid (ShaderModule|RenderPipeline|CommandBuffer)|Error while parsing WGSL/.test(msg.text())) gpuErrors.push(msg.text().split("\n")[0]);
+  });
   const results = { backend };
   try {
     await page.goto(ORIGIN + "/", { waitUntil: "load" });
@@ -487,6 +492,7 @@ async function runBackend(backend, server) {
     await drawingChecks(page, context, backend, results);
 
     check(`${backend}: no panic`, !(await page.evaluate(() => window.rotorpath.has_panicked())));
+    check(`${backend}: no GPU validation error`, gpuErrors.length === 0, gpuErrors.slice(0, 2).join(" | "));
     check(`${backend}: no request left the origin`, foreign.length === 0, foreign.slice(0, 3).join(" "));
     if (consoleErrors.length) console.log(`# ${backend} console errors: ${consoleErrors.slice(0, 5).join(" | ")}`);
   } catch (e) {

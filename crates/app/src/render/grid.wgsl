@@ -43,11 +43,15 @@ fn fs_main(v: VertexOut) -> @location(0) vec4<f32> {
     let metres_per_px = max(fwidth(v.ground), vec2<f32>(1e-6));
     let to_line = abs(fract(cells + 0.5) - 0.5) / per_px;
     let to_axis = abs(v.ground) / metres_per_px;
+    // Lines closer than about two pixels apart (far away, grazing) would fill the plane: drop
+    // them there, keeping the axes.
+    let dense = max(per_px.x, per_px.y) > 0.45;
+    var color = GRID;
     if (min(to_axis.x, to_axis.y) < 0.75) {
-        return GRID_AXIS;
+        color = GRID_AXIS;
+    } else if (dense || min(to_line.x, to_line.y) >= 0.6) {
+        discard;
     }
-    if (min(to_line.x, to_line.y) < 0.6) {
-        return GRID;
-    }
-    discard;
+    // WGSL (Tint) wants a return after a discard.
+    return color;
 }
