@@ -219,10 +219,16 @@ async function drawingChecks(page, context, backend, results) {
   // Keyboard: with the scene clicked (no widget focused), space plays/pauses, r resets, s steps
   // one dt (dopri5 may take it in a few steps of its own; state().t stays on the output grid).
   await page.mouse.click(700, 200);
+  await sleep(300);
   const keys = [];
+  // Frames come a second apart on a loaded machine: wait for two to pass after each key.
+  const framesPass = async (n) => {
+    const f0 = await page.evaluate(() => window.rotorpath.state().frames);
+    await page.waitForFunction((f) => window.rotorpath.state().frames >= f, f0 + n, { timeout: 15000 });
+  };
   const readKey = async (key) => {
     await page.keyboard.press(key);
-    await sleep(400);
+    await framesPass(2);
     const s = await page.evaluate(() => window.rotorpath.state());
     keys.push({ key, running: s.running, t: s.t, steps: s.steps });
     return s;
