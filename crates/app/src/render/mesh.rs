@@ -452,7 +452,12 @@ mod tests {
 
     #[test]
     fn short_vectors_along_x_have_a_perpendicular() {
-        for d in [Vec3::X * 0.2, Vec3::X * 5.0, Vec3::Y * 0.1, Vec3::new(0.3, 0.01, 0.0)] {
+        for d in [
+            Vec3::X * 0.2,
+            Vec3::X * 5.0,
+            Vec3::Y * 0.1,
+            Vec3::new(0.3, 0.01, 0.0),
+        ] {
             let u = perpendicular(d);
             assert!(
                 (u.length() - 1.0).abs() < 1e-5 && u.dot(d).abs() < 1e-5,

@@ -770,7 +770,7 @@ mod tests {
             None,
             "nothing new, nothing sent"
         );
-        let mut sim = Simulation::new(&Scenario::paper()).expect("paper");
+        let sim = Simulation::new(&Scenario::paper()).expect("paper");
         for _ in 0..3 {
             t.push(sim.sample());
         }

@@ -238,6 +238,7 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
     flight_buttons(app, ui);
     ui.separator();
     presets(app, ui);
+    crate::ui::checks::show(app, ui);
     crate::ui::path::show(app, ui);
     ui.separator();
     comparison(app, ui);

@@ -1,5 +1,6 @@
 //! The panels: controls (left), status (top), plots (bottom).
 
+pub mod checks;
 pub mod controls;
 pub mod path;
 pub mod plots;
