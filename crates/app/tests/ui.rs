@@ -391,3 +391,32 @@ fn a_phone_gets_the_scene_plots_and_controls_one_at_a_time() {
     });
     assert!(v4 > 30, "the Plots tab shows the V4 plot: {v4} px");
 }
+
+/// The paper's flight shows its checks in the controls, the first one passed at t = 0.
+#[test]
+fn the_papers_checks_are_ticked_in_the_panel() {
+    let mut h = harness();
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("T(0) < 0 while Td(0) > 0")
+            .is_some(),
+        "the checks panel shows for the paper's scenario"
+    );
+    assert!(
+        h.query_all_by_label("pass").next().is_some(),
+        "T(0) < 0 while Td(0) > 0 is passed from the first sample"
+    );
+    let lee1 = rotorpath_app::app::presets()
+        .iter()
+        .find(|s| s.name.contains("Lee"))
+        .cloned()
+        .expect("a Lee preset");
+    let loaded = h.state_mut().flight.load(lee1);
+    assert!(loaded.is_ok());
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("T(0) < 0 while Td(0) > 0")
+            .is_none(),
+        "no paper checks on Lee's scenario"
+    );
+}

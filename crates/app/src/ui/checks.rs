@@ -1,5 +1,6 @@
 //! One-click reproduction of the paper's Section V: the facts the core's tests check of that
-//! run (`crates/core/tests/paper_scenario.rs`), ticked live as the flight passes them.
+//! run (`crates/core/tests/paper_scenario.rs`), ticked live as the flight passes them. (The
+//! labels write |e1| for the norm: egui's default fonts have no ‖.)
 
 use rotorpath_core::Sample;
 
@@ -84,9 +85,9 @@ pub fn paper_checks(telemetry: &Telemetry) -> Vec<Check> {
     let far: Vec<&Sample> = telemetry.iter().filter(|s| s.e1.length() > 5.5).collect();
     let fastest = far.iter().map(|s| s.gamma_dot.abs()).fold(0.0, f64::max);
     let closed_in = telemetry.iter().any(|s| s.e1.length() <= 5.5);
-    let seen = format!("max |dγ/dt| = {fastest:.3} while ‖e1‖ > 5.5 m");
+    let seen = format!("max |dγ/dt| = {fastest:.3} while |e1| > 5.5 m");
     checks.push(Check {
-        label: "the reference waits while ‖e1‖ > 5.5 m (Fig. 4)",
+        label: "the reference waits while |e1| > 5.5 m (Fig. 4)",
         verdict: if fastest >= 0.05 {
             Verdict::Fail(seen)
         } else if closed_in {
@@ -97,11 +98,11 @@ pub fn paper_checks(telemetry: &Telemetry) -> Vec<Check> {
     });
 
     checks.push(Check {
-        label: "‖e1‖ < 1 mm at 8 s (Fig. 2)",
+        label: "|e1| < 1 mm at 8 s (Fig. 2)",
         verdict: at(telemetry, 8.0).map_or(Verdict::Pending, |s| {
             verdict(
                 s.e1.length() < 1e-3,
-                format!("‖e1‖(8) = {:.2} mm", s.e1.length() * 1e3),
+                format!("|e1|(8) = {:.2} mm", s.e1.length() * 1e3),
             )
         }),
     });
