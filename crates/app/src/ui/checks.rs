@@ -123,7 +123,8 @@ pub fn show(app: &crate::RotorApp, ui: &mut egui::Ui) {
             for c in paper_checks(app.flight.telemetry()) {
                 let (mark, color, seen) = match &c.verdict {
                     Verdict::Pending => ("…", ui.visuals().weak_text_color(), String::new()),
-                    Verdict::Pass(s) => ("pass", egui::Color32::from_rgb(120, 220, 140), s.clone()),
+                    // Not the thrust arrow's green: the e2e test counts that colour.
+                    Verdict::Pass(s) => ("pass", egui::Color32::from_rgb(110, 210, 90), s.clone()),
                     Verdict::Fail(s) => ("FAIL", ui.visuals().error_fg_color, s.clone()),
                 };
                 ui.horizontal_wrapped(|ui| {
