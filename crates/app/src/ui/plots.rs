@@ -26,8 +26,8 @@ pub const COMPARE_COLOR: Color32 = Color32::from_rgb(
     (colors::COMPARE[2] * 255.0) as u8,
 );
 
-/// Points per line: more than a plot is wide gains nothing.
-const MAX_POINTS: usize = 300;
+/// Points per line: about a plot's width in pixels at 1280 px (200–250); more gains nothing.
+const MAX_POINTS: usize = 200;
 
 fn series(app: &RotorApp, f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
     series_of(app.flight.telemetry(), f)
@@ -222,6 +222,43 @@ fn rotor_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
             p.line(l);
         }
     });
+}
+
+/// The plots for a narrow screen: two columns of fixed height, in the caller's scroll area.
+pub fn show_narrow(app: &RotorApp, ui: &mut egui::Ui) {
+    let height = 150.0;
+    let e1_lines: Vec<Line<'static>> = std::iter::once(
+        Line::new("|e1|", series(app, e1_norm))
+            .color(T_COLOR)
+            .width(1.5),
+    )
+    .chain(compare_line(app, "|e1|", e1_norm))
+    .collect();
+    ui.columns(2, |cols| {
+        vector_plot(
+            app,
+            &mut cols[0],
+            "e1",
+            "Fig. 2: e1 [m]",
+            height,
+            |s| s.e1,
+            e1_lines,
+        );
+        vector_plot(app, &mut cols[1], "e2", "e2", height, |s| s.e2, Vec::new());
+    });
+    ui.columns(2, |cols| {
+        vector_plot(app, &mut cols[0], "e3", "e3", height, |s| s.e3, Vec::new());
+        vector_plot(app, &mut cols[1], "e4", "e4", height, |s| s.e4, Vec::new());
+    });
+    ui.columns(2, |cols| {
+        thrust_plot(app, &mut cols[0], height);
+        altitude_plot(app, &mut cols[1], height);
+    });
+    ui.columns(2, |cols| {
+        gamma_plot(app, &mut cols[0], height);
+        v4_plot(app, &mut cols[1], height);
+    });
+    rotor_plot(app, ui, height);
 }
 
 /// Draw the plots panel: errors e1–e4 on the top row (‖e1‖ with e1), thrust, altitude, γ, V4
