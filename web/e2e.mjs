@@ -4,13 +4,19 @@
 // set("k1", …) changes the flight; load_scenario(paper) matches the native CSV; bad input gives
 // error strings, never a panic; set("compare", "lee") flies a second vehicle whose state is
 // finite, at the same time and elsewhere, and whose trail shows on the canvas; no request
-// leaves the origin. Saves out/screenshot-<backend>.png
+// leaves the origin; the convergence atlas computed in the page's Web Workers equals the CLI's
+// `rotorpath atlas` file byte for byte, fills in progressively, keeps frames coming (p95 of
+// requestAnimationFrame intervals during the run), flies a cell, exports a PNG, and rejects
+// bad options with one line. Saves out/screenshot-<backend>.png
 // (web/screenshot.png with ROTORPATH_UPDATE_SCREENSHOT=1) and
 // writes measurements to out/e2e-<backend>.json.
 //
 // Env: ROTORPATH_NATIVE_CSV (CSV of `rotorpath simulate assets/scenarios/paper.toml`),
 //      ROTORPATH_E2E_BACKENDS (default "webgl2,webgpu"), ROTORPATH_E2E_PORT (default: any free port),
-//      CHROMIUM (default /usr/bin/chromium).
+//      ROTORPATH_NATIVE_ATLAS_CSV (`rotorpath atlas assets/scenarios/paper.toml --x tilt:0:180:4
+//      --y azimuth:0:360:4 --controller paper,lee --out F`, made by web/test.sh),
+//      ROTORPATH_E2E_ATLAS_BENCH=N (also time an N×N tilt×azimuth paper atlas: a measurement,
+//      not a check), CHROMIUM (default /usr/bin/chromium).
 import { chromium } from "playwright-core";
 import { spawn } from "node:child_process";
 import fs from "node:fs";
@@ -23,6 +29,10 @@ const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
 const PORT = Number(process.env.ROTORPATH_E2E_PORT || 0);
 let ORIGIN = "";
 const CSV = process.env.ROTORPATH_NATIVE_CSV || path.join(ROOT, "out", "paper-native.csv");
+const ATLAS_CSV = process.env.ROTORPATH_NATIVE_ATLAS_CSV || path.join(ROOT, "out", "atlas-native.csv");
+const ATLAS_BENCH = Number(process.env.ROTORPATH_E2E_ATLAS_BENCH || 0);
+// The grid of the atlas check; web/test.sh writes ATLAS_CSV with the same one.
+const ATLAS_GRID = { x: "tilt:0:180:4", y: "azimuth:0:360:4", controllers: ["paper", "lee"] };
 const BACKENDS = (process.env.ROTORPATH_E2E_BACKENDS || "webgl2,webgpu").split(",").filter(Boolean);
 const CHROMIUM = process.env.CHROMIUM || "/usr/bin/chromium";
 const OUT = path.join(ROOT, "out");
@@ -153,6 +163,183 @@ async function measureFrames(page) {
       sim_plus_plots_ms_at_60fps: median(ui.slice(2)) + (perStep * 1000) / 60,
     };
 });
+}
+
+// Run an atlas in the page while measuring requestAnimationFrame intervals and sampling the
+// app's progress: {rows, error, secs, intervals, progress, csv}.
+async function runAtlas(page, options) {
+  return page.evaluate(async (options) => {
+    const intervals = [];
+    const progress = [];
+    let last = performance.now();
+    let running = true;
+    const tick = () => {
+      const now = performance.now();
+      intervals.push(now - last);
+      last = now;
+      const a = window.rotorpath.state().atlas;
+      if (a) progress.push(a.done);
+      if (running) requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+    const t0 = performance.now();
+    let rows = null;
+    let error = null;
+    try {
+      rows = await window.rotorpath.atlas(options);
+    } catch (e) {
+      error = e instanceof Error ? e.message : "not an Error: " + String(e);
+    }
+    const secs = (performance.now() - t0) / 1000;
+    running = false;
+    return { rows, error, secs, intervals, progress, csv: window.rotorpath.atlas_csv(), workers: navigator.hardwareConcurrency };
+  }, options);
+}
+
+// The p-th percentile (0..100) of xs.
+function percentile(xs, p) {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length ? s[Math.min(s.length - 1, Math.floor((p / 100) * s.length))] : NaN;
+}
+
+// Rows of an atlas CSV (after its `# ` header lines) as {column: text}.
+function readAtlasCsv(text) {
+  const lines = text.split("\n").filter((l) => l && !l.startsWith("# "));
+  const header = lines[0].split(",");
+  return { header, rows: lines.slice(1).map((l) => Object.fromEntries(l.split(",").map((v, i) => [header[i], v]))) };
+}
+
+// The page's row objects against the CLI's rows: every field, numbers to the bit.
+function compareAtlasRows(pageRows, native) {
+  const strings = new Set(["controller", "stop", "method"]);
+  if (!Array.isArray(pageRows) || pageRows.length !== native.rows.length) {
+    return `${pageRows?.length} rows in the page, ${native.rows.length} in the CLI's file`;
+  }
+  for (let k = 0; k < native.rows.length; k++) {
+    for (const col of native.header) {
+      const want = native.rows[k][col];
+      const got = pageRows[k][col];
+      const same = want === "" ? got === null : strings.has(col) ? got === want : Object.is(got, Number(want));
+      if (!same) return `row ${k} ${col}: page ${got}, CLI ${want}`;
+    }
+  }
+  return null;
+}
+
+async function atlasChecks(page, backend, results) {
+  const toml = fs.readFileSync(path.join(ROOT, "assets", "scenarios", "paper.toml"), "utf8");
+  // The page as a user leaves it: the paper flight playing, plots on, the atlas window open.
+  await page.evaluate((t) => {
+    window.rotorpath.load_scenario(t);
+    window.rotorpath.set("compare", "lee");
+    window.rotorpath.play();
+  }, toml);
+  const run = await runAtlas(page, { ...ATLAS_GRID, scenario: toml });
+  const iv = run.intervals.slice(1);
+  results.atlas = {
+    secs: run.secs,
+    workers: run.workers,
+    frames: iv.length,
+    frame_interval_ms_p50: percentile(iv, 50),
+    frame_interval_ms_p95: percentile(iv, 95),
+    frame_interval_ms_max: Math.max(...iv),
+  };
+  console.log(
+    `# ${backend}: atlas 4×4×2 in ${run.secs.toFixed(2)} s on ${run.workers} workers; frame interval ` +
+      `p50 ${results.atlas.frame_interval_ms_p50.toFixed(1)} ms, p95 ${results.atlas.frame_interval_ms_p95.toFixed(1)} ms, ` +
+      `max ${results.atlas.frame_interval_ms_max.toFixed(1)} ms over ${iv.length} frames`,
+  );
+  if (!fs.existsSync(ATLAS_CSV)) {
+    check(`${backend}: native atlas CSV present for comparison`, false, ATLAS_CSV);
+  } else {
+    const nativeText = fs.readFileSync(ATLAS_CSV, "utf8");
+    const diff = run.error ?? compareAtlasRows(run.rows, readAtlasCsv(nativeText));
+    check(`${backend}: atlas rows in the page equal the CLI's, field by field`, diff === null, diff ?? `${run.rows.length} rows`);
+    let firstDiff = "";
+    if (run.csv !== nativeText && typeof run.csv === "string") {
+      const i = [...run.csv].findIndex((ch, j) => ch !== nativeText[j]);
+      firstDiff = `first difference at byte ${i}: ${JSON.stringify(run.csv.slice(Math.max(0, i - 20), i + 20))}`;
+    }
+    check(`${backend}: atlas_csv() is the CLI's file byte for byte`, run.csv === nativeText, firstDiff || `${nativeText.length} bytes`);
+  }
+  const partial = run.progress.filter((d) => d > 0 && d < ATLAS_GRID.controllers.length * 16);
+  check(`${backend}: the atlas fills in progressively`, partial.length > 0 && run.rows?.length === 32, `rows in, sampled each frame: ${[...new Set(run.progress)].join(",")}`);
+  check(
+    `${backend}: frames keep coming while the atlas runs (p95 interval ≤ 50 ms)`,
+    results.atlas.frame_interval_ms_p95 <= 50 && iv.length >= 5,
+    `p95 ${results.atlas.frame_interval_ms_p95.toFixed(1)} ms over ${iv.length} frames`,
+  );
+
+  // Export and fly: the PNG decodes; a cell flies its start with the comparison beside it.
+  const after = await page.evaluate(async () => {
+    const r = window.rotorpath;
+    const png = r.atlas_png();
+    let size = null;
+    try {
+      const bmp = await createImageBitmap(new Blob([png], { type: "image/png" }));
+      size = [bmp.width, bmp.height];
+    } catch (e) {
+      size = String(e);
+    }
+    const fly = r.atlas_fly(0, 3, 0); // paper, tilt 180°, azimuth 0°: the paper's own attitude
+    r.pause();
+    r.step(100);
+    const s = r.state();
+    return { size, fly, scenario: s.scenario, t: s.t, compare: s.compare && s.compare.name, bad: r.atlas_fly(5, 0, 0) };
+  });
+  check(
+    `${backend}: the atlas exports a PNG of the heat maps`,
+    Array.isArray(after.size) && after.size[0] > 100 && after.size[1] > 50,
+    JSON.stringify(after.size),
+  );
+  check(
+    `${backend}: atlas_fly flies the cell's start, the comparison beside it`,
+    after.fly === null && /\(paper\)$/.test(after.scenario) && after.t > 0 && after.compare === "lee" && typeof after.bad === "string",
+    `${after.scenario}, t ${after.t}, compare ${after.compare}; bad: ${String(after.bad).slice(0, 50)}`,
+  );
+
+  // Bad options: the Promise rejects with one line naming the problem.
+  const bad = await page.evaluate(async () => {
+    const tries = [
+      [{ x: "spin:0:1:4", y: "azimuth:0:360:4" }, "unknown axis `spin`"],
+      [{ x: "tilt:0:180:0", y: "azimuth:0:360:4" }, "N must be within 1 … 512"],
+      [{ x: "tilt:0:180:4", y: "azimuth:0:360:513" }, "N must be within 1 … 512 (got 513)"],
+      [{ x: "tilt:0:180:4", y: "azimuth:0:360:4", controllers: ["pid"] }, "controllers: unknown controller `pid`"],
+      [{ x: "tilt:90:10:4", y: "azimuth:0:360:4" }, "LO must be below HI"],
+      [{ x: "tilt:0:180:4" }, "y must be an axis"],
+      [{ x: "tilt:0:180:4", y: "azimuth:0:360:4", speed: 3 }, "unknown option `speed`"],
+      [{ x: "tilt:0:180:4", y: "azimuth:0:360:4", scenario: "dt = [" }, "scenario: "],
+      ["tilt", "takes an object"],
+    ];
+    const out = [];
+    for (const [opts, want] of tries) {
+      try {
+        await window.rotorpath.atlas(opts);
+        out.push({ want, got: "resolved" });
+      } catch (e) {
+        out.push({ want, got: e instanceof Error ? e.message : "not an Error: " + String(e) });
+      }
+    }
+    return { out, panicked: window.rotorpath.has_panicked() };
+  });
+  const wrong = bad.out.filter((r) => !(r.got.startsWith("atlas: ") && r.got.includes(r.want) && !r.got.includes("\n")));
+  check(
+    `${backend}: bad atlas options reject with one line naming the problem`,
+    wrong.length === 0 && !bad.panicked,
+    wrong.length ? JSON.stringify(wrong[0]) : bad.out.map((r) => r.got.slice(0, 48)).join(" | "),
+  );
+  await page.evaluate(() => window.rotorpath.set("compare", "none"));
+
+  if (ATLAS_BENCH > 0) {
+    const n = ATLAS_BENCH;
+    const bench = await runAtlas(page, { x: `tilt:0:180:${n}`, y: `azimuth:0:360:${n}`, controllers: ["paper"], scenario: toml });
+    const biv = bench.intervals.slice(1);
+    results.atlas_bench = { n, secs: bench.secs, error: bench.error, workers: bench.workers, frame_interval_ms_p95: percentile(biv, 95) };
+    console.log(
+      `# ${backend}: atlas ${n}×${n} paper in ${bench.secs.toFixed(2)} s on ${bench.workers} workers` +
+        (bench.error ? ` (error: ${bench.error})` : "") + `; frame interval p95 ${percentile(biv, 95).toFixed(1)} ms`,
+    );
+  }
 }
 
 async function runBackend(backend, server) {
@@ -361,6 +548,8 @@ async function runBackend(backend, server) {
       withPx.compare > 100 && withoutPx.compare < 10,
       `${withPx.compare} px with compare=lee, ${withoutPx.compare} px without`,
     );
+
+    await atlasChecks(page, backend, results);
 
     check(`${backend}: no panic`, !(await page.evaluate(() => window.rotorpath.has_panicked())));
     check(`${backend}: no request left the origin`, foreign.length === 0, foreign.slice(0, 3).join(" "));

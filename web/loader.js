@@ -1,6 +1,7 @@
 // Loads the wasm app (web/pkg, made by web/build.sh), starts it on the canvas, and exposes
 // `window.rotorpath` for scripts and tests. Everything is served from this origin.
 import init, { WebHandle } from "./pkg/rotorpath_app.js";
+import { atlasRunner, download } from "./atlas.js";
 
 const loading = document.getElementById("loading");
 const errorBox = document.getElementById("error");
@@ -28,8 +29,16 @@ function guard(handle, fn, fallback) {
   };
 }
 
-function expose(handle) {
+function expose(handle, module) {
+  const atlas = atlasRunner(handle, module);
+  // The atlas window's buttons call these (crates/app/src/ui/atlas.rs).
+  window.rotorpathAtlasStart = (options) => atlas(options).catch(() => {});
+  window.rotorpathDownload = download;
   window.rotorpath = {
+    atlas,
+    atlas_csv: guard(handle, () => handle.atlas_csv(), null),
+    atlas_png: guard(handle, () => handle.atlas_png(), null),
+    atlas_fly: guard(handle, (c, ix, iy) => handle.atlas_fly(c, ix, iy)),
     state: guard(handle, () => handle.state(), null),
     set: guard(handle, (name, value) => handle.set(name, value)),
     get: guard(handle, (name) => handle.get(name), null),
@@ -73,9 +82,22 @@ function watchPanic(handle) {
   }, 250);
 }
 
-async function main() {
+// Compile the wasm once: the page instantiates it, and so does every atlas worker.
+async function compile() {
+  const url = new URL("./pkg/rotorpath_app_bg.wasm", import.meta.url);
   try {
-    await init();
+    return await WebAssembly.compileStreaming(fetch(url));
+  } catch {
+    // A server that does not say application/wasm: compile from the bytes.
+    return WebAssembly.compile(await (await fetch(url)).arrayBuffer());
+  }
+}
+
+async function main() {
+  let module;
+  try {
+    module = await compile();
+    await init({ module_or_path: module });
   } catch (e) {
     showError("Could not load the WebAssembly module: " + e);
     return;
@@ -90,7 +112,7 @@ async function main() {
     showError("Could not start: " + e);
     return;
   }
-  expose(handle);
+  expose(handle, module);
   watchFirstFrame(handle);
 }
 

@@ -37,5 +37,10 @@ echo "test.sh: $total wasm tests passed in Chromium" >&2
 echo "test.sh: native CSV of the paper scenario" >&2
 cargo run --quiet --release -p rotorpath -- simulate assets/scenarios/paper.toml --out "$ROOT/out/paper-native.csv" >/dev/null
 
+echo "test.sh: native atlas of the paper scenario (4 × 4, paper and lee)" >&2
+cargo run --quiet --release -p rotorpath -- atlas assets/scenarios/paper.toml \
+  --x tilt:0:180:4 --y azimuth:0:360:4 --controller paper,lee --quiet --out "$ROOT/out/atlas-native.csv"
+
 "$ROOT/web/build.sh"
-ROTORPATH_NATIVE_CSV="$ROOT/out/paper-native.csv" node "$ROOT/web/e2e.mjs"
+ROTORPATH_NATIVE_CSV="$ROOT/out/paper-native.csv" ROTORPATH_NATIVE_ATLAS_CSV="$ROOT/out/atlas-native.csv" \
+  node "$ROOT/web/e2e.mjs"

@@ -6,6 +6,7 @@ use eframe::egui_wgpu::{self, wgpu};
 use rotorpath_core::Scenario;
 use web_time::Instant;
 
+use crate::atlas::AtlasState;
 use crate::flight::Flight;
 use crate::render::camera::{OrbitCamera, render_from_ned};
 use crate::render::mesh::{self, Geometry, QuadColors, colors};
@@ -103,6 +104,8 @@ pub struct RotorApp {
     pub show_toml: bool,
     /// The wgpu backend in use (`BrowserWebGpu`, `Gl`, `Vulkan`, …), or `none`.
     pub backend: String,
+    /// The convergence atlas: its window, form and current run.
+    pub atlas: AtlasState,
     has_scene: bool,
     last_time: Option<f64>,
     ctx: egui::Context,
@@ -147,6 +150,7 @@ impl RotorApp {
             show_toml: false,
             has_scene,
             backend,
+            atlas: AtlasState::default(),
             last_time: None,
             ctx: cc.egui_ctx.clone(),
         };
@@ -427,6 +431,9 @@ impl eframe::App for RotorApp {
             .frame(egui::Frame::NONE)
             .show(ui, |ui| self.scene(ui));
         ui::controls::toml_window(self, ui.ctx());
+        if self.atlas.open {
+            ui::atlas::window(self, &ui.ctx().clone());
+        }
 
         if self.flight.is_running() && !self.flight.is_stopped() {
             ui.ctx().request_repaint();

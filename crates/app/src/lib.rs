@@ -8,8 +8,10 @@
 //! which steps the core; the UI and the scene read samples.
 
 pub mod app;
+pub mod atlas;
 pub mod flight;
 pub mod params;
+pub mod png;
 pub mod render;
 pub mod telemetry;
 pub mod ui;

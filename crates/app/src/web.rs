@@ -4,9 +4,11 @@
 //! `params` are the table in [`crate::params::PARAMS`]; `set` also takes the switches `plots`,
 //! `follow`, `rotor_limits` (numbers) and `compare` (a controller's name).
 
-use eframe::wasm_bindgen::{self, JsValue, prelude::wasm_bindgen};
+use eframe::wasm_bindgen::{self, JsCast, JsValue, prelude::wasm_bindgen};
+use rotorpath_core::atlas::{Atlas, Cell};
 
 use crate::app::{RotorApp, web_options};
+use crate::atlas::AtlasRequest;
 use crate::flight::{COMPARE_NONE, FlightState, compare_names};
 use crate::params::{self, PARAMS};
 use rotorpath_core::Scenario;
@@ -71,6 +73,235 @@ fn compare_state(name: &str, state: Option<FlightState>, status: &str) -> JsValu
     }
     set_field(&obj, "status", &JsValue::from_str(status));
     JsValue::from(obj)
+}
+
+/// Call the page's `window[name](...args)` (a function `web/loader.js` defines).
+///
+/// # Errors
+/// No such function, or it threw (the message, one line).
+pub fn call_page(name: &str, args: &[JsValue]) -> Result<JsValue, String> {
+    let window = web_sys::window().ok_or("no window")?;
+    let f = js_sys::Reflect::get(&window, &JsValue::from_str(name))
+        .ok()
+        .and_then(|f| f.dyn_into::<js_sys::Function>().ok())
+        .ok_or_else(|| format!("window.{name} is not a function"))?;
+    let list: js_sys::Array = args.iter().collect();
+    f.apply(&JsValue::NULL, &list)
+        .map_err(|e| format!("window.{name}: {}", one_line(&e)))
+}
+
+fn one_line(e: &JsValue) -> String {
+    e.as_string()
+        .or_else(|| {
+            e.dyn_ref::<js_sys::Error>()
+                .map(|e| String::from(e.message()))
+        })
+        .unwrap_or_else(|| format!("{e:?}"))
+        .replace('\n', " ")
+}
+
+fn strings(v: &JsValue, what: &str) -> Result<Vec<String>, String> {
+    if !js_sys::Array::is_array(v) {
+        return Err(format!(
+            "{what} must be an array of names, e.g. [\"paper\", \"lee\"]"
+        ));
+    }
+    js_sys::Array::from(v)
+        .iter()
+        .map(|x| {
+            x.as_string()
+                .ok_or_else(|| format!("{what} must be an array of names (got {x:?})"))
+        })
+        .collect()
+}
+
+/// The options of `window.rotorpath.atlas`: `{x, y, controllers?, scenario?}` (`controllers`
+/// defaults to `["paper"]` as the CLI's `--controller`; `scenario` to the one flying).
+fn atlas_request(
+    options: &JsValue,
+    current_toml: impl FnOnce() -> Option<String>,
+) -> Result<AtlasRequest, String> {
+    const KEYS: [&str; 4] = ["x", "y", "controllers", "scenario"];
+    if !options.is_object() || js_sys::Array::is_array(options) {
+        return Err("takes an object {x: \"tilt:0:180:16\", y: \"azimuth:0:360:16\", controllers: [\"paper\"]}".into());
+    }
+    let obj: &js_sys::Object = options.unchecked_ref();
+    for key in js_sys::Object::keys(obj).iter() {
+        let key = key.as_string().unwrap_or_default();
+        if !KEYS.contains(&key.as_str()) {
+            return Err(format!(
+                "unknown option `{key}` (expected x, y, controllers, scenario)"
+            ));
+        }
+    }
+    let get = |k: &str| {
+        js_sys::Reflect::get(options, &JsValue::from_str(k)).unwrap_or(JsValue::UNDEFINED)
+    };
+    let axis = |k: &str| {
+        get(k)
+            .as_string()
+            .ok_or_else(|| format!("{k} must be an axis NAME:LO:HI:N, e.g. tilt:0:180:16"))
+    };
+    let (x, y) = (axis("x")?, axis("y")?);
+    let controllers = match get("controllers") {
+        v if v.is_undefined() => vec!["paper".to_owned()],
+        v => strings(&v, "controllers")?,
+    };
+    let scenario_toml = match get("scenario") {
+        v if v.is_undefined() => current_toml().ok_or_else(|| NOT_RUNNING.to_owned())?,
+        v => v
+            .as_string()
+            .ok_or("scenario must be the scenario's TOML text")?,
+    };
+    Ok(AtlasRequest {
+        scenario_toml,
+        x,
+        y,
+        controllers,
+    })
+}
+
+fn atlas_progress(app: &RotorApp) -> JsValue {
+    let Some(run) = app.atlas.run.as_ref() else {
+        return JsValue::NULL;
+    };
+    let obj = js_sys::Object::new();
+    set_field(&obj, "id", &JsValue::from_f64(f64::from(run.id)));
+    set_field(&obj, "done", &JsValue::from_f64(run.done() as f64));
+    set_field(&obj, "total", &JsValue::from_f64(run.len() as f64));
+    set_field(&obj, "running", &JsValue::from_bool(run.is_running()));
+    set_field(&obj, "complete", &JsValue::from_bool(run.is_complete()));
+    set_field(&obj, "elapsed_secs", &number(run.elapsed_secs()));
+    let error = run
+        .error
+        .as_deref()
+        .map_or(JsValue::NULL, JsValue::from_str);
+    set_field(&obj, "error", &error);
+    JsValue::from(obj)
+}
+
+/// A cell as the object `window.rotorpath.atlas` resolves with: the CSV's fields by their
+/// column names ([`rotorpath_core::atlas::COLUMNS`]); empty fields (and non-finite numbers)
+/// are `null`.
+fn cell_object(cell: &Cell) -> JsValue {
+    let obj = js_sys::Object::new();
+    set_field(
+        &obj,
+        "controller",
+        &JsValue::from_str(cell.controller.as_str()),
+    );
+    set_field(&obj, "ix", &JsValue::from_f64(cell.ix as f64));
+    set_field(&obj, "iy", &JsValue::from_f64(cell.iy as f64));
+    set_field(&obj, "x", &number(cell.x));
+    set_field(&obj, "y", &number(cell.y));
+    let none = |k: &str| set_field(&obj, k, &JsValue::NULL);
+    match &cell.verdict {
+        Ok(v) => {
+            set_field(&obj, "stop", &JsValue::from_str(v.ending.as_str()));
+            set_field(
+                &obj,
+                "convergence_secs",
+                &v.convergence_secs.map_or(JsValue::NULL, number),
+            );
+            for (k, x) in [
+                ("peak_thrust_n", v.peak_thrust_n),
+                ("peak_rate_radps", v.peak_rate_radps),
+                ("altitude_lost_m", v.altitude_lost_m),
+                ("negative_thrust_secs", v.negative_thrust_secs),
+                ("dt_secs", v.dt_secs),
+            ] {
+                set_field(&obj, k, &number(x));
+            }
+            set_field(&obj, "method", &JsValue::from_str(v.steps.method.as_str()));
+            set_field(&obj, "accepted_steps", &number(v.steps.accepted as f64));
+            set_field(&obj, "rejected_steps", &number(v.steps.rejected as f64));
+            set_field(&obj, "min_step_secs", &number(v.steps.min_step_secs));
+            set_field(&obj, "error_estimate", &number(v.steps.error_estimate));
+        }
+        Err(reason) => {
+            set_field(&obj, "stop", &JsValue::from_str(reason));
+            for k in [
+                "convergence_secs",
+                "peak_thrust_n",
+                "peak_rate_radps",
+                "altitude_lost_m",
+                "negative_thrust_secs",
+                "dt_secs",
+                "method",
+                "accepted_steps",
+                "rejected_steps",
+                "min_step_secs",
+                "error_estimate",
+            ] {
+                none(k);
+            }
+        }
+    }
+    JsValue::from(obj)
+}
+
+/// The core's atlas in a Web Worker (`web/atlas-worker.js`): built once per run from the plan
+/// `atlas_begin` returned, then one cell per call. Never throws: a bad plan is [`Self::error`],
+/// a bad row index an error string.
+#[wasm_bindgen]
+#[derive(Debug)]
+pub struct AtlasWorker {
+    atlas: Result<Atlas, String>,
+}
+
+#[wasm_bindgen]
+impl AtlasWorker {
+    /// The atlas of `scenario` (TOML), axes `x`, `y` (`NAME:LO:HI:N`) and `controllers` (an
+    /// array of names), as [`WebHandle::atlas_begin`] planned it.
+    #[wasm_bindgen(constructor)]
+    #[must_use]
+    pub fn new(scenario: JsValue, x: JsValue, y: JsValue, controllers: JsValue) -> AtlasWorker {
+        let atlas = (|| {
+            let text = |v: JsValue, what: &str| {
+                v.as_string()
+                    .ok_or_else(|| format!("{what} must be a string"))
+            };
+            AtlasRequest {
+                scenario_toml: text(scenario, "scenario")?,
+                x: text(x, "x")?,
+                y: text(y, "y")?,
+                controllers: strings(&controllers, "controllers")?,
+            }
+            .plan()
+        })();
+        AtlasWorker { atlas }
+    }
+
+    /// Why the atlas cannot be built, or `null`.
+    #[must_use]
+    pub fn error(&self) -> Option<String> {
+        self.atlas.as_ref().err().map(|e| format!("atlas: {e}"))
+    }
+
+    /// Fly row `k` (file order: controller, ix, iy): `{k, line, row}` with `line` the CSV
+    /// line and `row` its fields as an object, or an error string.
+    #[must_use]
+    pub fn cell(&self, k: JsValue) -> JsValue {
+        let atlas = match &self.atlas {
+            Ok(a) => a,
+            Err(e) => return JsValue::from_str(&format!("atlas: {e}")),
+        };
+        let Some(k) = k
+            .as_f64()
+            .filter(|k| k.fract() == 0.0 && *k >= 0.0 && *k < atlas.len() as f64)
+        else {
+            return JsValue::from_str(&format!(
+                "atlas: row index must be a whole number below {} (got {k:?})",
+                atlas.len()
+            ));
+        };
+        let cell = atlas.cell(k as usize);
+        let obj = js_sys::Object::new();
+        set_field(&obj, "k", &JsValue::from_f64(k));
+        set_field(&obj, "line", &JsValue::from_str(&cell.row()));
+        set_field(&obj, "row", &cell_object(&cell));
+        JsValue::from(obj)
+    }
 }
 
 const NOT_RUNNING: &str = "rotorpath is not running (not started, destroyed, or panicked)";
@@ -203,6 +434,7 @@ impl WebHandle {
                 )
             });
             set_field(&obj, "compare", &compare);
+            set_field(&obj, "atlas", &atlas_progress(app));
             JsValue::from(obj)
         })
         .unwrap_or(JsValue::NULL)
@@ -387,5 +619,109 @@ impl WebHandle {
     pub fn scenario_toml(&self) -> JsValue {
         self.with_app(|app| app.flight.scenario_toml())
             .map_or(JsValue::NULL, |s| JsValue::from_str(&s))
+    }
+
+    /// Plan an atlas (`window.rotorpath.atlas` calls this, then hands the rows to workers):
+    /// `options` is `{x, y, controllers?, scenario?}`. Returns `{id, rows, scenario, x, y,
+    /// controllers}` (what each worker builds its [`AtlasWorker`] from) and opens the atlas
+    /// window, or a one-line error naming the option.
+    #[must_use]
+    pub fn atlas_begin(&self, options: JsValue) -> JsValue {
+        let started = self.with_app(|app| {
+            let request = atlas_request(&options, || Some(app.flight.scenario_toml()))
+                .inspect_err(|e| app.atlas.message = Some(e.clone()))?;
+            let (id, rows) = app.atlas.begin(request.clone())?;
+            Ok::<_, String>((id, rows, request))
+        });
+        match started {
+            Some(Ok((id, rows, request))) => {
+                let obj = js_sys::Object::new();
+                set_field(&obj, "id", &JsValue::from_f64(f64::from(id)));
+                set_field(&obj, "rows", &JsValue::from_f64(rows as f64));
+                set_field(&obj, "scenario", &JsValue::from_str(&request.scenario_toml));
+                set_field(&obj, "x", &JsValue::from_str(&request.x));
+                set_field(&obj, "y", &JsValue::from_str(&request.y));
+                let list: js_sys::Array = request
+                    .controllers
+                    .iter()
+                    .map(|c| JsValue::from_str(c))
+                    .collect();
+                set_field(&obj, "controllers", &list);
+                JsValue::from(obj)
+            }
+            Some(Err(e)) => JsValue::from_str(&format!("atlas: {e}")),
+            None => JsValue::from_str(NOT_RUNNING),
+        }
+    }
+
+    /// Row `k` of atlas run `id` (the CSV line a worker computed): `null`, or why it was
+    /// refused (a stale run, another cell's row, twice).
+    #[must_use]
+    pub fn atlas_receive(&self, id: JsValue, k: JsValue, line: JsValue) -> JsValue {
+        let (Some(id), Some(k), Some(line)) = (id.as_f64(), k.as_f64(), line.as_string()) else {
+            return JsValue::from_str("atlas_receive takes (id, k, line)");
+        };
+        match self.with_app(|app| app.atlas.receive(id as u32, k as usize, &line)) {
+            Some(Ok(())) => JsValue::NULL,
+            Some(Err(e)) => JsValue::from_str(&e),
+            None => JsValue::from_str(NOT_RUNNING),
+        }
+    }
+
+    /// Atlas run `id` stopped short (a worker died, …): the window says `message`.
+    pub fn atlas_fail(&self, id: JsValue, message: JsValue) {
+        let message = message.as_string().unwrap_or_else(|| "stopped".into());
+        if let Some(id) = id.as_f64() {
+            self.with_app(|app| app.atlas.fail(id as u32, message));
+        }
+    }
+
+    /// The last atlas as the file `rotorpath atlas --out` writes (header lines included), or
+    /// `null` until all its rows are in.
+    #[must_use]
+    pub fn atlas_csv(&self) -> JsValue {
+        self.with_app(|app| app.atlas.run.as_ref().and_then(crate::atlas::AtlasRun::csv))
+            .flatten()
+            .map_or(JsValue::NULL, |s| JsValue::from_str(&s))
+    }
+
+    /// The last atlas's heat maps as PNG bytes (a `Uint8Array`), or `null` without an atlas.
+    #[must_use]
+    pub fn atlas_png(&self) -> JsValue {
+        self.with_app(|app| app.atlas.run.as_ref().and_then(crate::atlas::AtlasRun::png))
+            .flatten()
+            .map_or(JsValue::NULL, |b| {
+                js_sys::Uint8Array::from(b.as_slice()).into()
+            })
+    }
+
+    /// Fly cell `(controller index, ix, iy)` of the last atlas, as a click on it does: `null`
+    /// or why not.
+    #[must_use]
+    pub fn atlas_fly(&self, controller: JsValue, ix: JsValue, iy: JsValue) -> JsValue {
+        let idx = |v: &JsValue| {
+            v.as_f64()
+                .filter(|x| x.fract() == 0.0 && *x >= 0.0)
+                .map(|x| x as usize)
+        };
+        let (Some(c), Some(ix), Some(iy)) = (idx(&controller), idx(&ix), idx(&iy)) else {
+            return JsValue::from_str("atlas_fly takes (controller index, ix, iy), whole numbers");
+        };
+        match self.with_app(|app| {
+            let ok = app
+                .atlas
+                .run
+                .as_ref()
+                .and_then(|r| r.cell_scenario(c, ix, iy))
+                .is_some();
+            if ok {
+                crate::ui::atlas::fly_cell(app, c, ix, iy);
+            }
+            ok
+        }) {
+            Some(true) => JsValue::NULL,
+            Some(false) => JsValue::from_str("atlas_fly: no such cell in the last atlas"),
+            None => JsValue::from_str(NOT_RUNNING),
+        }
     }
 }

@@ -276,7 +276,80 @@ pub struct Cell {
 /// The CSV columns of one row.
 pub const COLUMNS: &str = "controller,ix,iy,x,y,stop,convergence_secs,peak_thrust_n,peak_rate_radps,altitude_lost_m,negative_thrust_secs,dt_secs,method,accepted_steps,rejected_steps,min_step_secs,error_estimate";
 
+/// How cells are flown besides the grid: the defaults of `rotorpath atlas`'s flags
+/// (`--tolerance 0.01 --hold 1 --time-limit 60 --dt 0.005 --refine 2`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    /// When a run has converged, and when to give up.
+    pub convergence: Convergence,
+    /// The largest step (dopri5) or the step (RK4), s.
+    pub dt_secs: f64,
+    /// Re-runs at dt / 5 where the integration fails.
+    pub refine: u32,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            convergence: Convergence::default(),
+            dt_secs: 0.005,
+            refine: 2,
+        }
+    }
+}
+
 impl Atlas {
+    /// The atlas `rotorpath atlas` flies: `scenario` with `dt = settings.dt_secs` (its output
+    /// spacing widened to at least dt), its duration the time limit; the controllers each once.
+    /// Every front end builds its atlas here, so the same inputs give the same rows.
+    pub fn build(
+        mut scenario: Scenario,
+        x: Axis,
+        y: Axis,
+        controllers: Vec<Contender>,
+        settings: Settings,
+    ) -> Result<Atlas, String> {
+        scenario.dt_secs = settings.dt_secs;
+        scenario.output_every_secs = scenario.output_every_secs.max(settings.dt_secs);
+        scenario.duration_secs = settings.convergence.time_limit_secs;
+        let mut sorted = controllers.clone();
+        sorted.sort();
+        sorted.dedup();
+        if sorted.len() != controllers.len() {
+            return Err("a controller is listed twice".into());
+        }
+        let atlas = Atlas {
+            scenario,
+            x,
+            y,
+            controllers,
+            convergence: settings.convergence,
+            refine: settings.refine,
+        };
+        atlas.validate()?;
+        Ok(atlas)
+    }
+
+    /// The whole file: [`Self::header`], a `# shard: K/N` line for a shard, [`COLUMNS`], then
+    /// `rows` ([`Cell::row`]), each line ending in a newline.
+    pub fn file_text<S: AsRef<str>>(
+        &self,
+        shard: Option<(usize, usize)>,
+        rows: impl IntoIterator<Item = S>,
+    ) -> String {
+        let mut text = self.header();
+        if let Some((k, n)) = shard {
+            text.push_str(&format!("# shard: {k}/{n}\n"));
+        }
+        text.push_str(COLUMNS);
+        text.push('\n');
+        for r in rows {
+            text.push_str(r.as_ref());
+            text.push('\n');
+        }
+        text
+    }
+
     /// Check the axes and the settings (an axis twice, no controller, a bad convergence rule).
     pub fn validate(&self) -> Result<(), String> {
         if self.x.name == self.y.name {

@@ -84,6 +84,16 @@ fn flight_buttons(app: &mut RotorApp, ui: &mut egui::Ui) {
             app.flight.reset();
             app.message = None;
         }
+        if ui
+            .selectable_label(app.atlas.open, "Atlas")
+            .on_hover_text(
+                "The convergence atlas: which starts converge, and how fast, over a grid of \
+                 two start conditions or gains",
+            )
+            .clicked()
+        {
+            app.atlas.open = !app.atlas.open;
+        }
     });
     for p in params::in_group(Group::Clock) {
         param_slider(app, ui, p);

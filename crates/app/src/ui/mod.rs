@@ -1,5 +1,6 @@
-//! The panels: controls (left), status (top), plots (bottom).
+//! The panels: controls (left), status (top), plots (bottom), the atlas window.
 
+pub mod atlas;
 pub mod controls;
 pub mod path;
 pub mod plots;

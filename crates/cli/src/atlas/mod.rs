@@ -11,7 +11,7 @@ use std::time::Instant;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
-use rotorpath_core::atlas::{Atlas, Axis, COLUMNS, Cell};
+use rotorpath_core::atlas::{Atlas, Axis, Cell, Settings};
 use rotorpath_core::contender::Contender;
 use rotorpath_core::outcome::Convergence;
 
@@ -78,7 +78,6 @@ impl AtlasArgs {
     fn atlas(&self) -> Result<Atlas, String> {
         let mut scenario = crate::load::scenario(&self.scenario, None, Some(self.run.dt))?;
         self.integrator.apply(&mut scenario)?;
-        scenario.duration_secs = self.run.time_limit;
         let controllers = self
             .controller
             .iter()
@@ -87,42 +86,31 @@ impl AtlasArgs {
                     .map_err(|e| format!("--controller: {e}"))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let mut sorted = controllers.clone();
-        sorted.sort();
-        sorted.dedup();
-        if sorted.len() != controllers.len() {
-            return Err("--controller: a controller is listed twice".into());
-        }
-        let atlas = Atlas {
-            scenario,
-            x: self.x.parse::<Axis>().map_err(|e| format!("--x: {e}"))?,
-            y: self.y.parse::<Axis>().map_err(|e| format!("--y: {e}"))?,
-            controllers,
+        let x = self.x.parse::<Axis>().map_err(|e| format!("--x: {e}"))?;
+        let y = self.y.parse::<Axis>().map_err(|e| format!("--y: {e}"))?;
+        let settings = Settings {
             convergence: Convergence {
                 tolerance_m: self.run.tolerance,
                 hold_secs: self.run.hold,
                 time_limit_secs: self.run.time_limit,
             },
+            dt_secs: self.run.dt,
             refine: self.refine,
         };
-        atlas.validate()?;
-        Ok(atlas)
+        Atlas::build(scenario, x, y, controllers, settings).map_err(|e| {
+            if e.contains("listed twice") {
+                format!("--controller: {e}")
+            } else {
+                e
+            }
+        })
     }
 }
 
-/// The file's text: the header, a `# shard: K/N` line for a shard, the columns, the rows.
+/// The file's text: the header, a `# shard: K/N` line for a shard, the columns, the rows
+/// ([`Atlas::file_text`], which the page writes too).
 pub fn file_text(atlas: &Atlas, shard: Option<(usize, usize)>, cells: &[Cell]) -> String {
-    let mut text = atlas.header();
-    if let Some((k, n)) = shard {
-        text.push_str(&format!("# shard: {k}/{n}\n"));
-    }
-    text.push_str(COLUMNS);
-    text.push('\n');
-    for c in cells {
-        text.push_str(&c.row());
-        text.push('\n');
-    }
-    text
+    atlas.file_text(shard, cells.iter().map(Cell::row))
 }
 
 /// Write `text` to `path` through a temporary file, so a failed run leaves no partial file
