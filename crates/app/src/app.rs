@@ -170,6 +170,11 @@ impl RotorApp {
         self.ctx.request_repaint();
     }
 
+    /// Ask egui for a frame within `after`.
+    pub fn request_repaint_after(&self, after: std::time::Duration) {
+        self.ctx.request_repaint_after(after);
+    }
+
     /// Point the camera at the middle of the path around the current reference.
     pub fn frame_camera(&mut self) {
         let sim = self.flight.sim();

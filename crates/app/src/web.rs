@@ -359,6 +359,16 @@ impl WebHandle {
         self.runner.panic_summary().map(|s| s.callstack())
     }
 
+    /// As [`Self::with_app`], asking for a frame within a quarter second rather than now: the
+    /// atlas's rows arrive faster than the heat map needs repainting, and every frame painted
+    /// takes the CPU from the workers (and from the software renderer of a headless browser).
+    fn with_app_soon<R>(&self, f: impl FnOnce(&mut RotorApp) -> R) -> Option<R> {
+        let mut app = self.runner.app_mut::<RotorApp>()?;
+        let r = f(&mut app);
+        app.request_repaint_after(std::time::Duration::from_millis(250));
+        Some(r)
+    }
+
     fn with_app<R>(&self, f: impl FnOnce(&mut RotorApp) -> R) -> Option<R> {
         let mut app = self.runner.app_mut::<RotorApp>()?;
         let r = f(&mut app);
@@ -661,7 +671,7 @@ impl WebHandle {
         let (Some(id), Some(k), Some(line)) = (id.as_f64(), k.as_f64(), line.as_string()) else {
             return JsValue::from_str("atlas_receive takes (id, k, line)");
         };
-        match self.with_app(|app| app.atlas.receive(id as u32, k as usize, &line)) {
+        match self.with_app_soon(|app| app.atlas.receive(id as u32, k as usize, &line)) {
             Some(Ok(())) => JsValue::NULL,
             Some(Err(e)) => JsValue::from_str(&e),
             None => JsValue::from_str(NOT_RUNNING),

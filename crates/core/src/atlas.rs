@@ -676,6 +676,43 @@ mod tests {
     }
 
     #[test]
+    fn build_sets_the_cli_flight_and_refuses_a_repeated_controller() {
+        let (x, y) = (
+            "tilt:0:180:2".parse().expect("x"),
+            "azimuth:0:360:2".parse().expect("y"),
+        );
+        let mut s = Scenario::paper();
+        s.output_every_secs = 0.001;
+        let a = Atlas::build(s.clone(), x, y, vec![Contender::Paper], Settings::default())
+            .expect("valid");
+        assert_eq!(
+            (
+                a.scenario.dt_secs,
+                a.scenario.duration_secs,
+                a.scenario.output_every_secs
+            ),
+            (0.005, 60.0, 0.005),
+            "dt 5 ms, the time limit as duration, the output spacing widened to dt"
+        );
+        assert_eq!(a.refine, 2);
+        let e = Atlas::build(
+            s,
+            x,
+            y,
+            vec![Contender::Lee, Contender::Lee],
+            Settings::default(),
+        )
+        .expect_err("lee twice");
+        assert!(e.contains("listed twice"), "{e}");
+        let text = a.file_text(Some((1, 3)), ["r0", "r1"]);
+        assert!(text.starts_with(&a.header()), "{text}");
+        assert!(
+            text.ends_with(&format!("# shard: 1/3\n{COLUMNS}\nr0\nr1\n")),
+            "{text}"
+        );
+    }
+
+    #[test]
     fn rows_are_ordered_by_controller_then_ix_then_iy() {
         let mut a = atlas("tilt:0:180:3", "azimuth:0:360:2");
         a.controllers = vec![Contender::Paper, Contender::Lee];
