@@ -6,8 +6,12 @@
 // thread only relays messages; the Promise resolves with every row, in the CSV's order
 // (controller, ix, iy), or rejects with an Error whose message is one line naming the problem.
 
-// Cells handed to a worker ahead of its answers, so it never waits for the main thread.
-const IN_FLIGHT = 2;
+// Cells handed to each worker ahead of its answers, so that it never waits for the main
+// thread: there a painted frame can hold up message handling for a long time (a
+// software-rendered frame on a busy machine, measured: with 2 ahead, 32 cells that take 2 s of
+// worker time took 6–9 s). More would cost more at a new run's start: a worker finishes the
+// cells it holds of the old run first.
+const IN_FLIGHT = 16;
 
 export function atlasRunner(handle, module) {
   const size = Math.max(1, Math.floor(Number(navigator.hardwareConcurrency)) || 1);
