@@ -4,14 +4,15 @@
 // Messages in:  {kind: "init", module}                     instantiate the module
 //               {kind: "job", id, scenario, x, y, controllers}  build that run's atlas
 //               {kind: "cell", id, k}                       fly row k of run id
-// Messages out: {kind: "ready"} | {kind: "row", id, k, line, row} | {kind: "error", id, message}
+// Messages out: {kind: "ready"} | {kind: "row", id, k, line, row}
+//               | {kind: "error", id, message, fatal} (fatal: this worker is gone)
 import init, { AtlasWorker } from "./pkg/rotorpath_app.js";
 
 let ready = null;
 let job = null; // {id, atlas}
 
-function fail(id, message) {
-  self.postMessage({ kind: "error", id, message: String(message).split("\n")[0] });
+function fail(id, message, fatal = false) {
+  self.postMessage({ kind: "error", id, message: String(message).split("\n")[0], fatal });
 }
 
 self.onmessage = async (event) => {
@@ -20,7 +21,7 @@ self.onmessage = async (event) => {
     ready = init({ module_or_path: m.module }).then(
       () => self.postMessage({ kind: "ready" }),
       (e) => {
-        fail(null, "atlas worker: cannot instantiate the wasm module: " + e);
+        fail(null, "an atlas worker cannot instantiate the wasm module: " + e, true);
         throw e;
       },
     );
@@ -45,7 +46,7 @@ self.onmessage = async (event) => {
     }
   } catch (e) {
     // A trap in the wasm (a panic aborts): this instance is unusable; the page replaces it.
-    fail(m.id, "atlas worker died: " + e);
+    fail(m.id, "an atlas worker died: " + e, true);
     self.close();
   }
 };

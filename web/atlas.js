@@ -24,9 +24,9 @@ export function atlasRunner(handle, module) {
     w.onmessage = (e) => onMessage(slot, e.data);
     w.onerror = (e) => {
       e.preventDefault();
-      die(slot, "an atlas worker died: " + (e.message || "script error"));
+      die(slot, "atlas: an atlas worker died: " + (e.message || "script error"));
     };
-    w.onmessageerror = () => die(slot, "an atlas worker sent a message that cannot be read");
+    w.onmessageerror = () => die(slot, "atlas: an atlas worker sent a message that cannot be read");
     w.postMessage({ kind: "init", module });
     return slot;
   }
@@ -69,8 +69,8 @@ export function atlasRunner(handle, module) {
   function onMessage(slot, m) {
     if (m.kind === "ready") return;
     if (m.kind === "error") {
-      if (m.id === null && run) fail(run, m.message);
-      else if (run && m.id === run.id) fail(run, m.message);
+      if (m.fatal) die(slot, "atlas: " + m.message);
+      else if (run && (m.id === null || m.id === run.id)) fail(run, m.message);
       return;
     }
     if (m.kind !== "row") return;
