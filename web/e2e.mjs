@@ -256,9 +256,12 @@ async function atlasChecks(page, backend, results) {
     return iv;
   })).slice(1);
   const run = await runAtlas(page, { ...ATLAS_GRID, scenario: toml });
-  const iv = run.intervals.slice(1);
+  // Frames are judged on a larger atlas (8 × 8, paper): the 4 × 4 one may finish within a frame.
+  const long = await runAtlas(page, { x: "tilt:0:180:8", y: "azimuth:0:360:8", controllers: ["paper"], scenario: toml });
+  const iv = long.intervals.slice(1);
   results.atlas = {
     secs: run.secs,
+    secs_8x8: long.secs,
     workers: run.workers,
     frames: iv.length,
     frame_interval_ms_p50: percentile(iv, 50),
@@ -268,7 +271,7 @@ async function atlasChecks(page, backend, results) {
     baseline_frame_interval_ms_p95: percentile(base, 95),
   };
   console.log(
-    `# ${backend}: atlas 4×4×2 in ${run.secs.toFixed(2)} s on ${run.workers} workers; frame interval ` +
+    `# ${backend}: atlas 4×4×2 in ${run.secs.toFixed(2)} s, 8×8 in ${long.secs.toFixed(2)} s on ${run.workers} workers; frame interval ` +
       `p50 ${results.atlas.frame_interval_ms_p50.toFixed(1)} ms, p95 ${results.atlas.frame_interval_ms_p95.toFixed(1)} ms, ` +
       `max ${results.atlas.frame_interval_ms_max.toFixed(1)} ms over ${iv.length} frames; without an atlas ` +
       `p50 ${results.atlas.baseline_frame_interval_ms_p50.toFixed(1)} ms, p95 ${results.atlas.baseline_frame_interval_ms_p95.toFixed(1)} ms`,
