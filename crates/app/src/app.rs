@@ -6,6 +6,7 @@ use eframe::egui_wgpu::{self, wgpu};
 use rotorpath_core::Scenario;
 use web_time::Instant;
 
+use crate::atlas::AtlasState;
 use crate::flight::Flight;
 use crate::render::camera::{OrbitCamera, render_from_ned};
 use crate::render::frame::{self, Grid, SceneState, ThrustArrow};
@@ -139,6 +140,8 @@ pub struct RotorApp {
     pub backend: String,
     /// The 3D view's CPU side (`None` without wgpu).
     pub scene: Option<SceneState>,
+    /// The convergence atlas: its window, form and current run.
+    pub atlas: AtlasState,
     last_time: Option<f64>,
     ctx: egui::Context,
 }
@@ -185,6 +188,7 @@ impl RotorApp {
             show_toml: false,
             scene,
             backend,
+            atlas: AtlasState::default(),
             last_time: None,
             ctx: cc.egui_ctx.clone(),
         };
@@ -202,6 +206,11 @@ impl RotorApp {
     /// Ask egui for a new frame (after a change made from outside the UI).
     pub fn request_repaint(&self) {
         self.ctx.request_repaint();
+    }
+
+    /// Ask egui for a frame within `after`.
+    pub fn request_repaint_after(&self, after: std::time::Duration) {
+        self.ctx.request_repaint_after(after);
     }
 
     /// Point the camera at the middle of the path around the current reference.
@@ -521,6 +530,9 @@ impl eframe::App for RotorApp {
             self.wide_layout(ui);
         }
         ui::controls::toml_window(self, ui.ctx());
+        if self.atlas.open {
+            ui::atlas::window(self, &ui.ctx().clone());
+        }
 
         if self.flight.is_running() && !self.flight.is_stopped() {
             ui.ctx().request_repaint();

@@ -365,45 +365,6 @@ pub fn quad_instance(center: Vec3, world_from_body: Mat3, arm: f32, scale: f32) 
     }
 }
 
-/// The scenario's ground at height `y`: an opaque square under a grid like [`ground_grid`]'s,
-/// in earth colours.
-pub fn ground_plane(g: &mut Geometry, center: Vec3, y: f32, cell: f32, half_cells: i32) {
-    let cx = (center.x / cell).round() * cell;
-    let cz = (center.z / cell).round() * cell;
-    let e = cell * half_cells as f32;
-    let below = y - 0.01 * cell;
-    let corner = |sx: f32, sz: f32| Vec3::new(cx + sx * e, below, cz + sz * e);
-    let up = Vec3::Y;
-    g.tri(
-        corner(-1.0, -1.0),
-        corner(1.0, 1.0),
-        corner(1.0, -1.0),
-        up,
-        colors::GROUND,
-    );
-    g.tri(
-        corner(-1.0, -1.0),
-        corner(-1.0, 1.0),
-        corner(1.0, 1.0),
-        up,
-        colors::GROUND,
-    );
-    for i in -half_cells..=half_cells {
-        let o = i as f32 * cell;
-        let (x, z) = (cx + o, cz + o);
-        g.line(
-            Vec3::new(x, y, cz - e),
-            Vec3::new(x, y, cz + e),
-            colors::GROUND_LINE,
-        );
-        g.line(
-            Vec3::new(cx - e, y, z),
-            Vec3::new(cx + e, y, z),
-            colors::GROUND_LINE,
-        );
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,6 +1,7 @@
-//! The panels: controls (left), status (top), plots (bottom).
+//! The panels: controls (left), status (top), plots (bottom), the atlas window.
 
 pub mod checks;
+pub mod atlas;
 pub mod controls;
 pub mod path;
 pub mod plots;
