@@ -1,7 +1,7 @@
 //! The panels: controls (left), status (top), plots (bottom), the atlas window.
 
-pub mod checks;
 pub mod atlas;
+pub mod checks;
 pub mod controls;
 pub mod path;
 pub mod plots;
