@@ -75,11 +75,13 @@ fn buttons_pause_step_and_reset() {
 
     h.get_by_label("Step").click();
     h.run_steps(1);
+    // One dt of simulated time, in whole steps of dopri5's own (each up to `max_step`).
     let dt = h.state().flight.scenario().dt_secs;
+    let largest = h.state().flight.sim().max_step_secs();
     let stepped = h.state().flight.sim().time_secs();
     assert!(
-        (stepped - (t + dt)).abs() < 1e-9,
-        "step button: {t} + {dt} ≠ {stepped}"
+        stepped >= t + dt - 1e-9 && stepped < t + dt + largest,
+        "step button: {t} + {dt} (steps up to {largest} s) gave {stepped}"
     );
 
     h.get_by_label("Reset").click();
@@ -245,9 +247,15 @@ fn a_lee_scenario_disables_the_papers_gains_and_offers_the_paper_to_compare() {
         "the paper's controller flies Lee's case 1: {:?}",
         c.reason()
     );
-    assert_eq!(
-        c.flight().map(|f| f.sim().time_secs()),
-        Some(flight.sim().time_secs())
+    // Stepped until it reaches the main vehicle's time: at most one of its own steps past it.
+    let (tc, tm) = (
+        c.flight().map(|f| f.sim().time_secs()).expect("flies"),
+        flight.sim().time_secs(),
+    );
+    let largest = c.flight().map(|f| f.sim().max_step_secs()).expect("flies");
+    assert!(
+        tc >= tm && tc < tm + largest,
+        "the comparison is at t = {tc} s, the main vehicle at {tm} s"
     );
 }
 
@@ -306,9 +314,10 @@ fn space_r_and_s_drive_the_flight() {
         h.state().flight.sim().time_secs(),
         h.state().flight.scenario().dt_secs,
     );
+    let largest = h.state().flight.sim().max_step_secs();
     assert!(
-        t >= dt && t < 2.0 * dt,
-        "s steps one dt = {dt} s: t = {t} s"
+        t >= dt && t < dt + largest,
+        "s steps one dt = {dt} s (in steps up to {largest} s): t = {t} s"
     );
     assert!(!h.state().flight.is_running(), "s pauses");
     h.key_press(egui::Key::Space);
