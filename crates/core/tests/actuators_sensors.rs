@@ -324,7 +324,8 @@ fn csv_digest(s: &Scenario) -> u64 {
 }
 
 /// A short run with lag and every noise: its CSV's digest (the same natively and in wasm).
-const NOISY_LAGGED_DIGEST: u64 = 0x9394d94c914a0c9f;
+/// Re-pinned at the merge with `integrator.max_step` (dopri5's steps up to 10 ms between instants).
+const NOISY_LAGGED_DIGEST: u64 = 0xb718b86e685dd13d;
 
 #[test]
 fn the_same_seed_flies_the_same_csv_bit_for_bit() {
