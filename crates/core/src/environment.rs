@@ -280,7 +280,7 @@ impl SecondOrder {
 }
 
 /// The Dryden components on a grid of spacing `dt`, from a seed: u as the exact AR(1) of
-/// `σu² e^(−V|τ|/Lu)`, v and w as [`SecondOrder`] channels. Started in the stationary
+/// `σu² e^(−V|τ|/Lu)`, v and w as `SecondOrder` channels. Started in the stationary
 /// distribution, so every sample (the first included) has the model's variance, and the
 /// sampled sequence has exactly the model's autocorrelation at the grid's lags.
 #[derive(Clone, Debug)]
