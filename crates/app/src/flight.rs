@@ -476,16 +476,24 @@ impl Flight {
         self.steps += 1;
     }
 
-    /// RK4: take exactly `n` physics steps (or fewer if the core stops). dopri5: fly `n · dt`
-    /// simulated seconds, in whole accepted steps (so up to one step more). Records telemetry.
+    /// RK4: take exactly `n` physics steps (or fewer if the core stops). dopri5: fly until
+    /// `n · dt` past the time the state reports, in whole accepted steps (so up to one step
+    /// more; at least one). Records telemetry.
     pub fn step_n(&mut self, n: u64) {
         match self.sim.integrator().method {
             Method::Rk4 => {
                 self.step_within(n, None, f64::INFINITY);
             }
             Method::Dopri5 => {
-                let until = self.sim.time_secs() + n as f64 * self.sim.clock().dt_secs;
-                self.step_within(u64::MAX, None, until);
+                // From the time the state reports (the output grid's), so that the steps'
+                // overshoot does not add up over calls; at least one step when n > 0.
+                let from = self.latest_sample().t;
+                let until = from + n as f64 * self.sim.clock().dt_secs;
+                if n > 0 && self.sim.time_secs() >= until {
+                    self.step_within(1, None, f64::INFINITY);
+                } else {
+                    self.step_within(u64::MAX, None, until);
+                }
             }
         }
     }
@@ -1175,5 +1183,20 @@ mod tests {
         let plain = f.to_scenario();
         assert_eq!(plain.vehicle, Scenario::paper().vehicle);
         assert_eq!(plain.sensors, None);
+    }
+
+    /// `step(n)` counts from the time the state reports, so the steps' overshoot does not add
+    /// up: ten `step(1000)` of the paper land on t = 1, 2, …, 10 s, the CSV's rows.
+    #[test]
+    fn repeated_steps_land_on_the_output_grid_without_drift() {
+        let mut f = paper();
+        for k in 1..=10 {
+            f.step_n(1000);
+            let t = f.state().sample.t;
+            assert!(
+                (t - k as f64).abs() < 1e-9,
+                "after {k} × step(1000) the state is at {t} s"
+            );
+        }
     }
 }
