@@ -76,6 +76,45 @@ fn sort_key(controllers: &[&str], row: &str) -> Result<(usize, usize, usize), St
     Ok((c, ix, iy))
 }
 
+/// Shards `(file, K, N, same run as the first file)`: every K of one N exactly once, all of
+/// one `kind` of run (atlas, sweep) — or the one line naming the file that does not belong.
+pub(crate) fn check_shard_set(
+    shards: &[(&std::path::Path, usize, usize, bool)],
+    kind: &str,
+    differ: &str,
+) -> Result<(), String> {
+    let Some(&(first_path, _, n, _)) = shards.first() else {
+        return Err("no shard files given".into());
+    };
+    let mut seen = vec![None; n];
+    for &(path, k, shard_n, same) in shards {
+        if !same {
+            return Err(format!(
+                "{}: a shard of another {kind} than {} ({differ})",
+                path.display(),
+                first_path.display()
+            ));
+        }
+        if shard_n != n {
+            return Err(format!(
+                "{}: shard {k}/{shard_n} among shards of {n}",
+                path.display()
+            ));
+        }
+        if let Some(other) = seen[k].replace(path) {
+            return Err(format!(
+                "{} and {}: both are shard {k}/{n}",
+                other.display(),
+                path.display()
+            ));
+        }
+    }
+    if let Some(k) = seen.iter().position(Option::is_none) {
+        return Err(format!("shard {k}/{n} is missing"));
+    }
+    Ok(())
+}
+
 /// `rotorpath merge`: sweep shards (`# rotorpath sweep v1`) or atlas shards.
 pub fn run(args: &MergeArgs) -> Result<(), String> {
     if args
@@ -90,38 +129,18 @@ pub fn run(args: &MergeArgs) -> Result<(), String> {
         .iter()
         .map(|p| read(p).map(|s| (p, s)))
         .collect::<Result<Vec<_>, _>>()?;
-    let (first_path, first) = &shards[0];
-    let mut seen = vec![None; first.n];
-    for (path, s) in &shards {
-        if s.header != first.header || s.columns != first.columns {
-            return Err(format!(
-                "{}: a shard of another atlas than {} (its grid, scenario or settings differ)",
-                path.display(),
-                first_path.display()
-            ));
-        }
-        if s.n != first.n {
-            return Err(format!(
-                "{}: shard {}/{} among shards of {}",
-                path.display(),
-                s.k,
-                s.n,
-                first.n
-            ));
-        }
-        if let Some(other) = seen[s.k].replace(path) {
-            return Err(format!(
-                "{} and {}: both are shard {}/{}",
-                other.display(),
-                path.display(),
-                s.k,
-                s.n
-            ));
-        }
-    }
-    if let Some(k) = seen.iter().position(Option::is_none) {
-        return Err(format!("shard {k}/{} is missing", first.n));
-    }
+    let (_, first) = &shards[0];
+    check_shard_set(
+        &shards
+            .iter()
+            .map(|(p, s)| {
+                let same = s.header == first.header && s.columns == first.columns;
+                (p.as_path(), s.k, s.n, same)
+            })
+            .collect::<Vec<_>>(),
+        "atlas",
+        "its grid, scenario or settings differ",
+    )?;
     let controllers: Vec<&str> = first
         .header
         .lines()

@@ -15,6 +15,7 @@ use rotorpath_core::atlas::{Atlas, Axis, Cell, Settings};
 use rotorpath_core::contender::Contender;
 use rotorpath_core::outcome::Convergence;
 
+pub(crate) use merge::check_shard_set;
 pub use merge::{MergeArgs, run as merge};
 
 /// Arguments of `rotorpath atlas`.

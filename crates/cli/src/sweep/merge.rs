@@ -73,37 +73,14 @@ pub fn run(files: &[PathBuf], out: &Path) -> Result<(), String> {
         .map(|p| read(p).map(|s| (p, s)))
         .collect::<Result<Vec<_>, _>>()?;
     let (first_path, first) = shards.first().ok_or("no shard files given")?;
-    let mut seen = vec![None; first.n];
-    for (path, s) in &shards {
-        if s.identity != first.identity {
-            return Err(format!(
-                "{}: a shard of another sweep than {} (its scenario or settings differ)",
-                path.display(),
-                first_path.display()
-            ));
-        }
-        if s.n != first.n {
-            return Err(format!(
-                "{}: shard {}/{} among shards of {}",
-                path.display(),
-                s.k,
-                s.n,
-                first.n
-            ));
-        }
-        if let Some(other) = seen[s.k].replace(path) {
-            return Err(format!(
-                "{} and {}: both are shard {}/{}",
-                other.display(),
-                path.display(),
-                s.k,
-                s.n
-            ));
-        }
-    }
-    if let Some(k) = seen.iter().position(Option::is_none) {
-        return Err(format!("shard {k}/{} is missing", first.n));
-    }
+    crate::atlas::check_shard_set(
+        &shards
+            .iter()
+            .map(|(p, s)| (p.as_path(), s.k, s.n, s.identity == first.identity))
+            .collect::<Vec<_>>(),
+        "sweep",
+        "its scenario or settings differ",
+    )?;
     let runs: u64 = first
         .identity
         .lines()
