@@ -28,7 +28,67 @@ function guard(handle, fn, fallback) {
   };
 }
 
+// step(n): up to step_sync_max() steps at once (null or an error string, as before); more are
+// flown in chunks of ~40 ms of stepping each, as a Promise of null or an error string, with the
+// page free (input, frames) between chunks. window.rotorpath.last_step_stats() says how many
+// chunks there were and how long the longest took.
+const STEP_CHUNK_MS = 40;
+
+function stepper(handle) {
+  const syncMax = WebHandle.step_sync_max();
+  let lastStats = null;
+  const step = (n) => {
+    if (handle.has_panicked()) return "rotorpath has panicked: " + (handle.panic_message() ?? "");
+    if (!(typeof n === "number" && n > syncMax)) {
+      try {
+        return handle.step(n);
+      } catch (e) {
+        return "rotorpath error: " + e;
+      }
+    }
+    let began;
+    try {
+      began = handle.step_begin(n);
+    } catch (e) {
+      began = "rotorpath error: " + e;
+    }
+    if (began !== null && began !== undefined) return Promise.resolve(began);
+    const stats = { n, chunks: 0, chunk_ms: [], max_chunk_ms: 0, total_ms: 0 };
+    lastStats = stats;
+    return new Promise((resolve) => {
+      const started = performance.now();
+      // A message to itself: the next chunk runs as a new task (after pending input and
+      // frames), without setTimeout's 4 ms clamp.
+      const channel = new MessageChannel();
+      channel.port1.onmessage = () => {
+        let r;
+        const t0 = performance.now();
+        try {
+          r = handle.has_panicked() ? "rotorpath has panicked: " + (handle.panic_message() ?? "") : handle.step_continue(STEP_CHUNK_MS);
+        } catch (e) {
+          r = "rotorpath error: " + e;
+        }
+        const ms = performance.now() - t0;
+        stats.chunks++;
+        stats.chunk_ms.push(ms);
+        stats.max_chunk_ms = Math.max(stats.max_chunk_ms, ms);
+        if (typeof r === "number") {
+          stats.progress = r;
+          channel.port2.postMessage(null);
+        } else {
+          stats.total_ms = performance.now() - started;
+          channel.port1.close();
+          resolve(r === undefined ? null : r);
+        }
+      };
+      channel.port2.postMessage(null);
+    });
+  };
+  return { step, lastStats: () => lastStats };
+}
+
 function expose(handle) {
+  const stepping = stepper(handle);
   window.rotorpath = {
     state: guard(handle, () => handle.state(), null),
     set: guard(handle, (name, value) => handle.set(name, value)),
@@ -36,7 +96,13 @@ function expose(handle) {
     play: guard(handle, () => handle.play()),
     pause: guard(handle, () => handle.pause()),
     reset: guard(handle, () => handle.reset()),
-    step: guard(handle, (n) => handle.step(n)),
+    step: stepping.step,
+    last_step_stats: stepping.lastStats,
+    link: guard(handle, () => handle.link(), null),
+    copy_link: guard(handle, () => handle.copy_link(), null),
+    open_link: guard(handle, (text) => handle.open_link(text)),
+    export: guard(handle, (kind) => handle.export(kind)),
+    csv: guard(handle, () => handle.csv(), null),
     load_scenario: guard(handle, (toml) => handle.load_scenario(toml)),
     check_scenario: guard(handle, (toml) => handle.check_scenario(toml)),
     params: guard(handle, () => handle.params(), null),
@@ -45,6 +111,25 @@ function expose(handle) {
     panic_message: () => handle.panic_message() ?? null,
     destroy: () => handle.destroy(),
   };
+  // Test-only handles, only when the address asks for them (?test).
+  if (new URLSearchParams(location.search).has("test")) {
+    window.rotorpath.test = { panic: (message) => handle.test_panic(message) };
+  }
+}
+
+// The fragment is a share link (web/.. crates/app/src/share.rs): open it, now and whenever it
+// changes. A bad one leaves the flight as it is and says why in the status bar.
+function openLink(handle) {
+  const fragment = location.hash.slice(1);
+  // ("copy link" writes the address bar with history.replaceState, which fires no hashchange.)
+  if (!fragment || handle.has_panicked()) return;
+  let r;
+  try {
+    r = handle.open_link(fragment);
+  } catch (e) {
+    r = "link: " + e;
+  }
+  window.rotorpathLinkError = r ?? null;
 }
 
 // Milliseconds from navigation start to the first frame eframe drew.
@@ -91,6 +176,8 @@ async function main() {
     return;
   }
   expose(handle);
+  openLink(handle);
+  window.addEventListener("hashchange", () => openLink(handle));
   watchFirstFrame(handle);
 }
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Install what building (and, with --test, testing) the page needs. Idempotent and quiet:
 # each step runs only when its tool is missing or has the wrong version.
-#   web/setup.sh          wasm target + wasm-bindgen-cli (what web/build.sh needs)
+#   web/setup.sh          wasm target + wasm-bindgen-cli + Debian's brotli (what web/build.sh needs)
 #   web/setup.sh --test   also wasm-pack, Debian's chromium + chromium-driver, playwright-core
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -19,6 +19,15 @@ if [[ "$(wasm-bindgen --version 2>/dev/null || true)" != "wasm-bindgen $WASM_BIN
   say "installing wasm-bindgen-cli $WASM_BINDGEN_VERSION (takes ~3 min)"
   # No --locked: one of its locked dependencies is missing from the registry.
   cargo install --quiet wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION" --force >/dev/null
+fi
+
+# brotli for dist/'s .br files (web/build.sh falls back to gzip only without it).
+if ! command -v brotli >/dev/null; then
+  say "installing Debian's brotli"
+  export DEBIAN_FRONTEND=noninteractive
+  if ! { apt-get install -y -qq brotli >/dev/null 2>&1 || { apt-get update -qq >/dev/null && apt-get install -y -qq brotli >/dev/null; }; }; then
+    say "could not install brotli: dist/ gets gzip only"
+  fi
 fi
 
 if [[ "${1:-}" == "--test" ]]; then

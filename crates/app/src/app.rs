@@ -6,7 +6,8 @@ use eframe::egui_wgpu::{self, wgpu};
 use rotorpath_core::Scenario;
 use web_time::Instant;
 
-use crate::flight::Flight;
+use crate::export::{self, Export, ExportError};
+use crate::flight::{Flight, StepGoal};
 use crate::render::camera::{OrbitCamera, render_from_ned};
 use crate::render::mesh::{self, Geometry, QuadColors, colors};
 use crate::render::scene::{DEPTH_FORMAT, SceneCallback, SceneResources};
@@ -103,17 +104,71 @@ pub struct RotorApp {
     pub show_toml: bool,
     /// The wgpu backend in use (`BrowserWebGpu`, `Gl`, `Vulkan`, …), or `none`.
     pub backend: String,
+    /// A `step(n)` in progress (the page flies it in chunks: `web.rs`).
+    pub pending_steps: Option<StepGoal>,
+    /// When a long `step(n)` last asked for a frame (`web.rs`).
+    pub last_step_frame: Option<Instant>,
+    /// The last file exported (the page also hands it to the browser as a download).
+    pub last_export: Option<Export>,
+    /// Test-only: panic with this message at the start of the next frame, so that the page's
+    /// handling of a panic can be tested (`window.rotorpath.test.panic`, only with `?test`).
+    pub forced_panic: Option<String>,
+    /// Where the plots panel was drawn last frame (points), for the PNG export.
+    plots_rect: Option<egui::Rect>,
+    /// A screenshot asked for by the PNG export, filled in by eframe after a frame.
+    screenshot: Arc<std::sync::Mutex<Option<Arc<egui::ColorImage>>>>,
+    /// A PNG export waits for its screenshot.
+    png_requested: bool,
     has_scene: bool,
     last_time: Option<f64>,
     ctx: egui::Context,
+}
+
+/// What the export buttons (and `window.rotorpath.export`) make.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExportKind {
+    /// The flight's samples, as `rotorpath simulate` writes them.
+    Csv,
+    /// The scenario as flown.
+    Toml,
+    /// The plots panel as an image.
+    Png,
+}
+
+impl std::str::FromStr for ExportKind {
+    type Err = ExportError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "csv" => Ok(Self::Csv),
+            "toml" => Ok(Self::Toml),
+            "png" => Ok(Self::Png),
+            _ => Err(ExportError(format!(
+                "unknown kind {s:?}: one of csv, toml, png"
+            ))),
+        }
+    }
 }
 
 impl RotorApp {
     /// The app as eframe creates it: with the 3D view when wgpu runs, and the depth buffer the
     /// options ask for ([`web_options`], [`native_options`]).
     #[must_use]
+    ///
+    /// # Panics
+    /// If no scenario of the core builds (they are tested to); the page uses [`Self::try_new`].
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
         Self::with_depth(cc, Some(DEPTH_FORMAT))
+    }
+
+    /// As [`Self::new`], with an error instead of a panic when no scenario of the core builds.
+    ///
+    /// # Errors
+    /// The paper scenario's validation error.
+    pub fn try_new(
+        cc: &eframe::CreationContext<'_>,
+    ) -> Result<Self, rotorpath_core::ScenarioError> {
+        let flight = Flight::new(Scenario::paper())?;
+        Ok(Self::with_flight(cc, Some(DEPTH_FORMAT), flight))
     }
 
     /// As [`Self::new`], with the depth format of egui's render pass (`None` when it has no
@@ -123,6 +178,19 @@ impl RotorApp {
         cc: &eframe::CreationContext<'_>,
         depth: Option<wgpu::TextureFormat>,
     ) -> Self {
+        let flight = Flight::new(Scenario::paper()).unwrap_or_else(|e| {
+            // The shipped scenario is tested; this is a last resort that still runs.
+            log::error!("rotorpath: paper scenario rejected: {e}");
+            panic_free_fallback()
+        });
+        Self::with_flight(cc, depth, flight)
+    }
+
+    fn with_flight(
+        cc: &eframe::CreationContext<'_>,
+        depth: Option<wgpu::TextureFormat>,
+        flight: Flight,
+    ) -> Self {
         let (has_scene, backend) = if let Some(rs) = cc.wgpu_render_state.as_ref() {
             SceneResources::install(rs, depth);
             (true, format!("{:?}", rs.adapter.get_info().backend))
@@ -131,11 +199,6 @@ impl RotorApp {
             (false, "none".to_owned())
         };
         cc.egui_ctx.set_theme(egui::Theme::Dark);
-        let flight = Flight::new(Scenario::paper()).unwrap_or_else(|e| {
-            // The shipped scenario is tested; this is a last resort that still runs.
-            log::error!("rotorpath: paper scenario rejected: {e}");
-            panic_free_fallback()
-        });
         let mut app = Self {
             toml_text: String::new(),
             flight,
@@ -147,6 +210,13 @@ impl RotorApp {
             show_toml: false,
             has_scene,
             backend,
+            pending_steps: None,
+            last_step_frame: None,
+            last_export: None,
+            forced_panic: None,
+            plots_rect: None,
+            screenshot: Arc::default(),
+            png_requested: false,
             last_time: None,
             ctx: cc.egui_ctx.clone(),
         };
@@ -159,6 +229,83 @@ impl RotorApp {
     pub fn report<E: std::fmt::Display>(&mut self, result: Result<(), E>) -> bool {
         self.message = result.err().map(|e| e.to_string());
         self.message.is_none()
+    }
+
+    /// Export the flight (CSV), the scenario (TOML) or the plots (PNG, from the next frame's
+    /// screenshot): the file becomes [`Self::last_export`] and, in the page, a download. The
+    /// status bar says what was exported or why not.
+    ///
+    /// # Errors
+    /// Nothing to export (no flight yet, plots hidden), or the file cannot be written.
+    pub fn export(&mut self, kind: ExportKind) -> Result<(), ExportError> {
+        let made = match kind {
+            ExportKind::Csv => export::flight_csv(&self.flight),
+            ExportKind::Toml => export::scenario_toml(&self.flight),
+            ExportKind::Png => {
+                if !self.view.show_plots {
+                    Err(ExportError(
+                        "the plots are hidden: show them (View → plots) first".to_owned(),
+                    ))
+                } else {
+                    let slot = Arc::clone(&self.screenshot);
+                    let ctx = self.ctx.clone();
+                    self.ctx.request_screenshot(move |image| {
+                        if let Ok(mut s) = slot.lock() {
+                            *s = Some(image);
+                        }
+                        ctx.request_repaint();
+                    });
+                    self.png_requested = true;
+                    self.request_repaint();
+                    self.message = Some("exporting the plots…".to_owned());
+                    return Ok(());
+                }
+            }
+        };
+        self.deliver(made)
+    }
+
+    fn deliver(&mut self, made: Result<Export, ExportError>) -> Result<(), ExportError> {
+        let result = made.and_then(|e| {
+            #[cfg(target_arch = "wasm32")]
+            export::download(&e)?;
+            self.message = Some(e.summary.clone());
+            self.last_export = Some(e);
+            Ok(())
+        });
+        if let Err(e) = &result {
+            self.message = Some(e.to_string());
+        }
+        result
+    }
+
+    /// Turn a screenshot that arrived into the PNG export of the plots.
+    fn finish_png(&mut self, pixels_per_point: f32) {
+        if !self.png_requested {
+            return;
+        }
+        let Some(image) = self.screenshot.lock().ok().and_then(|mut s| s.take()) else {
+            return;
+        };
+        self.png_requested = false;
+        let made = self
+            .plots_rect
+            .ok_or_else(|| ExportError("the plots are not on screen".to_owned()))
+            .and_then(|rect| export::png_region(&image, rect, pixels_per_point))
+            .map(|bytes| Export {
+                file_name: format!("{}-plots.png", export::file_stem(&self.flight.scenario().name)),
+                mime: "image/png",
+                summary: format!("exported the plots ({} KiB PNG)", bytes.len() / 1024),
+                bytes,
+            });
+        // The outcome is in the status bar.
+        let _ = self.deliver(made);
+    }
+
+    /// The egui context the app draws in.
+    #[must_use]
+    pub fn ctx(&self) -> &egui::Context {
+        &self.ctx
     }
 
     /// Ask egui for a new frame (after a change made from outside the UI).
@@ -400,7 +547,12 @@ fn panic_free_fallback() -> Flight {
 
 impl eframe::App for RotorApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        if let Some(message) = self.forced_panic.take() {
+            // Test-only (see `forced_panic`): the page's panic panel must show this.
+            panic!("{message}");
+        }
         let started = Instant::now();
+        self.finish_png(ui.ctx().pixels_per_point());
         let now = ui.input(|i| i.time);
         let wall_dt = self.last_time.map_or(0.0, |last| (now - last).max(0.0));
         self.last_time = Some(now);
@@ -419,9 +571,12 @@ impl eframe::App for RotorApp {
         if self.view.show_plots {
             // Sized from the window, not from the content, so the plots cannot shrink the panel.
             let height = (ui.available_height() * 0.40).clamp(180.0, 600.0);
-            egui::Panel::bottom("plots")
+            let shown = egui::Panel::bottom("plots")
                 .exact_size(height)
                 .show(ui, |ui| ui::plots::show(self, ui));
+            self.plots_rect = Some(shown.response.rect);
+        } else {
+            self.plots_rect = None;
         }
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)

@@ -116,6 +116,38 @@ pub struct Flight {
     own_thrust_limits: Option<[f64; 2]>,
     /// The second vehicle, if one is chosen. Boxed: it is a `Flight` itself (with none).
     compare: Option<Box<Comparison>>,
+    /// How often the flight restarted (reset, load, start edits): a [`StepGoal`] set before a
+    /// restart is void after it.
+    restarts: u64,
+}
+
+/// A `step(n)` in progress, flown in chunks by [`Flight::step_toward`] so that a large `n`
+/// never blocks the page: the same steps as [`Flight::step_n`] of the same `n`, bit for bit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepGoal {
+    /// RK4: physics steps still to take; dopri5: the simulated time to reach, s.
+    left: StepsLeft,
+    /// Steps (RK4) or simulated seconds (dopri5) of the whole goal, for the progress.
+    total: f64,
+    /// The flight's restart count when the goal was set.
+    restarts: u64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum StepsLeft {
+    Steps(u64),
+    UntilSecs(f64),
+}
+
+/// Where a [`StepGoal`] stands after a chunk.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StepProgress {
+    /// All steps taken (or the core stopped the run).
+    Done,
+    /// Not yet: the share done, in [0, 1).
+    Pending(f64),
+    /// The flight restarted (reset, load, start edit) since the goal was set.
+    Cancelled,
 }
 
 /// The names `set("compare", …)` takes, space-separated.
@@ -160,6 +192,7 @@ impl Flight {
             accumulator: 0.0,
             steps: 0,
             fly_on: true,
+            restarts: 0,
         };
         flight.apply_fly_on();
         flight.telemetry.push(flight.sim.sample());
@@ -277,6 +310,7 @@ impl Flight {
         match Simulation::new(&self.sim.scenario()) {
             Ok(sim) => {
                 self.sim = sim;
+                self.restarts += 1;
                 self.apply_fly_on();
                 self.telemetry.clear();
                 self.telemetry.push(self.sim.sample());
@@ -305,6 +339,7 @@ impl Flight {
         let sim = Simulation::new(&scenario)?;
         self.duration_secs = scenario.duration_secs;
         self.sim = sim;
+        self.restarts += 1;
         self.timing_conditions = self.sim.timing_conditions();
         self.apply_fly_on();
         self.telemetry.clear();
@@ -483,6 +518,48 @@ impl Flight {
         }
     }
 
+    /// The goal of [`Self::step_n`]`(n)`, to fly in chunks with [`Self::step_toward`].
+    #[must_use]
+    pub fn step_goal(&self, n: u64) -> StepGoal {
+        let (left, total) = match self.sim.integrator().method {
+            Method::Rk4 => (StepsLeft::Steps(n), n as f64),
+            Method::Dopri5 => {
+                let span = n as f64 * self.sim.clock().dt_secs;
+                (StepsLeft::UntilSecs(self.sim.time_secs() + span), span)
+            }
+        };
+        StepGoal {
+            left,
+            total,
+            restarts: self.restarts,
+        }
+    }
+
+    /// Step toward `goal` for at most about `budget_secs` of wall clock (checked every 64
+    /// steps). The steps are those of [`Self::step_n`]: a goal flown in any number of chunks
+    /// ends at the same state, bit for bit.
+    pub fn step_toward(&mut self, goal: &mut StepGoal, budget_secs: f64) -> StepProgress {
+        if goal.restarts != self.restarts {
+            return StepProgress::Cancelled;
+        }
+        let left = match goal.left {
+            StepsLeft::Steps(n) => {
+                let done = self.step_within(n, Some(budget_secs), f64::INFINITY);
+                goal.left = StepsLeft::Steps(n - done.min(n));
+                (n - done.min(n)) as f64
+            }
+            StepsLeft::UntilSecs(until) => {
+                self.step_within(u64::MAX, Some(budget_secs), until);
+                (until - self.sim.time_secs()).max(0.0)
+            }
+        };
+        if left <= 0.0 || self.is_stopped() {
+            StepProgress::Done
+        } else {
+            StepProgress::Pending((1.0 - left / goal.total).clamp(0.0, 1.0 - f64::EPSILON))
+        }
+    }
+
     /// Step until `n` steps are done, the simulation reaches `until_secs`, the budget is spent
     /// or the core stops. Each step's size is the core's own (never cut to a frame), and the
     /// samples recorded are the core's (RK4: every `output_every`; dopri5: the dense output on
@@ -638,6 +715,54 @@ impl Flight {
 
 #[cfg(test)]
 mod tests {
+    /// A goal flown in chunks of a tiny budget ends where one `step_n` does, bit for bit, and
+    /// a restart cancels it (both integrators).
+    #[test]
+    fn step_goals_in_chunks_are_step_n() {
+        use super::{Flight, StepProgress};
+        use rotorpath_core::{Method, Scenario};
+        for method in [Method::Dopri5, Method::Rk4] {
+            let mut scenario = Scenario::paper();
+            scenario.integrator.method = method;
+            let mut whole = Flight::new(scenario.clone()).expect("paper");
+            whole.set_compare_name("lee").expect("lee");
+            let mut chunked = Flight::new(scenario).expect("paper");
+            chunked.set_compare_name("lee").expect("lee");
+            whole.step_n(1234);
+            let mut goal = chunked.step_goal(1234);
+            let mut chunks = 0;
+            let mut last_share = 0.0;
+            loop {
+                chunks += 1;
+                match chunked.step_toward(&mut goal, 1e-4) {
+                    StepProgress::Done => break,
+                    StepProgress::Pending(share) => {
+                        assert!(
+                            (last_share..1.0).contains(&share),
+                            "{method:?}: progress {share} after {last_share}"
+                        );
+                        last_share = share;
+                    }
+                    StepProgress::Cancelled => panic!("{method:?}: cancelled without a restart"),
+                }
+                assert!(chunks < 2000, "{method:?}: a goal of 1234 steps never ends");
+            }
+            assert!(chunks > 3, "{method:?}: a 0.1 ms budget took only {chunks} chunk(s)");
+            assert_eq!(whole.state(), chunked.state(), "{method:?}: chunked ≠ whole");
+            assert_eq!(whole.comparison_state(), chunked.comparison_state(), "{method:?}");
+            assert_eq!(whole.sim().time_secs().to_bits(), chunked.sim().time_secs().to_bits());
+
+            let mut goal = chunked.step_goal(100_000);
+            assert!(matches!(chunked.step_toward(&mut goal, 1e-4), StepProgress::Pending(_)));
+            chunked.reset();
+            assert_eq!(
+                chunked.step_toward(&mut goal, 1e-4),
+                StepProgress::Cancelled,
+                "{method:?}: a reset cancels the goal"
+            );
+        }
+    }
+
     /// The comparison reports its sample at the main vehicle's sample time.
     fn assert_same_sample_time(f: &super::Flight) {
         assert_eq!(

@@ -8,9 +8,11 @@
 //! which steps the core; the UI and the scene read samples.
 
 pub mod app;
+pub mod export;
 pub mod flight;
 pub mod params;
 pub mod render;
+pub mod share;
 pub mod telemetry;
 pub mod ui;
 #[cfg(target_arch = "wasm32")]

@@ -6,8 +6,9 @@
 
 use eframe::wasm_bindgen::{self, JsValue, prelude::wasm_bindgen};
 
-use crate::app::{RotorApp, web_options};
-use crate::flight::{COMPARE_NONE, FlightState, compare_names};
+use crate::app::{ExportKind, RotorApp, web_options};
+use crate::flight::{COMPARE_NONE, FlightState, StepProgress, compare_names};
+use crate::{export, share};
 use crate::params::{self, PARAMS};
 use rotorpath_core::Scenario;
 
@@ -75,6 +76,28 @@ fn compare_state(name: &str, state: Option<FlightState>, status: &str) -> JsValu
 
 const NOT_RUNNING: &str = "rotorpath is not running (not started, destroyed, or panicked)";
 
+/// The most steps one blocking `step(n)` takes (see [`WebHandle::step_sync_max`]).
+const STEP_SYNC_MAX: u64 = 1000;
+
+/// While a long `step(n)` runs, a frame at most this often (s).
+const STEP_FRAME_SECS: f64 = 0.25;
+
+const STEP_BUSY: &str = "step: another step(n) is still running (await its Promise first)";
+
+/// `n` of `step(n)`: a whole number 0 … 10¹² (`undefined` or `null`: 1).
+fn step_count(n: &JsValue) -> Result<u64, String> {
+    if n.is_undefined() || n.is_null() {
+        return Ok(1);
+    }
+    match n.as_f64() {
+        Some(x) if x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x <= 1e12 => Ok(x as u64),
+        Some(x) => Err(format!(
+            "step: n must be a whole number 0 … 10¹² (got {x})"
+        )),
+        None => Err("step: n must be a number".to_owned()),
+    }
+}
+
 #[wasm_bindgen]
 impl WebHandle {
     /// Install eframe's panic handler and the console logger.
@@ -100,7 +123,7 @@ impl WebHandle {
             .start(
                 canvas,
                 web_options(),
-                Box::new(|cc| Ok(Box::new(RotorApp::new(cc)))),
+                Box::new(|cc| Ok(Box::new(RotorApp::try_new(cc)?))),
             )
             .await
     }
@@ -132,6 +155,17 @@ impl WebHandle {
         let mut app = self.runner.app_mut::<RotorApp>()?;
         let r = f(&mut app);
         app.request_repaint();
+        Some(r)
+    }
+
+    /// As [`Self::with_app`], asking for a new frame only when `f` says so (a chunk of a
+    /// long `step(n)` would otherwise make a frame after every chunk and halve its pace).
+    fn with_app_quiet<R>(&self, f: impl FnOnce(&mut RotorApp) -> (R, bool)) -> Option<R> {
+        let mut app = self.runner.app_mut::<RotorApp>()?;
+        let (r, repaint) = f(&mut app);
+        if repaint {
+            app.request_repaint();
+        }
         Some(r)
     }
 
@@ -191,6 +225,8 @@ impl WebHandle {
                 &JsValue::from_str(&app.flight.scenario().name),
             );
             set_field(&obj, "backend", &JsValue::from_str(&app.backend));
+            let message = app.message.as_deref().map_or(JsValue::NULL, JsValue::from_str);
+            set_field(&obj, "message", &message);
             let limits = app.flight.rotor_limits().map_or(JsValue::NULL, |[lo, hi]| {
                 JsValue::from(js_sys::Array::of2(&number(lo), &number(hi)))
             });
@@ -331,14 +367,177 @@ impl WebHandle {
         self.with_app(|app| app.flight.reset());
     }
 
-    /// Take `n` physics steps now (whatever play/pause says; 0 to 10⁷).
-    pub fn step(&self, n: JsValue) {
-        let n = n
+    /// The most steps [`Self::step`] takes in one blocking call (about 35–50 ms here: one
+    /// physics step of the paper's scenario costs 33–52 µs in wasm); `window.rotorpath.step`
+    /// flies a larger `n` in chunks ([`Self::step_begin`], [`Self::step_continue`]).
+    #[must_use]
+    pub fn step_sync_max() -> f64 {
+        STEP_SYNC_MAX as f64
+    }
+
+    /// Take `n` physics steps now (whatever play/pause says; `undefined` is 1), at most
+    /// [`Self::step_sync_max`]. Returns `null`, or a one-line error (and no step is taken).
+    #[must_use]
+    pub fn step(&self, n: JsValue) -> JsValue {
+        let n = match step_count(&n) {
+            Ok(n) if n <= STEP_SYNC_MAX => n,
+            Ok(n) => {
+                return JsValue::from_str(&format!(
+                    "step: {n} steps would block the page; at most {STEP_SYNC_MAX} per blocking \
+                     call (window.rotorpath.step returns a Promise for more)"
+                ));
+            }
+            Err(e) => return JsValue::from_str(&e),
+        };
+        match self.with_app(|app| {
+            if app.pending_steps.is_some() {
+                return Err(STEP_BUSY.to_owned());
+            }
+            app.flight.step_n(n);
+            Ok(())
+        }) {
+            Some(Ok(())) => JsValue::NULL,
+            Some(Err(e)) => JsValue::from_str(&e),
+            None => JsValue::from_str(NOT_RUNNING),
+        }
+    }
+
+    /// Start flying `n` steps (up to 10¹²) in chunks: the same steps as `step(n)` would take
+    /// at once. Returns `null`, or a one-line error (another `step(n)` still runs, bad `n`).
+    #[must_use]
+    pub fn step_begin(&self, n: JsValue) -> JsValue {
+        let n = match step_count(&n) {
+            Ok(n) => n,
+            Err(e) => return JsValue::from_str(&e),
+        };
+        match self.with_app(|app| {
+            if app.pending_steps.is_some() {
+                return Err(STEP_BUSY.to_owned());
+            }
+            app.pending_steps = Some(app.flight.step_goal(n));
+            Ok(())
+        }) {
+            Some(Ok(())) => JsValue::NULL,
+            Some(Err(e)) => JsValue::from_str(&e),
+            None => JsValue::from_str(NOT_RUNNING),
+        }
+    }
+
+    /// Fly the pending `step(n)` for about `budget_ms` (1 … 200) of wall clock. Returns the
+    /// share done (a number in [0, 1)) while steps remain, `null` when all are done, or a
+    /// one-line error (nothing pending; the flight restarted, which cancels it).
+    #[must_use]
+    pub fn step_continue(&self, budget_ms: JsValue) -> JsValue {
+        let budget = budget_ms
             .as_f64()
-            .filter(|n| n.is_finite())
-            .unwrap_or(1.0)
-            .clamp(0.0, 1e7) as u64;
-        self.with_app(|app| app.flight.step_n(n));
+            .filter(|b| b.is_finite())
+            .unwrap_or(40.0)
+            .clamp(1.0, 200.0)
+            / 1e3;
+        match self.with_app_quiet(|app| {
+            let Some(mut goal) = app.pending_steps.take() else {
+                return (Err("step: nothing pending".to_owned()), false);
+            };
+            match app.flight.step_toward(&mut goal, budget) {
+                StepProgress::Done => (Ok(None), true),
+                StepProgress::Pending(share) => {
+                    app.pending_steps = Some(goal);
+                    // A frame now and then shows the flight moving.
+                    let now = web_time::Instant::now();
+                    let due = app
+                        .last_step_frame
+                        .is_none_or(|t| now.duration_since(t).as_secs_f64() > STEP_FRAME_SECS);
+                    if due {
+                        app.last_step_frame = Some(now);
+                    }
+                    (Ok(Some(share)), due)
+                }
+                StepProgress::Cancelled => (
+                    Err("step: cancelled: the flight restarted (reset, load or a start edit)"
+                        .to_owned()),
+                    true,
+                ),
+            }
+        }) {
+            Some(Ok(None)) => JsValue::NULL,
+            Some(Ok(Some(share))) => JsValue::from_f64(share),
+            Some(Err(e)) => JsValue::from_str(&e),
+            None => JsValue::from_str(NOT_RUNNING),
+        }
+    }
+
+    /// The link to this scenario and view (the page's address with the fragment of
+    /// [`crate::share`]), or `null` when not running.
+    #[must_use]
+    pub fn link(&self) -> JsValue {
+        self.with_app(|app| share::page_url(&share::fragment_of(app)))
+            .map_or(JsValue::NULL, |s| JsValue::from_str(&s))
+    }
+
+    /// What the "copy link" button does: the link to the clipboard and the address bar.
+    /// Returns the link, or `null` when not running.
+    #[must_use]
+    pub fn copy_link(&self) -> JsValue {
+        self.with_app(|app| {
+            let ctx = app.ctx().clone();
+            share::copy_link(app, &ctx)
+        })
+        .map_or(JsValue::NULL, |s| JsValue::from_str(&s))
+    }
+
+    /// Open a link (a fragment, with or without `#`, or a whole URL): its scenario and view
+    /// replace the current ones. Returns `null`, or the one-line error, which the status bar
+    /// shows too (the flight goes on unchanged then).
+    #[must_use]
+    pub fn open_link(&self, text: JsValue) -> JsValue {
+        let Some(text) = text.as_string() else {
+            return JsValue::from_str("link: open_link takes the link's text");
+        };
+        match self.with_app(|app| {
+            let r = share::open(app, &text);
+            app.message = r.as_ref().err().map(ToString::to_string);
+            r
+        }) {
+            Some(Ok(())) => JsValue::NULL,
+            Some(Err(e)) => JsValue::from_str(&e.to_string()),
+            None => JsValue::from_str(NOT_RUNNING),
+        }
+    }
+
+    /// Export as the buttons do: `"csv"` (the flight, the bytes `rotorpath simulate` writes),
+    /// `"toml"` (the scenario), `"png"` (the plots, from the next frame) — a download. Returns
+    /// `null`, or a one-line error (nothing flown yet, plots hidden, unknown kind).
+    #[must_use]
+    pub fn export(&self, kind: JsValue) -> JsValue {
+        let kind = match kind.as_string().as_deref().map(str::parse::<ExportKind>) {
+            Some(Ok(kind)) => kind,
+            Some(Err(e)) => return JsValue::from_str(&e.to_string()),
+            None => return JsValue::from_str("export: kind must be \"csv\", \"toml\" or \"png\""),
+        };
+        match self.with_app(|app| app.export(kind)) {
+            Some(Ok(())) => JsValue::NULL,
+            Some(Err(e)) => JsValue::from_str(&e.to_string()),
+            None => JsValue::from_str(NOT_RUNNING),
+        }
+    }
+
+    /// The flight's CSV as text (what `export("csv")` downloads), or `null` when nothing has
+    /// been flown yet or the app is not running.
+    #[must_use]
+    pub fn csv(&self) -> JsValue {
+        self.with_app(|app| export::flight_csv(&app.flight).ok())
+            .flatten()
+            .and_then(|e| String::from_utf8(e.bytes).ok())
+            .map_or(JsValue::NULL, |s| JsValue::from_str(&s))
+    }
+
+    /// Test-only (web/loader.js exposes it only with `?test` in the address): panic with
+    /// `message` in the next frame, to check that the page shows its error panel.
+    pub fn test_panic(&self, message: JsValue) {
+        let message = message
+            .as_string()
+            .unwrap_or_else(|| "test panic".to_owned());
+        self.with_app(|app| app.forced_panic = Some(message));
     }
 
     /// Load a scenario in the core's TOML format. Returns `null`, or the error message (the

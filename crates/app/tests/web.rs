@@ -25,6 +25,27 @@ async fn sleep_ms(ms: i32) {
         .expect("timer");
 }
 
+/// `window.rotorpath.step(n)` as web/loader.js does it: at once up to `step_sync_max`, else in
+/// chunks of 40 ms.
+fn fly(handle: &WebHandle, n: f64) {
+    if n <= WebHandle::step_sync_max() {
+        let r = handle.step(n.into());
+        assert!(r.is_null(), "step({n}): {r:?}");
+        return;
+    }
+    let too_many = handle.step(n.into());
+    assert!(too_many.as_string().is_some_and(|e| e.contains("block")), "{too_many:?}");
+    let r = handle.step_begin(n.into());
+    assert!(r.is_null(), "step_begin({n}): {r:?}");
+    loop {
+        let r = handle.step_continue(40.0.into());
+        if r.is_null() {
+            break;
+        }
+        assert!(r.as_f64().is_some_and(|x| (0.0..1.0).contains(&x)), "step_continue: {r:?}");
+    }
+}
+
 fn field(obj: &JsValue, key: &str) -> JsValue {
     js_sys::Reflect::get(obj, &JsValue::from_str(key)).expect("field")
 }
@@ -141,7 +162,7 @@ async fn web_handle_runs_on_a_canvas() {
     );
     handle.pause();
     let before = field(&handle.state(), "t").as_f64().expect("t");
-    handle.step(100.0.into());
+    fly(&handle, 100.0);
     let after = field(&handle.state(), "t").as_f64().expect("t");
     let dt = field(&handle.state(), "dt").as_f64().expect("dt");
     // The reported t is the latest sample on the output grid (0.01 s for the paper scenario).
@@ -158,7 +179,7 @@ async fn web_handle_runs_on_a_canvas() {
         Some("lee")
     );
     handle.pause();
-    handle.step(1500.0.into());
+    fly(&handle, 1500.0);
     let state = handle.state();
     let compare = field(&state, "compare");
     assert_eq!(field(&compare, "name").as_string().as_deref(), Some("lee"));
@@ -210,7 +231,7 @@ async fn web_handle_runs_on_a_canvas() {
         .1;
     assert!(handle.load_scenario(lee2.into()).is_null());
     assert!(handle.set("compare".into(), "paper".into()).is_null());
-    handle.step(10.0.into());
+    fly(&handle, 10.0);
     let compare = field(&handle.state(), "compare");
     let status = field(&compare, "status").as_string().expect("status");
     assert!(status.starts_with("cannot fly: "), "{status}");

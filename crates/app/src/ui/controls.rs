@@ -234,6 +234,7 @@ fn view(app: &mut RotorApp, ui: &mut egui::Ui) {
 pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
     ui.add_space(4.0);
     flight_buttons(app, ui);
+    crate::ui::share::show(app, ui);
     ui.separator();
     presets(app, ui);
     crate::ui::path::show(app, ui);

@@ -3,6 +3,7 @@
 pub mod controls;
 pub mod path;
 pub mod plots;
+pub mod share;
 pub mod status;
 
 /// A number for the screen: never "NaN" or "inf".

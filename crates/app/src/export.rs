@@ -1,0 +1,284 @@
+//! Export: the flight as CSV (the bytes `rotorpath simulate` writes for the same scenario), the
+//! scenario as TOML, the plots as PNG. Pure functions of the flight or of a screenshot, so the
+//! native tests check the bytes; the page hands them to the browser as downloads (`web.rs`).
+
+use rotorpath_core::csv::{HEADER, push_row};
+
+use crate::flight::Flight;
+
+/// Why nothing was exported: one line for the page.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ExportError(pub String);
+
+impl std::fmt::Display for ExportError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "export: {}", self.0)
+    }
+}
+
+impl std::error::Error for ExportError {}
+
+/// What an export made: the file's name, type and bytes, and a line for the status bar.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Export {
+    /// File name offered to the browser.
+    pub file_name: String,
+    /// MIME type.
+    pub mime: &'static str,
+    /// The file.
+    pub bytes: Vec<u8>,
+    /// What was exported, for the status bar.
+    pub summary: String,
+}
+
+/// A file-name stem from the scenario's name: lower case, letters and digits, `-` between.
+#[must_use]
+pub fn file_stem(name: &str) -> String {
+    let mut out = String::new();
+    for c in name.chars() {
+        if c.is_ascii_alphanumeric() {
+            out.push(c.to_ascii_lowercase());
+        } else if !out.is_empty() && !out.ends_with('-') {
+            out.push('-');
+        }
+    }
+    let out = out.trim_end_matches('-');
+    if out.is_empty() {
+        "flight".to_owned()
+    } else {
+        out.chars().take(48).collect()
+    }
+}
+
+/// The flight's recorded samples as the core's CSV ([`rotorpath_core::csv`]): the header and
+/// one row per sample, oldest first — the rows `rotorpath simulate` writes for these times (the
+/// telemetry records the core's own output samples). The telemetry keeps the last
+/// [`crate::telemetry::Telemetry::DEFAULT_CAPACITY`] samples: the summary says where the rows
+/// begin when older ones were dropped.
+///
+/// # Errors
+/// Nothing flown yet (no step since the start).
+pub fn flight_csv(flight: &Flight) -> Result<Export, ExportError> {
+    if flight.state().steps == 0 {
+        return Err(ExportError(
+            "nothing flown yet: play or step the flight first".to_owned(),
+        ));
+    }
+    let telemetry = flight.telemetry();
+    let mut text = String::with_capacity(64 + telemetry.len() * 900);
+    text.push_str(HEADER);
+    text.push('\n');
+    for s in telemetry.iter() {
+        push_row(s, &mut text);
+        text.push('\n');
+    }
+    let (first, last) = (
+        telemetry.iter().next().map_or(0.0, |s| s.t),
+        telemetry.last().map_or(0.0, |s| s.t),
+    );
+    let from = if first > 0.0 {
+        format!(" (older rows dropped: the page keeps the last {} samples)", telemetry.capacity())
+    } else {
+        String::new()
+    };
+    let scenario = flight.scenario();
+    Ok(Export {
+        file_name: format!("{}.csv", file_stem(&scenario.name)),
+        mime: "text/csv",
+        summary: format!(
+            "exported {} rows, t = {first} … {last} s{from}",
+            telemetry.len()
+        ),
+        bytes: text.into_bytes(),
+    })
+}
+
+/// The scenario as flown (live edits included, its own duration) in the core's TOML.
+///
+/// # Errors
+/// The core cannot write it (it names why).
+pub fn scenario_toml(flight: &Flight) -> Result<Export, ExportError> {
+    let scenario = flight.to_scenario();
+    let text = scenario
+        .to_toml_string()
+        .map_err(|e| ExportError(e.to_string()))?;
+    Ok(Export {
+        file_name: format!("{}.toml", file_stem(&scenario.name)),
+        mime: "application/toml",
+        summary: format!("exported the scenario ({} bytes of TOML)", text.len()),
+        bytes: text.into_bytes(),
+    })
+}
+
+/// PNG (8-bit RGBA) of the pixels of `image` inside `rect` (points; `pixels_per_point` of the
+/// screenshot), clipped to the image.
+///
+/// # Errors
+/// An empty region, or the encoder's error.
+pub fn png_region(
+    image: &egui::ColorImage,
+    rect: egui::Rect,
+    pixels_per_point: f32,
+) -> Result<Vec<u8>, ExportError> {
+    let [w, h] = image.size;
+    let px = |x: f32, limit: usize| {
+        let x = (x * pixels_per_point).round();
+        if x.is_finite() {
+            (x.max(0.0) as usize).min(limit)
+        } else {
+            0
+        }
+    };
+    let (x0, x1) = (px(rect.min.x, w), px(rect.max.x, w));
+    let (y0, y1) = (px(rect.min.y, h), px(rect.max.y, h));
+    if x1 <= x0 || y1 <= y0 {
+        return Err(ExportError(format!(
+            "the plots are not on screen ({rect:?} in a {w}×{h} image)"
+        )));
+    }
+    let mut rgba = Vec::with_capacity((x1 - x0) * (y1 - y0) * 4);
+    for row in image.pixels.chunks(w.max(1)).take(y1).skip(y0) {
+        for c in row.iter().take(x1).skip(x0) {
+            rgba.extend_from_slice(&c.to_srgba_unmultiplied());
+        }
+    }
+    let mut out = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut out, (x1 - x0) as u32, (y1 - y0) as u32);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder
+            .write_header()
+            .map_err(|e| ExportError(format!("PNG: {e}")))?;
+        writer
+            .write_image_data(&rgba)
+            .map_err(|e| ExportError(format!("PNG: {e}")))?;
+        writer
+            .finish()
+            .map_err(|e| ExportError(format!("PNG: {e}")))?;
+    }
+    Ok(out)
+}
+
+/// Offer `export` to the browser as a download (a Blob URL clicked through a hidden link,
+/// freed a minute later). Written as one JS function, so no web-sys features are added.
+///
+/// # Errors
+/// The browser's exception, as text.
+#[cfg(target_arch = "wasm32")]
+pub fn download(export: &Export) -> Result<(), ExportError> {
+    use eframe::wasm_bindgen::JsValue;
+    let offer = js_sys::Function::new_with_args(
+        "name, mime, bytes",
+        "const url = URL.createObjectURL(new Blob([bytes], { type: mime }));\n\
+         const a = document.createElement('a');\n\
+         a.href = url; a.download = name; a.hidden = true;\n\
+         document.body.appendChild(a); a.click(); a.remove();\n\
+         setTimeout(() => URL.revokeObjectURL(url), 60000);",
+    );
+    offer
+        .call3(
+            &JsValue::NULL,
+            &JsValue::from_str(&export.file_name),
+            &JsValue::from_str(export.mime),
+            &js_sys::Uint8Array::from(export.bytes.as_slice()),
+        )
+        .map(|_| ())
+        .map_err(|e| {
+            let why = js_sys::Reflect::get(&e, &JsValue::from_str("message"))
+                .ok()
+                .and_then(|m| m.as_string())
+                .or_else(|| e.as_string())
+                .unwrap_or_else(|| "unknown error".to_owned());
+            ExportError(format!("the browser refused the download: {why}"))
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use std::ops::ControlFlow;
+
+    use rotorpath_core::{Scenario, Simulation};
+
+    use super::*;
+
+    /// What `rotorpath simulate` writes (crates/cli/src/simulate.rs), up to `t_max`.
+    fn cli_csv(scenario: &Scenario, t_max: f64) -> String {
+        let mut sim = Simulation::new(scenario).expect("flies");
+        let mut text = format!("{HEADER}\n");
+        let _ = sim.run_with(|s| {
+            if s.t > t_max {
+                return ControlFlow::Break(());
+            }
+            push_row(s, &mut text);
+            text.push('\n');
+            ControlFlow::Continue(())
+        });
+        text
+    }
+
+    #[test]
+    fn csv_is_the_cli_csv_byte_for_byte() {
+        for scenario in [
+            Scenario::paper(),
+            Scenario {
+                integrator: rotorpath_core::IntegratorSpec {
+                    method: rotorpath_core::Method::Rk4,
+                    ..Scenario::paper().integrator
+                },
+                ..Scenario::paper()
+            },
+        ] {
+            let mut f = Flight::new(scenario.clone()).expect("paper");
+            assert_eq!(
+                flight_csv(&f).expect_err("before any flight").to_string(),
+                "export: nothing flown yet: play or step the flight first"
+            );
+            f.step_n(2000);
+            let t = f.state().sample.t;
+            let got = flight_csv(&f).expect("flown");
+            let want = cli_csv(&scenario, t);
+            assert!(
+                got.bytes == want.as_bytes(),
+                "{:?}: the page's CSV differs from the CLI's ({} vs {} bytes; first difference at byte {:?})",
+                scenario.integrator.method,
+                got.bytes.len(),
+                want.len(),
+                got.bytes.iter().zip(want.bytes()).position(|(a, b)| *a != b)
+            );
+            assert_eq!(got.file_name, "paper-section-v.csv");
+            assert!(got.summary.starts_with("exported 201 rows, t = 0 … 2 s"), "{}", got.summary);
+        }
+    }
+
+    #[test]
+    fn toml_export_loads_back_to_the_same_scenario() {
+        let mut f = Flight::new(Scenario::paper()).expect("paper");
+        f.set_param("k3", 7.5).expect("k3");
+        let e = scenario_toml(&f).expect("writes");
+        let text = String::from_utf8(e.bytes).expect("UTF-8");
+        assert_eq!(Scenario::from_toml_str(&text).expect("loads"), f.to_scenario());
+    }
+
+    #[test]
+    fn png_crops_and_clips() {
+        let mut image = egui::ColorImage::filled([8, 6], egui::Color32::BLACK);
+        image.pixels[6 * 8 - 1] = egui::Color32::RED;
+        let png = png_region(
+            &image,
+            egui::Rect::from_min_max(egui::pos2(2.0, 1.0), egui::pos2(100.0, 100.0)),
+            2.0,
+        )
+        .expect("encodes");
+        let decoder = png::Decoder::new(std::io::Cursor::new(png));
+        let mut reader = decoder.read_info().expect("a PNG");
+        let mut buf = vec![0; reader.output_buffer_size().expect("size")];
+        let info = reader.next_frame(&mut buf).expect("a frame");
+        assert_eq!((info.width, info.height), (4, 4), "clipped to the image");
+        assert_eq!(&buf[buf.len() - 4..], &[255, 0, 0, 255], "the red corner");
+        assert!(
+            png_region(&image, egui::Rect::NOTHING, 1.0).is_err(),
+            "an empty region is refused"
+        );
+    }
+}
