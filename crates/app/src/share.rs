@@ -483,6 +483,13 @@ mod tests {
             assert_eq!(enc.len(), (n * 4).div_ceil(3), "length of {n} bytes");
             assert_eq!(base64url_decode(&enc).expect("decodes"), &bytes[..n], "{n} bytes");
         }
+        // Every byte value at every alignment.
+        let all: Vec<u8> = (0..=255u8).collect();
+        for skip in 0..3 {
+            let enc = base64url_encode(&all[skip..]);
+            assert_eq!(base64url_decode(&enc).expect("decodes"), &all[skip..], "from byte {skip}");
+        }
+        assert_eq!(base64url_decode("-_8").expect("decodes"), [0xfb, 0xff]);
         // RFC 4648 §10 test vectors, padding removed.
         assert_eq!(base64url_encode(b"foobar"), "Zm9vYmFy");
         assert_eq!(base64url_encode(b"fo"), "Zm8");
@@ -496,7 +503,7 @@ mod tests {
         scenario.initial.position[0] = 0.1 + 0.2;
         scenario.timing.cruise = 0.45;
         let view = LinkView {
-            camera: Some([-2.2, 0.45, 55.5, 0.1, -3.0, 1e-3]),
+            camera: Some([-2.234_567_8, 0.456_789_1, 55.5, 0.1, -3.0, 1e-3]),
             follow: Some(true),
             plots: Some(false),
             model_scale: Some(6.5),
