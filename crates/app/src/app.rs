@@ -293,7 +293,10 @@ impl RotorApp {
             .ok_or_else(|| ExportError("the plots are not on screen".to_owned()))
             .and_then(|rect| export::png_region(&image, rect, pixels_per_point))
             .map(|bytes| Export {
-                file_name: format!("{}-plots.png", export::file_stem(&self.flight.scenario().name)),
+                file_name: format!(
+                    "{}-plots.png",
+                    export::file_stem(&self.flight.scenario().name)
+                ),
                 mime: "image/png",
                 summary: format!("exported the plots ({} KiB PNG)", bytes.len() / 1024),
                 bytes,

@@ -77,7 +77,10 @@ pub fn flight_csv(flight: &Flight) -> Result<Export, ExportError> {
         telemetry.last().map_or(0.0, |s| s.t),
     );
     let from = if first > 0.0 {
-        format!(" (older rows dropped: the page keeps the last {} samples)", telemetry.capacity())
+        format!(
+            " (older rows dropped: the page keeps the last {} samples)",
+            telemetry.capacity()
+        )
     } else {
         String::new()
     };
@@ -244,10 +247,17 @@ mod tests {
                 scenario.integrator.method,
                 got.bytes.len(),
                 want.len(),
-                got.bytes.iter().zip(want.bytes()).position(|(a, b)| *a != b)
+                got.bytes
+                    .iter()
+                    .zip(want.bytes())
+                    .position(|(a, b)| *a != b)
             );
             assert_eq!(got.file_name, "paper-section-v.csv");
-            assert!(got.summary.starts_with("exported 201 rows, t = 0 … 2 s"), "{}", got.summary);
+            assert!(
+                got.summary.starts_with("exported 201 rows, t = 0 … 2 s"),
+                "{}",
+                got.summary
+            );
         }
     }
 
@@ -257,7 +267,10 @@ mod tests {
         f.set_param("k3", 7.5).expect("k3");
         let e = scenario_toml(&f).expect("writes");
         let text = String::from_utf8(e.bytes).expect("UTF-8");
-        assert_eq!(Scenario::from_toml_str(&text).expect("loads"), f.to_scenario());
+        assert_eq!(
+            Scenario::from_toml_str(&text).expect("loads"),
+            f.to_scenario()
+        );
     }
 
     #[test]

@@ -747,13 +747,30 @@ mod tests {
                 }
                 assert!(chunks < 2000, "{method:?}: a goal of 1234 steps never ends");
             }
-            assert!(chunks > 3, "{method:?}: a 0.1 ms budget took only {chunks} chunk(s)");
-            assert_eq!(whole.state(), chunked.state(), "{method:?}: chunked ≠ whole");
-            assert_eq!(whole.comparison_state(), chunked.comparison_state(), "{method:?}");
-            assert_eq!(whole.sim().time_secs().to_bits(), chunked.sim().time_secs().to_bits());
+            assert!(
+                chunks > 3,
+                "{method:?}: a 0.1 ms budget took only {chunks} chunk(s)"
+            );
+            assert_eq!(
+                whole.state(),
+                chunked.state(),
+                "{method:?}: chunked ≠ whole"
+            );
+            assert_eq!(
+                whole.comparison_state(),
+                chunked.comparison_state(),
+                "{method:?}"
+            );
+            assert_eq!(
+                whole.sim().time_secs().to_bits(),
+                chunked.sim().time_secs().to_bits()
+            );
 
             let mut goal = chunked.step_goal(100_000);
-            assert!(matches!(chunked.step_toward(&mut goal, 1e-4), StepProgress::Pending(_)));
+            assert!(matches!(
+                chunked.step_toward(&mut goal, 1e-4),
+                StepProgress::Pending(_)
+            ));
             chunked.reset();
             assert_eq!(
                 chunked.step_toward(&mut goal, 1e-4),

@@ -151,12 +151,7 @@ pub fn view_of(app: &RotorApp) -> LinkView {
     let c = &app.camera;
     LinkView {
         camera: Some([
-            c.yaw,
-            c.pitch,
-            c.distance,
-            c.target.x,
-            c.target.y,
-            c.target.z,
+            c.yaw, c.pitch, c.distance, c.target.x, c.target.y, c.target.z,
         ]),
         follow: Some(app.view.follow),
         plots: Some(app.view.show_plots),
@@ -174,7 +169,11 @@ pub fn fragment(scenario_toml: &str, view: &LinkView) -> String {
     let mut out = format!("{VERSION}={}", base64url_encode(&packed));
     // Writing to a String cannot fail.
     if let Some(c) = view.camera {
-        let _ = write!(out, "&cam={},{},{},{},{},{}", c[0], c[1], c[2], c[3], c[4], c[5]);
+        let _ = write!(
+            out,
+            "&cam={},{},{},{},{},{}",
+            c[0], c[1], c[2], c[3], c[4], c[5]
+        );
     }
     let flag = |b: bool| u8::from(b);
     if let Some(b) = view.follow {
@@ -256,7 +255,9 @@ fn flag(key: &str, value: &str) -> Result<bool, LinkError> {
     match value {
         "0" => Ok(false),
         "1" => Ok(true),
-        _ => Err(LinkError::new(format!("{key}: must be 0 or 1 (got {value:?})"))),
+        _ => Err(LinkError::new(format!(
+            "{key}: must be 0 or 1 (got {value:?})"
+        ))),
     }
 }
 
@@ -472,7 +473,9 @@ mod tests {
     use super::*;
 
     fn paper_toml() -> String {
-        Scenario::paper().to_toml_string().expect("paper serialises")
+        Scenario::paper()
+            .to_toml_string()
+            .expect("paper serialises")
     }
 
     #[test]
@@ -481,13 +484,21 @@ mod tests {
         for n in 0..40 {
             let enc = base64url_encode(&bytes[..n]);
             assert_eq!(enc.len(), (n * 4).div_ceil(3), "length of {n} bytes");
-            assert_eq!(base64url_decode(&enc).expect("decodes"), &bytes[..n], "{n} bytes");
+            assert_eq!(
+                base64url_decode(&enc).expect("decodes"),
+                &bytes[..n],
+                "{n} bytes"
+            );
         }
         // Every byte value at every alignment.
         let all: Vec<u8> = (0..=255u8).collect();
         for skip in 0..3 {
             let enc = base64url_encode(&all[skip..]);
-            assert_eq!(base64url_decode(&enc).expect("decodes"), &all[skip..], "from byte {skip}");
+            assert_eq!(
+                base64url_decode(&enc).expect("decodes"),
+                &all[skip..],
+                "from byte {skip}"
+            );
         }
         assert_eq!(base64url_decode("-_8").expect("decodes"), [0xfb, 0xff]);
         // RFC 4648 §10 test vectors, padding removed.
@@ -560,9 +571,15 @@ mod tests {
             (format!("v1={not_utf8}"), "not UTF-8"),
             (nan, "gains.k1"),
             (format!("v1={bomb}"), "inflates past"),
-            (format!("v1={}", "A".repeat(MAX_FRAGMENT_CHARS)), "more than"),
+            (
+                format!("v1={}", "A".repeat(MAX_FRAGMENT_CHARS)),
+                "more than",
+            ),
             (format!("v1={packed}&cam=1,2,3"), "6 numbers, got 3"),
-            (format!("v1={packed}&cam=NaN,0,50,0,0,0"), "cam.yaw: must be a finite"),
+            (
+                format!("v1={packed}&cam=NaN,0,50,0,0,0"),
+                "cam.yaw: must be a finite",
+            ),
             (format!("v1={packed}&cam=0,0,inf,0,0,0"), "cam.distance"),
             (format!("v1={packed}&speed=1e9"), "speed"),
             (format!("v1={packed}&speed=nan"), "speed: must be a finite"),

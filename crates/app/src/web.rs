@@ -8,8 +8,8 @@ use eframe::wasm_bindgen::{self, JsValue, prelude::wasm_bindgen};
 
 use crate::app::{ExportKind, RotorApp, web_options};
 use crate::flight::{COMPARE_NONE, FlightState, StepProgress, compare_names};
-use crate::{export, share};
 use crate::params::{self, PARAMS};
+use crate::{export, share};
 use rotorpath_core::Scenario;
 
 /// The running app, owned by the page.
@@ -91,9 +91,7 @@ fn step_count(n: &JsValue) -> Result<u64, String> {
     }
     match n.as_f64() {
         Some(x) if x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x <= 1e12 => Ok(x as u64),
-        Some(x) => Err(format!(
-            "step: n must be a whole number 0 … 10¹² (got {x})"
-        )),
+        Some(x) => Err(format!("step: n must be a whole number 0 … 10¹² (got {x})")),
         None => Err("step: n must be a number".to_owned()),
     }
 }
@@ -225,7 +223,10 @@ impl WebHandle {
                 &JsValue::from_str(&app.flight.scenario().name),
             );
             set_field(&obj, "backend", &JsValue::from_str(&app.backend));
-            let message = app.message.as_deref().map_or(JsValue::NULL, JsValue::from_str);
+            let message = app
+                .message
+                .as_deref()
+                .map_or(JsValue::NULL, JsValue::from_str);
             set_field(&obj, "message", &message);
             let limits = app.flight.rotor_limits().map_or(JsValue::NULL, |[lo, hi]| {
                 JsValue::from(js_sys::Array::of2(&number(lo), &number(hi)))
@@ -453,8 +454,10 @@ impl WebHandle {
                     (Ok(Some(share)), due)
                 }
                 StepProgress::Cancelled => (
-                    Err("step: cancelled: the flight restarted (reset, load or a start edit)"
-                        .to_owned()),
+                    Err(
+                        "step: cancelled: the flight restarted (reset, load or a start edit)"
+                            .to_owned(),
+                    ),
                     true,
                 ),
             }

@@ -34,7 +34,10 @@ fn fly(handle: &WebHandle, n: f64) {
         return;
     }
     let too_many = handle.step(n.into());
-    assert!(too_many.as_string().is_some_and(|e| e.contains("block")), "{too_many:?}");
+    assert!(
+        too_many.as_string().is_some_and(|e| e.contains("block")),
+        "{too_many:?}"
+    );
     let r = handle.step_begin(n.into());
     assert!(r.is_null(), "step_begin({n}): {r:?}");
     loop {
@@ -42,7 +45,10 @@ fn fly(handle: &WebHandle, n: f64) {
         if r.is_null() {
             break;
         }
-        assert!(r.as_f64().is_some_and(|x| (0.0..1.0).contains(&x)), "step_continue: {r:?}");
+        assert!(
+            r.as_f64().is_some_and(|x| (0.0..1.0).contains(&x)),
+            "step_continue: {r:?}"
+        );
     }
 }
 

@@ -24,7 +24,11 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
                 "The flight so far, one row per output sample: the bytes `rotorpath simulate` \
                  writes for this scenario",
             ),
-            ("TOML", ExportKind::Toml, "The scenario as flown (live edits included)"),
+            (
+                "TOML",
+                ExportKind::Toml,
+                "The scenario as flown (live edits included)",
+            ),
             ("PNG", ExportKind::Png, "The plots panel as an image"),
         ] {
             if ui.button(label).on_hover_text(hover).clicked() {
