@@ -516,7 +516,7 @@ async function shareExportChecks(context, page, backend, results) {
       typeof fresh === "object" ? fresh.err : String(fresh),
     );
 
-    // step(n) for a large n: chunks of ~40 ms and a Promise; the page stays responsive.
+    // step(n) for a large n: chunks of ~30 ms and a Promise; the page stays responsive.
     const stepping = await b.evaluate(async () => {
       const r = window.rotorpath;
       r.pause();
@@ -542,10 +542,10 @@ async function shareExportChecks(context, page, backend, results) {
     const medianChunk = chunkMs[Math.floor(chunkMs.length / 2)];
     results.step_chunks = { chunks: stepping.stats.chunks, median_ms: medianChunk, max_ms: stepping.stats.max_chunk_ms, total_ms: stepping.stats.total_ms };
     results.step_max_main_thread_gap_ms = stepping.maxGap;
-    // Wall-clock chunks include preemption on a busy machine: the median must be the ~40 ms
+    // Wall-clock chunks include preemption on a busy machine: the median must be near the 30 ms
     // budget, the longest is reported.
     check(
-      `${backend}: step(6000) is a Promise flown in chunks of ~40 ms`,
+      `${backend}: step(6000) is a Promise flown in chunks of ~30 ms`,
       stepping.isPromise && stepping.result === null && Math.abs(stepping.t - 6) < 1e-9 && stepping.stats.chunks > 1 && medianChunk < 50,
       `t ${stepping.t}, ${stepping.stats.chunks} chunks, median ${medianChunk.toFixed(1)} ms, longest ${stepping.stats.max_chunk_ms.toFixed(1)} ms, ${stepping.stats.total_ms.toFixed(0)} ms in all; longest main-thread gap ${stepping.maxGap.toFixed(0)} ms`,
     );

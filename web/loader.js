@@ -29,10 +29,10 @@ function guard(handle, fn, fallback) {
 }
 
 // step(n): up to step_sync_max() steps at once (null or an error string, as before); more are
-// flown in chunks of ~40 ms of stepping each, as a Promise of null or an error string, with the
+// flown in chunks of ~30 ms of stepping each, as a Promise of null or an error string, with the
 // page free (input, frames) between chunks. window.rotorpath.last_step_stats() says how many
 // chunks there were and how long the longest took.
-const STEP_CHUNK_MS = 40;
+const STEP_CHUNK_MS = 30;
 
 function stepper(handle) {
   const syncMax = WebHandle.step_sync_max();

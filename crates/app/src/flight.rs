@@ -535,7 +535,7 @@ impl Flight {
         }
     }
 
-    /// Step toward `goal` for at most about `budget_secs` of wall clock (checked every 64
+    /// Step toward `goal` for at most about `budget_secs` of wall clock (checked every 8
     /// steps). The steps are those of [`Self::step_n`]: a goal flown in any number of chunks
     /// ends at the same state, bit for bit.
     pub fn step_toward(&mut self, goal: &mut StepGoal, budget_secs: f64) -> StepProgress {
@@ -577,7 +577,7 @@ impl Flight {
             self.follow_with_comparison();
             done += 1;
             if let Some(budget) = budget_secs
-                && done.is_multiple_of(64)
+                && done.is_multiple_of(8)
                 && started.elapsed().as_secs_f64() > budget
             {
                 break;

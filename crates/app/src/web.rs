@@ -432,7 +432,7 @@ impl WebHandle {
         let budget = budget_ms
             .as_f64()
             .filter(|b| b.is_finite())
-            .unwrap_or(40.0)
+            .unwrap_or(30.0)
             .clamp(1.0, 200.0)
             / 1e3;
         match self.with_app_quiet(|app| {

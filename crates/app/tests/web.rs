@@ -26,7 +26,7 @@ async fn sleep_ms(ms: i32) {
 }
 
 /// `window.rotorpath.step(n)` as web/loader.js does it: at once up to `step_sync_max`, else in
-/// chunks of 40 ms.
+/// chunks of 30 ms.
 fn fly(handle: &WebHandle, n: f64) {
     if n <= WebHandle::step_sync_max() {
         let r = handle.step(n.into());
@@ -41,7 +41,7 @@ fn fly(handle: &WebHandle, n: f64) {
     let r = handle.step_begin(n.into());
     assert!(r.is_null(), "step_begin({n}): {r:?}");
     loop {
-        let r = handle.step_continue(40.0.into());
+        let r = handle.step_continue(30.0.into());
         if r.is_null() {
             break;
         }
