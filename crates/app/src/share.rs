@@ -30,7 +30,7 @@ use crate::params;
 /// The version this page writes, and the only one it reads.
 pub const VERSION: &str = "v1";
 
-/// Longest fragment accepted, characters (a shipped scenario takes about 900).
+/// Longest fragment accepted, characters (the paper's scenario with its view takes 600).
 pub const MAX_FRAGMENT_CHARS: usize = 32 * 1024;
 
 /// Longest scenario text a fragment may inflate to, bytes (a deflate bomb stops here).
