@@ -267,8 +267,7 @@ impl RotorApp {
 
     fn deliver(&mut self, made: Result<Export, ExportError>) -> Result<(), ExportError> {
         let result = made.and_then(|e| {
-            #[cfg(target_arch = "wasm32")]
-            export::download(&e)?;
+            export::offer(&e)?;
             self.message = Some(e.summary.clone());
             self.last_export = Some(e);
             Ok(())

@@ -163,6 +163,21 @@ pub fn png_region(
     Ok(out)
 }
 
+/// Hand `export` to the user: in the page a download ([`download`]); natively nothing (the
+/// app keeps it as `RotorApp::last_export`).
+///
+/// # Errors
+/// The browser refused the download.
+pub fn offer(export: &Export) -> Result<(), ExportError> {
+    #[cfg(target_arch = "wasm32")]
+    return download(export);
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let _ = export;
+        Ok(())
+    }
+}
+
 /// Offer `export` to the browser as a download (a Blob URL clicked through a hidden link,
 /// freed a minute later). Written as one JS function, so no web-sys features are added.
 ///
