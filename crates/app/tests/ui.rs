@@ -250,3 +250,51 @@ fn a_lee_scenario_disables_the_papers_gains_and_offers_the_paper_to_compare() {
         Some(flight.sim().time_secs())
     );
 }
+
+/// The share and export row: CSV before any flight is a message, after steps the CLI's CSV;
+/// TOML is the scenario; "copy link" gives a link that opens the same scenario.
+#[test]
+fn share_and_export_buttons() {
+    let mut h = harness();
+    h.run_steps(1);
+    h.get_by_label("Pause").click();
+    h.run_steps(1);
+    h.get_by_label("Reset").click();
+    h.run_steps(1);
+    h.get_by_label("CSV").click();
+    h.run_steps(2);
+    assert!(h.state().last_export.is_none(), "a CSV before any flight");
+    assert!(
+        h.query_by_label_contains("export: nothing flown yet").is_some(),
+        "the status bar should say why nothing was exported"
+    );
+
+    h.state_mut().flight.step_n(300);
+    h.get_by_label("CSV").click();
+    h.run_steps(2);
+    let csv = h.state().last_export.clone().expect("a CSV after 300 steps");
+    let text = String::from_utf8(csv.bytes).expect("UTF-8");
+    assert!(text.starts_with(rotorpath_core::csv::HEADER), "header first");
+    assert_eq!(text.lines().count(), 1 + 31, "header and rows t = 0 … 0.3 s");
+    assert!(
+        h.query_by_label_contains("exported 31 rows").is_some(),
+        "the status bar should say what was exported"
+    );
+
+    h.get_by_label("TOML").click();
+    h.run_steps(2);
+    let toml = h.state().last_export.clone().expect("the TOML");
+    assert_eq!(toml.file_name, "paper-section-v.toml");
+    assert_eq!(
+        String::from_utf8(toml.bytes).expect("UTF-8"),
+        h.state().flight.scenario_toml()
+    );
+
+    h.state_mut().flight.set_param("k2", 2.5).expect("k2");
+    h.get_by_label("copy link").click();
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("link copied").is_some());
+    let fragment = rotorpath_app::share::fragment_of(h.state());
+    let link = rotorpath_app::share::parse(&fragment).expect("the copied link parses");
+    assert_eq!(link.scenario.gains.k2, 2.5, "the live edit is in the link");
+}
