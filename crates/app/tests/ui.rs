@@ -265,17 +265,29 @@ fn share_and_export_buttons() {
     h.run_steps(2);
     assert!(h.state().last_export.is_none(), "a CSV before any flight");
     assert!(
-        h.query_by_label_contains("export: nothing flown yet").is_some(),
+        h.query_by_label_contains("export: nothing flown yet")
+            .is_some(),
         "the status bar should say why nothing was exported"
     );
 
     h.state_mut().flight.step_n(300);
     h.get_by_label("CSV").click();
     h.run_steps(2);
-    let csv = h.state().last_export.clone().expect("a CSV after 300 steps");
+    let csv = h
+        .state()
+        .last_export
+        .clone()
+        .expect("a CSV after 300 steps");
     let text = String::from_utf8(csv.bytes).expect("UTF-8");
-    assert!(text.starts_with(rotorpath_core::csv::HEADER), "header first");
-    assert_eq!(text.lines().count(), 1 + 31, "header and rows t = 0 … 0.3 s");
+    assert!(
+        text.starts_with(rotorpath_core::csv::HEADER),
+        "header first"
+    );
+    assert_eq!(
+        text.lines().count(),
+        1 + 31,
+        "header and rows t = 0 … 0.3 s"
+    );
     assert!(
         h.query_by_label_contains("exported 31 rows").is_some(),
         "the status bar should say what was exported"
