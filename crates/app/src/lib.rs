@@ -9,10 +9,12 @@
 
 pub mod app;
 pub mod atlas;
+pub mod export;
 pub mod flight;
 pub mod params;
 pub mod png;
 pub mod render;
+pub mod share;
 pub mod telemetry;
 pub mod ui;
 #[cfg(target_arch = "wasm32")]

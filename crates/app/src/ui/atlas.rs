@@ -62,20 +62,10 @@ fn start_in_page(x: String, y: String, controllers: Vec<String>) {
     });
 }
 
-/// Hand a file to the page to download (`window.rotorpathDownload(name, mime, bytes)`).
+/// Hand a file to the page to download.
 #[cfg(target_arch = "wasm32")]
 fn download(name: &str, mime: &str, bytes: &[u8]) -> Result<(), String> {
-    use eframe::wasm_bindgen::JsValue;
-    let data = js_sys::Uint8Array::from(bytes);
-    crate::web::call_page(
-        "rotorpathDownload",
-        &[
-            JsValue::from_str(name),
-            JsValue::from_str(mime),
-            data.into(),
-        ],
-    )
-    .map(|_| ())
+    crate::export::download_bytes(name, mime, bytes)
 }
 
 #[cfg(not(target_arch = "wasm32"))]

@@ -5,6 +5,7 @@ pub mod checks;
 pub mod controls;
 pub mod path;
 pub mod plots;
+pub mod share;
 pub mod status;
 
 /// A number for the screen: never "NaN" or "inf".
