@@ -390,12 +390,13 @@ async function atlasChecks(page, backend, results) {
     return iv;
   })).slice(1);
   const run = await runAtlas(page, { ...ATLAS_GRID, scenario: toml });
-  // Frames are judged on a larger atlas (8 × 8, paper): the 4 × 4 one may finish within a frame.
-  const long = await runAtlas(page, { x: "tilt:0:180:8", y: "azimuth:0:360:8", controllers: ["paper"], scenario: toml });
+  // Frames are judged on a larger atlas (16 × 16, paper, a few seconds): the 4 × 4 one finishes
+  // within a frame or two.
+  const long = await runAtlas(page, { x: "tilt:0:180:16", y: "azimuth:0:360:16", controllers: ["paper"], scenario: toml });
   const iv = long.intervals.slice(1);
   results.atlas = {
     secs: run.secs,
-    secs_8x8: long.secs,
+    secs_16x16: long.secs,
     workers: run.workers,
     frames: iv.length,
     frame_interval_ms_p50: percentile(iv, 50),
@@ -405,7 +406,7 @@ async function atlasChecks(page, backend, results) {
     baseline_frame_interval_ms_p95: percentile(base, 95),
   };
   console.log(
-    `# ${backend}: atlas 4×4×2 in ${run.secs.toFixed(2)} s, 8×8 in ${long.secs.toFixed(2)} s on ${run.workers} workers; frame interval ` +
+    `# ${backend}: atlas 4×4×2 in ${run.secs.toFixed(2)} s, 16×16 in ${long.secs.toFixed(2)} s on ${run.workers} workers; frame interval ` +
       `p50 ${results.atlas.frame_interval_ms_p50.toFixed(1)} ms, p95 ${results.atlas.frame_interval_ms_p95.toFixed(1)} ms, ` +
       `max ${results.atlas.frame_interval_ms_max.toFixed(1)} ms over ${iv.length} frames; without an atlas ` +
       `p50 ${results.atlas.baseline_frame_interval_ms_p50.toFixed(1)} ms, p95 ${results.atlas.baseline_frame_interval_ms_p95.toFixed(1)} ms`,
@@ -883,14 +884,17 @@ async function shareExportChecks(context, page, backend, results) {
       typeof fresh === "object" ? fresh.err : String(fresh),
     );
 
-    // step(n) for a large n: chunks of ~30 ms and a Promise; the page stays responsive.
-    const stepping = await b.evaluate(async () => {
+    // step(n) for a large n: chunks of ~30 ms and a Promise; the page stays responsive. A
+    // long flight (the paper's, 400 s): 300 s of it is ~30,000 dopri5 steps, several chunks.
+    const longToml = fs.readFileSync(path.join(ROOT, "assets", "scenarios", "paper.toml"), "utf8").replace(/^duration = 10\.0/m, "duration = 400.0");
+    const stepping = await b.evaluate(async (longToml) => {
       const r = window.rotorpath;
       r.pause();
-      r.reset();
+      const loaded = r.load_scenario(longToml);
+      if (loaded !== null) return { loaded };
       let maxGap = 0, last = performance.now();
       const timer = setInterval(() => { const now = performance.now(); maxGap = Math.max(maxGap, now - last); last = now; }, 5);
-      const p = r.step(6000);
+      const p = r.step(300000);
       const isPromise = typeof p?.then === "function";
       const busy = r.step(5);
       const result = await p;
@@ -904,7 +908,8 @@ async function shareExportChecks(context, page, backend, results) {
       const bads = [];
       for (const n of [-1, NaN, 1.5, "many", 1e13]) bads.push(await r.step(n));
       return { isPromise, busy, result, stats, t, maxGap, cancelled, bads };
-    });
+    }, longToml);
+    if (stepping.loaded) throw new Error(`the long paper flight does not load: ${stepping.loaded}`);
     const chunkMs = [...stepping.stats.chunk_ms].sort((x, y) => x - y);
     const medianChunk = chunkMs[Math.floor(chunkMs.length / 2)];
     results.step_chunks = { chunks: stepping.stats.chunks, median_ms: medianChunk, max_ms: stepping.stats.max_chunk_ms, total_ms: stepping.stats.total_ms };
@@ -912,8 +917,8 @@ async function shareExportChecks(context, page, backend, results) {
     // Wall-clock chunks include preemption on a busy machine: the median must be near the 30 ms
     // budget, the longest is reported.
     check(
-      `${backend}: step(6000) is a Promise flown in chunks of ~30 ms`,
-      stepping.isPromise && stepping.result === null && Math.abs(stepping.t - 6) < 1e-9 && stepping.stats.chunks > 1 && medianChunk < 50,
+      `${backend}: step(300000) is a Promise flown in chunks of ~30 ms`,
+      stepping.isPromise && stepping.result === null && Math.abs(stepping.t - 300) < 1e-9 && stepping.stats.chunks > 1 && medianChunk < 50,
       `t ${stepping.t}, ${stepping.stats.chunks} chunks, median ${medianChunk.toFixed(1)} ms, longest ${stepping.stats.max_chunk_ms.toFixed(1)} ms, ${stepping.stats.total_ms.toFixed(0)} ms in all; longest main-thread gap ${stepping.maxGap.toFixed(0)} ms`,
     );
     check(
