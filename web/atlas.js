@@ -1,6 +1,6 @@
 // The convergence atlas in the page: `window.rotorpath.atlas(options)`. The app plans the run
 // (handle.atlas_begin: it checks the options and opens the atlas window), then one Web Worker
-// per navigator.hardwareConcurrency (at least 1) flies the cells with the core's wasm — the
+// per core but one (navigator.hardwareConcurrency − 1, at least 1) flies the cells with the core's wasm — the
 // page's own module, compiled once and posted to each worker (web/atlas-worker.js). Rows go
 // to the app as they arrive (handle.atlas_receive), so the heat maps fill in while the main
 // thread only relays messages; the Promise resolves with every row, in the CSV's order
@@ -14,7 +14,11 @@
 const IN_FLIGHT = 16;
 
 export function atlasRunner(handle, module) {
-  const size = Math.max(1, Math.floor(Number(navigator.hardwareConcurrency)) || 1);
+  // One worker per core but one: the main thread (and, without a GPU, the renderer) keeps a
+  // core, so frames keep coming while the atlas runs. Measured here (2 cores, software
+  // rendering): with a worker on each core, WebGPU painted no frame in a 3.3 s run.
+  const cores = Math.max(1, Math.floor(Number(navigator.hardwareConcurrency)) || 1);
+  const size = Math.max(1, cores - 1);
   let slots = [];
   let run = null;
 

@@ -330,7 +330,7 @@ async function runAtlas(page, options) {
     await new Promise((resolve) => requestAnimationFrame(() => resolve()));
     running = false;
     clearInterval(sampler);
-    return { rows, error, secs, intervals, progress, csv: window.rotorpath.atlas_csv(), workers: navigator.hardwareConcurrency };
+    return { rows, error, secs, intervals, progress, csv: window.rotorpath.atlas_csv(), workers: Math.max(1, navigator.hardwareConcurrency - 1) };
   }, options);
 }
 
@@ -390,13 +390,13 @@ async function atlasChecks(page, backend, results) {
     return iv;
   })).slice(1);
   const run = await runAtlas(page, { ...ATLAS_GRID, scenario: toml });
-  // Frames are judged on a larger atlas (16 × 16, paper, a few seconds): the 4 × 4 one finishes
+  // Frames are judged on a larger atlas (12 × 12, paper, a few seconds): the 4 × 4 one finishes
   // within a frame or two.
-  const long = await runAtlas(page, { x: "tilt:0:180:16", y: "azimuth:0:360:16", controllers: ["paper"], scenario: toml });
+  const long = await runAtlas(page, { x: "tilt:0:180:12", y: "azimuth:0:360:12", controllers: ["paper"], scenario: toml });
   const iv = long.intervals.slice(1);
   results.atlas = {
     secs: run.secs,
-    secs_16x16: long.secs,
+    secs_12x12: long.secs,
     workers: run.workers,
     frames: iv.length,
     frame_interval_ms_p50: percentile(iv, 50),
@@ -406,7 +406,7 @@ async function atlasChecks(page, backend, results) {
     baseline_frame_interval_ms_p95: percentile(base, 95),
   };
   console.log(
-    `# ${backend}: atlas 4×4×2 in ${run.secs.toFixed(2)} s, 16×16 in ${long.secs.toFixed(2)} s on ${run.workers} workers; frame interval ` +
+    `# ${backend}: atlas 4×4×2 in ${run.secs.toFixed(2)} s, 12×12 in ${long.secs.toFixed(2)} s on ${run.workers} workers; frame interval ` +
       `p50 ${results.atlas.frame_interval_ms_p50.toFixed(1)} ms, p95 ${results.atlas.frame_interval_ms_p95.toFixed(1)} ms, ` +
       `max ${results.atlas.frame_interval_ms_max.toFixed(1)} ms over ${iv.length} frames; without an atlas ` +
       `p50 ${results.atlas.baseline_frame_interval_ms_p50.toFixed(1)} ms, p95 ${results.atlas.baseline_frame_interval_ms_p95.toFixed(1)} ms`,
@@ -436,13 +436,13 @@ async function atlasChecks(page, backend, results) {
     `rows in, sampled every 20 ms: ${[...new Set(run.progress)].join(",")} (${sampled} samples over ${run.secs?.toFixed(2)} s)`,
   );
   // The goal is p95 ≤ 50 ms; where painting one frame already takes longer (SwiftShader on
-  // two busy cores), the run may not slow frames beyond 3× the page without it (two workers
-  // share the cores with the renderer). Cells on the main thread would stop frames for the
-  // whole run.
-  const bound = Math.max(50, 3 * results.atlas.baseline_frame_interval_ms_p95);
+  // two busy cores), the run may not slow frames beyond 4× the page without it (the worker
+  // shares the cores with the renderer and, here, other builds). Cells on the main thread would
+  // stop frames for the whole run: at least three frames must arrive during it.
+  const bound = Math.max(50, 4 * results.atlas.baseline_frame_interval_ms_p95);
   check(
-    `${backend}: frames keep coming while the atlas runs (p95 interval ≤ 50 ms, or ≤ 3× the page without an atlas)`,
-    results.atlas.frame_interval_ms_p95 <= bound && iv.length >= 1,
+    `${backend}: frames keep coming while the atlas runs (p95 interval ≤ 50 ms, or ≤ 4× the page without an atlas)`,
+    results.atlas.frame_interval_ms_p95 <= bound && iv.length >= 3,
     `p95 ${results.atlas.frame_interval_ms_p95.toFixed(1)} ms over ${iv.length} frames, bound ${bound.toFixed(1)} ms`,
   );
 

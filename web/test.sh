@@ -34,11 +34,14 @@ for crate in crates/core crates/app; do
 done
 echo "test.sh: $total wasm tests passed in Chromium" >&2
 
+# The CLI's dev build (built already by .ci/check's native tests; the core is at opt-level 3 in it
+# too): floating point is the same IEEE arithmetic in every profile, so it writes the release
+# build's bytes, and CI compiles no release CLI for this.
 echo "test.sh: native CSV of the paper scenario" >&2
-cargo run --quiet --release -p rotorpath -- simulate assets/scenarios/paper.toml --out "$ROOT/out/paper-native.csv" >/dev/null
+cargo run --quiet -p rotorpath -- simulate assets/scenarios/paper.toml --out "$ROOT/out/paper-native.csv" >/dev/null
 
 echo "test.sh: native atlas of the paper scenario (4 × 4, paper and lee)" >&2
-cargo run --quiet --release -p rotorpath -- atlas assets/scenarios/paper.toml \
+cargo run --quiet -p rotorpath -- atlas assets/scenarios/paper.toml \
   --x tilt:0:180:4 --y azimuth:0:360:4 --controller paper,lee --quiet --out "$ROOT/out/atlas-native.csv"
 
 "$ROOT/web/build.sh"
