@@ -301,14 +301,14 @@ impl RotorApp {
         // The scene's own background: egui's clear colour differs between hosts.
         ui.painter().rect_filled(rect, 0.0, frame::BACKGROUND);
         let scale = self.view.model_scale;
-        let (upload, ground) = scene.frame(&self.flight, scale);
+        let (upload, floor) = scene.frame(&self.flight, scale);
         let ppp = ui.ctx().pixels_per_point();
         let center = if self.view.follow {
             pos
         } else {
             self.camera.target
         };
-        let grid = Grid::around(center, ground, self.camera.distance);
+        let grid = Grid::around(center, floor, self.camera.distance);
         let main = SceneCallback {
             view: 0,
             uniforms: frame::uniforms(&self.camera, rect.size(), ppp, &grid, frame::BACKGROUND),
@@ -346,7 +346,11 @@ impl RotorApp {
         let sim = self.flight.sim();
         let arm = sim.vehicle().arm as f32;
         let camera = frame::inset_camera(&self.camera, pos, arm, self.view.model_scale);
-        let grid = Grid::around(pos, grid.height, camera.distance);
+        let floor = frame::Floor {
+            height: grid.height,
+            ground: grid.ground,
+        };
+        let grid = Grid::around(pos, floor, camera.distance);
         let view = SceneCallback {
             view: 1,
             uniforms: frame::uniforms(

@@ -38,7 +38,7 @@ const STEP_BUDGET_SECS: (f64, f64) = (0.030, 0.5);
 pub struct FlightState {
     /// Latest sample (what the simulation is at now).
     pub sample: Sample,
-    /// `|e1|`, metres.
+    /// `|e1|` of the truth ([`true_e1`]), metres.
     pub e1_norm: f64,
     /// `running`, `paused`, `completed`, or `stopped: <reason>`.
     pub status: String,
@@ -142,6 +142,17 @@ pub fn timing_warning(tc: &TimingConditions) -> String {
         "timing law {law}: {what} must stay below g·α = {:.3} (α = {:.3})",
         tc.bound, tc.alpha
     )
+}
+
+/// The true position error `p − p_d(γ)` of a sample, m. Without `[sensors]` it is the
+/// controller's own `e1`; with them the controller's `e1` (`Sample::e1`) is its measured
+/// position's, off by the noise and the hold, and this is the truth beside it.
+#[must_use]
+pub fn true_e1(s: &Sample) -> glam::DVec3 {
+    match s.measured_position {
+        Some(_) => s.position_world - s.reference,
+        None => s.e1,
+    }
 }
 
 impl Flight {
@@ -661,7 +672,7 @@ impl Flight {
             None => "paused".to_owned(),
         };
         FlightState {
-            e1_norm: sample.e1.length(),
+            e1_norm: true_e1(&sample).length(),
             sample,
             status,
             steps: self.steps,

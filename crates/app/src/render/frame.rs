@@ -7,15 +7,16 @@
 
 use std::sync::Arc;
 
-use glam::{Mat3, Vec3};
+use glam::{DVec3, Mat3, Vec3};
 use rotorpath_core::PathSpec;
 
 use super::camera::{OrbitCamera, render_from_ned};
 use super::mesh::{self, Geometry, colors, quad_instance};
 use super::scene::{
-    FrameUpload, INSTANCE_GHOST, INSTANCE_SLOTS, INSTANCE_VEHICLE, SharedHeld, held, trail_update,
+    FrameUpload, INSTANCE_GHOST, INSTANCE_SLOTS, INSTANCE_VEHICLE, INSTANCE_WIND, SharedHeld, held,
+    trail_update,
 };
-use super::uniforms::{Instance, Segment, Uniforms};
+use super::uniforms::{Instance, MeshVertex, Segment, Uniforms};
 use crate::flight::Flight;
 
 /// Width of the path's ribbon, pixels.
@@ -105,7 +106,121 @@ impl LowWater {
 pub struct SceneState {
     held: SharedHeld,
     path: PathCache,
+    wind: WindCache,
     low: [LowWater; 2],
+}
+
+/// The floor under the scene: the scenario's ground (`environment.ground_altitude`), drawn as
+/// an opaque plane under its grid, or, without one, a grid below everything flown.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Floor {
+    /// Render y of the floor, m (render y is altitude, −z of NED).
+    pub height: f32,
+    /// The scenario's ground: drawn as a plane (else only grid lines).
+    pub ground: bool,
+}
+
+impl Floor {
+    /// The scenario's ground at `ground_altitude` (m, altitude = −z) when it has one, else a
+    /// grid 1 m below `lowest_y` (the lowest render y of the path and the flights).
+    #[must_use]
+    pub fn new(ground_altitude: Option<f64>, lowest_y: f32) -> Self {
+        match ground_altitude.filter(|g| g.is_finite()) {
+            // Altitude is −z in NED; render y is −z too (camera::render_from_ned).
+            Some(g) => Self {
+                height: render_from_ned(DVec3::new(0.0, 0.0, -g)).y,
+                ground: true,
+            },
+            None => Self {
+                height: lowest_y - 1.0,
+                ground: false,
+            },
+        }
+    }
+}
+
+/// The arrow of the wind's constant part (`environment.wind`): it points downwind and ends
+/// just upwind of the vehicle, the air blowing onto it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WindArrow {
+    /// The wind's speed, m/s (‖wind‖, vertical part included).
+    pub speed_mps: f64,
+    /// Unit direction the air moves, render space.
+    pub direction: Vec3,
+    /// Length, m: 0.25 m per m/s times the model scale (at most 20 m/s of it).
+    pub length: f32,
+}
+
+impl WindArrow {
+    /// Metres of arrow per m/s of wind at model scale 1.
+    pub const METRES_PER_MPS: f32 = 0.25;
+    /// Winds above this (m/s) draw as long as this one.
+    pub const MAX_MPS: f64 = 20.0;
+
+    /// The arrow of `wind` (m/s, NED) at `model_scale`, or `None` without wind (or with a
+    /// non-finite one).
+    #[must_use]
+    pub fn new(wind: DVec3, model_scale: f32) -> Option<Self> {
+        let speed = wind.length();
+        if !(speed.is_finite() && speed > 1e-9) {
+            return None;
+        }
+        Some(Self {
+            speed_mps: speed,
+            direction: render_from_ned(wind / speed).normalize_or_zero(),
+            length: speed.min(Self::MAX_MPS) as f32 * Self::METRES_PER_MPS * model_scale,
+        })
+    }
+
+    /// The arrow's tail for a vehicle at `position` (render space) whose rotors reach `reach`
+    /// m from its centre: a length and a gap upwind.
+    #[must_use]
+    pub fn tail(&self, position: Vec3, reach: f32) -> Vec3 {
+        position - self.direction * (self.length + reach)
+    }
+
+    /// The arrow as triangles from the origin (placed by a translation to [`Self::tail`]),
+    /// its shaft `radius` m thick.
+    #[must_use]
+    pub fn mesh(&self, radius: f32) -> Vec<MeshVertex> {
+        let mut g = Geometry::default();
+        g.arrow(
+            Vec3::ZERO,
+            self.direction * self.length,
+            radius,
+            colors::WIND,
+        );
+        g.triangles
+    }
+}
+
+/// The wind arrow's mesh, rebuilt only when the wind, the model scale or the arm change.
+#[derive(Debug, Default)]
+struct WindCache {
+    key: Option<([f64; 3], f32, f32)>,
+    arrow: Option<WindArrow>,
+    /// Bumped at every rebuild; the GPU's copy is [`super::scene::GpuHeld::wind_version`].
+    version: u64,
+    vertices: Arc<Vec<MeshVertex>>,
+}
+
+impl WindCache {
+    /// Rebuild for `wind` (NED, m/s) if it, `model_scale` or `arm` changed; `true` when it did.
+    fn update(&mut self, wind: DVec3, model_scale: f32, arm: f32) -> bool {
+        let key = (wind.to_array(), model_scale, arm);
+        if self.key == Some(key) {
+            return false;
+        }
+        self.key = Some(key);
+        self.arrow = WindArrow::new(wind, model_scale);
+        self.vertices = Arc::new(
+            self.arrow
+                .map(|a| a.mesh(arm * model_scale * 0.05))
+                .unwrap_or_default(),
+        );
+        self.version += 1;
+        true
+    }
 }
 
 /// The grid of one view: centre, height, cell and half extent (render space, m).
@@ -117,15 +232,17 @@ pub struct Grid {
     pub height: f32,
     /// Cell size.
     pub cell: f32,
+    /// Fill the plane (the scenario's ground) instead of drawing lines only.
+    pub ground: bool,
 }
 
 impl Grid {
     /// Cells each side of the centre.
     pub const HALF_CELLS: f32 = 24.0;
 
-    /// A grid for a camera `distance` away, around `center`.
+    /// A grid on `floor` for a camera `distance` away, around `center`.
     #[must_use]
-    pub fn around(center: Vec3, height: f32, distance: f32) -> Self {
+    pub fn around(center: Vec3, floor: Floor, distance: f32) -> Self {
         let span = distance.max(10.0);
         let cell = if span > 150.0 {
             20.0
@@ -136,8 +253,9 @@ impl Grid {
         };
         Self {
             center,
-            height,
+            height: floor.height,
             cell,
+            ground: floor.ground,
         }
     }
 }
@@ -171,7 +289,12 @@ pub fn uniforms(
         light_dir: light.extend(0.0).into(),
         eye: [eye.x, eye.y, eye.z, k],
         grid: [cx, height, cz, cell],
-        grid_extent: [cell * Grid::HALF_CELLS, 0.0, 0.0, 0.0],
+        grid_extent: [
+            cell * Grid::HALF_CELLS,
+            if grid.ground { 1.0 } else { 0.0 },
+            0.0,
+            0.0,
+        ],
         backdrop: [
             backdrop.r() as f32 / 255.0,
             backdrop.g() as f32 / 255.0,
@@ -238,6 +361,7 @@ impl SceneState {
         Self {
             held,
             path: PathCache::default(),
+            wind: WindCache::default(),
             low: [LowWater::default(), LowWater::default()],
         }
     }
@@ -254,8 +378,14 @@ impl SceneState {
         held(&self.held)
     }
 
-    /// The uploads of this frame and the height of the ground (render y).
-    pub fn frame(&mut self, flight: &Flight, model_scale: f32) -> (FrameUpload, f32) {
+    /// The wind arrow drawn now (`None` without wind), and its mesh's version.
+    #[must_use]
+    pub fn wind(&self) -> (Option<WindArrow>, u64) {
+        (self.wind.arrow, self.wind.version)
+    }
+
+    /// The uploads of this frame and the floor under the scene.
+    pub fn frame(&mut self, flight: &Flight, model_scale: f32) -> (FrameUpload, Floor) {
         let gpu = held(&self.held);
         let sim = flight.sim();
         let s = sim.sample();
@@ -288,20 +418,28 @@ impl SceneState {
                 to_render,
             ),
         ];
-        let mut ground = self
+        let mut lowest = self
             .path
             .min_y
             .min(pos.y)
             .min(self.low[0].update(flight.telemetry()));
         if let Some(f) = second {
-            ground = ground.min(self.low[1].update(f.telemetry()));
+            lowest = lowest.min(self.low[1].update(f.telemetry()));
         }
+        let spec = sim
+            .environment()
+            .map(rotorpath_core::environment::Environment::spec);
+        let floor = Floor::new(spec.and_then(|e| e.ground_altitude), lowest);
+        let arm = sim.vehicle().arm as f32;
+        let wind = spec.map_or(DVec3::ZERO, |e| DVec3::from_array(e.wind));
+        self.wind.update(wind, model_scale, arm);
+        let wind_mesh = (gpu.wind_version != self.wind.version)
+            .then(|| (self.wind.version, Arc::clone(&self.wind.vertices)));
 
         let mut geometry = Geometry::default();
         let marker = 0.15 + 0.06 * model_scale;
         geometry.octahedron(render_from_ned(s.reference), marker, colors::REFERENCE);
         let body = world_from_body(s.world_from_body);
-        let arm = sim.vehicle().arm as f32;
         let arrow = ThrustArrow::new(s.thrust, sim.vehicle().mass, body, model_scale);
         geometry.arrow(
             pos,
@@ -311,6 +449,13 @@ impl SceneState {
         );
         let mut instances = [Instance::IDENTITY; INSTANCE_SLOTS];
         instances[INSTANCE_VEHICLE] = quad_instance(pos, body, arm, model_scale);
+        if let Some(w) = self.wind.arrow {
+            // The rotors reach about 1.4 arms from the centre.
+            let tail = w.tail(pos, 1.5 * arm * model_scale);
+            instances[INSTANCE_WIND] = Instance {
+                world_from_model: glam::Mat4::from_translation(tail).to_cols_array_2d(),
+            };
+        }
         if let Some(f) = second {
             let c = f.sim().sample();
             geometry.octahedron(
@@ -330,9 +475,10 @@ impl SceneState {
             ghost: second.is_some(),
             geometry,
             path,
+            wind: wind_mesh,
             trails,
         };
-        (upload, ground - 1.0)
+        (upload, floor)
     }
 }
 
@@ -460,5 +606,135 @@ mod tests {
         assert!(neg.length > 0.0 && pos.length > neg.length);
         let none = ThrustArrow::new(f64::NAN, 4.76, body, 4.0);
         assert_eq!((none.direction, none.length), (Vec3::ZERO, 0.0));
+    }
+
+    fn flight(toml_tail: &str) -> Flight {
+        let mut scenario = rotorpath_core::Scenario::paper();
+        let text = format!(
+            "{}\n{toml_tail}",
+            scenario.to_toml_string().expect("paper as TOML")
+        );
+        scenario = rotorpath_core::Scenario::from_toml_str(&text).expect("scenario");
+        Flight::new(scenario).expect("flight")
+    }
+
+    #[test]
+    fn the_ground_plane_is_drawn_iff_the_scenario_has_a_ground_at_its_altitude() {
+        // The paper's start is at z = −10 (altitude 10 m): a ground at altitude 6 is 4 m below.
+        let with = flight("[environment]\nground_altitude = 6.0\n");
+        let without = flight("");
+        let mut scene = SceneState::new(SharedHeld::default());
+        let (_, floor) = scene.frame(&with, 4.0);
+        assert_eq!(
+            floor,
+            Floor {
+                height: 6.0,
+                ground: true
+            },
+            "altitude 6 m is render y = +6 (NED z = −6)"
+        );
+        let below = Floor::new(Some(-3.0), 0.0);
+        assert_eq!(
+            below.height, -3.0,
+            "a ground below z = 0 is below the origin"
+        );
+        let grid = Grid::around(Vec3::ZERO, floor, 30.0);
+        let u = uniforms(
+            &OrbitCamera::default(),
+            egui::vec2(800.0, 600.0),
+            1.0,
+            &grid,
+            BACKGROUND,
+        );
+        assert_eq!((u.grid[1], u.grid_extent[1]), (6.0, 1.0), "filled at y = 6");
+
+        let mut scene = SceneState::new(SharedHeld::default());
+        let (_, floor) = scene.frame(&without, 4.0);
+        assert!(!floor.ground, "no ground, no plane");
+        let lowest = without.sim().sample().position_world.z;
+        assert!(
+            floor.height < (-lowest) as f32,
+            "the grid lies below the start: {} vs altitude {}",
+            floor.height,
+            -lowest
+        );
+        let grid = Grid::around(Vec3::ZERO, floor, 30.0);
+        let u = uniforms(
+            &OrbitCamera::default(),
+            egui::vec2(800.0, 600.0),
+            1.0,
+            &grid,
+            BACKGROUND,
+        );
+        assert_eq!(u.grid_extent[1], 0.0, "lines only");
+    }
+
+    #[test]
+    fn the_wind_arrow_points_downwind_with_a_length_proportional_to_the_speed() {
+        let wind = DVec3::new(3.0, -2.0, 0.0);
+        let a = WindArrow::new(wind, 4.0).expect("wind");
+        // NED (north, east, down) → render (x north, y up, z east).
+        let expected = Vec3::new(3.0, 0.0, -2.0).normalize();
+        assert!(
+            (a.direction - expected).length() < 1e-6,
+            "direction {:?}, expected {expected:?}",
+            a.direction
+        );
+        assert!((a.speed_mps - 13f64.sqrt()).abs() < 1e-12);
+        let metres = 13f32.sqrt() * WindArrow::METRES_PER_MPS * 4.0;
+        assert!((a.length - metres).abs() < 1e-5, "length {}", a.length);
+        let twice = WindArrow::new(wind * 2.0, 4.0).expect("wind");
+        assert!((twice.length - 2.0 * a.length).abs() < 1e-5);
+        let gale = WindArrow::new(DVec3::new(0.0, 90.0, 0.0), 1.0).expect("wind");
+        assert_eq!(gale.length, 20.0 * WindArrow::METRES_PER_MPS, "capped");
+        let up = WindArrow::new(DVec3::new(0.0, 0.0, -1.0), 1.0).expect("wind");
+        assert_eq!(up.direction, Vec3::Y, "NED −z is up");
+        assert_eq!(WindArrow::new(DVec3::ZERO, 4.0), None);
+        assert_eq!(WindArrow::new(DVec3::splat(f64::NAN), 4.0), None);
+        // The tip ends upwind of the vehicle, and the mesh spans exactly the arrow.
+        let pos = Vec3::new(1.0, 10.0, -2.0);
+        let tip = a.tail(pos, 1.8) + a.direction * a.length;
+        assert!(
+            (tip - (pos - a.direction * 1.8)).length() < 1e-5,
+            "tip {tip:?}"
+        );
+        let mesh = a.mesh(0.06);
+        let reach = mesh
+            .iter()
+            .map(|v| Vec3::from(v.position).dot(a.direction))
+            .fold(f32::MIN, f32::max);
+        assert!((reach - a.length).abs() < 1e-4, "mesh reaches {reach}");
+        assert!(mesh.iter().all(|v| v.color == colors::WIND));
+    }
+
+    #[test]
+    fn the_wind_arrow_is_uploaded_once_and_placed_by_its_model_matrix() {
+        let f = flight("[environment]\nwind = [3.0, -2.0, 0.0]\ndrag = 0.4\n");
+        let held = SharedHeld::default();
+        let mut scene = SceneState::new(Arc::clone(&held));
+        let (upload, _) = scene.frame(&f, 4.0);
+        let (arrow, version) = scene.wind();
+        let arrow = arrow.expect("an arrow with wind");
+        let (sent, mesh) = upload.wind.expect("the first frame sends the mesh");
+        assert_eq!(sent, version);
+        assert!(!mesh.is_empty());
+        let m = glam::Mat4::from_cols_array_2d(&upload.instances[INSTANCE_WIND].world_from_model);
+        let pos = render_from_ned(f.sim().sample().position_world);
+        let tail = arrow.tail(pos, 1.5 * f.sim().vehicle().arm as f32 * 4.0);
+        assert!(
+            (m.w_axis.truncate() - tail).length() < 1e-5,
+            "model matrix {m:?} should translate to the tail {tail:?}"
+        );
+        held.lock().expect("lock").wind_version = sent;
+        let (again, _) = scene.frame(&f, 4.0);
+        assert!(again.wind.is_none(), "the GPU holds it: nothing sent");
+        let (bigger, _) = scene.frame(&f, 6.0);
+        let (v2, _) = bigger.wind.expect("a new model scale rebuilds it");
+        assert_eq!(v2, version + 1);
+
+        let calm = flight("");
+        let (upload, _) = scene.frame(&calm, 6.0);
+        let (_, empty) = upload.wind.expect("no wind: the arrow goes");
+        assert!(empty.is_empty() && scene.wind().0.is_none());
     }
 }

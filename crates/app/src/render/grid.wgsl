@@ -1,8 +1,9 @@
 // Grid pipeline: the ground grid drawn procedurally, one quad (six vertices from the vertex
 // index, no vertex buffer) whose fragment shader keeps the pixels near a grid line (about
-// one pixel wide at any distance, from the screen-space derivatives) and drops the rest.
-// Keep `Uniforms` in sync with uniforms.rs; the colours are render/mesh.rs colors::GRID and
-// colors::GRID_AXIS.
+// one pixel wide at any distance, from the screen-space derivatives) and drops the rest —
+// or, with `grid_extent.y` = 1 (the scenario's ground), fills them in the ground's colour.
+// Keep `Uniforms` in sync with uniforms.rs; the colours are render/mesh.rs colors::GRID,
+// colors::GRID_AXIS, colors::GROUND and colors::GROUND_LINE.
 
 struct Uniforms {
     clip_from_world: mat4x4<f32>,
@@ -17,6 +18,8 @@ struct Uniforms {
 
 const GRID: vec4<f32> = vec4<f32>(0.32, 0.34, 0.38, 1.0);
 const GRID_AXIS: vec4<f32> = vec4<f32>(0.5, 0.52, 0.58, 1.0);
+const GROUND: vec4<f32> = vec4<f32>(0.27450982, 0.22745098, 0.16470589, 1.0);
+const GROUND_LINE: vec4<f32> = vec4<f32>(0.5882353, 0.49019608, 0.3529412, 1.0);
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
@@ -46,10 +49,15 @@ fn fs_main(v: VertexOut) -> @location(0) vec4<f32> {
     // Lines closer than about two pixels apart (far away, grazing) would fill the plane: drop
     // them there, keeping the axes.
     let dense = max(per_px.x, per_px.y) > 0.45;
+    let filled = u.grid_extent.y > 0.5;
+    let on_axis = min(to_axis.x, to_axis.y) < 0.75;
+    let on_line = !dense && min(to_line.x, to_line.y) < 0.6;
     var color = GRID;
-    if (min(to_axis.x, to_axis.y) < 0.75) {
+    if (filled) {
+        color = select(GROUND, GROUND_LINE, on_axis || on_line);
+    } else if (on_axis) {
         color = GRID_AXIS;
-    } else if (dense || min(to_line.x, to_line.y) >= 0.6) {
+    } else if (!on_line) {
         discard;
     }
     // WGSL (Tint) wants a return after a discard.

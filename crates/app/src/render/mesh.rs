@@ -6,7 +6,10 @@
 //! - the path and the trails are [`Segment`]s ([`push_polyline`]) that the ribbon shader
 //!   extrudes to a width in pixels: the path is uploaded when it changes, the trails go into
 //!   ring buffers on the GPU segment by segment (`scene.rs`);
-//! - the ground grid is drawn procedurally (`grid.wgsl`), with no geometry at all;
+//! - the ground grid is drawn procedurally (`grid.wgsl`), with no geometry at all, and so is
+//!   the scenario's ground (the same quad, filled in [`colors::GROUND`]);
+//! - the wind arrow is built when the wind changes ([`super::frame::WindArrow::mesh`]) and
+//!   placed each frame by a translation;
 //! - what is left per frame is a few hundred vertices ([`Geometry`]): the reference markers
 //!   and the thrust arrow.
 //!
@@ -498,7 +501,12 @@ mod tests {
     #[test]
     fn the_grid_shader_uses_the_grid_colours() {
         let wgsl = include_str!("grid.wgsl");
-        for (name, c) in [("GRID", colors::GRID), ("GRID_AXIS", colors::GRID_AXIS)] {
+        for (name, c) in [
+            ("GRID", colors::GRID),
+            ("GRID_AXIS", colors::GRID_AXIS),
+            ("GROUND", colors::GROUND),
+            ("GROUND_LINE", colors::GROUND_LINE),
+        ] {
             let want = format!(
                 "const {name}: vec4<f32> = vec4<f32>({:?}, {:?}, {:?}, {:?});",
                 c[0], c[1], c[2], c[3]

@@ -9,11 +9,12 @@
 //! | buffer | written |
 //! |---|---|
 //! | the quadrotor and the ghost, body frame | once, at [`SceneResources::install`] |
-//! | three model matrices (identity, vehicle, ghost) | each frame, 192 bytes |
+//! | four model matrices (identity, vehicle, ghost, wind arrow) | each frame, 256 bytes |
 //! | the path's segments | when the path or its window moves ([`FrameUpload::path`]) |
 //! | the trails' segments, two rings | the new segments only ([`TrailUpdate`]) |
 //! | markers and the thrust arrow | each frame, a few hundred vertices |
-//! | the grid | never: procedural (`grid.wgsl`) |
+//! | the wind arrow | when the wind or the model scale changes ([`FrameUpload::wind`]); placed by its model matrix |
+//! | the grid, and the scenario's ground plane | never: procedural (`grid.wgsl`, filled when the scenario has a ground) |
 //!
 //! What the GPU holds is written back to a [`GpuHeld`] shared with the app, so the app sends
 //! exactly what is missing even when frames are laid out without being drawn (egui_kittest).
@@ -36,14 +37,16 @@ pub const VIEWS: usize = 2;
 /// Segments each trail ring holds: the telemetry's whole history, one segment per sample.
 pub const TRAIL_CAPACITY: usize = Telemetry::DEFAULT_CAPACITY;
 /// Slots of the model-matrix buffer: [`INSTANCE_IDENTITY`], [`INSTANCE_VEHICLE`],
-/// [`INSTANCE_GHOST`].
-pub const INSTANCE_SLOTS: usize = 3;
+/// [`INSTANCE_GHOST`], [`INSTANCE_WIND`].
+pub const INSTANCE_SLOTS: usize = 4;
 /// Slot of the identity (world-space batches).
 pub const INSTANCE_IDENTITY: usize = 0;
 /// Slot of the main vehicle's model matrix.
 pub const INSTANCE_VEHICLE: usize = 1;
 /// Slot of the comparison's ghost.
 pub const INSTANCE_GHOST: usize = 2;
+/// Slot of the wind arrow (a translation to its tail).
+pub const INSTANCE_WIND: usize = 3;
 
 /// What one trail ring holds on the GPU.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -61,6 +64,8 @@ pub struct RingHeld {
 pub struct GpuHeld {
     /// Version of the path's segments on the GPU (0: none yet).
     pub path_version: u64,
+    /// Version of the wind arrow's mesh on the GPU (0: none yet).
+    pub wind_version: u64,
     /// The two trails: the main vehicle's and the comparison's.
     pub trails: [RingHeld; 2],
 }
@@ -153,6 +158,9 @@ pub struct FrameUpload {
     pub geometry: Geometry,
     /// The path's segments and their version, when the GPU holds another version.
     pub path: Option<(u64, Arc<Vec<Segment>>)>,
+    /// The wind arrow's triangles (empty without wind) and their version, when the GPU holds
+    /// another version.
+    pub wind: Option<(u64, Arc<Vec<MeshVertex>>)>,
     /// The trails' new segments (main, comparison).
     pub trails: [Option<TrailUpdate>; 2],
 }
@@ -314,6 +322,7 @@ pub struct SceneResources {
     opaque: DynamicBuffer,
     translucent: DynamicBuffer,
     path: DynamicBuffer,
+    wind: DynamicBuffer,
     trails: [SegmentRing; 2],
     held: SharedHeld,
 }
@@ -524,6 +533,7 @@ impl SceneResources {
             opaque: DynamicBuffer::new(device, "rotorpath markers", 1 << 14),
             translucent: DynamicBuffer::new(device, "rotorpath translucent markers", 1 << 12),
             path: DynamicBuffer::new(device, "rotorpath path", 1 << 16),
+            wind: DynamicBuffer::new(device, "rotorpath wind arrow", 1 << 13),
             trails: [
                 SegmentRing::new(device, "rotorpath trail", TRAIL_CAPACITY),
                 SegmentRing::new(device, "rotorpath comparison trail", TRAIL_CAPACITY),
@@ -563,6 +573,15 @@ impl SceneResources {
                 segments.len(),
             );
             held.path_version = *version;
+        }
+        if let Some((version, vertices)) = &frame.wind {
+            self.wind.upload(
+                device,
+                queue,
+                bytemuck::cast_slice(vertices),
+                vertices.len(),
+            );
+            held.wind_version = *version;
         }
         for ((ring, held), update) in self
             .trails
@@ -672,6 +691,7 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
         let batches = [
             (&res.opaque.buffer, res.opaque.count, INSTANCE_IDENTITY),
             (&res.quad.buffer, res.quad.count, INSTANCE_VEHICLE),
+            (&res.wind.buffer, res.wind.count, INSTANCE_WIND),
             (
                 &res.translucent.buffer,
                 res.translucent.count,

@@ -14,7 +14,8 @@ pub struct Uniforms {
     pub eye: [f32; 4],
     /// The ground grid: centre x, height y, centre z (render space, m), cell size (m).
     pub grid: [f32; 4],
-    /// The grid's half extent (x, m); the backdrop's colour is `backdrop` below.
+    /// The grid's half extent (x, m); y: 1 to fill the plane in the ground's colours (the
+    /// scenario's ground), 0 for lines only. The backdrop's colour is `backdrop` below.
     pub grid_extent: [f32; 4],
     /// Background colour of the view (the inset's backdrop clears to it).
     pub backdrop: [f32; 4],

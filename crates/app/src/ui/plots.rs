@@ -1,11 +1,14 @@
 //! Live plots (egui_plot): the paper's Figs. 2–4 as the flight goes, plus V4 on a log axis and
 //! the altitude; with a comparison vehicle, its ‖e1‖, T and altitude are overlaid in its colour.
+//! With `[sensors]`, the ‖e1‖ and the altitude the controller saw (held, noisy) are drawn
+//! dimmer beside the truth's.
 
 use egui::Color32;
 use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints};
 use rotorpath_core::Sample;
 
 use crate::app::RotorApp;
+use crate::flight::{Flight, true_e1};
 use crate::render::mesh::colors;
 use crate::telemetry::Telemetry;
 
@@ -57,8 +60,52 @@ fn compare_line(app: &RotorApp, what: &str, f: impl Fn(&Sample) -> f64) -> Optio
     )
 }
 
+/// ‖p − p_d(γ)‖ of the truth, m.
 fn e1_norm(s: &Sample) -> f64 {
-    s.e1.length()
+    true_e1(s).length()
+}
+
+/// The position error the controller saw, ‖p_measured − p_d(γ)‖ (m), with `[sensors]`: the
+/// controller's own e1 (`Sample::e1`), of the held, noisy position (γ is exact).
+fn seen_e1_norm(s: &Sample) -> Option<f64> {
+    s.measured_position.map(|_| s.e1.length())
+}
+
+/// Name of the ‖e1‖ the controller saw, in the legend.
+pub const SEEN_E1: &str = "seen |e1|";
+
+/// The ‖e1‖ lines of the e1 plot: the truth's (`|e1|`), then with `[sensors]` what the
+/// controller saw ([`SEEN_E1`]), as (name, points).
+pub fn e1_norm_series(flight: &Flight) -> Vec<(&'static str, PlotPoints<'static>)> {
+    let t = flight.telemetry();
+    let mut out = vec![("|e1|", series_of(t, e1_norm))];
+    if flight.sim().sensors().is_some() {
+        out.push((
+            SEEN_E1,
+            series_of(t, |s| seen_e1_norm(s).unwrap_or(f64::NAN)),
+        ));
+    }
+    out
+}
+
+/// The ‖e1‖ lines as drawn: the truth in white, what the controller saw dimmer and thinner
+/// behind it, the comparison's in its colour.
+fn e1_lines(app: &RotorApp) -> Vec<Line<'static>> {
+    let mut lines: Vec<Line<'static>> = e1_norm_series(&app.flight)
+        .into_iter()
+        .map(|(name, points)| {
+            let line = Line::new(name, points);
+            if name == SEEN_E1 {
+                line.color(T_COLOR.gamma_multiply(0.5)).width(1.0)
+            } else {
+                line.color(T_COLOR).width(1.5)
+            }
+        })
+        .collect();
+    // Truth on top.
+    lines.reverse();
+    lines.extend(compare_line(app, "|e1|", e1_norm));
+    lines
 }
 
 fn altitude(s: &Sample) -> f64 {
@@ -227,13 +274,7 @@ fn rotor_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
 /// The plots for a narrow screen: two columns of fixed height, in the caller's scroll area.
 pub fn show_narrow(app: &RotorApp, ui: &mut egui::Ui) {
     let height = 150.0;
-    let e1_lines: Vec<Line<'static>> = std::iter::once(
-        Line::new("|e1|", series(app, e1_norm))
-            .color(T_COLOR)
-            .width(1.5),
-    )
-    .chain(compare_line(app, "|e1|", e1_norm))
-    .collect();
+    let e1_lines = e1_lines(app);
     ui.columns(2, |cols| {
         vector_plot(
             app,
@@ -241,7 +282,7 @@ pub fn show_narrow(app: &RotorApp, ui: &mut egui::Ui) {
             "e1",
             "Fig. 2: e1 [m]",
             height,
-            |s| s.e1,
+            true_e1,
             e1_lines,
         );
         vector_plot(app, &mut cols[1], "e2", "e2", height, |s| s.e2, Vec::new());
@@ -265,24 +306,10 @@ pub fn show_narrow(app: &RotorApp, ui: &mut egui::Ui) {
 /// and rotors below.
 pub fn show(app: &RotorApp, ui: &mut egui::Ui) {
     let height = ((ui.available_height() - 12.0) * 0.5).max(60.0);
-    let e1_lines: Vec<Line<'static>> = std::iter::once(
-        Line::new("|e1|", series(app, e1_norm))
-            .color(T_COLOR)
-            .width(1.5),
-    )
-    .chain(compare_line(app, "|e1|", e1_norm))
-    .collect();
+    let e1_lines = e1_lines(app);
     ui.columns(4, |cols| {
         let e1_title = "Fig. 2: e1 [m]";
-        vector_plot(
-            app,
-            &mut cols[0],
-            "e1",
-            e1_title,
-            height,
-            |s| s.e1,
-            e1_lines,
-        );
+        vector_plot(app, &mut cols[0], "e1", e1_title, height, true_e1, e1_lines);
         vector_plot(app, &mut cols[1], "e2", "e2", height, |s| s.e2, Vec::new());
         vector_plot(app, &mut cols[2], "e3", "e3", height, |s| s.e3, Vec::new());
         vector_plot(app, &mut cols[3], "e4", "e4", height, |s| s.e4, Vec::new());
@@ -300,6 +327,85 @@ pub fn show(app: &RotorApp, ui: &mut egui::Ui) {
 mod tests {
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use crate::flight::Flight;
+    use rotorpath_core::Scenario;
+    use rotorpath_core::sensors::SensorSpec;
+
+    fn flown(sensors: Option<SensorSpec>) -> Flight {
+        let scenario = Scenario {
+            sensors,
+            ..Scenario::paper()
+        };
+        let mut f = Flight::new(scenario).expect("flight");
+        f.step_n(300);
+        f
+    }
+
+    #[test]
+    fn with_sensors_the_error_plot_shows_what_the_controller_saw_beside_the_truth() {
+        let noisy = SensorSpec {
+            rate_hz: 100.0,
+            position_sigma: 0.25,
+            velocity_sigma: 0.0,
+            attitude_sigma_deg: 0.0,
+            rate_sigma: 0.0,
+            seed: 7,
+        };
+        let f = flown(Some(noisy));
+        let series = super::e1_norm_series(&f);
+        let names: Vec<&str> = series.iter().map(|(n, _)| *n).collect();
+        assert_eq!(names, ["|e1|", super::SEEN_E1], "with [sensors]");
+        let truth = series[0].1.points();
+        let seen = series[1].1.points();
+        assert_eq!(truth.len(), seen.len(), "one point per sample each");
+        assert!(truth.len() > 10, "{} points", truth.len());
+        // Each seen point is ‖p_measured − p_d(γ)‖ of the same sample, and noise makes it
+        // differ from the truth's.
+        let samples: Vec<_> = f.telemetry().decimated(super::MAX_POINTS).collect();
+        let mut differ = 0;
+        assert_eq!(samples.len(), truth.len());
+        for ((t, s), sample) in truth.iter().zip(seen).zip(&samples) {
+            let pm = sample
+                .measured_position
+                .expect("a measured position with [sensors]");
+            let want = (pm - sample.reference).length();
+            assert_eq!((s.x, t.x), (sample.t, sample.t), "same time");
+            assert!(
+                (s.y - want).abs() < 1e-12,
+                "seen {} vs ‖pm − pd‖ {want}",
+                s.y
+            );
+            let truth = (sample.position_world - sample.reference).length();
+            assert!(
+                (t.y - truth).abs() < 1e-12,
+                "truth {} vs ‖p − pd‖ {truth}",
+                t.y
+            );
+            if (s.y - t.y).abs() > 1e-3 {
+                differ += 1;
+            }
+        }
+        assert!(
+            differ > truth.len() / 2,
+            "noise shows in only {differ} of {} points",
+            truth.len()
+        );
+
+        let now = f.state();
+        let truth_now = (now.sample.position_world - now.sample.reference).length();
+        assert_eq!(
+            now.e1_norm, truth_now,
+            "the status line's |e1| is the truth's too"
+        );
+
+        let plain = flown(None);
+        let names: Vec<&str> = super::e1_norm_series(&plain)
+            .iter()
+            .map(|(n, _)| *n)
+            .collect();
+        assert_eq!(names, ["|e1|"], "without [sensors] only the truth");
+    }
 
     #[test]
     fn log_labels_tell_decades_from_between() {

@@ -3,6 +3,30 @@
 use super::num;
 use crate::app::RotorApp;
 
+/// The status bar's words for the wind's constant part `wind` (m/s, NED): its speed and the
+/// compass direction it blows toward; `None` without wind.
+#[must_use]
+pub fn wind_label(wind: [f64; 3]) -> Option<String> {
+    let [n, e, d] = wind;
+    let speed = (n * n + e * e + d * d).sqrt();
+    if !(speed.is_finite() && speed > 1e-9) {
+        return None;
+    }
+    let horizontal = (n * n + e * e).sqrt();
+    let toward = if horizontal > 1e-9 {
+        let deg = rotorpath_core::math::atan2(e, n).to_degrees();
+        format!(
+            " toward {}°",
+            num(if deg < 0.0 { deg + 360.0 } else { deg }, 0)
+        )
+    } else if d > 0.0 {
+        " down".to_owned()
+    } else {
+        " up".to_owned()
+    };
+    Some(format!("wind {} m/s{toward}", num(speed, 2)))
+}
+
 /// Draw the status bar.
 pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
     let state = app.flight.state();
@@ -22,6 +46,10 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
             .on_hover_text("Position error e1 = p − p_d(γ), eq. (11)");
         ui.label(format!("T = {} N", num(s.thrust, 2))).on_hover_text("Applied thrust T, eq. (17)");
         ui.label(format!("dγ/dt = {}", num(s.gamma_dot, 3))).on_hover_text("Path parameter rate, timing law (28)/(29)");
+        let environment = app.flight.sim().environment().map(rotorpath_core::environment::Environment::spec);
+        if let Some(text) = environment.and_then(|e| wind_label(e.wind)) {
+            ui.label(text).on_hover_text("environment.wind, the constant part (the white arrow in the 3D view; turbulence and gusts come on top)");
+        }
         ui.separator();
         let status = egui::RichText::new(&state.status);
         if app.flight.is_stopped() {
@@ -59,4 +87,31 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
             ui.label(egui::RichText::new(msg).color(ui.visuals().error_fg_color));
         }
     });
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::wind_label;
+
+    #[test]
+    fn the_wind_reads_as_its_speed_and_the_compass_direction_it_blows_toward() {
+        // [3, −2, 0] NED: 3.61 m/s toward north-west-ish, 360° − 33.7°.
+        assert_eq!(
+            wind_label([3.0, -2.0, 0.0]).as_deref(),
+            Some("wind 3.61 m/s toward 326°")
+        );
+        assert_eq!(
+            wind_label([0.0, 5.0, 0.0]).as_deref(),
+            Some("wind 5.00 m/s toward 90°")
+        );
+        assert_eq!(
+            wind_label([0.0, 0.0, 1.0]).as_deref(),
+            Some("wind 1.00 m/s down")
+        );
+        assert_eq!(wind_label([0.0; 3]), None);
+        assert_eq!(wind_label([f64::NAN, 0.0, 0.0]), None);
+    }
 }

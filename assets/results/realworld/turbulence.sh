@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# The README's turbulence numbers (issue 12, item 8): the tracking error under Dryden turbulence
+# (light / moderate / severe, drag 0.4 N·s/m, no mean wind, the page's defaults otherwise), on
+# the paper's path and holding a point, over ten turbulence seeds; sweeps of 400 random starts
+# at moderate and severe; and a tilt × azimuth atlas of the paper's start in a steady wind.
+# Run from the repository root with the release binary built (cargo build --release -p rotorpath):
+#   assets/results/realworld/turbulence.sh [path/to/rotorpath]
+set -euo pipefail
+bin=${1:-target/release/rotorpath}
+dir=assets/results/realworld
+out=$dir/out
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+mkdir -p "$out"
+
+# 1. RMS and peak ‖e1‖ over t ≥ 20 s (both cases have converged by 10 s without turbulence).
+table=$out/turbulence-error.csv
+echo "case,intensity,seed,rms_e1_m,peak_e1_m,final_t_s" > "$table"
+for case in paper hold; do
+  for level in none light moderate severe; do
+    if [ "$case" = paper ]; then base=$dir/turbulence-severe.toml; else base=$dir/hold-turbulence-severe.toml; fi
+    for seed in 1 2 3 4 5 6 7 8 9 10; do
+      f=$tmp/$case-$level-$seed.toml
+      if [ "$level" = none ]; then
+        # The same file without [environment.turbulence]: drag alone, no air moving.
+        sed '/^\[environment.turbulence\]/,$d' "$base" > "$f"
+        [ "$seed" = 1 ] || continue
+      else
+        sed -e "s/^intensity = .*/intensity = \"$level\"/" -e "s/^seed = .*/seed = $seed/" "$base" > "$f"
+      fi
+      "$bin" simulate "$f" --quiet --out "$tmp/run.csv"
+      awk -F, -v c="$case" -v l="$level" -v s="$seed" \
+        'NR>1 {t=$1} NR>1 && $1>=20 {n++; e=$15^2+$16^2+$17^2; q+=e; if(e>m)m=e}
+         END {printf "%s,%s,%s,%.4f,%.4f,%.2f\n", c, l, s, sqrt(q/n), sqrt(m), t}' \
+        "$tmp/run.csv" >> "$table"
+    done
+  done
+done
+echo "per intensity (mean of the ten seeds' RMS, their range; the largest peak):"
+awk -F, 'NR>1 {k=$1" "$2; n[k]++; s[k]+=$4; if(!(k in lo)||$4<lo[k])lo[k]=$4; if($4>hi[k])hi[k]=$4; if($5>p[k])p[k]=$5}
+  END {for (k in n) printf "  %-16s rms %.4f m (%.4f–%.4f), peak %.4f m, %d runs\n", k, s[k]/n[k], lo[k], hi[k], p[k], n[k]}' \
+  "$table" | sort
+
+# 2. Sweeps: 400 random starts (seed 1, the default start distribution), converged when the
+# true ‖e1‖ < 0.5 m held 1 s (the error under severe turbulence peaks near 0.3 m).
+for s in paper turbulence-moderate turbulence-severe; do
+  f=$dir/$s.toml
+  [ "$s" = paper ] && f=assets/scenarios/paper.toml
+  printf 'sweep %s: ' "$s"
+  "$bin" sweep "$f" --runs 400 --tolerance 0.5 --quiet --out "$out/sweep-$s-tol0.5.csv" 2>/dev/null | tail -n 1
+done
+
+# 3. Atlas: the paper's start over 16 × 16 initial attitudes, with and without a steady wind
+# (3.6 m/s, drag 0.4), converged within 0.2 m (the wind's offset is about 0.1 m).
+for s in paper paper-wind; do
+  f=$dir/$s.toml
+  [ "$s" = paper ] && f=assets/scenarios/paper.toml
+  printf 'atlas %s: ' "$s"
+  "$bin" atlas "$f" --x tilt:0:180:16 --y azimuth:0:360:16 --controller paper,paper-limited \
+    --tolerance 0.2 --quiet --out "$out/atlas-$s.csv" --plot "$out/atlas-$s.png" 2>&1 | tail -n 1
+  awk -F, '!/^#/ && $1!="controller" {n[$1]++; if($6=="converged") {c[$1]++; t[$1]+=$7; if($7>w[$1])w[$1]=$7}}
+    END {for (k in n) printf "  %s: %d/%d converged, mean %.2f s, worst %.2f s\n", k, c[k], n[k], t[k]/(c[k]?c[k]:1), w[k]}' "$out/atlas-$s.csv"
+done
