@@ -1196,6 +1196,87 @@ mod tests {
         assert_eq!(plain.sensors, None);
     }
 
+    /// Issue 12's bad input that reaches `set` only through the core's checks (a sensor rate
+    /// the step cannot carry, a ground at or above the start) and what a scenario file brings
+    /// (`load_scenario`: an unknown intensity, negative σ, non-finite drag, a negative time
+    /// constant): one line naming the key, and the flight as it was.
+    #[test]
+    fn real_world_input_the_core_refuses_is_one_line_naming_the_key_and_changes_nothing() {
+        // RK4 at dt = 3 ms: the page's 100 Hz sensors would sample every 3.33 steps.
+        let coarse = Scenario {
+            dt_secs: 0.003,
+            integrator: rotorpath_core::IntegratorSpec {
+                method: Method::Rk4,
+                ..Default::default()
+            },
+            ..Scenario::paper()
+        };
+        let mut f = Flight::new(coarse).expect("RK4 at 3 ms");
+        f.step_n(30);
+        let before = snapshot(&f);
+        let e = f.set_param("noise", 1.0).expect_err("100 Hz on 3 ms steps");
+        let msg = e.to_string();
+        assert!(
+            msg.starts_with("sensors.rate: under rk4") && !msg.contains('\n'),
+            "{msg}"
+        );
+        assert_eq!(
+            snapshot(&f),
+            before,
+            "a refused noise level changed the flight"
+        );
+        // At the start's altitude the ground would be touched at once: a clearance must be > 0
+        // (0 is "no ground") and a negative one is a ground above the start.
+        for clearance in [-1.0, -1e-9] {
+            let msg = f
+                .set_param("ground_clearance", clearance)
+                .expect_err("a ground above the start")
+                .to_string();
+            assert!(msg.starts_with("ground_clearance: must be within"), "{msg}");
+            assert_eq!(snapshot(&f), before, "ground_clearance = {clearance}");
+        }
+
+        let mut f = paper();
+        f.step_n(30);
+        let before = snapshot(&f);
+        let base = Scenario::paper().to_toml_string().expect("TOML");
+        for (table, key) in [
+            (
+                "[environment]\ndrag = 0.4\n[environment.turbulence]\nintensity = \"extreme\"\n",
+                "environment.turbulence.intensity",
+            ),
+            (
+                "[environment]\ndrag = 0.4\n[environment.turbulence]\nsigma = [1.0, -1.0, 1.0]\n",
+                "environment.turbulence.sigma",
+            ),
+            ("[environment]\ndrag = nan\n", "environment.drag"),
+            ("[environment]\ndrag = -0.4\n", "environment.drag"),
+            (
+                "[environment]\nground_altitude = 10.0\n",
+                "environment.ground_altitude",
+            ),
+            (
+                "[sensors]\nrate = 100.0\nposition_sigma = -0.1\n",
+                "sensors.position_sigma",
+            ),
+            ("[sensors]\nrate = inf\n", "sensors.rate"),
+        ] {
+            let e = f
+                .load_toml(&format!("{base}\n{table}"))
+                .expect_err(table)
+                .to_string();
+            assert!(e.contains(key) && !e.contains('\n'), "{table}: {e}");
+            assert_eq!(snapshot(&f), before, "{table} changed the flight");
+        }
+        let lag = base.replace("[vehicle]\n", "[vehicle]\nrotor_time_constant = -0.05\n");
+        let e = f.load_toml(&lag).expect_err("negative lag").to_string();
+        assert!(
+            e.contains("vehicle.rotor_time_constant") && !e.contains('\n'),
+            "{e}"
+        );
+        assert_eq!(snapshot(&f), before);
+    }
+
     /// `step(n)` counts from the time the state reports, so the steps' overshoot does not add
     /// up: ten `step(1000)` of the paper land on t = 1, 2, …, 10 s, the CSV's rows.
     #[test]
