@@ -41,23 +41,26 @@ awk -F, 'NR>1 {k=$1" "$2; n[k]++; s[k]+=$4; if(!(k in lo)||$4<lo[k])lo[k]=$4; if
   END {for (k in n) printf "  %-16s rms %.4f m (%.4f–%.4f), peak %.4f m, %d runs\n", k, s[k]/n[k], lo[k], hi[k], p[k], n[k]}' \
   "$table" | sort
 
-# 2. Sweeps: 400 random starts (seed 1, the default start distribution), converged when the
-# true ‖e1‖ < 0.5 m held 1 s (the error under severe turbulence peaks near 0.3 m).
-for s in paper turbulence-moderate turbulence-severe; do
-  f=$dir/$s.toml
-  [ "$s" = paper ] && f=assets/scenarios/paper.toml
-  printf 'sweep %s: ' "$s"
-  "$bin" sweep "$f" --runs 400 --tolerance 0.5 --quiet --out "$out/sweep-$s-tol0.5.csv" 2>/dev/null | tail -n 1
+# 2. Sweeps: 400 random starts (seed 1, the default start distribution; the turbulence's own
+# seed is the file's, 1, in every run), converged when the true ‖e1‖ stays below 0.5 m, then
+# 0.2 m, for 1 s (under severe turbulence ‖e1‖ peaks near 0.4 m). The baseline is drag alone.
+for tol in 0.5 0.2; do
+  for s in drag-only turbulence-moderate turbulence-severe; do
+    printf 'sweep %s, tolerance %s m: ' "$s" "$tol"
+    "$bin" sweep "$dir/$s.toml" --runs 400 --tolerance "$tol" --quiet --out "$out/sweep-$s-tol$tol.csv" 2>/dev/null | tail -n 1
+  done
 done
 
-# 3. Atlas: the paper's start over 16 × 16 initial attitudes, with and without a steady wind
-# (3.6 m/s, drag 0.4), converged within 0.2 m (the wind's offset is about 0.1 m).
-for s in paper paper-wind; do
+# 3. Atlas: the paper's start over 16 × 16 initial attitudes (tilt × azimuth), calm, in a
+# steady wind (3.6 m/s, drag 0.4), and in that wind with severe turbulence on top; converged
+# within 0.2 m held 1 s (the steady wind's offset is about 0.1 m).
+for s in paper paper-wind paper-wind-severe; do
   f=$dir/$s.toml
   [ "$s" = paper ] && f=assets/scenarios/paper.toml
-  printf 'atlas %s: ' "$s"
+  echo "atlas $s:"
   "$bin" atlas "$f" --x tilt:0:180:16 --y azimuth:0:360:16 --controller paper,paper-limited \
-    --tolerance 0.2 --quiet --out "$out/atlas-$s.csv" --plot "$out/atlas-$s.png" 2>&1 | tail -n 1
-  awk -F, '!/^#/ && $1!="controller" {n[$1]++; if($6=="converged") {c[$1]++; t[$1]+=$7; if($7>w[$1])w[$1]=$7}}
-    END {for (k in n) printf "  %s: %d/%d converged, mean %.2f s, worst %.2f s\n", k, c[k], n[k], t[k]/(c[k]?c[k]:1), w[k]}' "$out/atlas-$s.csv"
+    --tolerance 0.2 --quiet --out "$out/atlas-$s.csv" --plot "$out/atlas-$s.png" >/dev/null 2>&1
+  awk -F, '!/^#/ && $1!="controller" {n[$1]++; if($6=="converged") {c[$1]++; t[$1]+=$7; if($7>w[$1])w[$1]=$7} else s[$1]=$6}
+    END {for (k in n) printf "  %s: %d/%d converged, mean %.2f s, worst %.2f s%s\n", k, c[k], n[k], t[k]/(c[k]?c[k]:1), w[k], (k in s) ? ", the rest " s[k] : ""}' \
+    "$out/atlas-$s.csv" | sort
 done
