@@ -429,3 +429,66 @@ fn the_papers_checks_are_ticked_in_the_panel() {
         "no paper checks on Lee's scenario"
     );
 }
+
+// ---- The real world in the scene (issue 12, items 6–7) ----
+
+/// Pixels of the scenario's ground plane: its fill (70, 58, 42) and its lines (150, 125, 90),
+/// drawn unlit by the grid shader.
+fn ground_px(image: &image::RgbaImage) -> usize {
+    count(image, |r, g, b| {
+        let near =
+            |c: (u8, u8, u8)| r.abs_diff(c.0) < 6 && g.abs_diff(c.1) < 6 && b.abs_diff(c.2) < 6;
+        near((70, 58, 42)) || near((150, 125, 90))
+    })
+}
+
+/// The ground plane is drawn (through the real grid shader) only when the scenario has a
+/// ground, and the wind shows in the status bar; both go when they are set back to zero.
+#[test]
+fn the_ground_and_the_wind_show_in_the_scene_only_when_set() {
+    let mut h = harness();
+    h.state_mut().view.show_plots = false;
+    h.run_steps(4);
+    let calm = ground_px(&h.render().expect("render"));
+    assert!(
+        h.query_by_label_contains(" m/s toward ").is_none(),
+        "no wind, no label"
+    );
+
+    for (name, value) in [
+        ("ground_clearance", 15.0),
+        ("wind_speed", 6.0),
+        ("drag", 0.4),
+    ] {
+        h.state_mut().flight.set_param(name, value).expect(name);
+    }
+    h.run_steps(4);
+    let image = h.render().expect("render");
+    image
+        .save(std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("rotorpath-app-ground.png"))
+        .expect("save render");
+    let ground = ground_px(&image);
+    let scene = h.state().scene.as_ref().expect("wgpu scene");
+    let (arrow, version) = scene.wind();
+    assert!(
+        arrow.is_some() && scene.gpu().wind_version == version,
+        "the wind arrow's mesh reached the GPU"
+    );
+    assert!(
+        h.query_by_label_contains("wind 6.00 m/s toward 0°")
+            .is_some(),
+        "the status bar names the wind"
+    );
+    assert!(
+        ground > 20_000 && calm == 0,
+        "the ground plane should fill the scene's lower part: {ground} px with a ground, {calm} px without"
+    );
+
+    h.state_mut()
+        .flight
+        .set_param("ground_clearance", 0.0)
+        .expect("off");
+    h.run_steps(2);
+    let off = ground_px(&h.render().expect("render"));
+    assert_eq!(off, 0, "the plane goes with the ground");
+}
