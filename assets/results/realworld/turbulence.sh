@@ -18,15 +18,15 @@ table=$out/turbulence-error.csv
 echo "case,intensity,seed,rms_e1_m,peak_e1_m,final_t_s" > "$table"
 for case in paper hold; do
   for level in none light moderate severe; do
-    if [ "$case" = paper ]; then base=$dir/turbulence-severe.toml; else base=$dir/hold-turbulence-severe.toml; fi
+    prefix=turbulence; [ "$case" = hold ] && prefix=hold-turbulence
     for seed in 1 2 3 4 5 6 7 8 9 10; do
       f=$tmp/$case-$level-$seed.toml
       if [ "$level" = none ]; then
-        # The same file without [environment.turbulence]: drag alone, no air moving.
-        sed '/^\[environment.turbulence\]/,$d' "$base" > "$f"
+        # The severe file without [environment.turbulence]: drag alone, the air at rest.
+        sed '/^\[environment.turbulence\]/,$d' "$dir/$prefix-severe.toml" > "$f"
         [ "$seed" = 1 ] || continue
       else
-        sed -e "s/^intensity = .*/intensity = \"$level\"/" -e "s/^seed = .*/seed = $seed/" "$base" > "$f"
+        sed -e "s/^seed = .*/seed = $seed/" "$dir/$prefix-$level.toml" > "$f"
       fi
       "$bin" simulate "$f" --quiet --out "$tmp/run.csv"
       awk -F, -v c="$case" -v l="$level" -v s="$seed" \
