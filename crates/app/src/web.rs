@@ -408,7 +408,8 @@ impl WebHandle {
         Some(r)
     }
 
-    /// `{t, px, py, pz, vx, vy, vz, gamma, gamma_dot, T, Td, e1_norm, V4, status, fps, …,
+    /// `{t, px, py, pz, vx, vy, vz, gamma, gamma_dot, T, Td, e1_norm, e1_seen_norm, V4, status,
+    /// fps, …,
     /// rotor_limits, compare}`, or `null` when not running. `rotor_limits` is `[min, max]` N per
     /// rotor or `null`; `compare` is `null` without a comparison, else the second vehicle's
     /// `{name, t, px, py, pz, vx, vy, vz, T, e1_norm, steps, status}` (`status` is
@@ -432,6 +433,8 @@ impl WebHandle {
                 ("T", s.thrust),
                 ("Td", s.thrust_desired),
                 ("e1_norm", st.e1_norm),
+                // The controller's own e1 (from what its sensors saw; the truth without them).
+                ("e1_seen_norm", s.e1.length()),
                 ("V4", s.v4),
                 ("fps", app.stats.fps),
                 ("frame_ms", app.stats.ui_ms),
