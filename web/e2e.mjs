@@ -21,7 +21,7 @@
 //      --y azimuth:0:360:4 --controller paper,lee --out F`, made by web/test.sh),
 //      ROTORPATH_E2E_ATLAS_BENCH=N (also time an N×N tilt×azimuth paper atlas: a measurement,
 //      not a check), CHROMIUM (default /usr/bin/chromium).
-import { chromium } from "playwright-core";
+import { chromium, firefox } from "playwright-core";
 import { spawn } from "node:child_process";
 import fs from "node:fs";
 import http from "node:http";
@@ -39,8 +39,9 @@ const ATLAS_CSV = process.env.ROTORPATH_NATIVE_ATLAS_CSV || path.join(ROOT, "out
 const ATLAS_BENCH = Number(process.env.ROTORPATH_E2E_ATLAS_BENCH || 0);
 // The grid of the atlas check; web/test.sh writes ATLAS_CSV with the same one.
 const ATLAS_GRID = { x: "tilt:0:180:4", y: "azimuth:0:360:4", controllers: ["paper", "lee"] };
-const BACKENDS = (process.env.ROTORPATH_E2E_BACKENDS || "webgl2,webgpu").split(",").filter(Boolean);
+const BACKENDS = (process.env.ROTORPATH_E2E_BACKENDS || "webgl2,webgpu,firefox-webgl2").split(",").filter(Boolean);
 const CHROMIUM = process.env.CHROMIUM || "/usr/bin/chromium";
+const FIREFOX = process.env.FIREFOX || "/usr/bin/firefox-esr";
 const OUT = path.join(ROOT, "out");
 
 const BASE_ARGS = [
@@ -59,6 +60,16 @@ const WEBGPU_ARGS = [
   "--enable-features=Vulkan",
   "--use-vulkan=swiftshader",
 ];
+// The backends this test knows: the browser, and what eframe's wgpu must report running on.
+// Firefox runs headed on an Xvfb display: headless Firefox has no WebGL2 here (the page shows
+// its error panel), under Xvfb it renders WebGL2 on Mesa's llvmpipe. Firefox ESR has no
+// WebGPU on Linux (navigator.gpu is undefined), so there is no firefox-webgpu.
+const BACKEND_KINDS = {
+  webgl2: { browser: "chromium", args: [], wgpu: /gl/i },
+  webgpu: { browser: "chromium", args: WEBGPU_ARGS, wgpu: /webgpu/i },
+  "firefox-webgl2": { browser: "firefox", wgpu: /gl/i },
+};
+const isFirefox = (backend) => BACKEND_KINDS[backend]?.browser === "firefox";
 
 let passed = 0;
 let failed = 0;
@@ -156,14 +167,30 @@ async function measureFrames(page) {
     const sorted = (xs) => [...xs].sort((a, b) => a - b);
     const median = (xs) => sorted(xs)[Math.floor(xs.length / 2)];
     const min = (xs) => sorted(xs)[0];
-    // Cost of one physics step, best of 5 runs of 500 steps of the running flight.
+    // Cost of one physics step (one dt of flight): the paper's 10 s flown from its start in
+    // 10 × step(1000), best of 5 and mean. From the start, because the running flight may have
+    // reached its end while 60 slow software-rendered frames were counted (steps past the end
+    // take no time); whole flights, because Firefox's clock ticks in 1 ms. Then the flight
+    // plays again from its start.
+    const r = window.rotorpath;
+    r.pause();
     let perStep = Infinity;
+    let total = 0;
+    const flownTo = [];
     for (let k = 0; k < 5; k++) {
+      r.reset();
       const t0 = performance.now();
-      window.rotorpath.step(500);
-      perStep = Math.min(perStep, (performance.now() - t0) / 500);
+      for (let j = 0; j < 10; j++) r.step(1000);
+      const ms = performance.now() - t0;
+      perStep = Math.min(perStep, ms / 10000);
+      total += ms;
+      flownTo.push(r.state().t);
     }
+    r.reset();
+    r.play();
     return {
+      step_cost_flown_to_secs: flownTo,
+      step_cost_ms_mean: total / 50000,
       ui_plots_scene_ms_median: median(ui.slice(2)),
       ui_plots_scene_ms_min: min(ui.slice(2)),
       step_ms_per_frame_median: median(step.slice(2)),
@@ -270,21 +297,12 @@ async function drawingChecks(page, context, backend, results) {
     const px = await pixelCounts(phone, shot);
     results.phone_pixels = px;
     check(`${backend}: at 390×844 the scene shows the vehicle and the path`, px.rotor > 40 && px.path > 100, `${px.rotor} front-rotor px, ${px.path} path px`);
-    const cdp = await context.newCDPSession(phone);
-    await cdp.send("Emulation.setTouchEmulationEnabled", { enabled: true, maxTouchPoints: 5 });
-    const touch = async (type, points) => {
-      await cdp.send("Input.dispatchTouchEvent", { type, touchPoints: points.map(([x, y], id) => ({ x, y, id })) });
-      await sleep(60);
-    };
+    const gesture = await touchGestures(context, phone, backend);
     const cam0 = await phone.evaluate(() => window.rotorpath.view());
-    await touch("touchStart", [[150, 400]]);
-    for (let k = 1; k <= 6; k++) await touch("touchMove", [[150 + 20 * k, 400]]);
-    await touch("touchEnd", []);
+    await gesture(Array.from({ length: 7 }, (_, k) => [[150 + 20 * k, 400]]));
     await sleep(300);
     const cam1 = await phone.evaluate(() => window.rotorpath.view());
-    await touch("touchStart", [[195, 380], [195, 420]]);
-    for (let k = 1; k <= 6; k++) await touch("touchMove", [[195, 380 - 15 * k], [195, 420 + 15 * k]]);
-    await touch("touchEnd", []);
+    await gesture(Array.from({ length: 7 }, (_, k) => [[195, 380 - 15 * k], [195, 420 + 15 * k]]));
     await sleep(300);
     const cam2 = await phone.evaluate(() => window.rotorpath.view());
     results.touch = { cam0, cam1, cam2 };
@@ -518,16 +536,144 @@ async function atlasChecks(page, backend, results) {
   }
 }
 
-async function runBackend(backend, server) {
-  console.log(`# backend ${backend}`);
+// ---- Browsers: Chromium headless, Firefox under Xvfb over WebDriver BiDi ----
+
+// playwright-core runs its server in this process; `toImpl` (what playwright's own tests use)
+// reaches the server-side object behind a client object, here the BiDi session to Firefox.
+function serverSide(obj) {
+  const impl = obj?._connection?.toImpl?.(obj);
+  if (!impl) throw new Error("playwright-core's in-process server is out of reach (its internals changed: see runBackend's Firefox shim)");
+  return impl;
+}
+
+// Two gaps between playwright-core 1.65.2's WebDriver BiDi client and Firefox ESR 153, bridged
+// on the client's BiDi session class (every session, the browser's and each page's):
+// 1. playwright sends `emulation.setMediaFeaturesOverride` (prefers-color-scheme) when it
+//    creates a browser context; Firefox ESR 153 has no such command, so every newContext fails
+//    with "unknown command". The page does not read prefers-color-scheme: that one command,
+//    only when Firefox refuses it as unknown, is answered as if applied.
+// 2. playwright reports a download only when browsingContext.downloadWillBegin/downloadEnd
+//    carry a `download` id (newer BiDi) or a navigation; Firefox ESR 153 sends neither (a blob:
+//    link's click has `navigation: null`), so page.waitForEvent("download") never fires though
+//    Firefox saved the file. The blob: URL is unique per download and is in both events: it
+//    serves as the id.
+function bridgeFirefoxEsr(browser) {
+  const session = serverSide(browser)._browserSession;
+  const proto = session && Object.getPrototypeOf(session);
+  if (typeof proto?.send !== "function" || typeof proto?.dispatchMessage !== "function") {
+    throw new Error("playwright-core's BiDi session has no send()/dispatchMessage(): the Firefox bridge needs updating");
+  }
+  if (proto.rotorpathBridged) return;
+  const send = proto.send;
+  proto.send = async function (method, params) {
+    try {
+      return await send.call(this, method, params);
+    } catch (e) {
+      if (method === "emulation.setMediaFeaturesOverride" && /unknown command/.test(String(e))) return {};
+      throw e;
+    }
+  };
+  const dispatchMessage = proto.dispatchMessage;
+  proto.dispatchMessage = function (message) {
+    const m = message?.method;
+    if ((m === "browsingContext.downloadWillBegin" || m === "browsingContext.downloadEnd") && message.params && message.params.download === undefined && !message.params.navigation) {
+      message = { ...message, params: { ...message.params, download: message.params.url } };
+    }
+    return dispatchMessage.call(this, message);
+  };
+  proto.rotorpathBridged = true;
+}
+
+// An X display for headed Firefox: Xvfb picks a free display number (-displayfd), so that
+// several runs may share the machine. Resolves to {display, stop}.
+async function startXvfb() {
+  const xvfb = spawn("Xvfb", ["-displayfd", "3", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"], {
+    stdio: ["ignore", "ignore", "pipe", "pipe"],
+  });
+  let stderr = "";
+  xvfb.stderr.on("data", (d) => (stderr += d));
+  const display = await new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error(`Xvfb gave no display within 10 s: ${stderr.trim().split("\n").pop()}`)), 10000);
+    xvfb.stdio[3].on("data", (d) => {
+      clearTimeout(timer);
+      resolve(":" + String(d).trim());
+    });
+    xvfb.on("error", (e) => reject(new Error(`cannot start Xvfb (web/setup.sh --test installs it): ${e.message}`)));
+    xvfb.on("exit", (code) => reject(new Error(`Xvfb exited with ${code}: ${stderr.trim().split("\n").pop()}`)));
+  });
+  return { display, stop: () => xvfb.kill() };
+}
+
+// Launch the backend's browser: {context, close}.
+async function launch(backend, display) {
+  const kind = BACKEND_KINDS[backend];
+  if (kind.browser === "firefox") {
+    const browser = await firefox.launch({
+      channel: "moz-firefox", // stock Firefox over WebDriver BiDi (not playwright's patched build)
+      executablePath: FIREFOX,
+      headless: false,
+      env: { ...process.env, DISPLAY: display },
+    });
+    bridgeFirefoxEsr(browser);
+    const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+    return { context, close: () => browser.close() };
+  }
   const userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), "rotorpath-e2e-"));
-  const args = [...BASE_ARGS, ...(backend === "webgpu" ? WEBGPU_ARGS : [])];
   const context = await chromium.launchPersistentContext(userDataDir, {
     executablePath: CHROMIUM,
     headless: true,
-    args,
+    args: [...BASE_ARGS, ...kind.args],
     viewport: { width: 1280, height: 800 },
   });
+  return {
+    context,
+    close: async () => {
+      await context.close();
+      fs.rmSync(userDataDir, { recursive: true, force: true });
+    },
+  };
+}
+
+// Touch gestures on `page`: an async function of frames, frames[k] the fingers' [x, y] at step
+// k: the fingers go down at frames[0], move through the rest ~60 ms apart, and lift. Chromium:
+// CDP's touch emulation; Firefox: WebDriver BiDi's touch pointers (input.performActions).
+async function touchGestures(context, page, backend) {
+  if (!isFirefox(backend)) {
+    const cdp = await context.newCDPSession(page);
+    await cdp.send("Emulation.setTouchEmulationEnabled", { enabled: true, maxTouchPoints: 5 });
+    const touch = async (type, points) => {
+      await cdp.send("Input.dispatchTouchEvent", { type, touchPoints: points.map(([x, y], id) => ({ x, y, id })) });
+      await sleep(60);
+    };
+    return async (frames) => {
+      await touch("touchStart", frames[0]);
+      for (const f of frames.slice(1)) await touch("touchMove", f);
+      await touch("touchEnd", []);
+    };
+  }
+  const session = serverSide(page).delegate?._session;
+  if (typeof session?.send !== "function") throw new Error("playwright-core's BiDi page session is out of reach: the touch driver needs updating");
+  return async (frames) => {
+    const actions = frames[0].map((_, i) => ({
+      type: "pointer",
+      id: `finger${i}`,
+      parameters: { pointerType: "touch" },
+      actions: [
+        { type: "pointerMove", x: Math.round(frames[0][i][0]), y: Math.round(frames[0][i][1]), duration: 0 },
+        { type: "pointerDown", button: 0 },
+        ...frames.slice(1).map((f) => ({ type: "pointerMove", x: Math.round(f[i][0]), y: Math.round(f[i][1]), duration: 60 })),
+        { type: "pointerUp", button: 0 },
+      ],
+    }));
+    await session.send("input.performActions", { context: session.sessionId, actions });
+    await session.send("input.releaseActions", { context: session.sessionId });
+  };
+}
+
+async function runBackend(backend, display) {
+  console.log(`# backend ${backend}`);
+  const started = Date.now();
+  const { context, close } = await launch(backend, display);
   const page = context.pages()[0] ?? (await context.newPage());
   const foreign = [];
   const consoleErrors = [];
@@ -556,8 +702,7 @@ async function runBackend(backend, server) {
     console.log(`# ${backend}: first frame ${results.first_frame_ms.toFixed(0)} ms after navigation`);
     const s0 = await page.evaluate(() => window.rotorpath.state());
     results.wgpu_backend = s0.backend;
-    const wantBackend = backend === "webgpu" ? /webgpu/i : /gl/i;
-    check(`${backend}: eframe runs on ${backend}`, wantBackend.test(String(s0.backend)), `wgpu backend ${s0.backend}`);
+    check(`${backend}: eframe runs on ${backend}`, BACKEND_KINDS[backend].wgpu.test(String(s0.backend)), `wgpu backend ${s0.backend}`);
 
     // Real time: the wall clock drives the simulation at speed 1.
     await page.evaluate(() => { window.rotorpath.set("speed", 1); window.rotorpath.play(); });
@@ -573,10 +718,15 @@ async function runBackend(backend, server) {
     // busy 2-core machine include preemption, so medians and minima are reported too.
     const frame = await measureFrames(page);
     Object.assign(results, frame);
+    check(
+      `${backend}: the step cost is timed on steps actually flown`,
+      frame.step_cost_flown_to_secs.every((t) => Math.abs(t - 10) < 1e-9) && frame.step_cost_ms > 0,
+      `t = ${frame.step_cost_flown_to_secs.join(", ")} s after each 10 × step(1000)`,
+    );
     const report = (what, f) =>
       console.log(
         `# ${backend}${what}: ui+plots+scene ${f.ui_plots_scene_ms_median.toFixed(2)} ms/frame median ` +
-          `(min ${f.ui_plots_scene_ms_min.toFixed(2)}), ${(f.step_cost_ms * 1000).toFixed(1)} µs/step, ` +
+          `(min ${f.ui_plots_scene_ms_min.toFixed(2)}), ${(f.step_cost_ms * 1000).toFixed(1)} µs/step (mean ${(f.step_cost_ms_mean * 1000).toFixed(1)}), ` +
           `sim+plots at 60 fps ${f.sim_plus_plots_ms_at_60fps.toFixed(2)} ms; frame interval ${f.frame_interval_ms_median.toFixed(1)} ms`,
       );
     report("", frame);
@@ -741,8 +891,9 @@ async function runBackend(backend, server) {
   } catch (e) {
     check(`${backend}: run without exceptions`, false, String(e).split("\n")[0]);
   } finally {
-    await context.close();
-    fs.rmSync(userDataDir, { recursive: true, force: true });
+    await close();
+    results.wall_secs = (Date.now() - started) / 1000;
+    console.log(`# ${backend}: the pass took ${results.wall_secs.toFixed(1)} s`);
   }
   return results;
 }
@@ -792,7 +943,13 @@ async function shareExportChecks(context, page, backend, results) {
   // CSV: the bytes `rotorpath simulate assets/scenarios/paper.toml` wrote (10 s).
   await page.evaluate(() => { for (let k = 0; k < 10; k++) window.rotorpath.step(1000); });
   const download = async (kind) => {
-    const [dl, err] = await Promise.all([page.waitForEvent("download", { timeout: 15000 }), page.evaluate((k) => window.rotorpath.export(k), kind)]);
+    const [dl, err] = await Promise.all([
+      page.waitForEvent("download", { timeout: 15000 }).catch(async (e) => {
+        const st = await page.evaluate(() => window.rotorpath.state());
+        throw new Error(`no download of the ${kind} export within 15 s (status bar: ${st.message}; ${st.frames} frames): ${String(e).split("\n")[0]}`);
+      }),
+      page.evaluate((k) => window.rotorpath.export(k), kind),
+    ]);
     return { err, name: dl.suggestedFilename(), bytes: fs.readFileSync(await dl.path()) };
   };
   const csv = await download("csv");
@@ -982,14 +1139,25 @@ async function shareExportChecks(context, page, backend, results) {
 
 async function main() {
   fs.mkdirSync(OUT, { recursive: true });
+  const unknown = BACKENDS.filter((b) => !(b in BACKEND_KINDS));
+  if (unknown.length) {
+    console.error(`e2e: ROTORPATH_E2E_BACKENDS: unknown backend "${unknown[0]}" (known: ${Object.keys(BACKEND_KINDS).join(", ")})`);
+    process.exit(1);
+  }
   const server = await startServer();
+  let xvfb = null;
   try {
     for (const backend of BACKENDS) {
-      const results = await runBackend(backend, server);
+      if (isFirefox(backend) && !xvfb) {
+        xvfb = await startXvfb();
+        console.log(`# Xvfb on display ${xvfb.display} for Firefox`);
+      }
+      const results = await runBackend(backend, xvfb?.display);
       fs.writeFileSync(path.join(OUT, `e2e-${backend}.json`), JSON.stringify(results, null, 2));
     }
   } finally {
     server.kill();
+    xvfb?.stop();
   }
   console.log(`e2e: ${passed} passed, ${failed} failed`);
   process.exit(failed === 0 && passed > 0 ? 0 : 1);

@@ -2,7 +2,8 @@
 # Install what building (and, with --test, testing) the page needs. Idempotent and quiet:
 # each step runs only when its tool is missing or has the wrong version.
 #   web/setup.sh          wasm target + wasm-bindgen-cli + Debian's brotli (what web/build.sh needs)
-#   web/setup.sh --test   also wasm-pack, Debian's chromium + chromium-driver, playwright-core
+#   web/setup.sh --test   also wasm-pack, Debian's chromium + chromium-driver, firefox-esr + xvfb,
+#                         playwright-core
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 WASM_BINDGEN_VERSION=0.2.130   # must equal the wasm-bindgen in Cargo.lock
@@ -35,11 +36,18 @@ if [[ "${1:-}" == "--test" ]]; then
     say "installing wasm-pack $WASM_PACK_VERSION (takes ~2 min)"
     cargo install --quiet wasm-pack --version "$WASM_PACK_VERSION" --locked --force >/dev/null
   fi
-  if ! command -v chromium >/dev/null || ! command -v chromedriver >/dev/null; then
-    say "installing Debian's chromium and chromium-driver"
+  # Debian's browsers for the e2e test: Chromium (headless) and Firefox ESR (headed, on an
+  # Xvfb display), in one apt run for whatever is missing.
+  missing=()
+  command -v chromium >/dev/null || missing+=(chromium)
+  command -v chromedriver >/dev/null || missing+=(chromium-driver)
+  command -v firefox-esr >/dev/null || missing+=(firefox-esr)
+  command -v Xvfb >/dev/null || missing+=(xvfb)
+  if [[ ${#missing[@]} -gt 0 ]]; then
+    say "installing Debian's ${missing[*]}"
     export DEBIAN_FRONTEND=noninteractive
     apt-get update -qq >/dev/null
-    apt-get install -y -qq chromium chromium-driver >/dev/null
+    apt-get install -y -qq "${missing[@]}" >/dev/null
   fi
   if [[ ! -d "$ROOT/web/node_modules/playwright-core" ]]; then
     say "installing playwright-core (npm; no browser download)"
