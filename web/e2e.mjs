@@ -1,5 +1,7 @@
-// End-to-end test of the page in Debian's headless Chromium (playwright-core, no browser
-// download), once on WebGL2 and once on WebGPU (SwiftShader). Checks: the canvas shows the
+// End-to-end test of the page (playwright-core, no browser download) in Debian's headless
+// Chromium, once on WebGL2 and once on WebGPU (SwiftShader), and in Debian's Firefox ESR on
+// WebGL2 (llvmpipe), headed on an Xvfb display this script starts, driven over WebDriver BiDi;
+// the same checks in each (touch over CDP in Chromium, over BiDi input actions in Firefox). Checks: the canvas shows the
 // quad, the path and a plot (pixels, not just "no panic"); state().t advances near real time;
 // set("k1", …) changes the flight; load_scenario(paper) matches the native CSV; bad input gives
 // error strings, never a panic; set("compare", "lee") flies a second vehicle whose state is
@@ -16,11 +18,11 @@
 // writes measurements to out/e2e-<backend>.json.
 //
 // Env: ROTORPATH_NATIVE_CSV (CSV of `rotorpath simulate assets/scenarios/paper.toml`),
-//      ROTORPATH_E2E_BACKENDS (default "webgl2,webgpu"), ROTORPATH_E2E_PORT (default: any free port),
+//      ROTORPATH_E2E_BACKENDS (default "webgl2,webgpu,firefox-webgl2"), ROTORPATH_E2E_PORT (default: any free port),
 //      ROTORPATH_NATIVE_ATLAS_CSV (`rotorpath atlas assets/scenarios/paper.toml --x tilt:0:180:4
 //      --y azimuth:0:360:4 --controller paper,lee --out F`, made by web/test.sh),
 //      ROTORPATH_E2E_ATLAS_BENCH=N (also time an N×N tilt×azimuth paper atlas: a measurement,
-//      not a check), CHROMIUM (default /usr/bin/chromium).
+//      not a check), CHROMIUM (default /usr/bin/chromium), FIREFOX (default /usr/bin/firefox-esr).
 import { chromium, firefox } from "playwright-core";
 import { spawn } from "node:child_process";
 import fs from "node:fs";
@@ -690,7 +692,14 @@ async function runBackend(backend, display) {
   page.on("console", (msg) => {
     if (/Invalid (ShaderModule|RenderPipeline|CommandBuffer)|Error while parsing WGSL/.test(msg.text())) gpuErrors.push(msg.text().split("\n")[0]);
   });
-  const results = { backend };
+  const results = { backend, sections_secs: {} };
+  // Wall time of each section of the pass, into results.sections_secs.
+  let lapStart = started;
+  const lap = (name) => {
+    const now = Date.now();
+    results.sections_secs[name] = (now - lapStart) / 1000;
+    lapStart = now;
+  };
   try {
     await page.goto(ORIGIN + "/", { waitUntil: "load" });
     await page.waitForFunction(() => window.rotorpath || window.rotorpathError, null, { timeout: 60000 });
@@ -704,6 +713,7 @@ async function runBackend(backend, display) {
     results.wgpu_backend = s0.backend;
     check(`${backend}: eframe runs on ${backend}`, BACKEND_KINDS[backend].wgpu.test(String(s0.backend)), `wgpu backend ${s0.backend}`);
 
+    lap("launch and first frame");
     // Real time: the wall clock drives the simulation at speed 1.
     await page.evaluate(() => { window.rotorpath.set("speed", 1); window.rotorpath.play(); });
     await sleep(1000);
@@ -716,6 +726,7 @@ async function runBackend(backend, display) {
 
     // Frame cost while flying at 1 kHz physics with all plots open. Wall-clock timings on a
     // busy 2-core machine include preemption, so medians and minima are reported too.
+    lap("real time");
     const frame = await measureFrames(page);
     Object.assign(results, frame);
     check(
@@ -740,6 +751,7 @@ async function runBackend(backend, display) {
     report(" with compare=lee", withCompare);
     await page.evaluate(() => window.rotorpath.set("compare", "none"));
 
+    lap("frame cost, alone and with compare=lee");
     // Pixels: quad (front rotors), path, and a plot (V4) are on the canvas.
     await page.evaluate(() => window.rotorpath.pause());
     await sleep(300);
@@ -880,9 +892,13 @@ async function runBackend(backend, display) {
       `${withPx.compare} px with compare=lee, ${withoutPx.compare} px without`,
     );
 
+    lap("pixels, bad input, native CSV, k1, compare");
     await drawingChecks(page, context, backend, results);
+    lap("drawing, keyboard, phone and touch");
     await atlasChecks(page, backend, results);
+    lap("atlas");
     await shareExportChecks(context, page, backend, results);
+    lap("share, export, step(n), panic, dist");
 
     check(`${backend}: no panic`, !(await page.evaluate(() => window.rotorpath.has_panicked())));
     check(`${backend}: no GPU validation error`, gpuErrors.length === 0, gpuErrors.slice(0, 2).join(" | "));
@@ -893,7 +909,8 @@ async function runBackend(backend, display) {
   } finally {
     await close();
     results.wall_secs = (Date.now() - started) / 1000;
-    console.log(`# ${backend}: the pass took ${results.wall_secs.toFixed(1)} s`);
+    const sections = Object.entries(results.sections_secs).map(([k, v]) => `${k} ${v.toFixed(1)}`).join(", ");
+    console.log(`# ${backend}: the pass took ${results.wall_secs.toFixed(1)} s (${sections} s)`);
   }
   return results;
 }

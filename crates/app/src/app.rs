@@ -326,6 +326,11 @@ impl RotorApp {
             return;
         }
         let Some(image) = self.screenshot.lock().ok().and_then(|mut s| s.take()) else {
+            // Keep frames coming until the screenshot lands: wgpu reads the frame back
+            // asynchronously, and on Firefox's WebGL2 the read completes only in a later frame,
+            // which nothing else asks for while the flight is paused (the export then waited
+            // for the next mouse move).
+            self.ctx.request_repaint();
             return;
         };
         self.png_requested = false;
