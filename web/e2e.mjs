@@ -72,9 +72,20 @@ const BACKEND_KINDS = {
   "firefox-webgl2": { browser: "firefox", wgpu: /gl/i },
 };
 const isFirefox = (backend) => BACKEND_KINDS[backend]?.browser === "firefox";
+// Backends to run with the trimmed set of checks (for a CI short of time): all checks but the
+// frame-cost measurement with the comparison flying and the 16×16 atlas's frame pacing (with
+// its no-atlas baseline), which take ~20 s of a Firefox pass. Each one left out says so.
+const TRIM = new Set((process.env.ROTORPATH_E2E_TRIM || "").split(",").filter(Boolean));
+const TRIM_REASON = "trimmed: ROTORPATH_E2E_TRIM";
 
 let passed = 0;
 let failed = 0;
+let skipped = 0;
+// A check that does not apply here, said so with the reason (never skipped silently).
+function skip(name, reason) {
+  skipped++;
+  console.log(`skip - ${name} (${reason})`);
+}
 function check(name, ok, detail = "") {
   if (ok) {
     passed++;
@@ -172,8 +183,8 @@ async function measureFrames(page) {
     // Cost of one physics step (one dt of flight): the paper's 10 s flown from its start in
     // 10 × step(1000), best of 5 and mean. From the start, because the running flight may have
     // reached its end while 60 slow software-rendered frames were counted (steps past the end
-    // take no time); whole flights, because Firefox's clock ticks in 1 ms. Then the flight
-    // plays again from its start.
+    // take no time); whole flights, because Firefox's clock ticks in 1 ms. The flight is left
+    // flown to its end, plots full, as the slow frames used to leave it.
     const r = window.rotorpath;
     r.pause();
     let perStep = Infinity;
@@ -186,12 +197,12 @@ async function measureFrames(page) {
       const ms = performance.now() - t0;
       perStep = Math.min(perStep, ms / 10000);
       total += ms;
-      flownTo.push(r.state().t);
+      const st = r.state();
+      flownTo.push([st.t, st.steps]);
     }
-    r.reset();
     r.play();
     return {
-      step_cost_flown_to_secs: flownTo,
+      step_cost_flown_to: flownTo,
       step_cost_ms_mean: total / 50000,
       ui_plots_scene_ms_median: median(ui.slice(2)),
       ui_plots_scene_ms_min: min(ui.slice(2)),
@@ -392,9 +403,12 @@ async function atlasChecks(page, backend, results) {
     window.rotorpath.set("compare", "lee");
     window.rotorpath.play();
   }, toml);
+  // Frames are judged (unless trimmed) on a larger atlas (16 × 16, paper, a few seconds): the
+  // 4 × 4 one finishes within a frame or two.
+  const pacing = !TRIM.has(backend);
   // The same page without an atlas first: on SwiftShader one painted frame of this page
   // alone takes longer than 50 ms, so the run's frames are judged against this baseline too.
-  const base = (await page.evaluate(async () => {
+  const base = !pacing ? [] : (await page.evaluate(async () => {
     const iv = [];
     let last = performance.now();
     const end = last + 3000;
@@ -410,27 +424,28 @@ async function atlasChecks(page, backend, results) {
     return iv;
   })).slice(1);
   const run = await runAtlas(page, { ...ATLAS_GRID, scenario: toml });
-  // Frames are judged on a larger atlas (16 × 16, paper, a few seconds): the 4 × 4 one finishes
-  // within a frame or two.
-  const long = await runAtlas(page, { x: "tilt:0:180:16", y: "azimuth:0:360:16", controllers: ["paper"], scenario: toml });
-  const iv = long.intervals.slice(1);
-  results.atlas = {
-    secs: run.secs,
-    secs_16x16: long.secs,
-    workers: run.workers,
-    frames: iv.length,
-    frame_interval_ms_p50: percentile(iv, 50),
-    frame_interval_ms_p95: percentile(iv, 95),
-    frame_interval_ms_max: Math.max(...iv),
-    baseline_frame_interval_ms_p50: percentile(base, 50),
-    baseline_frame_interval_ms_p95: percentile(base, 95),
-  };
-  console.log(
-    `# ${backend}: atlas 4×4×2 in ${run.secs.toFixed(2)} s, 16×16 in ${long.secs.toFixed(2)} s on ${run.workers} workers; frame interval ` +
-      `p50 ${results.atlas.frame_interval_ms_p50.toFixed(1)} ms, p95 ${results.atlas.frame_interval_ms_p95.toFixed(1)} ms, ` +
-      `max ${results.atlas.frame_interval_ms_max.toFixed(1)} ms over ${iv.length} frames; without an atlas ` +
-      `p50 ${results.atlas.baseline_frame_interval_ms_p50.toFixed(1)} ms, p95 ${results.atlas.baseline_frame_interval_ms_p95.toFixed(1)} ms`,
-  );
+  results.atlas = { secs: run.secs, workers: run.workers };
+  if (pacing) {
+    const long = await runAtlas(page, { x: "tilt:0:180:16", y: "azimuth:0:360:16", controllers: ["paper"], scenario: toml });
+    const iv = long.intervals.slice(1);
+    Object.assign(results.atlas, {
+      secs_16x16: long.secs,
+      frames: iv.length,
+      frame_interval_ms_p50: percentile(iv, 50),
+      frame_interval_ms_p95: percentile(iv, 95),
+      frame_interval_ms_max: Math.max(...iv),
+      baseline_frame_interval_ms_p50: percentile(base, 50),
+      baseline_frame_interval_ms_p95: percentile(base, 95),
+    });
+    console.log(
+      `# ${backend}: atlas 4×4×2 in ${run.secs.toFixed(2)} s, 16×16 in ${long.secs.toFixed(2)} s on ${run.workers} workers; frame interval ` +
+        `p50 ${results.atlas.frame_interval_ms_p50.toFixed(1)} ms, p95 ${results.atlas.frame_interval_ms_p95.toFixed(1)} ms, ` +
+        `max ${results.atlas.frame_interval_ms_max.toFixed(1)} ms over ${iv.length} frames; without an atlas ` +
+        `p50 ${results.atlas.baseline_frame_interval_ms_p50.toFixed(1)} ms, p95 ${results.atlas.baseline_frame_interval_ms_p95.toFixed(1)} ms`,
+    );
+  } else {
+    console.log(`# ${backend}: atlas 4×4×2 in ${run.secs.toFixed(2)} s on ${run.workers} workers`);
+  }
   if (!fs.existsSync(ATLAS_CSV)) {
     check(`${backend}: native atlas CSV present for comparison`, false, ATLAS_CSV);
   } else {
@@ -459,12 +474,17 @@ async function atlasChecks(page, backend, results) {
   // two busy cores), the run may not slow frames beyond 3× the page without it (two workers
   // share the cores with the renderer). Cells on the main thread would stop frames for the
   // whole run.
-  const bound = Math.max(50, 3 * results.atlas.baseline_frame_interval_ms_p95);
-  check(
-    `${backend}: frames keep coming while the atlas runs (p95 interval ≤ 50 ms, or ≤ 3× the page without an atlas)`,
-    results.atlas.frame_interval_ms_p95 <= bound && iv.length >= 1,
-    `p95 ${results.atlas.frame_interval_ms_p95.toFixed(1)} ms over ${iv.length} frames, bound ${bound.toFixed(1)} ms`,
-  );
+  const frameCheck = `${backend}: frames keep coming while the atlas runs (p95 interval ≤ 50 ms, or ≤ 3× the page without an atlas)`;
+  if (pacing) {
+    const bound = Math.max(50, 3 * results.atlas.baseline_frame_interval_ms_p95);
+    check(
+      frameCheck,
+      results.atlas.frame_interval_ms_p95 <= bound && results.atlas.frames >= 1,
+      `p95 ${results.atlas.frame_interval_ms_p95.toFixed(1)} ms over ${results.atlas.frames} frames, bound ${bound.toFixed(1)} ms`,
+    );
+  } else {
+    skip(frameCheck, TRIM_REASON);
+  }
 
   // Export and fly: the PNG decodes; a cell flies its start with the comparison beside it.
   const after = await page.evaluate(async () => {
@@ -704,6 +724,10 @@ async function runBackend(backend, display) {
     await page.goto(ORIGIN + "/", { waitUntil: "load" });
     await page.waitForFunction(() => window.rotorpath || window.rotorpathError, null, { timeout: 60000 });
     const startError = await page.evaluate(() => window.rotorpathError ?? null);
+    const ua = await page.evaluate(() => navigator.userAgent);
+    const version = (/(Firefox|Chrome)\/[\d.]+/.exec(ua) ?? [ua])[0];
+    results.browser = version;
+    console.log(`# ${backend}: ${version}`);
     check(`${backend}: app starts`, startError === null, startError ?? "");
     if (startError) return results;
     await page.waitForFunction(() => window.rotorpathFirstFrameMs !== undefined, null, { timeout: 30000 });
@@ -712,6 +736,13 @@ async function runBackend(backend, display) {
     const s0 = await page.evaluate(() => window.rotorpath.state());
     results.wgpu_backend = s0.backend;
     check(`${backend}: eframe runs on ${backend}`, BACKEND_KINDS[backend].wgpu.test(String(s0.backend)), `wgpu backend ${s0.backend}`);
+    if (isFirefox(backend)) {
+      results.navigator_gpu = await page.evaluate(() => typeof navigator.gpu);
+      skip(
+        `${backend}: the page on WebGPU in Firefox`,
+        results.navigator_gpu === "undefined" ? `${version} has no navigator.gpu here` : `navigator.gpu is ${results.navigator_gpu} now: a firefox-webgpu backend could be added`,
+      );
+    }
 
     lap("launch and first frame");
     // Real time: the wall clock drives the simulation at speed 1.
@@ -731,8 +762,8 @@ async function runBackend(backend, display) {
     Object.assign(results, frame);
     check(
       `${backend}: the step cost is timed on steps actually flown`,
-      frame.step_cost_flown_to_secs.every((t) => Math.abs(t - 10) < 1e-9) && frame.step_cost_ms > 0,
-      `t = ${frame.step_cost_flown_to_secs.join(", ")} s after each 10 × step(1000)`,
+      frame.step_cost_flown_to.every(([t, steps]) => t === 10 && steps > 1000 && steps === frame.step_cost_flown_to[0][1]) && frame.step_cost_ms > 0,
+      `t, steps after each 10 × step(1000) from the start: ${frame.step_cost_flown_to.map(([t, n]) => `${t} s, ${n}`).join("; ")}`,
     );
     const report = (what, f) =>
       console.log(
@@ -744,12 +775,16 @@ async function runBackend(backend, display) {
 
     // The same with a second vehicle (Lee's controller) flying beside: twice the physics, a
     // second trail and ghost, three more plot lines.
-    await page.evaluate(() => { window.rotorpath.set("compare", "lee"); window.rotorpath.play(); });
-    await sleep(1500);
-    const withCompare = await measureFrames(page);
-    results.with_compare = withCompare;
-    report(" with compare=lee", withCompare);
-    await page.evaluate(() => window.rotorpath.set("compare", "none"));
+    if (TRIM.has(backend)) {
+      skip(`${backend}: frame cost with compare=lee (a measurement)`, TRIM_REASON);
+    } else {
+      await page.evaluate(() => { window.rotorpath.set("compare", "lee"); window.rotorpath.play(); });
+      await sleep(1500);
+      const withCompare = await measureFrames(page);
+      results.with_compare = withCompare;
+      report(" with compare=lee", withCompare);
+      await page.evaluate(() => window.rotorpath.set("compare", "none"));
+    }
 
     lap("frame cost, alone and with compare=lee");
     // Pixels: quad (front rotors), path, and a plot (V4) are on the canvas.
@@ -1163,6 +1198,7 @@ async function main() {
   }
   const server = await startServer();
   let xvfb = null;
+  const all = [];
   try {
     for (const backend of BACKENDS) {
       if (isFirefox(backend) && !xvfb) {
@@ -1170,13 +1206,26 @@ async function main() {
         console.log(`# Xvfb on display ${xvfb.display} for Firefox`);
       }
       const results = await runBackend(backend, xvfb?.display);
+      all.push(results);
       fs.writeFileSync(path.join(OUT, `e2e-${backend}.json`), JSON.stringify(results, null, 2));
+    }
+    // Across browsers, directly: the second vehicle (Lee's controller, set("compare", "lee"),
+    // step(2000)) at t = 2 s, every number of its state, equals the first backend's.
+    const [ref, ...others] = all.filter((r) => r.compare_state);
+    for (const r of others) {
+      const keys = Object.keys(ref.compare_state);
+      const diff = keys.filter((k) => !Object.is(r.compare_state[k], ref.compare_state[k]));
+      check(
+        `${r.backend}: the comparison's state at t = 2 s equals ${ref.backend}'s bit for bit`,
+        diff.length === 0 && keys.length === Object.keys(r.compare_state).length,
+        diff.length ? `differs in ${diff.map((k) => `${k} ${r.compare_state[k]} vs ${ref.compare_state[k]}`).join(", ")}` : `${keys.length} fields equal`,
+      );
     }
   } finally {
     server.kill();
     xvfb?.stop();
   }
-  console.log(`e2e: ${passed} passed, ${failed} failed`);
+  console.log(`e2e: ${passed} passed, ${failed} failed${skipped ? `, ${skipped} skipped` : ""}`);
   process.exit(failed === 0 && passed > 0 ? 0 : 1);
 }
 
