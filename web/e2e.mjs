@@ -181,10 +181,10 @@ async function measureFrames(page) {
     const median = (xs) => sorted(xs)[Math.floor(xs.length / 2)];
     const min = (xs) => sorted(xs)[0];
     // Cost of one physics step (one dt of flight): the paper's 10 s flown from its start in
-    // 10 × step(1000), best of 5 and mean. From the start, because the running flight may have
-    // reached its end while 60 slow software-rendered frames were counted (steps past the end
-    // take no time); whole flights, because Firefox's clock ticks in 1 ms. The flight is left
-    // flown to its end, plots full, as the slow frames used to leave it.
+    // 10 × step(1000), best of 5 and mean. Whole flights, because Firefox's clock ticks in 1 ms
+    // (500 steps of the running flight, as timed before, take ~0.3 ms: Firefox read 0 µs);
+    // from the start, so that each run does the same work. The flight is left flown to its
+    // end, plots full.
     const r = window.rotorpath;
     r.pause();
     let perStep = Infinity;

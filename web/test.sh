@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Browser tests: the core's and the app's tests in headless Chromium (wasm-pack), then the
-# end-to-end test of the served page on WebGL2 and WebGPU (web/e2e.mjs). Installs what it
-# needs first (web/setup.sh --test). Fails if a wasm suite ran no test.
+# end-to-end test of the served page in Chromium on WebGL2 and WebGPU and in Firefox ESR (on
+# an Xvfb display) on WebGL2 (web/e2e.mjs; ROTORPATH_E2E_BACKENDS and ROTORPATH_E2E_TRIM pass
+# through). Installs what it needs first (web/setup.sh --test). Fails if a wasm suite ran no test.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
