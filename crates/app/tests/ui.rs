@@ -489,3 +489,57 @@ fn share_and_export_buttons() {
     let link = rotorpath_app::share::parse(&fragment).expect("the copied link parses");
     assert_eq!(link.scenario.gains.k2, 2.5, "the live edit is in the link");
 }
+
+/// A PNG export asked for while paused keeps frames coming until its screenshot lands: the
+/// browser reads the frame back asynchronously, and on Firefox's WebGL2 the read completes only
+/// in a later frame, which nothing else asks for while paused (the export then waited for the
+/// next mouse move). With [`NoReadBack`] the screenshot never lands.
+#[test]
+fn png_export_keeps_frames_coming_until_its_screenshot() {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .renderer(NoReadBack)
+        .build_eframe(|cc| RotorApp::with_depth(cc, None));
+    h.run_steps(1);
+    h.get_by_label("Pause").click();
+    h.run_steps(2);
+    h.state_mut().flight.step_n(300);
+    h.run_steps(2);
+    assert!(
+        !h.ctx.has_requested_repaint(),
+        "a paused page with nothing to do should not ask for frames"
+    );
+    h.state_mut()
+        .export(rotorpath_app::app::ExportKind::Png)
+        .expect("a PNG export is accepted while the plots show");
+    for frame in 1..=5 {
+        h.step();
+        assert!(
+            h.ctx.has_requested_repaint(),
+            "frame {frame} after the export: the app should ask for another frame while the \
+             screenshot has not arrived"
+        );
+    }
+    assert!(
+        h.query_by_label_contains("exporting the plots").is_some(),
+        "the status bar should say the export is under way"
+    );
+}
+
+/// A renderer whose frames are never read back, so that a screenshot the app asks for never
+/// arrives: a browser's asynchronous read-back that has not landed yet.
+struct NoReadBack;
+
+impl egui_kittest::TestRenderer for NoReadBack {
+    fn handle_delta(&mut self, delta: &mut egui::TexturesDelta) {
+        delta.clear();
+    }
+
+    fn render(
+        &mut self,
+        _ctx: &egui::Context,
+        _output: &egui::FullOutput,
+    ) -> Result<image::RgbaImage, String> {
+        Err("not read back yet".to_owned())
+    }
+}
