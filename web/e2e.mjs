@@ -607,7 +607,7 @@ function bridgeFirefoxEsr(browser) {
 }
 
 // An X display for headed Firefox: Xvfb picks a free display number (-displayfd), so that
-// several runs may share the machine. Resolves to {display, stop}.
+// several runs may share the machine. Resolves to {display, stop}; stop() resolves once it exited.
 async function startXvfb() {
   const xvfb = spawn("Xvfb", ["-displayfd", "3", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"], {
     stdio: ["ignore", "ignore", "pipe", "pipe"],
@@ -623,12 +623,24 @@ async function startXvfb() {
     xvfb.on("error", (e) => reject(new Error(`cannot start Xvfb (web/setup.sh --test installs it): ${e.message}`)));
     xvfb.on("exit", (code) => reject(new Error(`Xvfb exited with ${code}: ${stderr.trim().split("\n").pop()}`)));
   });
-  return { display, stop: () => xvfb.kill() };
+  // Waits for the exit, so that this process reaps Xvfb (a container's PID 1 may not).
+  const stop = () =>
+    new Promise((resolve) => {
+      if (xvfb.exitCode !== null || xvfb.signalCode !== null) return resolve();
+      xvfb.once("exit", () => resolve());
+      xvfb.kill();
+      setTimeout(resolve, 3000);
+    });
+  return { display, stop };
 }
 
 // Launch the backend's browser: {context, close}.
 async function launch(backend, display) {
   const kind = BACKEND_KINDS[backend];
+  const exe = kind.browser === "firefox" ? FIREFOX : CHROMIUM;
+  if (!fs.existsSync(exe)) {
+    throw new Error(`${backend}: no ${kind.browser} at ${exe} (web/setup.sh --test installs Debian's; ${kind.browser === "firefox" ? "FIREFOX" : "CHROMIUM"}= names another)`);
+  }
   if (kind.browser === "firefox") {
     const browser = await firefox.launch({
       channel: "moz-firefox", // stock Firefox over WebDriver BiDi (not playwright's patched build)
@@ -1223,7 +1235,7 @@ async function main() {
     }
   } finally {
     server.kill();
-    xvfb?.stop();
+    await xvfb?.stop();
   }
   console.log(`e2e: ${passed} passed, ${failed} failed${skipped ? `, ${skipped} skipped` : ""}`);
   process.exit(failed === 0 && passed > 0 ? 0 : 1);
