@@ -16,7 +16,7 @@
 //! Modules: [`jet`] (automatic differentiation in time), [`expr`] (expressions in `s` on jets),
 //! [`math`], [`model`] (1)–(9), [`path`], [`control`] (11)–(33), [`sim`] (RK4), [`scenario`]
 //! (TOML files), [`csv`] (the flight CSV every front end writes), [`contender`] (the controllers
-//! compared), [`sensors`] (what the controller reads: sample-and-hold, seeded noise), [`outcome`] (a start flown to a verdict), [`atlas`] (grids of verdicts).
+//! compared), [`sensors`] (what the controller reads: sample-and-hold, seeded noise), [`outcome`] (a start flown to a verdict), [`explain`] (why a flight converges, sample by sample), [`atlas`] (grids of verdicts).
 
 #![warn(missing_docs)]
 
@@ -25,6 +25,7 @@ pub mod contender;
 pub mod control;
 pub mod csv;
 pub mod environment;
+pub mod explain;
 pub mod expr;
 pub mod integrator;
 pub mod jet;

@@ -45,6 +45,22 @@ pub fn sigma(kind: Saturation, pmax: f64, x: glam::DVec3) -> glam::DVec3 {
     }
 }
 
+/// The scalar `a(x)` with `σ(x) = a(x)·x` (12): `pmax/(1 + ‖x‖)` (paper), `pmax/√(1 + ‖x‖²)`
+/// (smooth); `pmax` at `x = 0`, where σ is linear. The saturation shrinks the position error,
+/// `‖σ(x)‖ < ‖x‖`, exactly where `a(x) < 1` — for the paper's σ where `‖x‖ > pmax − 1`, the
+/// complement of the first of the proof's conditions for `V̇4 ≤ 0`.
+pub fn sigma_gain(kind: Saturation, pmax: f64, x: glam::DVec3) -> f64 {
+    match kind {
+        Saturation::Paper => pmax / (1.0 + x.length()),
+        Saturation::Smooth => pmax / (1.0 + x.length_squared()).sqrt(),
+    }
+}
+
+/// Whether σ (12) caps the position error at `x`: `‖σ(x)‖ < ‖x‖`, i.e. [`sigma_gain`] `< 1`.
+pub fn saturation_active(kind: Saturation, pmax: f64, x: glam::DVec3) -> bool {
+    sigma_gain(kind, pmax, x) < 1.0
+}
+
 /// The timing law's scalar saturation `σγ(x) = x / (1 + |x|)` (bound 1).
 pub fn sigma_gamma<const N: usize>(x: Jet<N>) -> Jet<N> {
     x / (x.abs() + 1.0)
@@ -98,6 +114,44 @@ mod tests {
             );
             assert!(sigma(kind, 5.0, DVec3::splat(1e9)).length() <= 5.0 * (1.0 + 1e-12));
             assert!(sigma(kind, 5.0, DVec3::splat(1e3)).length() < 5.0);
+        }
+    }
+
+    #[test]
+    fn sigma_gain_scales_x_to_sigma_and_caps_it_beyond_pmax_minus_one() {
+        let pmax = 5.0;
+        for kind in [Saturation::Paper, Saturation::Smooth] {
+            for x in [
+                DVec3::ZERO,
+                DVec3::new(0.3, -0.2, 0.1),
+                DVec3::new(30.0, 4.0, -2.0),
+            ] {
+                let a = sigma_gain(kind, pmax, x);
+                assert!(
+                    (a * x - sigma(kind, pmax, x)).length() < 1e-12,
+                    "{kind:?}: σ(x) = a x with a = {a} at {x:?}"
+                );
+            }
+            assert_eq!(sigma_gain(kind, pmax, DVec3::ZERO), pmax);
+        }
+        // Paper's σ: ‖σ(x)‖ < ‖x‖ exactly beyond ‖x‖ = pmax − 1; smooth: beyond √(pmax² − 1).
+        for (kind, edge) in [
+            (Saturation::Paper, pmax - 1.0),
+            (Saturation::Smooth, (pmax * pmax - 1.0_f64).sqrt()),
+        ] {
+            let inside = DVec3::new(0.0, edge - 1e-6, 0.0);
+            let outside = DVec3::new(0.0, edge + 1e-6, 0.0);
+            assert!(
+                !saturation_active(kind, pmax, inside),
+                "{kind:?}: σ does not cap ‖x‖ = {}",
+                inside.length()
+            );
+            assert!(
+                saturation_active(kind, pmax, outside)
+                    && sigma(kind, pmax, outside).length() < outside.length(),
+                "{kind:?}: σ caps ‖x‖ = {}",
+                outside.length()
+            );
         }
     }
 
