@@ -1,6 +1,7 @@
-//! One-click reproduction of the paper's Section V: the facts the core's tests check of that
-//! run (`crates/core/tests/paper_scenario.rs`), ticked live as the flight passes them. (The
-//! labels write |e1| for the norm: egui's default fonts have no ‖.)
+//! One-click reproductions: the facts the core's tests check of the shipped runs, ticked live
+//! as the flight passes them — the paper's Section V (`crates/core/tests/paper_scenario.rs`)
+//! and Lee's two published cases (`lee-case1`, `lee-case2`: `crates/core/tests/lee.rs`,
+//! `lee_scenarios.rs`). (The labels write |e1| for the norm: egui's default fonts have no ‖.)
 
 use rotorpath_core::Sample;
 
@@ -109,18 +110,244 @@ pub fn paper_checks(telemetry: &Telemetry) -> Vec<Check> {
     checks
 }
 
-/// The checks panel, when the flight is the paper's Section V (by name: live edits may make a
-/// check fail, which is the point).
-pub fn show(app: &crate::RotorApp, ui: &mut egui::Ui) {
-    static PAPER: std::sync::OnceLock<String> = std::sync::OnceLock::new();
-    let paper = PAPER.get_or_init(|| rotorpath_core::Scenario::paper().name);
-    if app.flight.scenario().name != *paper {
-        return;
+/// The end of the published runs (s): the checks judge the flight up to here, however long the
+/// page flies on.
+const RUN_END_SECS: f64 = 10.0;
+
+/// The samples up to `until` (and up to [`RUN_END_SECS`]).
+fn up_to(telemetry: &Telemetry, until: f64) -> impl Iterator<Item = &Sample> {
+    let end = until.min(RUN_END_SECS) + 1e-9;
+    telemetry.iter().take_while(move |s| s.t <= end)
+}
+
+/// The first time from which `f` stays below `limit` up to `until` (as the core's tests'
+/// `settles_below`), or `None` while it is not below.
+fn settles_below(
+    telemetry: &Telemetry,
+    until: f64,
+    limit: f64,
+    f: impl Fn(&Sample) -> f64,
+) -> Option<f64> {
+    let run: Vec<&Sample> = up_to(telemetry, until).collect();
+    match run.iter().rposition(|s| f(s) >= limit) {
+        None => run.first().map(|s| s.t),
+        Some(i) => run.get(i + 1).map(|s| s.t),
     }
-    egui::CollapsingHeader::new("Reproduces the paper? (Section V)")
+}
+
+/// A check that `f` settles below `limit` from a time within `window`: decided once the flight
+/// is past the window's end, and judged again each frame up to [`RUN_END_SECS`].
+fn settle_check(
+    telemetry: &Telemetry,
+    label: &'static str,
+    what: &str,
+    limit: f64,
+    window: (f64, f64),
+    f: impl Fn(&Sample) -> f64,
+) -> Check {
+    let now = telemetry.last().map_or(0.0, |s| s.t);
+    let verdict = if now < window.1 {
+        Verdict::Pending
+    } else {
+        match settles_below(telemetry, now, limit, f) {
+            Some(t) => verdict(
+                (window.0..=window.1).contains(&t),
+                format!(
+                    "{what} from t = {t:.2} s (the tests ask {:.2}–{:.2} s)",
+                    window.0, window.1
+                ),
+            ),
+            None => Verdict::Fail(format!(
+                "{what} not reached by t = {:.2} s",
+                now.min(RUN_END_SECS)
+            )),
+        }
+    };
+    Check { label, verdict }
+}
+
+/// The checks of Lee 2010, case 1 (tracking `x_d(t) = [0.4t, 0.4 sin πt, 0.6 cos πt]` from
+/// rest at the origin), as `core/tests/lee.rs` and `lee_scenarios.rs` check that run.
+#[must_use]
+pub fn lee_case1_checks(telemetry: &Telemetry) -> Vec<Check> {
+    let now = telemetry.last().map_or(0.0, |s| s.t);
+    let ex = |s: &Sample| s.e1.length();
+    let mut checks = Vec::with_capacity(5);
+    checks.push(Check {
+        label: "starts 0.6 m below x_d(0): |e_x(0)| = 0.6 m",
+        verdict: at(telemetry, 0.0).map_or(Verdict::Pending, |s| {
+            verdict(
+                (ex(s) - 0.6).abs() < 1e-12,
+                format!("|e_x(0)| = {:.6} m", ex(s)),
+            )
+        }),
+    });
+    checks.push(settle_check(
+        telemetry,
+        "|e_x| < 1 cm from t ≈ 1.9 s",
+        "|e_x| < 1 cm",
+        1e-2,
+        (1.7, 2.05),
+        ex,
+    ));
+    checks.push(settle_check(
+        telemetry,
+        "|e_x| < 1 mm from t ≈ 2.7 s",
+        "|e_x| < 1 mm",
+        1e-3,
+        (2.5, 2.9),
+        ex,
+    ));
+    let f_min = up_to(telemetry, now)
+        .map(|s| s.thrust)
+        .fold(f64::INFINITY, f64::min);
+    let seen = format!("min f = {f_min:.2} N by t = {:.2} s", now.min(RUN_END_SECS));
+    checks.push(Check {
+        label: "f stays positive, min f ≈ 16.9 N (the nonnegative clip never acts)",
+        verdict: if f_min < 16.0 {
+            Verdict::Fail(seen)
+        } else if now >= RUN_END_SECS {
+            verdict(f_min < 17.5, seen)
+        } else {
+            Verdict::Pending
+        },
+    });
+    checks.push(Check {
+        label: "at 10 s: |e_x| < 1 nm and Ψ < 1e-12",
+        verdict: at(telemetry, RUN_END_SECS).map_or(Verdict::Pending, |s| {
+            verdict(
+                ex(s) < 1e-9 && s.v4 < 1e-12,
+                format!("|e_x(10)| = {:.1e} m, Ψ(10) = {:.1e}", ex(s), s.v4),
+            )
+        }),
+    });
+    checks
+}
+
+/// The checks of Lee 2010, case 2 (recovery from 178° upside down to hover at the origin), as
+/// `core/tests/lee.rs` and `lee_scenarios.rs` check that run.
+#[must_use]
+pub fn lee_case2_checks(telemetry: &Telemetry) -> Vec<Check> {
+    let now = telemetry.last().map_or(0.0, |s| s.t);
+    let ex = |s: &Sample| s.e1.length();
+    let mut checks = Vec::with_capacity(5);
+    checks.push(Check {
+        label: "Ψ(0) = 1.9995: 178° from R_c(0) = I",
+        verdict: at(telemetry, 0.0).map_or(Verdict::Pending, |s| {
+            verdict(
+                (s.v4 - 1.999_506_89).abs() < 1e-8,
+                format!("Ψ(0) = {:.8}", s.v4),
+            )
+        }),
+    });
+    checks.push(Check {
+        label: "signed f(0) ≈ −42.55 N < 0 holds it in place upside down",
+        verdict: at(telemetry, 0.0).map_or(Verdict::Pending, |s| {
+            verdict(
+                (s.thrust + 42.554).abs() < 1e-3,
+                format!("f(0) = {:.3} N", s.thrust),
+            )
+        }),
+    });
+    checks.push(settle_check(
+        telemetry,
+        "rights itself: Ψ < 0.01 from t ≈ 1.98 s",
+        "Ψ < 0.01",
+        0.01,
+        (1.9, 2.1),
+        |s| s.v4,
+    ));
+    let ex_max = up_to(telemetry, now).map(ex).fold(0.0, f64::max);
+    let seen = format!(
+        "max |e_x| = {ex_max:.3} m by t = {:.2} s",
+        now.min(RUN_END_SECS)
+    );
+    checks.push(Check {
+        label: "the point is barely left: max |e_x| ≈ 1.0 m",
+        verdict: if ex_max > 1.05 {
+            Verdict::Fail(seen)
+        } else if now >= RUN_END_SECS {
+            verdict(ex_max >= 0.95, seen)
+        } else {
+            Verdict::Pending
+        },
+    });
+    checks.push(Check {
+        label: "holds the point: at 10 s |e_x| < 10 nm and Ψ < 1e-12",
+        verdict: at(telemetry, RUN_END_SECS).map_or(Verdict::Pending, |s| {
+            verdict(
+                ex(s) < 1e-8 && s.v4 < 1e-12,
+                format!("|e_x(10)| = {:.1e} m, Ψ(10) = {:.1e}", ex(s), s.v4),
+            )
+        }),
+    });
+    checks
+}
+
+/// A shipped run with checks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reproduction {
+    /// The paper's Section V (`paper.toml`).
+    Paper,
+    /// Lee 2010, case 1 (`lee-case1.toml`).
+    LeeCase1,
+    /// Lee 2010, case 2 (`lee-case2.toml`).
+    LeeCase2,
+}
+
+impl Reproduction {
+    /// The reproduction a scenario is, by its name (the shipped file's `name`; live edits keep
+    /// it, and may make a check fail, which is the point).
+    #[must_use]
+    pub fn of_name(name: &str) -> Option<Self> {
+        static NAMES: std::sync::OnceLock<[(String, Reproduction); 3]> = std::sync::OnceLock::new();
+        let names = NAMES.get_or_init(|| {
+            let shipped = |stem: &str| {
+                rotorpath_core::scenario::SHIPPED
+                    .iter()
+                    .find(|(s, _)| *s == stem)
+                    .and_then(|(_, text)| rotorpath_core::Scenario::from_toml_str(text).ok())
+                    .map_or_else(|| format!("(no {stem})"), |s| s.name)
+            };
+            [
+                (rotorpath_core::Scenario::paper().name, Self::Paper),
+                (shipped("lee-case1"), Self::LeeCase1),
+                (shipped("lee-case2"), Self::LeeCase2),
+            ]
+        });
+        names.iter().find(|(n, _)| n == name).map(|(_, r)| *r)
+    }
+
+    /// The panel's title.
+    #[must_use]
+    pub fn title(self) -> &'static str {
+        match self {
+            Self::Paper => "Reproduces the paper? (Section V)",
+            Self::LeeCase1 => "Reproduces Lee 2010? (case 1, tracking)",
+            Self::LeeCase2 => "Reproduces Lee 2010? (case 2, upside down)",
+        }
+    }
+
+    /// Its checks on the flight recorded in `telemetry` (from t = 0).
+    #[must_use]
+    pub fn checks(self, telemetry: &Telemetry) -> Vec<Check> {
+        match self {
+            Self::Paper => paper_checks(telemetry),
+            Self::LeeCase1 => lee_case1_checks(telemetry),
+            Self::LeeCase2 => lee_case2_checks(telemetry),
+        }
+    }
+}
+
+/// The checks panel, when the flight is one of the shipped reproductions ([`Reproduction`]).
+pub fn show(app: &crate::RotorApp, ui: &mut egui::Ui) {
+    let Some(run) = Reproduction::of_name(&app.flight.scenario().name) else {
+        return;
+    };
+    egui::CollapsingHeader::new(run.title())
         .default_open(true)
         .show(ui, |ui| {
-            for c in paper_checks(app.flight.telemetry()) {
+            for c in run.checks(app.flight.telemetry()) {
                 let (mark, color, seen) = match &c.verdict {
                     Verdict::Pending => ("…", ui.visuals().weak_text_color(), String::new()),
                     // Not the thrust arrow's green: the e2e test counts that colour.
@@ -151,7 +378,7 @@ mod tests {
         let mut sim = Simulation::new(scenario).expect("scenario");
         let mut t = Telemetry::new(Telemetry::DEFAULT_CAPACITY);
         t.push(sim.sample());
-        while sim.time_secs() < until {
+        while sim.time_secs() < until && sim.stop_reason().is_none() {
             sim.step_sampled(|s| t.push(*s));
         }
         t
@@ -203,6 +430,80 @@ mod tests {
             matches!(v[2].verdict, Verdict::Pass(_) | Verdict::Fail(_)),
             "{:?}",
             verdicts(&t)
+        );
+    }
+
+    fn shipped(stem: &str) -> Scenario {
+        let (_, text) = rotorpath_core::scenario::SHIPPED
+            .iter()
+            .find(|(s, _)| *s == stem)
+            .expect("shipped");
+        Scenario::from_toml_str(text).expect("parses")
+    }
+
+    fn all_of(checks: &[Check], pred: impl Fn(&Verdict) -> bool) -> bool {
+        checks.iter().all(|c| pred(&c.verdict))
+    }
+
+    fn listed(checks: &[Check]) -> Vec<String> {
+        checks
+            .iter()
+            .map(|c| format!("{}: {:?}", c.label, c.verdict))
+            .collect()
+    }
+
+    #[test]
+    fn lees_cases_pass_every_check_as_they_get_there() {
+        for (stem, run) in [
+            ("lee-case1", Reproduction::LeeCase1),
+            ("lee-case2", Reproduction::LeeCase2),
+        ] {
+            let s = shipped(stem);
+            assert_eq!(Reproduction::of_name(&s.name), Some(run), "{stem}");
+            let early = run.checks(&flown(&s, 0.5));
+            let at_start = if run == Reproduction::LeeCase1 { 1 } else { 2 };
+            assert!(
+                all_of(&early[..at_start], |v| matches!(v, Verdict::Pass(_))),
+                "{stem} at 0.5 s: {:?}",
+                listed(&early)
+            );
+            assert!(
+                all_of(&early[at_start..], |v| *v == Verdict::Pending),
+                "{stem} at 0.5 s the later checks wait: {:?}",
+                listed(&early)
+            );
+            let done = run.checks(&flown(&s, 10.05));
+            assert!(
+                all_of(&done, |v| matches!(v, Verdict::Pass(_))),
+                "{stem} at 10 s: {:?}",
+                listed(&done)
+            );
+        }
+        assert_eq!(
+            Reproduction::of_name(&Scenario::paper().name),
+            Some(Reproduction::Paper)
+        );
+        assert_eq!(Reproduction::of_name("my own flight"), None);
+    }
+
+    #[test]
+    fn lees_case_2_with_nonnegative_thrust_fails_what_signed_thrust_does() {
+        let mut s = shipped("lee-case2");
+        s.controller.thrust = Some(rotorpath_core::control::LeeThrust::Nonnegative);
+        let checks = Reproduction::LeeCase2.checks(&flown(&s, 3.0));
+        let v: Vec<&Verdict> = checks.iter().map(|c| &c.verdict).collect();
+        // Ψ(0) is the start's; f(0) is clipped to 0; the vehicle falls ~11 m.
+        assert!(matches!(v[0], Verdict::Pass(_)), "{:?}", listed(&checks));
+        assert!(matches!(v[1], Verdict::Fail(_)), "{:?}", listed(&checks));
+        assert!(matches!(v[3], Verdict::Fail(_)), "{:?}", listed(&checks));
+        // Case 1 from a start 10 cm off fails its first check.
+        let mut s = shipped("lee-case1");
+        s.initial.position[2] = 0.1;
+        let checks = Reproduction::LeeCase1.checks(&flown(&s, 0.1));
+        assert!(
+            matches!(checks[0].verdict, Verdict::Fail(_)),
+            "{:?}",
+            listed(&checks)
         );
     }
 }

@@ -251,6 +251,7 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
     ui.separator();
     presets(app, ui);
     crate::ui::checks::show(app, ui);
+    crate::ui::why::show(app, ui);
     crate::ui::path::show(app, ui);
     ui.separator();
     comparison(app, ui);

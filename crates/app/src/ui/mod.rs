@@ -1,4 +1,5 @@
-//! The panels: controls (left), status (top), plots (bottom), the atlas window.
+//! The panels: controls (left, with the reproductions' checks and "why it converges"),
+//! status (top), plots (bottom), the atlas window.
 
 pub mod atlas;
 pub mod checks;
@@ -6,6 +7,7 @@ pub mod controls;
 pub mod path;
 pub mod plots;
 pub mod status;
+pub mod why;
 
 /// A number for the screen: never "NaN" or "inf".
 #[must_use]
