@@ -429,3 +429,172 @@ fn the_papers_checks_are_ticked_in_the_panel() {
         "no paper checks on Lee's scenario"
     );
 }
+
+// ---- Why it converges, and Lee's reproductions (issue 11, items 3 and 4) ----
+
+const WHY: &str = "Why it converges (V4, (20))";
+
+/// Every text the UI shows has its glyphs in the fonts egui draws with (no tofu boxes).
+fn assert_glyphs(h: &Harness<'static, RotorApp>) {
+    let labels: Vec<String> = h
+        .root()
+        .children_recursive()
+        .filter_map(|n| n.accesskit_node().label())
+        .collect();
+    let font = egui::FontId::proportional(14.0);
+    let mono = egui::FontId::monospace(14.0);
+    for text in &labels {
+        let ok = h
+            .ctx
+            .fonts_mut(|f| f.has_glyphs(&font, text) || f.has_glyphs(&mono, text));
+        let missing: String = text
+            .chars()
+            .filter(|c| !h.ctx.fonts_mut(|f| f.has_glyph(&font, *c)))
+            .collect();
+        assert!(ok, "no glyph for {missing:?} in {text:?}");
+    }
+}
+
+/// The panel at known states of the paper's run: upside down at t = 0 (σ caps e1, T < 0,
+/// V4 makes no claim far away) and on the path at 8 s (σ linear, T > 0, V4 decreasing).
+#[test]
+fn the_why_panel_reads_the_papers_run_at_known_states() {
+    let mut h = harness();
+    h.state_mut().flight.pause();
+    h.state_mut().flight.reset();
+    h.run_steps(1);
+    h.get_by_label(WHY).click();
+    h.run_steps(2);
+    assert_eq!(h.state().flight.sim().time_secs(), 0.0);
+    for want in [
+        "saturation: active, |σ(e1)| < |e1|",
+        "thrust: T < 0, r3 points away from r3d (pushes toward the belly)",
+        "−k1 e1·σ(e1)",
+        "timing law",
+    ] {
+        assert!(
+            h.query_by_label_contains(want).is_some(),
+            "at t = 0 the panel should say {want:?}"
+        );
+    }
+    assert!(h.query_by_label_contains("thrust: T > 0").is_none());
+    assert_glyphs(&h);
+
+    // Hovering an equation number says what the equation is.
+    h.get_by_label("(20)").hover();
+    h.run_steps(8);
+    assert!(
+        h.query_by_label_contains("only k1 e1·e2 has no sign")
+            .is_some(),
+        "hovering (20) should explain it"
+    );
+    h.get_by_label("(12)").hover();
+    h.run_steps(8);
+    assert!(
+        h.query_by_label_contains("It caps the position correction at pmax")
+            .is_some(),
+        "hovering (12) should explain the saturation"
+    );
+
+    // On the path at 8 s.
+    h.state_mut().flight.step_n(8000);
+    h.run_steps(2);
+    let t = h.state().flight.sim().time_secs();
+    assert!((7.99..8.02).contains(&t), "t = {t}");
+    for want in [
+        "saturation: off, |σ(e1)| ≥ |e1|",
+        "thrust: T > 0, lifts",
+        "so dV4/dt ≤ 0 here",
+        "V4: decreasing",
+    ] {
+        assert!(
+            h.query_by_label_contains(want).is_some(),
+            "at t = {t} s the panel should say {want:?}"
+        );
+    }
+    assert!(h.query_by_label_contains("thrust: T < 0").is_none());
+    assert!(
+        h.query_by_label("NaN").is_none() && h.query_by_label_contains("inf").is_none(),
+        "never NaN on screen"
+    );
+}
+
+/// Lee's case 2 chosen from the preset menu while paused: it loads, paused at t = 0, with its
+/// checks (the start's two passed, the rest waiting) and the panel on Ψ; flown on, the checks
+/// tick as the flight passes them.
+#[test]
+fn lees_case_2_chosen_while_paused_loads_with_its_checks_and_psi() {
+    let mut h = harness();
+    h.run_steps(4);
+    h.get_by_label("Pause").click();
+    h.run_steps(1);
+    let speed = h.state().flight.speed();
+    h.get_by_label("preset").click();
+    h.run_steps(2);
+    // The menu's last entry, clicked with the pointer: the menu shows every preset.
+    h.get_by_label("Lee 2010, case 2 (recovery from upside down)")
+        .click();
+    h.run_steps(2);
+    let flight = &h.state().flight;
+    assert!(flight.is_lee(), "Lee's case 2 loaded");
+    assert!(!flight.is_running(), "still paused");
+    assert_eq!(flight.sim().time_secs(), 0.0);
+    assert_eq!(flight.speed(), speed, "the speed is kept");
+    assert!(h.state().message.is_none(), "{:?}", h.state().message);
+    assert!(
+        h.query_by_label_contains("Reproduces Lee 2010? (case 2")
+            .is_some(),
+        "Lee's case 2 shows its checks"
+    );
+    assert!(
+        h.query_by_label_contains("T(0) < 0 while Td(0) > 0")
+            .is_none()
+    );
+    assert_eq!(
+        h.query_all_by_label("pass").count(),
+        2,
+        "Ψ(0) and f(0) pass at t = 0, the rest wait"
+    );
+    h.get_by_label(WHY).click();
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("This panel explains the paper's controller")
+            .is_some()
+    );
+    assert!(h.query_by_label_contains("Ψ = ½ tr(I − Rc'R) =").is_some());
+    assert!(h.query_by_label_contains("thrust: f < 0").is_some());
+    assert_glyphs(&h);
+
+    h.state_mut().flight.step_n(2200);
+    h.run_steps(2);
+    assert_eq!(
+        h.query_all_by_label("pass").count(),
+        3,
+        "by 2.2 s Ψ < 0.01 from 1.98 s has passed too"
+    );
+}
+
+/// Lee's case 1 flown through 10 s ticks every one of its checks.
+#[test]
+fn lees_case_1_ticks_every_check_by_ten_seconds() {
+    let mut h = harness();
+    let lee1 = rotorpath_app::app::presets()
+        .iter()
+        .find(|s| s.name.contains("case 1"))
+        .cloned()
+        .expect("lee-case1 shipped");
+    h.state_mut().flight.pause();
+    h.state_mut().flight.load(lee1).expect("loads");
+    h.state_mut().flight.step_n(10_050);
+    h.run_steps(2);
+    assert_eq!(
+        h.query_all_by_label("pass").count(),
+        5,
+        "all five checks pass"
+    );
+    assert!(h.query_by_label("FAIL").is_none());
+    assert!(
+        h.query_by_label_contains("Reproduces Lee 2010? (case 1")
+            .is_some()
+    );
+}

@@ -143,6 +143,8 @@ fn presets(app: &mut RotorApp, ui: &mut egui::Ui) {
     let mut chosen = None;
     egui::ComboBox::from_label("preset")
         .selected_text(current)
+        // Tall enough for every shipped preset: the last (Lee's case 2) not behind a scroll.
+        .height(24.0 * (presets.len() as f32 + 1.0))
         .show_ui(ui, |ui| {
             for (i, s) in presets.iter().enumerate() {
                 if ui.selectable_label(i == app.preset, &s.name).clicked() {
