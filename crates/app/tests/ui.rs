@@ -392,6 +392,12 @@ fn a_phone_gets_the_scene_plots_and_controls_one_at_a_time() {
         h.query_by_label("Reset").is_some(),
         "the Controls tab shows them"
     );
+    h.get_by_label(WHY).click();
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("thrust: T").is_some(),
+        "the Controls tab has the why-it-converges panel too"
+    );
     h.get_by_label("Plots").click();
     h.run_steps(2);
     let image = h.render().expect("render");
@@ -470,6 +476,8 @@ fn the_why_panel_reads_the_papers_run_at_known_states() {
         "saturation: active, |σ(e1)| < |e1|",
         "thrust: T < 0, r3 points away from r3d (pushes toward the belly)",
         "−k1 e1·σ(e1)",
+        "no sign: positive now",
+        "so dV4/dt ≤ 0 here",
         "timing law",
     ] {
         assert!(
@@ -516,6 +524,18 @@ fn the_why_panel_reads_the_papers_run_at_known_states() {
     assert!(
         h.query_by_label("NaN").is_none() && h.query_by_label_contains("inf").is_none(),
         "never NaN on screen"
+    );
+
+    // Thrown at 30 m/s: |e2| beyond |σ(e1)| while |e1| > pmax − 1, so neither condition holds.
+    let thrown = h
+        .state_mut()
+        .flight
+        .edit_start(|s| s.initial.velocity_body = [30.0, 0.0, 0.0]);
+    assert!(thrown.is_ok(), "{thrown:?}");
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("neither holds").is_some(),
+        "a fast start is outside both conditions"
     );
 }
 

@@ -89,11 +89,26 @@ fn eq(ui: &mut egui::Ui, number: &'static str) {
 /// A number for the panel, or "—" with why it is missing on hover.
 fn value(ui: &mut egui::Ui, x: f64, decimals: usize, unit: &str) {
     if x.is_finite() {
-        ui.monospace(format!("{x:.decimals$}{unit}"));
+        ui.monospace(format!("{}{unit}", fixed_or_small(x, decimals)));
     } else {
         ui.monospace("—").on_hover_text(
             "not a finite number at this state (the errors overflow f64), so it is not shown",
         );
+    }
+}
+
+/// `x` with `decimals` decimals, or in scientific notation when that would show no digit
+/// (so a small negative term reads −3.5e-10, not −0.000).
+fn fixed_or_small(x: f64, decimals: usize) -> String {
+    // 10^-decimals without a float power (the decimals are a handful).
+    let mut unit_in_last_place = 1.0;
+    for _ in 0..decimals {
+        unit_in_last_place /= 10.0;
+    }
+    if x != 0.0 && x.abs() < unit_in_last_place {
+        format!("{x:.1e}")
+    } else {
+        format!("{x:.decimals$}")
     }
 }
 
@@ -340,6 +355,14 @@ mod tests {
             assert_eq!(super::equation_text(n), text);
         }
         assert_eq!(super::equation_text("(99)"), "(no description)");
+    }
+
+    #[test]
+    fn small_values_keep_a_digit() {
+        assert_eq!(super::fixed_or_small(-3.546e-10, 3), "-3.5e-10");
+        assert_eq!(super::fixed_or_small(0.0, 3), "0.000");
+        assert_eq!(super::fixed_or_small(-122.2559, 3), "-122.256");
+        assert_eq!(super::fixed_or_small(0.0005, 3), "5.0e-4");
     }
 
     #[test]
