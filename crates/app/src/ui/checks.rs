@@ -328,15 +328,29 @@ impl Reproduction {
         }
     }
 
-    /// Its checks on the flight recorded in `telemetry` (from t = 0).
+    /// Its checks on the flight recorded in `telemetry`. They need the history from t = 0: once
+    /// the ring buffer has dropped the start (a minute of flying on), every check is pending
+    /// again rather than judged on part of the run.
     #[must_use]
     pub fn checks(self, telemetry: &Telemetry) -> Vec<Check> {
-        match self {
+        let mut checks = match self {
             Self::Paper => paper_checks(telemetry),
             Self::LeeCase1 => lee_case1_checks(telemetry),
             Self::LeeCase2 => lee_case2_checks(telemetry),
+        };
+        if !from_start(telemetry) {
+            for c in &mut checks {
+                c.verdict = Verdict::Pending;
+            }
         }
+        checks
     }
+}
+
+/// Does the history still hold the flight's first sample (t = 0)?
+#[must_use]
+pub fn from_start(telemetry: &Telemetry) -> bool {
+    telemetry.iter().next().is_some_and(|s| s.t.abs() < 1e-9)
 }
 
 /// The checks panel, when the flight is one of the shipped reproductions ([`Reproduction`]).
@@ -347,6 +361,14 @@ pub fn show(app: &crate::RotorApp, ui: &mut egui::Ui) {
     egui::CollapsingHeader::new(run.title())
         .default_open(true)
         .show(ui, |ui| {
+            if !from_start(app.flight.telemetry()) {
+                ui.label(
+                    egui::RichText::new(
+                        "the flight's start has left the history (the last minute is kept):                          Reset to check again",
+                    )
+                    .weak(),
+                );
+            }
             for c in run.checks(app.flight.telemetry()) {
                 let (mark, color, seen) = match &c.verdict {
                     Verdict::Pending => ("…", ui.visuals().weak_text_color(), String::new()),
@@ -484,6 +506,27 @@ mod tests {
             Some(Reproduction::Paper)
         );
         assert_eq!(Reproduction::of_name("my own flight"), None);
+    }
+
+    #[test]
+    fn a_history_that_lost_its_start_judges_nothing() {
+        let mut sim = Simulation::new(&shipped("lee-case2")).expect("scenario");
+        let mut t = Telemetry::new(50);
+        t.push(sim.sample());
+        while sim.time_secs() < 2.5 {
+            sim.step_sampled(|s| t.push(*s));
+        }
+        assert!(!from_start(&t));
+        for run in [Reproduction::LeeCase2, Reproduction::Paper] {
+            let checks = run.checks(&t);
+            assert!(
+                all_of(&checks, |v| *v == Verdict::Pending),
+                "{run:?} on samples from t = {:?} s: {:?}",
+                t.iter().next().map(|s| s.t),
+                listed(&checks)
+            );
+        }
+        assert!(from_start(&flown(&shipped("lee-case2"), 0.1)));
     }
 
     #[test]
