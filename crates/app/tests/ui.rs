@@ -496,13 +496,22 @@ fn the_why_panel_reads_the_papers_run_at_known_states() {
             .is_some(),
         "hovering (20) should explain it"
     );
-    h.get_by_label("(12)").hover();
-    h.run_steps(8);
-    assert!(
-        h.query_by_label_contains("It caps the position correction at pmax")
-            .is_some(),
-        "hovering (12) should explain the saturation"
-    );
+    // And every number the panel shows on this path ((24) and (29) are the climb's).
+    let mut hovered = 0;
+    for (number, text) in rotorpath_app::ui::why::EQUATIONS {
+        if h.query_by_label(number).is_none() {
+            continue;
+        }
+        h.get_by_label(number).hover();
+        h.run_steps(4);
+        let head: String = text.chars().take(40).collect();
+        assert!(
+            h.query_by_label_contains(&head).is_some(),
+            "hovering {number} should show {head:?}…"
+        );
+        hovered += 1;
+    }
+    assert_eq!(hovered, 9, "(12) (14) (17) (18) (20) (21) (23) (28) Thm 1");
 
     // On the path at 8 s.
     h.state_mut().flight.step_n(8000);
