@@ -1223,6 +1223,12 @@ impl<P: Path + Clone> Simulation<P> {
         }
     }
 
+    /// What the controller reads at the current state: the truth, or with `[sensors]` the held
+    /// measurement (with the true `γ`, `γ̇`).
+    pub fn controller_input(&self) -> ControlInput {
+        self.input(&self.state)
+    }
+
     /// The controller output at the current state, or why there is none.
     pub fn control_output(&self) -> Result<ControlOutput, ControlError> {
         self.current

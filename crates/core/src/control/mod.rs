@@ -23,7 +23,7 @@ use thiserror::Error;
 pub use gains::{DesiredSpeed, Gains, Saturation, YawLaw};
 pub use lee::{Heading, LeeController, LeeGains, LeeThrust};
 pub use spec::{ControllerKind, ControllerSpec, HeadingSpec};
-pub use timing::TimingConditions;
+pub use timing::{TimingConditions, TimingState};
 
 use crate::jet::{JVec3, Jet};
 use crate::math::{GRAVITY, U3};
@@ -149,6 +149,39 @@ impl<P: Path> Controller<P> {
     /// α and whether the timing law's condition holds for the current gains.
     pub fn timing_conditions(&self) -> TimingConditions {
         TimingConditions::compute(&self.path, &self.gains)
+    }
+
+    /// Where the timing law stands at `x` ([`TimingState`]): for (28) the bump's argument
+    /// `v3 + g r33` and `Ψε` of it, and `γ̇ − γ̇_d`, from the values pass of
+    /// [`Self::evaluate`].
+    ///
+    /// # Errors
+    /// As [`Self::evaluate`]: where the law is undefined (`a = 0`) or not finite.
+    pub fn timing_state(&self, x: &ControlInput) -> Result<TimingState, ControlError> {
+        let p0 = self.pass::<1>(&Signals {
+            position: JVec3::constant(x.position_world),
+            velocity: JVec3::constant(x.velocity_world),
+            gamma: Jet::constant(x.gamma),
+            gamma_dot: Jet::constant(x.gamma_dot),
+        })?;
+        let speed_error = x.gamma_dot - p0.gamma_dot_d.value();
+        Ok(match self.law {
+            TimingLaw::BinormalVertical => {
+                let arg = timing::bump_argument(&p0.path, p0.w);
+                TimingState {
+                    law: self.law,
+                    bump_argument: Some(arg),
+                    bump: saturation::bump(Jet::<1>::constant(arg), self.gains.epsilon).value(),
+                    speed_error,
+                }
+            }
+            TimingLaw::TangentVertical => TimingState {
+                law: self.law,
+                bump_argument: None,
+                bump: 0.0,
+                speed_error,
+            },
+        })
     }
 
     fn pass<const N: usize>(
@@ -438,7 +471,15 @@ mod tests {
         check("paper, smooth σ", &smooth, 1000);
         // (29) on a steep line.
         check("climb", &shipped("climb"), 1500);
-        // Thrown upward past a horizontal line: (28) inside its bump (tests/integrator.rs).
+        let (in_bump, _) = check("bump start", &bump_start(), 2000);
+        assert!(
+            in_bump >= 5,
+            "bump start: only {in_bump} states in the bump of (28)"
+        );
+    }
+
+    /// Thrown upward past a horizontal line: (28) inside its bump (tests/integrator.rs).
+    fn bump_start() -> Scenario {
         let mut bump = Scenario::paper();
         bump.path = PathSpec::Line {
             origin: [0.0, 0.0, -10.0],
@@ -451,10 +492,76 @@ mod tests {
         bump.initial.gamma = 0.0;
         bump.initial.gamma_dot = 0.0;
         bump.gains.yaw = YawLaw::Damping;
-        let (in_bump, _) = check("bump start", &bump, 2000);
-        assert!(
-            in_bump >= 5,
-            "bump start: only {in_bump} states in the bump of (28)"
-        );
+        bump
+    }
+
+    /// [`Controller::timing_state`]: where its bump is 0, (28)'s γ̈ is the speed term
+    /// `−kγ σγ(γ̇ − γ̇_d)` alone; inside the bump it is not; (29) has no bump.
+    #[test]
+    fn the_timing_state_says_when_the_bump_bends_gamma_ddot() {
+        for (name, s, steps, law) in [
+            ("paper", shipped("paper"), 3000, TimingLaw::BinormalVertical),
+            (
+                "bump start",
+                bump_start(),
+                2000,
+                TimingLaw::BinormalVertical,
+            ),
+            ("climb", shipped("climb"), 1500, TimingLaw::TangentVertical),
+        ] {
+            let mut sim = Simulation::new(&s).expect("valid scenario");
+            let AnyController::Paper(c) = sim.controller().clone() else {
+                panic!("{name}: the paper's controller");
+            };
+            let (mut inside, mut outside) = (0, 0);
+            for _ in 0..steps {
+                let x = sim.controller_input();
+                let ts = c.timing_state(&x).expect("defined along the run");
+                let gamma_ddot = c.evaluate(&x).expect("defined").command.gamma_ddot;
+                let e = ts.speed_error;
+                let speed_term = -(e / (e.abs() + 1.0) * c.gains.kgamma);
+                assert_eq!(ts.law, law, "{name}");
+                assert_eq!(
+                    ts.bump_argument.is_some(),
+                    law == TimingLaw::BinormalVertical
+                );
+                assert!((0.0..=1.0).contains(&ts.bump), "{name}: Ψε = {}", ts.bump);
+                if law == TimingLaw::TangentVertical {
+                    // (29) = −kγ σγ(γ̇ − γ̇_d) + v1: no bump to be outside of.
+                    assert_eq!(ts.bump, 0.0, "{name}");
+                    outside += 1;
+                } else if ts.bump == 0.0 {
+                    outside += 1;
+                    assert!(
+                        (gamma_ddot - speed_term).abs() <= 1e-15 * speed_term.abs().max(1.0),
+                        "{name} at t = {}: Ψε = 0 but γ̈ = {gamma_ddot} is not the speed term \
+                         {speed_term}",
+                        sim.time_secs()
+                    );
+                } else {
+                    inside += 1;
+                    let arg = ts.bump_argument.expect("(28)");
+                    assert!(
+                        arg.abs() < c.gains.epsilon,
+                        "{name}: |x| = {arg} ≥ ε, Ψε > 0"
+                    );
+                    // (Right at the bump's edge Ψε underflows the difference away.)
+                    assert!(
+                        ts.bump < 1e-9 || gamma_ddot != speed_term,
+                        "{name} at t = {}: inside the bump γ̈ should be bent",
+                        sim.time_secs()
+                    );
+                }
+                if sim.step().is_some() {
+                    break;
+                }
+            }
+            assert!(outside > 0, "{name}: never outside the bump");
+            if name == "bump start" {
+                assert!(inside >= 5, "{name}: only {inside} states inside the bump");
+            } else {
+                assert_eq!(inside, 0, "{name}: in the bump");
+            }
+        }
     }
 }

@@ -80,11 +80,32 @@ pub fn gamma_ddot<const N: usize>(
 /// Whether `x = bᵀw + b_z g` of (28) lies outside the bump, `x² ≥ ε²` (so `Ψε(x) = 0`), from
 /// values alone. A NaN is not outside: it goes on to the full law, which carries it.
 fn bump_is_zero<const N: usize>(path: &PathJets<N>, w: JVec3<N>, epsilon: f64) -> bool {
+    let x = bump_argument(path, w);
+    x * x >= epsilon * epsilon
+}
+
+/// The bump's argument of (28), `x = v3 + g r33 = bᵀw + b_z g`, from values (`w` as in
+/// [`gamma_ddot`]): `Ψε(x) = 0` where `|x| ≥ ε`, and there (28) only tracks `γ̇_d`.
+pub fn bump_argument<const N: usize>(path: &PathJets<N>, w: JVec3<N>) -> f64 {
     let pd1 = path.pd1.truncate::<1>();
     let (t, _) = tangent_and_inverse_speed(pd1);
     let b = binormal(pd1, path.pd2.truncate::<1>(), t);
-    let x = (b.dot(w.truncate::<1>()) + b.z * GRAVITY).value();
-    x * x >= epsilon * epsilon
+    (b.dot(w.truncate::<1>()) + b.z * GRAVITY).value()
+}
+
+/// Where the timing law stands at one state: which law, and for (28) whether its bump bends
+/// `γ̈` away from tracking `γ̇_d` to keep `a ≠ 0` (Lemma 2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimingState {
+    /// The law the path uses.
+    pub law: TimingLaw,
+    /// (28): `x = v3 + g r33`, the bump's argument ([`bump_argument`]); `None` for (29).
+    pub bump_argument: Option<f64>,
+    /// (28): `Ψε(x)` in `[0, 1]`, 0 where (28) is the speed term alone (`Φε = 1`); always 0
+    /// for (29), which has no bump.
+    pub bump: f64,
+    /// `γ̇ − γ̇_d` (33), 1/s: what the speed term `−kγ σγ(γ̇ − γ̇_d)` drives to zero.
+    pub speed_error: f64,
 }
 
 /// The timing law's requirement on the path, and whether it holds.
