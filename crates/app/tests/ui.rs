@@ -478,7 +478,7 @@ fn the_why_panel_reads_the_papers_run_at_known_states() {
         "−k1 e1·σ(e1)",
         "no sign: positive now",
         "so dV4/dt ≤ 0 here",
-        "timing law",
+        "timing law now: tracking dγ_d/dt (outside the bump)",
     ] {
         assert!(
             h.query_by_label_contains(want).is_some(),
@@ -499,10 +499,11 @@ fn the_why_panel_reads_the_papers_run_at_known_states() {
     // And every number the panel shows on this path ((24) and (29) are the climb's).
     let mut hovered = 0;
     for (number, text) in rotorpath_app::ui::why::EQUATIONS {
-        if h.query_by_label(number).is_none() {
-            continue;
+        // (28) shows twice: the condition and the regime now; hover the first.
+        match h.query_all_by_label(number).next() {
+            Some(node) => node.hover(),
+            None => continue,
         }
-        h.get_by_label(number).hover();
         h.run_steps(4);
         let head: String = text.chars().take(40).collect();
         assert!(
@@ -626,4 +627,53 @@ fn lees_case_1_ticks_every_check_by_ten_seconds() {
         h.query_by_label_contains("Reproduces Lee 2010? (case 1")
             .is_some()
     );
+}
+
+/// Thrown upward past a horizontal line (the core's bump start, tests/integrator.rs), the
+/// timing law (28) enters its bump: the panel says so while the core's timing state does.
+#[test]
+fn the_why_panel_shows_the_timing_laws_bump_when_it_acts() {
+    use rotorpath_core::control::AnyController;
+    let mut s = rotorpath_core::Scenario::paper();
+    s.path = rotorpath_core::PathSpec::Line {
+        origin: [0.0, 0.0, -10.0],
+        direction: [1.0, 0.0, 0.0],
+    };
+    // Rolled 30°, rising at 12 m/s (in the body frame: R(30°)ᵀ [0, 0, −12]).
+    let (sin, cos) = (0.5, 0.75f64.sqrt());
+    s.initial.position = [0.0, 0.0, -3.0];
+    s.initial.attitude_rpy_deg = [30.0, 0.0, 0.0];
+    s.initial.velocity_body = [0.0, -12.0 * sin, -12.0 * cos];
+    s.initial.gamma = 0.0;
+    s.initial.gamma_dot = 0.0;
+    s.gains.yaw = rotorpath_core::YawLaw::Damping;
+    let mut h = harness();
+    h.state_mut().flight.pause();
+    h.state_mut().flight.load(s).expect("the bump start loads");
+    h.run_steps(1);
+    h.get_by_label(WHY).click();
+    let bump = |h: &Harness<'static, RotorApp>| {
+        let sim = h.state().flight.sim();
+        let AnyController::Paper(c) = sim.controller() else {
+            panic!("the paper's controller");
+        };
+        c.timing_state(&sim.controller_input())
+            .expect("defined")
+            .bump
+    };
+    let mut steps = 0;
+    while bump(&h) < 1e-3 && steps < 2000 {
+        h.state_mut().flight.step_n(1);
+        steps += 1;
+    }
+    assert!(bump(&h) >= 1e-3, "the bump never acted in {steps} steps");
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("timing law now: bump active")
+            .is_some(),
+        "at t = {} s (Ψε = {}) the panel should say the bump acts",
+        h.state().flight.sim().time_secs(),
+        bump(&h)
+    );
+    assert_glyphs(&h);
 }

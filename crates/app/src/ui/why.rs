@@ -1,13 +1,14 @@
 //! "Why it converges": the proof of Theorem 1 read live at the current sample — `V4` (18) and
 //! the terms of its rate (20) (which pull `V4` down now, which does not), the paper's two
 //! conditions for `V̇4 ≤ 0`, `V̇5` (21), whether the saturation (12) caps `e1`, the thrust's
-//! sign (17) and the timing law's α condition (23)/(24), (28)/(29). Under Lee's controller,
+//! sign (17), the timing law's α condition (23)/(24), (28)/(29) and which regime it is in
+//! now (`Controller::timing_state`: (28)'s bump active or not). Under Lee's controller,
 //! `Ψ` and its rate instead. Every number comes from `rotorpath_core::explain`; one that is not
 //! finite shows "—" with the reason on hover. (The labels write |x| for the norm and a·b for
 //! the dot product: egui's default fonts have neither ‖ nor ᵀ.)
 
 use egui::{Color32, RichText};
-use rotorpath_core::control::{AnyController, Gains};
+use rotorpath_core::control::{AnyController, ControlError, Gains, TimingState};
 use rotorpath_core::explain::{LeeWhy, PaperWhy};
 use rotorpath_core::{TimingConditions, TimingLaw};
 
@@ -130,7 +131,13 @@ fn sign_word(x: f64, definite: bool) -> &'static str {
     }
 }
 
-fn paper(ui: &mut egui::Ui, w: &PaperWhy, gains: &Gains, timing: Option<&TimingConditions>) {
+fn paper(
+    ui: &mut egui::Ui,
+    w: &PaperWhy,
+    gains: &Gains,
+    timing: Option<&TimingConditions>,
+    now: Result<TimingState, ControlError>,
+) {
     ui.horizontal_wrapped(|ui| {
         ui.label("V4 =");
         value(ui, w.v4, 3, "");
@@ -276,6 +283,46 @@ fn paper(ui: &mut egui::Ui, w: &PaperWhy, gains: &Gains, timing: Option<&TimingC
             ui.label("timing law: no α condition for this controller");
         }
     });
+    match now {
+        Ok(ts) => timing_now(ui, &ts, gains),
+        Err(e) => {
+            ui.label("timing law now: —").on_hover_text(e.to_string());
+        }
+    }
+}
+
+/// Which regime the timing law is in at this state ([`TimingState`]).
+fn timing_now(ui: &mut egui::Ui, ts: &TimingState, gains: &Gains) {
+    ui.horizontal_wrapped(|ui| match ts.bump_argument {
+        Some(x) => {
+            if ts.bump > 0.0 {
+                ui.label(
+                    RichText::new(
+                        "timing law now: bump active, bends d²γ/dt² so that a stays nonzero",
+                    )
+                    .color(ui.visuals().warn_fg_color),
+                );
+            } else {
+                ui.label("timing law now: tracking dγ_d/dt (outside the bump)");
+            }
+            eq(ui, "(28)");
+            ui.label("x = v3 + g r33 =");
+            value(ui, x, 3, "");
+            ui.label(format!(
+                "(bump where |x| < ε = {:.3}), Ψε(x) =",
+                gains.epsilon
+            ));
+            value(ui, ts.bump, 3, "");
+        }
+        None => {
+            ui.label("timing law now: tracking dγ_d/dt plus v1 (no bump)");
+            eq(ui, "(29)");
+        }
+    });
+    ui.horizontal_wrapped(|ui| {
+        ui.label("dγ/dt − dγ_d/dt =");
+        value(ui, ts.speed_error, 4, " 1/s");
+    });
 }
 
 fn lee(ui: &mut egui::Ui, w: &LeeWhy) {
@@ -335,7 +382,8 @@ pub fn show(app: &RotorApp, ui: &mut egui::Ui) {
             match sim.controller() {
                 AnyController::Paper(c) => {
                     let w = PaperWhy::of(&c.gains, &sample);
-                    paper(ui, &w, &c.gains, app.flight.timing_conditions());
+                    let now = c.timing_state(&sim.controller_input());
+                    paper(ui, &w, &c.gains, app.flight.timing_conditions(), now);
                 }
                 AnyController::Lee(_) => lee(ui, &LeeWhy::of(&sample)),
             }
