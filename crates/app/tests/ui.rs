@@ -629,24 +629,16 @@ fn lees_case_1_ticks_every_check_by_ten_seconds() {
     );
 }
 
-/// Thrown upward past a horizontal line (the core's bump start, tests/integrator.rs), the
-/// timing law (28) enters its bump: the panel says so while the core's timing state does.
+/// Thrown upward past a horizontal line (`assets/results/integrator/bump-start.toml`, the
+/// start of the core's tests/integrator.rs), the timing law (28) is in its bump: the panel says
+/// so while the core's timing state does.
 #[test]
 fn the_why_panel_shows_the_timing_laws_bump_when_it_acts() {
     use rotorpath_core::control::AnyController;
-    let mut s = rotorpath_core::Scenario::paper();
-    s.path = rotorpath_core::PathSpec::Line {
-        origin: [0.0, 0.0, -10.0],
-        direction: [1.0, 0.0, 0.0],
-    };
-    // Rolled 30°, rising at 12 m/s (in the body frame: R(30°)ᵀ [0, 0, −12]).
-    let (sin, cos) = (0.5, 0.75f64.sqrt());
-    s.initial.position = [0.0, 0.0, -3.0];
-    s.initial.attitude_rpy_deg = [30.0, 0.0, 0.0];
-    s.initial.velocity_body = [0.0, -12.0 * sin, -12.0 * cos];
-    s.initial.gamma = 0.0;
-    s.initial.gamma_dot = 0.0;
-    s.gains.yaw = rotorpath_core::YawLaw::Damping;
+    let s = rotorpath_core::Scenario::from_toml_str(include_str!(
+        "../../../assets/results/integrator/bump-start.toml"
+    ))
+    .expect("the bump start parses");
     let mut h = harness();
     h.state_mut().flight.pause();
     h.state_mut().flight.load(s).expect("the bump start loads");
