@@ -392,6 +392,12 @@ fn a_phone_gets_the_scene_plots_and_controls_one_at_a_time() {
         h.query_by_label("Reset").is_some(),
         "the Controls tab shows them"
     );
+    h.get_by_label(WHY).click();
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("thrust: T").is_some(),
+        "the Controls tab has the why-it-converges panel too"
+    );
     h.get_by_label("Plots").click();
     h.run_steps(2);
     let image = h.render().expect("render");
@@ -605,4 +611,238 @@ impl egui_kittest::TestRenderer for NoReadBack {
     ) -> Result<image::RgbaImage, String> {
         Err("not read back yet".to_owned())
     }
+}
+
+// ---- Why it converges, and Lee's reproductions (issue 11, items 3 and 4) ----
+
+const WHY: &str = "Why it converges (V4, (20))";
+
+/// Every text the UI shows has its glyphs in the fonts egui draws with (no tofu boxes).
+fn assert_glyphs(h: &Harness<'static, RotorApp>) {
+    let labels: Vec<String> = h
+        .root()
+        .children_recursive()
+        .filter_map(|n| n.accesskit_node().label())
+        .collect();
+    let font = egui::FontId::proportional(14.0);
+    let mono = egui::FontId::monospace(14.0);
+    for text in &labels {
+        let ok = h
+            .ctx
+            .fonts_mut(|f| f.has_glyphs(&font, text) || f.has_glyphs(&mono, text));
+        let missing: String = text
+            .chars()
+            .filter(|c| !h.ctx.fonts_mut(|f| f.has_glyph(&font, *c)))
+            .collect();
+        assert!(ok, "no glyph for {missing:?} in {text:?}");
+    }
+}
+
+/// The panel at known states of the paper's run: upside down at t = 0 (σ caps e1, T < 0,
+/// V4 makes no claim far away) and on the path at 8 s (σ linear, T > 0, V4 decreasing).
+#[test]
+fn the_why_panel_reads_the_papers_run_at_known_states() {
+    let mut h = harness();
+    h.state_mut().flight.pause();
+    h.state_mut().flight.reset();
+    h.run_steps(1);
+    h.get_by_label(WHY).click();
+    h.run_steps(2);
+    assert_eq!(h.state().flight.sim().time_secs(), 0.0);
+    for want in [
+        "saturation: active, |σ(e1)| < |e1|",
+        "thrust: T < 0, r3 points away from r3d (pushes toward the belly)",
+        "−k1 e1·σ(e1)",
+        "no sign: positive now",
+        "so dV4/dt ≤ 0 here",
+        "timing law now: tracking dγ_d/dt (outside the bump)",
+    ] {
+        assert!(
+            h.query_by_label_contains(want).is_some(),
+            "at t = 0 the panel should say {want:?}"
+        );
+    }
+    assert!(h.query_by_label_contains("thrust: T > 0").is_none());
+    assert_glyphs(&h);
+
+    // Hovering an equation number says what the equation is.
+    h.get_by_label("(20)").hover();
+    h.run_steps(8);
+    assert!(
+        h.query_by_label_contains("only k1 e1·e2 has no sign")
+            .is_some(),
+        "hovering (20) should explain it"
+    );
+    // And every number the panel shows on this path ((24) and (29) are the climb's).
+    let mut hovered = 0;
+    for (number, text) in rotorpath_app::ui::why::EQUATIONS {
+        // (28) shows twice: the condition and the regime now; hover the first.
+        match h.query_all_by_label(number).next() {
+            Some(node) => node.hover(),
+            None => continue,
+        }
+        h.run_steps(4);
+        let head: String = text.chars().take(40).collect();
+        assert!(
+            h.query_by_label_contains(&head).is_some(),
+            "hovering {number} should show {head:?}…"
+        );
+        hovered += 1;
+    }
+    assert_eq!(hovered, 9, "(12) (14) (17) (18) (20) (21) (23) (28) Thm 1");
+
+    // On the path at 8 s.
+    h.state_mut().flight.step_n(8000);
+    h.run_steps(2);
+    let t = h.state().flight.sim().time_secs();
+    assert!((7.99..8.02).contains(&t), "t = {t}");
+    for want in [
+        "saturation: off, |σ(e1)| ≥ |e1|",
+        "thrust: T > 0, lifts",
+        "so dV4/dt ≤ 0 here",
+        "V4: decreasing",
+    ] {
+        assert!(
+            h.query_by_label_contains(want).is_some(),
+            "at t = {t} s the panel should say {want:?}"
+        );
+    }
+    assert!(h.query_by_label_contains("thrust: T < 0").is_none());
+    assert!(
+        h.query_by_label("NaN").is_none() && h.query_by_label_contains("inf").is_none(),
+        "never NaN on screen"
+    );
+
+    // Thrown at 30 m/s: |e2| beyond |σ(e1)| while |e1| > pmax − 1, so neither condition holds.
+    let thrown = h
+        .state_mut()
+        .flight
+        .edit_start(|s| s.initial.velocity_body = [30.0, 0.0, 0.0]);
+    assert!(thrown.is_ok(), "{thrown:?}");
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("neither holds").is_some(),
+        "a fast start is outside both conditions"
+    );
+}
+
+/// Lee's case 2 chosen from the preset menu while paused: it loads, paused at t = 0, with its
+/// checks (the start's two passed, the rest waiting) and the panel on Ψ; flown on, the checks
+/// tick as the flight passes them.
+#[test]
+fn lees_case_2_chosen_while_paused_loads_with_its_checks_and_psi() {
+    let mut h = harness();
+    h.run_steps(4);
+    h.get_by_label("Pause").click();
+    h.run_steps(1);
+    let speed = h.state().flight.speed();
+    h.get_by_label("preset").click();
+    h.run_steps(2);
+    // The menu's last entry, clicked with the pointer: the menu shows every preset.
+    h.get_by_label("Lee 2010, case 2 (recovery from upside down)")
+        .click();
+    h.run_steps(2);
+    let flight = &h.state().flight;
+    assert!(flight.is_lee(), "Lee's case 2 loaded");
+    assert!(!flight.is_running(), "still paused");
+    assert_eq!(flight.sim().time_secs(), 0.0);
+    assert_eq!(flight.speed(), speed, "the speed is kept");
+    assert!(h.state().message.is_none(), "{:?}", h.state().message);
+    assert!(
+        h.query_by_label_contains("Reproduces Lee 2010? (case 2")
+            .is_some(),
+        "Lee's case 2 shows its checks"
+    );
+    assert!(
+        h.query_by_label_contains("T(0) < 0 while Td(0) > 0")
+            .is_none()
+    );
+    assert_eq!(
+        h.query_all_by_label("pass").count(),
+        2,
+        "Ψ(0) and f(0) pass at t = 0, the rest wait"
+    );
+    h.get_by_label(WHY).click();
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("This panel explains the paper's controller")
+            .is_some()
+    );
+    assert!(h.query_by_label_contains("Ψ = ½ tr(I − Rc'R) =").is_some());
+    assert!(h.query_by_label_contains("thrust: f < 0").is_some());
+    assert_glyphs(&h);
+
+    h.state_mut().flight.step_n(2200);
+    h.run_steps(2);
+    assert_eq!(
+        h.query_all_by_label("pass").count(),
+        3,
+        "by 2.2 s Ψ < 0.01 from 1.98 s has passed too"
+    );
+}
+
+/// Lee's case 1 flown through 10 s ticks every one of its checks.
+#[test]
+fn lees_case_1_ticks_every_check_by_ten_seconds() {
+    let mut h = harness();
+    let lee1 = rotorpath_app::app::presets()
+        .iter()
+        .find(|s| s.name.contains("case 1"))
+        .cloned()
+        .expect("lee-case1 shipped");
+    h.state_mut().flight.pause();
+    h.state_mut().flight.load(lee1).expect("loads");
+    h.state_mut().flight.step_n(10_050);
+    h.run_steps(2);
+    assert_eq!(
+        h.query_all_by_label("pass").count(),
+        5,
+        "all five checks pass"
+    );
+    assert!(h.query_by_label("FAIL").is_none());
+    assert!(
+        h.query_by_label_contains("Reproduces Lee 2010? (case 1")
+            .is_some()
+    );
+}
+
+/// Thrown upward past a horizontal line (`assets/results/integrator/bump-start.toml`, the
+/// start of the core's tests/integrator.rs), the timing law (28) is in its bump: the panel says
+/// so while the core's timing state does.
+#[test]
+fn the_why_panel_shows_the_timing_laws_bump_when_it_acts() {
+    use rotorpath_core::control::AnyController;
+    let s = rotorpath_core::Scenario::from_toml_str(include_str!(
+        "../../../assets/results/integrator/bump-start.toml"
+    ))
+    .expect("the bump start parses");
+    let mut h = harness();
+    h.state_mut().flight.pause();
+    h.state_mut().flight.load(s).expect("the bump start loads");
+    h.run_steps(1);
+    h.get_by_label(WHY).click();
+    let bump = |h: &Harness<'static, RotorApp>| {
+        let sim = h.state().flight.sim();
+        let AnyController::Paper(c) = sim.controller() else {
+            panic!("the paper's controller");
+        };
+        c.timing_state(&sim.controller_input())
+            .expect("defined")
+            .bump
+    };
+    let mut steps = 0;
+    while bump(&h) < 1e-3 && steps < 2000 {
+        h.state_mut().flight.step_n(1);
+        steps += 1;
+    }
+    assert!(bump(&h) >= 1e-3, "the bump never acted in {steps} steps");
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("timing law now: bump active")
+            .is_some(),
+        "at t = {} s (Ψε = {}) the panel should say the bump acts",
+        h.state().flight.sim().time_secs(),
+        bump(&h)
+    );
+    assert_glyphs(&h);
 }

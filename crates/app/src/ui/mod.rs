@@ -1,4 +1,5 @@
-//! The panels: controls (left), status (top), plots (bottom), the atlas window.
+//! The panels: controls (left, with the reproductions' checks and "why it converges"),
+//! status (top), plots (bottom), the atlas window.
 
 pub mod atlas;
 pub mod checks;
@@ -7,6 +8,7 @@ pub mod path;
 pub mod plots;
 pub mod share;
 pub mod status;
+pub mod why;
 
 /// A number for the screen: never "NaN" or "inf".
 #[must_use]
