@@ -859,6 +859,13 @@ async function runBackend(backend, display) {
       }
       results.native_max_rel_error = worst;
       check(`${backend}: page trajectory matches native CSV at t = 1..10 s`, compared === 10 && worst < 1e-9, `${compared} rows, worst relative error ${worst.toExponential(2)}`);
+      // The one-click reproduction's checks (issue 11, item 3), as the panel shows them, at 10 s.
+      const repro = states[states.length - 1].checks;
+      check(
+        `${backend}: the paper's Section V checks all pass in the page by t = 10 s`,
+        repro?.title?.includes("Section V") && repro.checks.length >= 5 && repro.checks.every((c) => c.verdict === "pass"),
+        repro ? repro.checks.map((c) => `${c.verdict}: ${c.label}`).join(" | ") : "no checks in state()",
+      );
     } else {
       check(`${backend}: native CSV present for comparison`, false, CSV);
     }

@@ -14,12 +14,14 @@ export WASM_BINDGEN_TEST_TIMEOUT="${WASM_BINDGEN_TEST_TIMEOUT:-300}"
 # Without run_in_browser (or this) wasm-pack skips the suite and still exits 0.
 export WASM_BINDGEN_USE_BROWSER=1
 
+# The dev profile (not --release): the core (and its tests) are at opt-level 3 in it too
+# (Cargo.toml), the rest compiles fast; the page's optimised build is web/build.sh's.
 total=0
 for crate in crates/core crates/app; do
   log="$ROOT/out/wasm-test-$(basename "$crate").log"
   echo "test.sh: wasm tests of $crate in headless Chromium" >&2
   status=0
-  wasm-pack --log-level warn test --headless --chrome --chromedriver "$(command -v chromedriver)" --release "$crate" >"$log" 2>&1 || status=$?
+  wasm-pack --log-level warn test --headless --chrome --chromedriver "$(command -v chromedriver)" --dev "$crate" >"$log" 2>&1 || status=$?
   grep -E "^test result:|^running [0-9]+ tests|FAILED|panicked" "$log" || true
   if [[ $status -ne 0 ]]; then
     echo "test.sh: wasm tests of $crate failed (log: $log)" >&2

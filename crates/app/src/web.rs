@@ -76,6 +76,33 @@ fn compare_state(name: &str, state: Option<FlightState>, status: &str) -> JsValu
     JsValue::from(obj)
 }
 
+/// The shipped reproduction's checks as the panel shows them (`ui::checks`): `{title, checks:
+/// [{label, verdict: "pass" | "fail" | "pending", seen}]}`, or `null` when the flight is none
+/// of them.
+fn checks_object(app: &RotorApp) -> JsValue {
+    use crate::ui::checks::{Reproduction, Verdict};
+    let Some(run) = Reproduction::of_name(&app.flight.scenario().name) else {
+        return JsValue::NULL;
+    };
+    let list = js_sys::Array::new();
+    for check in run.checks(app.flight.telemetry()) {
+        let item = js_sys::Object::new();
+        set_field(&item, "label", &JsValue::from_str(check.label));
+        let (verdict, seen) = match &check.verdict {
+            Verdict::Pending => ("pending", JsValue::NULL),
+            Verdict::Pass(seen) => ("pass", JsValue::from_str(seen)),
+            Verdict::Fail(seen) => ("fail", JsValue::from_str(seen)),
+        };
+        set_field(&item, "verdict", &JsValue::from_str(verdict));
+        set_field(&item, "seen", &seen);
+        list.push(&item);
+    }
+    let obj = js_sys::Object::new();
+    set_field(&obj, "title", &JsValue::from_str(run.title()));
+    set_field(&obj, "checks", &list);
+    JsValue::from(obj)
+}
+
 /// Call the page's `window[name](...args)` (a function `web/loader.js` defines).
 ///
 /// # Errors
@@ -409,7 +436,7 @@ impl WebHandle {
     }
 
     /// `{t, px, py, pz, vx, vy, vz, gamma, gamma_dot, T, Td, e1_norm, e1_seen_norm, V4, status,
-    /// fps, …,
+    /// fps, …, checks,
     /// rotor_limits, compare}`, or `null` when not running. `rotor_limits` is `[min, max]` N per
     /// rotor or `null`; `compare` is `null` without a comparison, else the second vehicle's
     /// `{name, t, px, py, pz, vx, vy, vz, T, e1_norm, steps, status}` (`status` is
@@ -473,6 +500,7 @@ impl WebHandle {
                 &JsValue::from_str(&app.flight.scenario().name),
             );
             set_field(&obj, "backend", &JsValue::from_str(&app.backend));
+            set_field(&obj, "checks", &checks_object(app));
             let message = app
                 .message
                 .as_deref()
