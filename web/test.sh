@@ -21,7 +21,7 @@ for crate in crates/core crates/app; do
   log="$ROOT/out/wasm-test-$(basename "$crate").log"
   echo "test.sh: wasm tests of $crate in headless Chromium" >&2
   status=0
-  wasm-pack --log-level warn test --headless --chrome --chromedriver "$(command -v chromedriver)" --dev "$crate" >"$log" 2>&1 || status=$?
+  wasm-pack --log-level warn test --headless --chrome --chromedriver "$(command -v chromedriver)" "$crate" >"$log" 2>&1 || status=$?
   grep -E "^test result:|^running [0-9]+ tests|FAILED|panicked" "$log" || true
   if [[ $status -ne 0 ]]; then
     echo "test.sh: wasm tests of $crate failed (log: $log)" >&2
