@@ -1,8 +1,11 @@
 //! The flight CSV: one row per output sample, the format `rotorpath simulate` writes and the
-//! page exports. Numbers use Rust's shortest round-trip formatting, so a row read back gives the
-//! same f64 bits, natively and in wasm.
+//! page exports. Numbers use Rust's shortest round-trip formatting (`Display` for `f64`, written
+//! by [`push_f64`] from ryu's digits), so a row read back gives the same f64 bits, natively and
+//! in wasm.
 
-use core::fmt::Write as _;
+mod number;
+
+pub use number::push_f64;
 
 use crate::sim::Sample;
 
@@ -32,8 +35,7 @@ pub fn push_row(s: &Sample, out: &mut String) {
         if out.len() > start {
             out.push(',');
         }
-        // Writing to a String cannot fail.
-        let _ = write!(out, "{x}");
+        push_f64(out, x);
     };
     put(s.t);
     for v in [s.position_world, s.velocity_world, s.r3] {
