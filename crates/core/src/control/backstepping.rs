@@ -6,7 +6,7 @@ use glam::{DMat3, DVec3};
 use super::ControlError;
 use super::gains::{DesiredSpeed, Gains};
 use super::saturation::sigma_and_rate;
-use super::timing::{desired_speed, gamma_ddot};
+use super::timing::{desired_speed, gamma_ddot, outside_bump};
 use crate::jet::{JVec3, Jet};
 use crate::math::{GRAVITY, U3};
 use crate::path::{Path, PathJets, TimingLaw};
@@ -22,6 +22,9 @@ pub struct Signals<const N: usize> {
     pub gamma: Jet<N>,
     /// `γ̇(t)`.
     pub gamma_dot: Jet<N>,
+    /// [`outside_bump`] of these signals' values, when another pass of the same evaluation
+    /// has found it already (`None`: the pass finds it).
+    pub outside_bump: Option<bool>,
 }
 
 /// What one pass computes, each a jet in time.
@@ -45,6 +48,8 @@ pub struct PassOutput<const N: usize> {
     pub w: JVec3<N>,
     /// `1/‖a‖`.
     pub inv_norm: Jet<N>,
+    /// Whether the values lie outside (28)'s bump ([`outside_bump`]).
+    pub outside_bump: bool,
 }
 
 /// `‖a‖` below this (m/s²) leaves `r3d` undefined.
@@ -74,7 +79,10 @@ pub fn pass<const N: usize, P: Path>(
     let w = e2 * (gains.k1 * gains.k1 * gains.k2) + sigma_dot * gains.k1
         - pj.pd2 * s.gamma_dot.square();
     let gamma_dot_d = desired_speed(timing, e1);
-    let gamma_ddot = gamma_ddot(law, gains, &pj, w, s.gamma_dot, gamma_dot_d);
+    let outside_bump = s
+        .outside_bump
+        .unwrap_or_else(|| outside_bump(law, &pj, w, gains.epsilon));
+    let gamma_ddot = gamma_ddot(law, gains, &pj, w, s.gamma_dot, gamma_dot_d, outside_bump);
     let a = w + GRAVITY * U3 - pj.pd1 * gamma_ddot;
     let norm_squared = a.length_squared();
     let v = norm_squared.value();
@@ -96,6 +104,7 @@ pub fn pass<const N: usize, P: Path>(
         r3d: a * inv_norm,
         w,
         inv_norm,
+        outside_bump,
     })
 }
 
@@ -154,6 +163,7 @@ pub fn r3d_ddot_response<const N: usize>(
         JVec3::from_derivatives(&[out.w.value(), w]),
         Jet::from_derivatives(&[gamma_dot, gamma_dddot]),
         Jet::constant(out.gamma_dot_d.value()),
+        out.outside_bump,
     )
     .derivative(1);
     let a = w - pd1 * gamma_ddot;

@@ -179,6 +179,7 @@ impl<P: Path> Controller<P> {
             velocity: JVec3::constant(x.velocity_world),
             gamma: Jet::constant(x.gamma),
             gamma_dot: Jet::constant(x.gamma_dot),
+            outside_bump: None,
         })?;
         let gamma_ddot = p0.gamma_ddot.value();
         let thrust = p0.td.value() * p0.r3d.value().dot(r3);
@@ -191,6 +192,8 @@ impl<P: Path> Controller<P> {
             velocity: JVec3::from_derivatives(&[x.velocity_world, accel]),
             gamma: Jet::from_derivatives(&[x.gamma, x.gamma_dot, gamma_ddot]),
             gamma_dot: Jet::from_derivatives(&[x.gamma_dot, gamma_ddot]),
+            // The values are pass 0's, bit for bit: so is the side of (28)'s bump.
+            outside_bump: Some(p0.outside_bump),
         })?;
         // Ṫ (with ṙ3 = R S(ω) u3) and γ⃛ → p⃛, from the first derivatives (the numbers a
         // separate first-order pass computes, bit for bit).
@@ -362,6 +365,7 @@ mod tests {
                 velocity: JVec3::from_derivatives(&[x.velocity_world, accel, out.jerk_world]),
                 gamma: Jet::from_derivatives(&[x.gamma, x.gamma_dot, gamma_ddot]),
                 gamma_dot: Jet::from_derivatives(&[x.gamma_dot, gamma_ddot, out.gamma_dddot]),
+                outside_bump: None,
             })
             .expect("defined where evaluate is");
         p2.r3d.derivative(2)
@@ -396,6 +400,7 @@ mod tests {
                     velocity: JVec3::constant(x.velocity_world),
                     gamma: Jet::constant(x.gamma),
                     gamma_dot: Jet::constant(x.gamma_dot),
+                    outside_bump: None,
                 });
                 let p0 = p0.expect("defined");
                 let path = p0.path;

@@ -44,6 +44,9 @@ pub fn desired_speed<const N: usize>(timing: &DesiredSpeed, e1: JVec3<N>) -> Jet
 }
 
 /// `γ̈` from (28) or (29), given `w = k1²k2 e2 + k1 σ̇(e1) − γ̇² p_d''`.
+///
+/// `outside_bump` is [`outside_bump`] of the same values (ignored by (29)): a caller that has
+/// it from another pass of the same evaluation passes it instead of having it found again.
 pub fn gamma_ddot<const N: usize>(
     law: TimingLaw,
     gains: &Gains,
@@ -51,6 +54,7 @@ pub fn gamma_ddot<const N: usize>(
     w: JVec3<N>,
     gamma_dot: Jet<N>,
     gamma_dot_d: Jet<N>,
+    outside_bump: bool,
 ) -> Jet<N> {
     let speed_error = sigma_gamma(gamma_dot - gamma_dot_d) * gains.kgamma;
     match law {
@@ -58,7 +62,7 @@ pub fn gamma_ddot<const N: usize>(
             // (28). Ψε(x) = 0 wherever |x| ≥ ε, and there (28) is the speed term alone
             // (Φε = 1): the frame's jets are built only inside the bump, which the values of x
             // decide (the same values as the full jets' first coefficients).
-            if bump_is_zero(path, w, gains.epsilon) {
+            if outside_bump {
                 return -speed_error;
             }
             let (t, inv_speed) = tangent_and_inverse_speed(path.pd1);
@@ -78,8 +82,18 @@ pub fn gamma_ddot<const N: usize>(
 }
 
 /// Whether `x = bᵀw + b_z g` of (28) lies outside the bump, `x² ≥ ε²` (so `Ψε(x) = 0`), from
-/// values alone. A NaN is not outside: it goes on to the full law, which carries it.
-fn bump_is_zero<const N: usize>(path: &PathJets<N>, w: JVec3<N>, epsilon: f64) -> bool {
+/// values alone: every pass of one evaluation has the same values, so the first decides it for
+/// all (see [`gamma_ddot`]). A NaN is not outside: it goes on to the full law, which carries
+/// it. Under (29), which has no bump, `false`.
+pub fn outside_bump<const N: usize>(
+    law: TimingLaw,
+    path: &PathJets<N>,
+    w: JVec3<N>,
+    epsilon: f64,
+) -> bool {
+    if law != TimingLaw::BinormalVertical {
+        return false;
+    }
     let pd1 = path.pd1.truncate::<1>();
     let (t, _) = tangent_and_inverse_speed(pd1);
     let b = binormal(pd1, path.pd2.truncate::<1>(), t);
