@@ -887,10 +887,25 @@ impl<P: Path + Clone> Simulation<P> {
         }
     }
 
+    /// Thrust and torque of [`Simulation::actuation`] without the rotor forces: without rotor
+    /// limits or lag the mixing (4)–(7) onto the rotors and back is skipped, since
+    /// [`Vehicle::actuate`] passes thrust and torque through unchanged then (the same numbers,
+    /// bit for bit; the rotor forces are computed only for the samples).
+    fn thrust_and_torque_applied(&self, x: &SimState, command: &Command) -> (f64, DVec3) {
+        if x.rotor_forces.is_none() && self.vehicle.thrust_limits.is_none() {
+            let omega = self.input(x).omega_body;
+            let torque =
+                torque_for_angular_acceleration(&self.controller_vehicle, omega, command.tau);
+            return (command.thrust, torque);
+        }
+        let (thrust, torque, _) = self.actuation(x, command);
+        (thrust, torque)
+    }
+
     /// The state's rate at time `t` (s) under `command`: the model (1)–(9), plus the drag force
     /// of the environment if there is one, and the rotor lag if there is one.
     fn rate(&self, t: f64, x: &SimState, command: &Command) -> Rate {
-        let (thrust, torque, _) = self.actuation(x, command);
+        let (thrust, torque) = self.thrust_and_torque_applied(x, command);
         let mut body = x.body.rate(&self.vehicle, thrust, torque);
         if let Some(env) = &self.environment {
             let b = &x.body;
