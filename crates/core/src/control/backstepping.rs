@@ -223,6 +223,7 @@ pub struct AttitudeInputs {
 /// `ω_d = r3d × ṙ3d` and its rate `ω̇_d = r3d × r̈3d` (controller.md's choice: the desired frame
 /// that does not spin about r3d; any `R_d` with `R_d u3 = r3d` is allowed). The third component
 /// of the last two terms is dropped: the yaw law sets `τ3`.
+#[inline]
 pub fn e4_and_tau(gains: &Gains, mass: f64, x: &AttitudeInputs) -> (DVec3, DVec3) {
     let rt = x.world_from_body.transpose();
     let w = x.omega_body;

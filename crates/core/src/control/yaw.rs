@@ -14,6 +14,7 @@ const HEADING_UNDEFINED: f64 = 1e-6;
 /// `r3d ∥ p_d'`; or `−kω ω3` everywhere with [`YawLaw::Damping`].
 ///
 /// `r3d` and `pd1` are order-2 jets (value, first and second derivative in time).
+#[inline]
 pub fn tau3(
     gains: &Gains,
     world_from_body: DMat3,
