@@ -154,6 +154,7 @@ pub struct RigidBodyRate {
 
 impl RigidBodyRate {
     /// `self + w · other` (RK4's weighted slope).
+    #[inline]
     pub fn plus(&self, other: &RigidBodyRate, w: f64) -> RigidBodyRate {
         RigidBodyRate {
             position_dot_world: self.position_dot_world + other.position_dot_world * w,
@@ -177,6 +178,7 @@ impl RigidBody {
 
     /// The model (1)–(9) for applied thrust `T` and torque `n`:
     /// `ṗ = R v`, `v̇ = −ω×v − (T/m) u3 + g Rᵀu3`, `Ṙ = R S(ω)`, `ω̇ = J⁻¹(−ω×Jω + n)`.
+    #[inline]
     pub fn rate(&self, vehicle: &Vehicle, thrust: f64, torque_body: DVec3) -> RigidBodyRate {
         let r = self.world_from_body;
         let w = self.omega_body;
@@ -192,6 +194,7 @@ impl RigidBody {
     }
 
     /// `self + h · rate`, the RK4 stage combination.
+    #[inline]
     pub fn advanced(&self, rate: &RigidBodyRate, h: f64) -> RigidBody {
         RigidBody {
             position_world: self.position_world + rate.position_dot_world * h,

@@ -144,6 +144,7 @@ struct Rate {
 
 impl Rate {
     /// `self + w · other`.
+    #[inline]
     fn plus(&self, other: &Rate, w: f64) -> Rate {
         Rate {
             body: self.body.plus(&other.body, w),
@@ -231,6 +232,7 @@ fn finish(y: &mut [f64; N]) -> Result<(), StopReason> {
 }
 
 impl SimState {
+    #[inline]
     fn advanced(&self, rate: &Rate, h: f64) -> SimState {
         SimState {
             body: self.body.advanced(&rate.body, h),
@@ -904,6 +906,7 @@ impl<P: Path + Clone> Simulation<P> {
 
     /// The state's rate at time `t` (s) under `command`: the model (1)–(9), plus the drag force
     /// of the environment if there is one, and the rotor lag if there is one.
+    #[inline]
     fn rate(&self, t: f64, x: &SimState, command: &Command) -> Rate {
         let (thrust, torque) = self.thrust_and_torque_applied(x, command);
         let mut body = x.body.rate(&self.vehicle, thrust, torque);
