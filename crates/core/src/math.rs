@@ -78,6 +78,7 @@ pub fn world_from_body_rpy(roll: f64, pitch: f64, yaw: f64) -> DMat3 {
 /// decomposition, `m (3 I − mᵀm) / 2`, while it still moves (twice at most for an RK4 step's
 /// drift). Far from SO(3), where that iteration can diverge, the globally convergent
 /// `m ← (m + m⁻ᵀ) / 2` is used instead. A singular `m` gives a non-finite result.
+#[inline]
 pub fn orthonormalize(mut m: DMat3) -> DMat3 {
     for _ in 0..3 {
         let err = orthonormality_error(m);
@@ -109,6 +110,7 @@ fn polar_factor(mut m: DMat3) -> DMat3 {
 }
 
 /// `‖RᵀR − I‖` (Frobenius): how far a matrix is from a rotation.
+#[inline]
 pub fn orthonormality_error(m: DMat3) -> f64 {
     let e = m.transpose() * m - DMat3::IDENTITY;
     (e.x_axis.length_squared() + e.y_axis.length_squared() + e.z_axis.length_squared()).sqrt()

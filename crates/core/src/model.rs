@@ -205,6 +205,7 @@ impl RigidBody {
     }
 
     /// Whether every number in the state is finite.
+    #[inline]
     pub fn is_finite(&self) -> bool {
         self.position_world.is_finite()
             && self.velocity_body.is_finite()

@@ -245,6 +245,7 @@ impl SimState {
     }
 
     /// Whether every number in the state is finite.
+    #[inline]
     fn is_finite(&self) -> bool {
         self.body.is_finite()
             && self.gamma.is_finite()
@@ -255,6 +256,7 @@ impl SimState {
     }
 
     /// What the controller reads of this state when it sees the truth.
+    #[inline]
     pub fn control_input(&self) -> ControlInput {
         ControlInput {
             position_world: self.body.position_world,
