@@ -63,6 +63,7 @@ pub const THRUST_UNDEFINED: f64 = 1e-9;
 /// - [`ControlError::NonFinite`] when `‖a‖²` is NaN or infinite: the arithmetic overflowed
 ///   (e.g. `k1 = 1e308` makes `k1²k2` infinite, `k1 = 5e-324` makes `ė1/k1` infinite and
 ///   `k1²k2 = 0`, and `0·∞` is NaN) or an input was not finite — not a zero of `a`.
+#[inline(always)]
 pub fn pass<const N: usize, P: Path>(
     path: &P,
     law: TimingLaw,

@@ -248,6 +248,7 @@ impl PathSpec {
 }
 
 impl Path for PathSpec {
+    #[inline(always)]
     fn eval<const N: usize>(&self, gamma: Jet<N>) -> PathJets<N> {
         match self {
             PathSpec::Paper => PaperPath.eval(gamma),
