@@ -144,6 +144,7 @@ struct Rate {
 
 impl Rate {
     /// `self + w · other`.
+    #[inline]
     fn plus(&self, other: &Rate, w: f64) -> Rate {
         Rate {
             body: self.body.plus(&other.body, w),
@@ -231,6 +232,7 @@ fn finish(y: &mut [f64; N]) -> Result<(), StopReason> {
 }
 
 impl SimState {
+    #[inline]
     fn advanced(&self, rate: &Rate, h: f64) -> SimState {
         SimState {
             body: self.body.advanced(&rate.body, h),
@@ -243,6 +245,7 @@ impl SimState {
     }
 
     /// Whether every number in the state is finite.
+    #[inline]
     fn is_finite(&self) -> bool {
         self.body.is_finite()
             && self.gamma.is_finite()
@@ -253,6 +256,7 @@ impl SimState {
     }
 
     /// What the controller reads of this state when it sees the truth.
+    #[inline]
     pub fn control_input(&self) -> ControlInput {
         ControlInput {
             position_world: self.body.position_world,
@@ -887,10 +891,26 @@ impl<P: Path + Clone> Simulation<P> {
         }
     }
 
+    /// Thrust and torque of [`Simulation::actuation`] without the rotor forces: without rotor
+    /// limits or lag the mixing (4)–(7) onto the rotors and back is skipped, since
+    /// [`Vehicle::actuate`] passes thrust and torque through unchanged then (the same numbers,
+    /// bit for bit; the rotor forces are computed only for the samples).
+    fn thrust_and_torque_applied(&self, x: &SimState, command: &Command) -> (f64, DVec3) {
+        if x.rotor_forces.is_none() && self.vehicle.thrust_limits.is_none() {
+            let omega = self.input(x).omega_body;
+            let torque =
+                torque_for_angular_acceleration(&self.controller_vehicle, omega, command.tau);
+            return (command.thrust, torque);
+        }
+        let (thrust, torque, _) = self.actuation(x, command);
+        (thrust, torque)
+    }
+
     /// The state's rate at time `t` (s) under `command`: the model (1)–(9), plus the drag force
     /// of the environment if there is one, and the rotor lag if there is one.
+    #[inline]
     fn rate(&self, t: f64, x: &SimState, command: &Command) -> Rate {
-        let (thrust, torque, _) = self.actuation(x, command);
+        let (thrust, torque) = self.thrust_and_torque_applied(x, command);
         let mut body = x.body.rate(&self.vehicle, thrust, torque);
         if let Some(env) = &self.environment {
             let b = &x.body;
