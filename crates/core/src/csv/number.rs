@@ -1,5 +1,5 @@
 //! One CSV number: Rust's `Display` layout for `f64` (`write!(out, "{x}")`), byte for byte, from
-//! ryu's shortest round-trip digits. The standard library's shortest formatting cost ≈ 880
+//! ryu's shortest round-trip digits. The standard library's shortest formatting cost ≈ 975
 //! instructions a number, a fifth of an RK4 step of the paper scenario with its CSV; ryu finds
 //! the same digits in a fraction of that, and [`push_f64`] lays them out the way `Display` does.
 //! The golden digests (`tests/golden.rs`) pin the bytes; `tests/csv_number.rs` compares with
