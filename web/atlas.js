@@ -1,6 +1,7 @@
 // The convergence atlas in the page: `window.rotorpath.atlas(options)`. The app plans the run
-// (handle.atlas_begin: it checks the options and opens the atlas window), then one Web Worker
-// per core but one (navigator.hardwareConcurrency − 1, at least 1) flies the cells with the core's wasm — the
+// (handle.atlas_begin: it checks the options and opens the atlas window), then Web Workers —
+// by default one per core but one (navigator.hardwareConcurrency − 1, at least 1), or
+// `options.workers` — fly the cells with the core's wasm — the
 // page's own module, compiled once and posted to each worker (web/atlas-worker.js). Rows go
 // to the app as they arrive (handle.atlas_receive), so the heat maps fill in while the main
 // thread only relays messages; the Promise resolves with every row, in the CSV's order
@@ -18,7 +19,7 @@ export function atlasRunner(handle, module) {
   // core, so frames keep coming while the atlas runs. Measured here (2 cores, software
   // rendering): with a worker on each core, WebGPU painted no frame in a 3.3 s run.
   const cores = Math.max(1, Math.floor(Number(navigator.hardwareConcurrency)) || 1);
-  const size = Math.max(1, cores - 1);
+  const defaultSize = Math.max(1, cores - 1);
   let slots = [];
   let run = null;
 
@@ -40,7 +41,7 @@ export function atlasRunner(handle, module) {
     slot.dead = true;
     slot.w.terminate();
     slots = slots.filter((s) => s !== slot);
-    if (run && slot.job === run.id) fail(run, message);
+    if (run && run.slots.includes(slot)) fail(run, message);
   }
 
   function fail(r, message) {
@@ -56,7 +57,7 @@ export function atlasRunner(handle, module) {
 
   function feed(slot) {
     const r = run;
-    if (!r || slot.dead) return;
+    if (!r || slot.dead || !r.slots.includes(slot)) return;
     if (slot.job !== r.id) {
       slot.job = r.id;
       slot.pending.clear();
@@ -119,9 +120,12 @@ export function atlasRunner(handle, module) {
         return;
       }
       if (run) fail(run, "atlas: superseded by a new atlas");
-      run = { id: plan.id, plan, total: plan.rows, next: 0, done: 0, rows: new Array(plan.rows), resolve, reject };
+      // Workers beyond this run's count stay idle (a worker finishes the cells it holds of an
+      // old run first, and its rows of that run are dropped).
+      const size = Math.max(1, plan.workers ?? defaultSize);
       while (slots.length < size) slots.push(spawn());
-      for (const slot of slots) feed(slot);
+      run = { id: plan.id, plan, total: plan.rows, next: 0, done: 0, rows: new Array(plan.rows), slots: slots.slice(0, size), resolve, reject };
+      for (const slot of run.slots) feed(slot);
     });
   };
 }

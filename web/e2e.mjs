@@ -361,7 +361,8 @@ async function runAtlas(page, options) {
     await new Promise((resolve) => requestAnimationFrame(() => resolve()));
     running = false;
     clearInterval(sampler);
-    return { rows, error, secs, intervals, progress, csv: window.rotorpath.atlas_csv(), workers: Math.max(1, navigator.hardwareConcurrency - 1) };
+    const workers = options.workers ?? Math.max(1, navigator.hardwareConcurrency - 1);
+    return { rows, error, secs, intervals, progress, csv: window.rotorpath.atlas_csv(), workers };
   }, options);
 }
 
@@ -460,6 +461,13 @@ async function atlasChecks(page, backend, results) {
       firstDiff = `first difference at byte ${i}: ${JSON.stringify(run.csv.slice(Math.max(0, i - 20), i + 20))}`;
     }
     check(`${backend}: atlas_csv() is the CLI's file byte for byte`, run.csv === nativeText, firstDiff || `${nativeText.length} bytes`);
+    // More workers than the default (cells handed out in another order): the same file.
+    const three = await runAtlas(page, { ...ATLAS_GRID, scenario: toml, workers: 3 });
+    check(
+      `${backend}: the same atlas on 3 workers (option workers) is the CLI's file byte for byte`,
+      three.error === null && three.csv === nativeText,
+      three.error ?? `${three.rows.length} rows in ${three.secs.toFixed(2)} s`,
+    );
   }
   const partial = run.progress.filter((d) => d > 0 && d < ATLAS_GRID.controllers.length * 16);
   // Sampled every 20 ms on the main thread, which also paints (a software-rendered frame takes
@@ -526,6 +534,9 @@ async function atlasChecks(page, backend, results) {
       [{ x: "tilt:90:10:4", y: "azimuth:0:360:4" }, "LO must be below HI"],
       [{ x: "tilt:0:180:4" }, "y must be an axis"],
       [{ x: "tilt:0:180:4", y: "azimuth:0:360:4", speed: 3 }, "unknown option `speed`"],
+      [{ x: "tilt:0:180:4", y: "azimuth:0:360:4", workers: 0 }, "workers must be a whole number within 1 … 64 (got 0)"],
+      [{ x: "tilt:0:180:4", y: "azimuth:0:360:4", workers: 2.5 }, "workers must be a whole number within 1 … 64 (got 2.5)"],
+      [{ x: "tilt:0:180:4", y: "azimuth:0:360:4", workers: "2" }, "workers must be a whole number"],
       [{ x: "tilt:0:180:4", y: "azimuth:0:360:4", scenario: "dt = [" }, "scenario: "],
       ["tilt", "takes an object"],
     ];
@@ -550,13 +561,18 @@ async function atlasChecks(page, backend, results) {
 
   if (ATLAS_BENCH > 0) {
     const n = ATLAS_BENCH;
-    const bench = await runAtlas(page, { x: `tilt:0:180:${n}`, y: `azimuth:0:360:${n}`, controllers: ["paper"], scenario: toml });
-    const biv = bench.intervals.slice(1);
-    results.atlas_bench = { n, secs: bench.secs, error: bench.error, workers: bench.workers, frame_interval_ms_p95: percentile(biv, 95) };
-    console.log(
-      `# ${backend}: atlas ${n}×${n} paper in ${bench.secs.toFixed(2)} s on ${bench.workers} workers` +
-        (bench.error ? ` (error: ${bench.error})` : "") + `; frame interval p95 ${percentile(biv, 95).toFixed(1)} ms`,
-    );
+    // The default (one worker per core but one), then a worker on every core.
+    const cores = await page.evaluate(() => navigator.hardwareConcurrency);
+    results.atlas_bench = [];
+    for (const workers of [undefined, cores]) {
+      const bench = await runAtlas(page, { x: `tilt:0:180:${n}`, y: `azimuth:0:360:${n}`, controllers: ["paper"], scenario: toml, workers });
+      const biv = bench.intervals.slice(1);
+      results.atlas_bench.push({ n, secs: bench.secs, error: bench.error, workers: bench.workers, frame_interval_ms_p95: percentile(biv, 95) });
+      console.log(
+        `# ${backend}: atlas ${n}×${n} paper in ${bench.secs.toFixed(2)} s on ${bench.workers} workers` +
+          (bench.error ? ` (error: ${bench.error})` : "") + `; frame interval p95 ${percentile(biv, 95).toFixed(1)} ms`,
+      );
+    }
   }
 }
 

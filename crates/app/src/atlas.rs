@@ -400,6 +400,9 @@ pub struct AtlasState {
     pub y: (AxisName, f64, f64, usize),
     /// The controllers ticked, in [`Contender::ALL`]'s order.
     pub controllers: [bool; 4],
+    /// A worker on every core (`workers: navigator.hardwareConcurrency`), not the default one
+    /// per core but one that leaves the page's frames a core.
+    pub every_core: bool,
     /// The current (or last) run.
     pub run: Option<AtlasRun>,
     /// The last error of a request, for the panel.
@@ -414,6 +417,7 @@ impl Default for AtlasState {
             x: (AxisName::Tilt, 0.0, 180.0, 16),
             y: (AxisName::Azimuth, 0.0, 360.0, 16),
             controllers: [true, false, false, false],
+            every_core: false,
             run: None,
             message: None,
             next_id: 1,

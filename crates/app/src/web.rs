@@ -143,13 +143,14 @@ fn strings(v: &JsValue, what: &str) -> Result<Vec<String>, String> {
         .collect()
 }
 
-/// The options of `window.rotorpath.atlas`: `{x, y, controllers?, scenario?}` (`controllers`
-/// defaults to `["paper"]` as the CLI's `--controller`; `scenario` to the one flying).
+/// The options of `window.rotorpath.atlas`: `{x, y, controllers?, scenario?, workers?}`
+/// (`controllers` defaults to `["paper"]` as the CLI's `--controller`; `scenario` to the one
+/// flying; `workers` is [`atlas_workers`]'s).
 fn atlas_request(
     options: &JsValue,
     current_toml: impl FnOnce() -> Option<String>,
 ) -> Result<AtlasRequest, String> {
-    const KEYS: [&str; 4] = ["x", "y", "controllers", "scenario"];
+    const KEYS: [&str; 5] = ["x", "y", "controllers", "scenario", "workers"];
     if !options.is_object() || js_sys::Array::is_array(options) {
         return Err("takes an object {x: \"tilt:0:180:16\", y: \"azimuth:0:360:16\", controllers: [\"paper\"]}".into());
     }
@@ -158,7 +159,7 @@ fn atlas_request(
         let key = key.as_string().unwrap_or_default();
         if !KEYS.contains(&key.as_str()) {
             return Err(format!(
-                "unknown option `{key}` (expected x, y, controllers, scenario)"
+                "unknown option `{key}` (expected x, y, controllers, scenario, workers)"
             ));
         }
     }
@@ -187,6 +188,29 @@ fn atlas_request(
         y,
         controllers,
     })
+}
+
+/// The most Web Workers one atlas may ask for (`workers` in `window.rotorpath.atlas`).
+const MAX_ATLAS_WORKERS: u32 = 64;
+
+/// `workers` of `window.rotorpath.atlas`'s options: how many Web Workers fly the cells, a whole
+/// number within 1 … [`MAX_ATLAS_WORKERS`]; `None` (absent) leaves the page's default, one per
+/// core but one (`web/atlas.js`).
+fn atlas_workers(options: &JsValue) -> Result<Option<u32>, String> {
+    let v =
+        js_sys::Reflect::get(options, &JsValue::from_str("workers")).unwrap_or(JsValue::UNDEFINED);
+    if v.is_undefined() {
+        return Ok(None);
+    }
+    match v.as_f64() {
+        Some(n) if n.fract() == 0.0 && (1.0..=f64::from(MAX_ATLAS_WORKERS)).contains(&n) => {
+            Ok(Some(n as u32))
+        }
+        n => Err(format!(
+            "workers must be a whole number within 1 … {MAX_ATLAS_WORKERS} (got {})",
+            n.map_or_else(|| one_line(&v), |n| n.to_string())
+        )),
+    }
 }
 
 fn atlas_progress(app: &RotorApp) -> JsValue {
@@ -935,16 +959,19 @@ impl WebHandle {
     #[must_use]
     pub fn atlas_begin(&self, options: JsValue) -> JsValue {
         let started = self.with_app(|app| {
-            let request = atlas_request(&options, || Some(app.flight.scenario_toml()))
+            let (request, workers) = atlas_request(&options, || Some(app.flight.scenario_toml()))
+                .and_then(|r| Ok((r, atlas_workers(&options)?)))
                 .inspect_err(|e| app.atlas.message = Some(e.clone()))?;
             let (id, rows) = app.atlas.begin(request.clone())?;
-            Ok::<_, String>((id, rows, request))
+            Ok::<_, String>((id, rows, request, workers))
         });
         match started {
-            Some(Ok((id, rows, request))) => {
+            Some(Ok((id, rows, request, workers))) => {
                 let obj = js_sys::Object::new();
                 set_field(&obj, "id", &JsValue::from_f64(f64::from(id)));
                 set_field(&obj, "rows", &JsValue::from_f64(rows as f64));
+                let workers = workers.map_or(JsValue::NULL, |n| JsValue::from_f64(f64::from(n)));
+                set_field(&obj, "workers", &workers);
                 set_field(&obj, "scenario", &JsValue::from_str(&request.scenario_toml));
                 set_field(&obj, "x", &JsValue::from_str(&request.x));
                 set_field(&obj, "y", &JsValue::from_str(&request.y));

@@ -41,7 +41,7 @@ fn axis_form(ui: &mut egui::Ui, label: &str, axis: &mut (AxisName, f64, f64, usi
 /// Ask the page to compute the form's atlas (`window.rotorpath.atlas`, after this frame: the
 /// handle needs the app, which the frame holds now).
 #[cfg(target_arch = "wasm32")]
-fn start_in_page(x: String, y: String, controllers: Vec<String>) {
+fn start_in_page(x: String, y: String, controllers: Vec<String>, every_core: bool) {
     use eframe::wasm_bindgen::JsValue;
     wasm_bindgen_futures::spawn_local(async move {
         let opts = js_sys::Object::new();
@@ -55,6 +55,20 @@ fn start_in_page(x: String, y: String, controllers: Vec<String>) {
             ("controllers", list.into()),
         ] {
             let _ = js_sys::Reflect::set(&opts, &JsValue::from_str(k), &v);
+        }
+        if every_core {
+            // navigator.hardwareConcurrency, within the handle's 1 … 64.
+            let cores = js_sys::Reflect::get(&js_sys::global(), &JsValue::from_str("navigator"))
+                .and_then(|n| js_sys::Reflect::get(&n, &JsValue::from_str("hardwareConcurrency")))
+                .ok()
+                .and_then(|c| c.as_f64())
+                .filter(|c| c.is_finite())
+                .map_or(1.0, |c| c.floor().clamp(1.0, 64.0));
+            let _ = js_sys::Reflect::set(
+                &opts,
+                &JsValue::from_str("workers"),
+                &JsValue::from_f64(cores),
+            );
         }
         if let Err(e) = crate::web::call_page("rotorpathAtlasStart", &[opts.into()]) {
             log::error!("rotorpath: cannot start the atlas: {e}");
@@ -82,6 +96,10 @@ fn controls(app: &mut RotorApp, ui: &mut egui::Ui) {
             ui.checkbox(on, c.as_str());
         }
     });
+    ui.checkbox(&mut st.every_core, "every core").on_hover_text(
+        "A Web Worker on every core: faster, but on a machine without a GPU the page's frames \
+         may stall while it runs (by default one core is left to them)",
+    );
     ui.horizontal(|ui| {
         let running = st.run.as_ref().is_some_and(AtlasRun::is_running);
         let compute = ui
@@ -97,7 +115,7 @@ fn controls(app: &mut RotorApp, ui: &mut egui::Ui) {
         if compute.clicked() {
             let (x, y, controllers) = st.form_options();
             #[cfg(target_arch = "wasm32")]
-            start_in_page(x, y, controllers);
+            start_in_page(x, y, controllers, st.every_core);
             #[cfg(not(target_arch = "wasm32"))]
             let _ = (x, y, controllers);
         }
