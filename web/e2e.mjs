@@ -73,7 +73,7 @@ const BACKEND_KINDS = {
 };
 const isFirefox = (backend) => BACKEND_KINDS[backend]?.browser === "firefox";
 // Backends to run with the trimmed set of checks (for a CI short of time): all checks but the
-// frame-cost measurement with the comparison flying and the 12×12 atlas's frame pacing (with
+// frame-cost measurement with the comparison flying and the 16×16 atlas's frame pacing (with
 // its no-atlas baseline), which take ~20 s of a Firefox pass. Each one left out says so.
 const TRIM = new Set((process.env.ROTORPATH_E2E_TRIM || "").split(",").filter(Boolean));
 const TRIM_REASON = "trimmed: ROTORPATH_E2E_TRIM";
@@ -427,12 +427,12 @@ async function atlasChecks(page, backend, results) {
   const run = await runAtlas(page, { ...ATLAS_GRID, scenario: toml });
   results.atlas = { secs: run.secs, workers: run.workers };
   if (pacing) {
-    // Frames are judged on a larger atlas (12 × 12, paper, a few seconds): the 4 × 4 one
-    // finishes within a frame or two.
-    const long = await runAtlas(page, { x: "tilt:0:180:12", y: "azimuth:0:360:12", controllers: ["paper"], scenario: toml });
+    // Frames are judged on a larger atlas (16 × 16, paper, a few seconds): the 4 × 4 one
+    // finishes within a frame or two (and a 12 × 12 one took 1.4 s on WebGPU, two frames).
+    const long = await runAtlas(page, { x: "tilt:0:180:16", y: "azimuth:0:360:16", controllers: ["paper"], scenario: toml });
     const iv = long.intervals.slice(1);
     Object.assign(results.atlas, {
-      secs_12x12: long.secs,
+      secs_16x16: long.secs,
       frames: iv.length,
       frame_interval_ms_p50: percentile(iv, 50),
       frame_interval_ms_p95: percentile(iv, 95),
@@ -441,7 +441,7 @@ async function atlasChecks(page, backend, results) {
       baseline_frame_interval_ms_p95: percentile(base, 95),
     });
     console.log(
-      `# ${backend}: atlas 4×4×2 in ${run.secs.toFixed(2)} s, 12×12 in ${long.secs.toFixed(2)} s on ${run.workers} workers; frame interval ` +
+      `# ${backend}: atlas 4×4×2 in ${run.secs.toFixed(2)} s, 16×16 in ${long.secs.toFixed(2)} s on ${run.workers} workers; frame interval ` +
         `p50 ${results.atlas.frame_interval_ms_p50.toFixed(1)} ms, p95 ${results.atlas.frame_interval_ms_p95.toFixed(1)} ms, ` +
         `max ${results.atlas.frame_interval_ms_max.toFixed(1)} ms over ${iv.length} frames; without an atlas ` +
         `p50 ${results.atlas.baseline_frame_interval_ms_p50.toFixed(1)} ms, p95 ${results.atlas.baseline_frame_interval_ms_p95.toFixed(1)} ms`,
@@ -483,13 +483,14 @@ async function atlasChecks(page, backend, results) {
   // The goal is p95 ≤ 50 ms; where painting one frame already takes longer (SwiftShader on
   // two busy cores), the run may not slow frames beyond 4× the page without it (the worker
   // shares the cores with the renderer and, here, other builds). Cells on the main thread would
-  // stop frames for the whole run: at least three frames must arrive during it.
+  // stop frames for the whole run (one interval spanning it, far above the bound), and at
+  // least two frames must arrive during it.
   const frameCheck = `${backend}: frames keep coming while the atlas runs (p95 interval ≤ 50 ms, or ≤ 4× the page without an atlas)`;
   if (pacing) {
     const bound = Math.max(50, 4 * results.atlas.baseline_frame_interval_ms_p95);
     check(
       frameCheck,
-      results.atlas.frame_interval_ms_p95 <= bound && results.atlas.frames >= 3,
+      results.atlas.frame_interval_ms_p95 <= bound && results.atlas.frames >= 2,
       `p95 ${results.atlas.frame_interval_ms_p95.toFixed(1)} ms over ${results.atlas.frames} frames, bound ${bound.toFixed(1)} ms`,
     );
   } else {

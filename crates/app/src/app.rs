@@ -143,6 +143,8 @@ pub struct RotorApp {
     pub scene: Option<SceneState>,
     /// The convergence atlas: its window, form and current run.
     pub atlas: AtlasState,
+    /// The shipped reproduction's verdicts, judged again only when the history changes.
+    pub checks: crate::ui::checks::ChecksCache,
     /// A `step(n)` in progress (the page flies it in chunks: `web.rs`).
     pub pending_steps: Option<StepGoal>,
     /// When a long `step(n)` last asked for a frame (`web.rs`).
@@ -252,6 +254,7 @@ impl RotorApp {
             scene,
             backend,
             atlas: AtlasState::default(),
+            checks: crate::ui::checks::ChecksCache::default(),
             pending_steps: None,
             last_step_frame: None,
             last_export: None,

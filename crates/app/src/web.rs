@@ -85,7 +85,7 @@ fn checks_object(app: &RotorApp) -> JsValue {
         return JsValue::NULL;
     };
     let list = js_sys::Array::new();
-    for check in run.checks(app.flight.telemetry()) {
+    for check in app.checks.checks(run, app.flight.telemetry()) {
         let item = js_sys::Object::new();
         set_field(&item, "label", &JsValue::from_str(check.label));
         let (verdict, seen) = match &check.verdict {

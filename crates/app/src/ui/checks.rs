@@ -3,6 +3,8 @@
 //! and Lee's two published cases (`lee-case1`, `lee-case2`: `crates/core/tests/lee.rs`,
 //! `lee_scenarios.rs`). (The labels write |e1| for the norm: egui's default fonts have no ‖.)
 
+use std::cell::RefCell;
+
 use rotorpath_core::Sample;
 
 use crate::telemetry::Telemetry;
@@ -40,7 +42,7 @@ fn verdict(ok: bool, seen: String) -> Verdict {
 }
 
 /// The checks of the paper's Section V on the flight recorded in `telemetry` (which must start
-/// at t = 0: the first check needs that sample).
+/// at t = 0: the first check needs that sample), judged on its first [`RUN_END_SECS`].
 #[must_use]
 pub fn paper_checks(telemetry: &Telemetry) -> Vec<Check> {
     let now = telemetry.last().map_or(0.0, |s| s.t);
@@ -59,9 +61,7 @@ pub fn paper_checks(telemetry: &Telemetry) -> Vec<Check> {
         }),
     });
 
-    let min_e33 = telemetry
-        .iter()
-        .filter(|s| s.t <= 2.0)
+    let min_e33 = up_to(telemetry, 2.0)
         .map(|s| s.e3.z)
         .fold(f64::INFINITY, f64::min);
     let seen = format!("min e3z = {min_e33:.2} by t = {:.2} s", now.min(2.0));
@@ -83,9 +83,14 @@ pub fn paper_checks(telemetry: &Telemetry) -> Vec<Check> {
         }),
     });
 
-    let far: Vec<&Sample> = telemetry.iter().filter(|s| s.e1.length() > 5.5).collect();
-    let fastest = far.iter().map(|s| s.gamma_dot.abs()).fold(0.0, f64::max);
-    let closed_in = telemetry.iter().any(|s| s.e1.length() <= 5.5);
+    let (mut fastest, mut closed_in) = (0.0f64, false);
+    for s in up_to(telemetry, now) {
+        if s.e1.length() > 5.5 {
+            fastest = fastest.max(s.gamma_dot.abs());
+        } else {
+            closed_in = true;
+        }
+    }
     let seen = format!("max |dγ/dt| = {fastest:.3} while |e1| > 5.5 m");
     checks.push(Check {
         label: "the reference waits while |e1| > 5.5 m (Fig. 4)",
@@ -347,6 +352,47 @@ impl Reproduction {
     }
 }
 
+/// What a set of verdicts was judged on: the run, the flight (the history's generation), and
+/// how much of it — every sample pushed while the flight is within the published run, and
+/// then all of it at once, since past [`RUN_END_SECS`] no check reads anything new.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct JudgedOn {
+    run: Reproduction,
+    generation: u64,
+    pushed: Option<u64>,
+    from_start: bool,
+}
+
+/// [`Reproduction::checks`], judged again only when what they read has changed: each frame
+/// while the flight is within its first [`RUN_END_SECS`] (up to a thousand samples), then once
+/// per flight. (Judged every frame on a minute of history, they took ~0.5 ms of each frame of
+/// the page on WebGL2.)
+#[derive(Debug, Default)]
+pub struct ChecksCache(RefCell<Option<(JudgedOn, Vec<Check>)>>);
+
+impl ChecksCache {
+    /// `run`'s checks on `telemetry`, as [`Reproduction::checks`] gives them.
+    #[must_use]
+    pub fn checks(&self, run: Reproduction, telemetry: &Telemetry) -> Vec<Check> {
+        let past_end = telemetry.last().is_some_and(|s| s.t > RUN_END_SECS + 1e-9);
+        let key = JudgedOn {
+            run,
+            generation: telemetry.generation(),
+            pushed: (!past_end).then(|| telemetry.pushed()),
+            from_start: from_start(telemetry),
+        };
+        let mut cache = self.0.borrow_mut();
+        match cache.as_ref() {
+            Some((judged, checks)) if *judged == key => checks.clone(),
+            _ => {
+                let checks = run.checks(telemetry);
+                *cache = Some((key, checks.clone()));
+                checks
+            }
+        }
+    }
+}
+
 /// Does the history still hold the flight's first sample (t = 0)?
 #[must_use]
 pub fn from_start(telemetry: &Telemetry) -> bool {
@@ -364,12 +410,13 @@ pub fn show(app: &crate::RotorApp, ui: &mut egui::Ui) {
             if !from_start(app.flight.telemetry()) {
                 ui.label(
                     egui::RichText::new(
-                        "the flight's start has left the history (the last minute is kept):                          Reset to check again",
+                        "the flight's start has left the history (the last minute is kept): \
+                         Reset to check again",
                     )
                     .weak(),
                 );
             }
-            for c in run.checks(app.flight.telemetry()) {
+            for c in app.checks.checks(run, app.flight.telemetry()) {
                 let (mark, color, seen) = match &c.verdict {
                     Verdict::Pending => ("…", ui.visuals().weak_text_color(), String::new()),
                     // Not the thrust arrow's green: the e2e test counts that colour.
@@ -527,6 +574,63 @@ mod tests {
             );
         }
         assert!(from_start(&flown(&shipped("lee-case2"), 0.1)));
+    }
+
+    /// The cache never shows a stale verdict: at every frame of a flight (the paper's through
+    /// its checks' times and past the run's end, Lee's case 2 in a history too short for its
+    /// start, new flights in the same cache, one of them first seen past its end) it gives
+    /// what judging afresh gives.
+    #[test]
+    fn cached_verdicts_are_always_what_judging_afresh_gives() {
+        let cache = ChecksCache::default();
+        let mut judged = 0;
+        let mut compare = |run: Reproduction, t: &Telemetry| {
+            let fresh = run.checks(t);
+            let cached = cache.checks(run, t);
+            let now = t.last().map(|s| s.t);
+            assert_eq!(
+                cached, fresh,
+                "{run:?} at t = {now:?} s: the cache is stale"
+            );
+            judged += 1;
+        };
+        for (run, scenario, capacity) in [
+            (
+                Reproduction::Paper,
+                Scenario::paper(),
+                Telemetry::DEFAULT_CAPACITY,
+            ),
+            (Reproduction::LeeCase2, shipped("lee-case2"), 150),
+            (
+                Reproduction::Paper,
+                Scenario::paper(),
+                Telemetry::DEFAULT_CAPACITY,
+            ),
+        ] {
+            // The page flies on past a scenario's duration; so does this.
+            let scenario = Scenario {
+                duration_secs: 11.0,
+                ..scenario
+            };
+            let mut sim = Simulation::new(&scenario).expect("scenario");
+            let mut t = Telemetry::new(capacity);
+            t.push(sim.sample());
+            compare(run, &t);
+            while sim.time_secs() < 10.6 && sim.stop_reason().is_none() {
+                // A frame's worth of flight (about 0.2 s on the page's slowest backend).
+                for _ in 0..4 {
+                    sim.step_sampled(|s| t.push(*s));
+                }
+                compare(run, &t);
+            }
+        }
+        // A new flight flown past the run's end between two frames (`step(2000)` after a
+        // reset): an upright start, whose T(0) < 0 check fails where the last flight's passed.
+        let mut upright = Scenario::paper();
+        upright.initial.attitude_rpy_deg = [0.0, 0.0, 0.0];
+        upright.duration_secs = 11.0;
+        compare(Reproduction::Paper, &flown(&upright, 10.6));
+        assert!(judged > 600, "compared only {judged} times");
     }
 
     #[test]

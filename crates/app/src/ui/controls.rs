@@ -28,7 +28,11 @@ fn param_slider(app: &mut RotorApp, ui: &mut egui::Ui, p: &Param) {
     }
     let response = ui
         .add_enabled(enabled, slider)
-        .on_hover_text(format!("{}\n{}: {}", p.doc, p.name, p.range_text()))
+        // Built only while hovered: formatting every slider's range each frame showed in the
+        // page's frame profile.
+        .on_hover_ui(|ui| {
+            ui.label(format!("{}\n{}: {}", p.doc, p.name, p.range_text()));
+        })
         .on_disabled_hover_text(NOT_FOR_LEE);
     if response.changed() {
         let set = app.flight.set_param(p.name, value);
@@ -36,9 +40,11 @@ fn param_slider(app: &mut RotorApp, ui: &mut egui::Ui, p: &Param) {
     }
 }
 
-fn section(app: &mut RotorApp, ui: &mut egui::Ui, title: &str, group: Group) {
+/// A collapsible group of sliders; `open` at first. (A slider costs its layout every frame,
+/// scrolled out of view or not: the sections that restart the flight start closed.)
+fn section(app: &mut RotorApp, ui: &mut egui::Ui, title: &str, group: Group, open: bool) {
     egui::CollapsingHeader::new(title)
-        .default_open(true)
+        .default_open(open)
         .show(ui, |ui| {
             for p in params::in_group(group) {
                 param_slider(app, ui, p);
@@ -264,19 +270,26 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
     } else {
         "Mission gains (live)"
     };
-    section(app, ui, gains, Group::Gains);
-    section(app, ui, "Timing law (live)", Group::DesiredSpeed);
-    section(app, ui, "Yaw (live)", Group::Yaw);
+    section(app, ui, gains, Group::Gains, true);
+    section(app, ui, "Timing law (live)", Group::DesiredSpeed, true);
+    section(app, ui, "Yaw (live)", Group::Yaw, true);
     section(
         app,
         ui,
         "Actuators and sensors (restart the flight)",
         Group::RealWorld,
+        false,
     );
     ui.separator();
     start_editor(app, ui);
     ui.separator();
-    section(app, ui, "Real world (restarts the flight)", Group::World);
+    section(
+        app,
+        ui,
+        "Real world (restarts the flight)",
+        Group::World,
+        false,
+    );
     ui.separator();
     view(app, ui);
 }
