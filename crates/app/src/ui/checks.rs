@@ -171,6 +171,20 @@ fn settle_check(
     Check { label, verdict }
 }
 
+/// Lee's runs at their end ([`RUN_END_SECS`]): `|e_x| < ex_limit` (m) and `Ψ < 1e-12`.
+fn converged_at_end(telemetry: &Telemetry, label: &'static str, ex_limit: f64) -> Check {
+    Check {
+        label,
+        verdict: at(telemetry, RUN_END_SECS).map_or(Verdict::Pending, |s| {
+            let ex = s.e1.length();
+            verdict(
+                ex < ex_limit && s.v4 < 1e-12,
+                format!("|e_x(10)| = {ex:.1e} m, Ψ(10) = {:.1e}", s.v4),
+            )
+        }),
+    }
+}
+
 /// The checks of Lee 2010, case 1 (tracking `x_d(t) = [0.4t, 0.4 sin πt, 0.6 cos πt]` from
 /// rest at the origin), as `core/tests/lee.rs` and `lee_scenarios.rs` check that run.
 #[must_use]
@@ -217,15 +231,11 @@ pub fn lee_case1_checks(telemetry: &Telemetry) -> Vec<Check> {
             Verdict::Pending
         },
     });
-    checks.push(Check {
-        label: "at 10 s: |e_x| < 1 nm and Ψ < 1e-12",
-        verdict: at(telemetry, RUN_END_SECS).map_or(Verdict::Pending, |s| {
-            verdict(
-                ex(s) < 1e-9 && s.v4 < 1e-12,
-                format!("|e_x(10)| = {:.1e} m, Ψ(10) = {:.1e}", ex(s), s.v4),
-            )
-        }),
-    });
+    checks.push(converged_at_end(
+        telemetry,
+        "at 10 s: |e_x| < 1 nm and Ψ < 1e-12",
+        1e-9,
+    ));
     checks
 }
 
@@ -277,15 +287,11 @@ pub fn lee_case2_checks(telemetry: &Telemetry) -> Vec<Check> {
             Verdict::Pending
         },
     });
-    checks.push(Check {
-        label: "holds the point: at 10 s |e_x| < 10 nm and Ψ < 1e-12",
-        verdict: at(telemetry, RUN_END_SECS).map_or(Verdict::Pending, |s| {
-            verdict(
-                ex(s) < 1e-8 && s.v4 < 1e-12,
-                format!("|e_x(10)| = {:.1e} m, Ψ(10) = {:.1e}", ex(s), s.v4),
-            )
-        }),
-    });
+    checks.push(converged_at_end(
+        telemetry,
+        "holds the point: at 10 s |e_x| < 10 nm and Ψ < 1e-12",
+        1e-8,
+    ));
     checks
 }
 

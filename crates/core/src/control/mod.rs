@@ -158,13 +158,7 @@ impl<P: Path> Controller<P> {
     /// # Errors
     /// As [`Self::evaluate`]: where the law is undefined (`a = 0`) or not finite.
     pub fn timing_state(&self, x: &ControlInput) -> Result<TimingState, ControlError> {
-        let p0 = self.pass::<1>(&Signals {
-            position: JVec3::constant(x.position_world),
-            velocity: JVec3::constant(x.velocity_world),
-            gamma: Jet::constant(x.gamma),
-            gamma_dot: Jet::constant(x.gamma_dot),
-            outside_bump: None,
-        })?;
+        let p0 = self.values_pass(x)?;
         let speed_error = x.gamma_dot - p0.gamma_dot_d.value();
         Ok(match self.law {
             TimingLaw::BinormalVertical => {
@@ -182,6 +176,19 @@ impl<P: Path> Controller<P> {
                 bump: 0.0,
                 speed_error,
             },
+        })
+    }
+
+    /// Pass 0: the law on plain numbers at `x` (`γ̈, Td, r3d, T`, and the side of (28)'s bump
+    /// that pass 2 reuses).
+    #[inline(always)]
+    fn values_pass(&self, x: &ControlInput) -> Result<backstepping::PassOutput<1>, ControlError> {
+        self.pass::<1>(&Signals {
+            position: JVec3::constant(x.position_world),
+            velocity: JVec3::constant(x.velocity_world),
+            gamma: Jet::constant(x.gamma),
+            gamma_dot: Jet::constant(x.gamma_dot),
+            outside_bump: None,
         })
     }
 
@@ -208,13 +215,7 @@ impl<P: Path> Controller<P> {
         let r3_dot = r * x.omega_body.cross(U3);
 
         // Pass 0: γ̈, Td, r3d, T → p̈.
-        let p0 = self.pass::<1>(&Signals {
-            position: JVec3::constant(x.position_world),
-            velocity: JVec3::constant(x.velocity_world),
-            gamma: Jet::constant(x.gamma),
-            gamma_dot: Jet::constant(x.gamma_dot),
-            outside_bump: None,
-        })?;
+        let p0 = self.values_pass(x)?;
         let gamma_ddot = p0.gamma_ddot.value();
         let thrust = p0.td.value() * p0.r3d.value().dot(r3);
         let accel = GRAVITY * U3 - (thrust / m) * r3;
