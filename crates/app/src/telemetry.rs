@@ -102,6 +102,14 @@ impl Telemetry {
         self.samples.iter()
     }
 
+    /// The first sample at time `t` (within 1e-9 s), by bisection: the samples are in order
+    /// of time (a flight's history; [`Self::clear`] starts a new one).
+    #[must_use]
+    pub fn at_time(&self, t: f64) -> Option<&Sample> {
+        let i = self.samples.partition_point(|s| s.t < t - 1e-9);
+        self.samples.get(i).filter(|s| (s.t - t).abs() < 1e-9)
+    }
+
     /// Every `stride`-th sample, oldest to newest, always ending with the newest; `stride` is
     /// chosen so that at most about `max_points` come out (plots need no more than their width).
     pub fn decimated(&self, max_points: usize) -> impl Iterator<Item = &Sample> {
@@ -194,5 +202,30 @@ mod tests {
         assert_eq!(v.first(), Some(&60));
         assert_eq!(v.last(), Some(&99));
         assert!(v.len() <= 11, "{v:?}");
+    }
+
+    /// `at_time` finds what a scan from the oldest finds: each held time (on the 0.01 s grid
+    /// of a real flight, and past a ring that dropped its start), nothing between or outside.
+    #[test]
+    fn at_time_is_the_first_sample_at_that_time() {
+        let mut sim = Simulation::new(&Scenario::paper()).expect("paper scenario");
+        let mut t = Telemetry::new(300);
+        t.push(sim.sample());
+        while sim.time_secs() < 4.0 {
+            sim.step_sampled(|s| t.push(*s));
+        }
+        let scan = |at: f64| t.iter().find(|s| (s.t - at).abs() < 1e-9).map(|s| s.t);
+        let first = t.iter().next().map_or(f64::NAN, |s| s.t);
+        assert!(first > 0.5, "the ring dropped its start: from {first} s");
+        let mut found = 0;
+        for k in 0..=450 {
+            for at in [f64::from(k) * 0.01, f64::from(k) * 0.01 + 0.004] {
+                let got = t.at_time(at).map(|s| s.t);
+                assert_eq!(got, scan(at), "at {at} s");
+                found += usize::from(got.is_some());
+            }
+        }
+        assert!(found > 250, "found only {found} held times");
+        assert!(Telemetry::new(10).at_time(0.0).is_none());
     }
 }

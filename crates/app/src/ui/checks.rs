@@ -30,7 +30,7 @@ pub struct Check {
 }
 
 fn at(telemetry: &Telemetry, t: f64) -> Option<&Sample> {
-    telemetry.iter().find(|s| (s.t - t).abs() < 1e-9)
+    telemetry.at_time(t)
 }
 
 fn verdict(ok: bool, seen: String) -> Verdict {
