@@ -3,8 +3,11 @@
 //! With `[sensors]`, the ‖e1‖ and the altitude the controller saw (held, noisy) are drawn
 //! dimmer beside the truth's.
 
-use egui::Color32;
-use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints};
+use egui::{Color32, Id, Pos2, Rect, Sense, TextStyle, Ui, vec2};
+use egui_plot::{
+    GridInput, GridMark, Line, LineStyle, Plot, PlotBounds, PlotGeometry, PlotItem, PlotPoint,
+    PlotPoints,
+};
 use rotorpath_core::Sample;
 
 use crate::app::RotorApp;
@@ -37,13 +40,14 @@ fn series(app: &RotorApp, f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
 }
 
 fn series_of(telemetry: &Telemetry, f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
-    telemetry
-        .decimated(MAX_POINTS)
-        .filter_map(|s| {
-            let y = f(s);
-            (y.is_finite() && s.t.is_finite()).then_some([s.t, y])
-        })
-        .collect()
+    // Room for all at once: grown by doubling, the ~35 lines' buffers were reallocated ~250
+    // times a frame.
+    let mut points = Vec::with_capacity(MAX_POINTS + 1);
+    points.extend(telemetry.decimated(MAX_POINTS).filter_map(|s| {
+        let y = f(s);
+        (y.is_finite() && s.t.is_finite()).then(|| PlotPoint::new(s.t, y))
+    }));
+    PlotPoints::Owned(points)
 }
 
 /// The comparison's line of `f`, named `what <contender>`, if a comparison flies.
@@ -112,10 +116,232 @@ fn altitude(s: &Sample) -> f64 {
     -s.position_world.z
 }
 
-fn plot(id: &str, title: &str, height: f32) -> Plot<'static> {
+/// Show `plot` with `lines` and their colour key in its top-right corner: a name and a dot
+/// of the line's colour each, sorted by name, as egui_plot's `Legend` draws them; clicking
+/// an entry hides its line (a hollow dot) or shows it again. Painted as one block with one
+/// click area, not a widget per entry: nine legends of egui_plot were ~35 widgets a frame.
+fn show_plot(
+    ui: &mut Ui,
+    id: &str,
+    plot: Plot<'static>,
+    lines: Vec<Line<'static>>,
+) -> egui_plot::PlotResponse<()> {
+    // Where the key keeps the names of the lines it hides (egui's memory, per plot).
+    let key = ui.make_persistent_id(("plot-key", id));
+    let mut hidden: Vec<String> = ui.data(|d| d.get_temp(key)).unwrap_or_default();
+    let mut entries: Vec<(String, Color32)> = lines
+        .iter()
+        .map(|l| (l.name().to_owned(), l.color()))
+        .collect();
+    entries.sort_by(|a, b| a.0.cmp(&b.0));
+    entries.dedup_by(|a, b| a.0 == b.0);
+    let lines: Vec<Line<'static>> = lines
+        .into_iter()
+        .filter(|l| !hidden.iter().any(|h| h == PlotItem::name(l)))
+        .collect();
+    let bounds = auto_bounds(&lines);
+    let shown = plot.show(ui, |p| {
+        match bounds {
+            Some(b) => {
+                p.set_plot_bounds_x(b.min()[0]..=b.max()[0]);
+                p.set_plot_bounds_y(b.min()[1]..=b.max()[1]);
+            }
+            None => p.set_auto_bounds(true),
+        }
+        for l in lines {
+            p.line(l);
+        }
+    });
+    if let Some(name) = paint_key(ui, *shown.transform.frame(), key, &entries, &hidden) {
+        if let Some(i) = hidden.iter().position(|h| *h == name) {
+            hidden.remove(i);
+        } else {
+            hidden.push(name);
+        }
+        ui.data_mut(|d| d.insert_temp(key, hidden));
+    }
+    shown
+}
+
+/// The bounds egui_plot's automatic bounds give `lines` (every point, then 5 % of the width
+/// and height more on each side), `None` without a point. Computed here because egui_plot's
+/// takes `f64::max` of each coordinate, a call in wasm (its NaN rule is not wasm's): ~0.15 ms
+/// of a frame for the ~7,000 points.
+fn auto_bounds(lines: &[Line<'static>]) -> Option<PlotBounds> {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    let mut any = false;
+    for line in lines {
+        if let PlotGeometry::Points(points) = PlotItem::geometry(line) {
+            for p in points {
+                // The points are finite (`series_of`).
+                for (d, v) in [p.x, p.y].into_iter().enumerate() {
+                    if v < lo[d] {
+                        lo[d] = v;
+                    }
+                    if v > hi[d] {
+                        hi[d] = v;
+                    }
+                }
+                any = true;
+            }
+        }
+    }
+    if !any {
+        return None;
+    }
+    let mut bounds = PlotBounds::from_min_max(lo, hi);
+    // egui_plot's default margin (an f32 0.05).
+    let margin = egui::Vec2::splat(0.05);
+    bounds.add_relative_margin_x(margin);
+    bounds.add_relative_margin_y(margin);
+    Some(bounds)
+}
+
+/// Paint the colour key of `entries` (name, colour) inside `frame`'s top-right corner; the
+/// name of the entry clicked, if one was.
+fn paint_key(
+    ui: &Ui,
+    frame: Rect,
+    id: Id,
+    entries: &[(String, Color32)],
+    hidden: &[String],
+) -> Option<String> {
+    if entries.is_empty() {
+        return None;
+    }
+    let font = TextStyle::Body.resolve(ui.style());
+    let visuals = ui.visuals();
+    let painter = ui.painter().with_clip_rect(frame);
+    let galleys: Vec<_> = entries
+        .iter()
+        .map(|(name, _)| painter.layout_no_wrap(name.clone(), font.clone(), Color32::PLACEHOLDER))
+        .collect();
+    let row = galleys.iter().map(|g| g.size().y).fold(0.0, f32::max);
+    let spacing = ui.spacing().item_spacing.y;
+    let width = galleys
+        .iter()
+        .map(|g| g.size().x + g.size().y * 1.2)
+        .fold(0.0, f32::max);
+    let height =
+        galleys.iter().map(|g| g.size().y).sum::<f32>() + spacing * (galleys.len() - 1) as f32;
+    let margin = vec2(8.0, 4.0);
+    let outer = Rect::from_min_size(
+        Pos2::new(
+            frame.right() - 4.0 - width - 2.0 * margin.x,
+            frame.top() + 4.0,
+        ),
+        vec2(width, height) + 2.0 * margin,
+    );
+    let response = ui.interact(outer, id, Sense::CLICK);
+    let pointer = response.hover_pos();
+    let opacity = 0.75;
+    let mut stroke = visuals.window_stroke();
+    stroke.color = stroke.color.gamma_multiply(opacity);
+    painter.rect(
+        outer,
+        visuals.window_corner_radius,
+        visuals.extreme_bg_color.gamma_multiply(opacity),
+        stroke,
+        egui::StrokeKind::Inside,
+    );
+    let mut clicked = None;
+    let mut y = outer.top() + margin.y;
+    for ((name, color), galley) in entries.iter().zip(galleys) {
+        let size = galley.size();
+        let icon = size.y;
+        let entry = Rect::from_min_max(
+            Pos2::new(outer.right() - margin.x - size.x - icon * 1.2, y),
+            Pos2::new(outer.right() - margin.x, y + size.y),
+        );
+        let over = pointer.is_some_and(|p| entry.expand2(vec2(0.0, spacing * 0.5)).contains(p));
+        let state = if over {
+            &visuals.widgets.hovered
+        } else {
+            &visuals.widgets.inactive
+        };
+        let center = Pos2::new(entry.right() - icon * 0.5, entry.center().y);
+        painter.circle(center, icon * 0.35, state.bg_fill, state.bg_stroke);
+        let on = !hidden.iter().any(|h| h == name);
+        if on {
+            painter.circle_filled(center, icon * 0.25, *color);
+        }
+        painter.galley(entry.min, galley, state.text_color());
+        if over && response.clicked() {
+            clicked = Some(name.clone());
+        }
+        y += row.max(size.y) + spacing;
+    }
+    clicked
+}
+
+/// egui_plot's own grid marks (`log_grid_spacer(10)`: every multiple of the smallest step
+/// that is at least the base step, rounded up to a power of ten, each mark with the largest
+/// of that step ×1, ×10, ×100 it falls on), made in order. egui_plot's makes three
+/// overlapping lists, sorts and dedups them, twice per axis each frame.
+fn decade_marks(input: GridInput) -> Vec<GridMark> {
+    if input.base_step_size.abs() < f64::EPSILON {
+        return Vec::new();
+    }
+    // `log(10.0)`, not `log10`, as egui_plot rounds: 0.001 goes up to 0.01.
+    let step = 10f64.powi(input.base_step_size.abs().log(10.0).ceil() as i32);
+    let (min, max) = input.bounds;
+    let (first, last) = ((min / step).ceil() as i64, (max / step).ceil() as i64);
+    (first..last)
+        .map(|i| GridMark {
+            value: i as f64 * step,
+            step_size: if i % 100 == 0 {
+                step * 100.0
+            } else if i % 10 == 0 {
+                step * 10.0
+            } else {
+                step
+            },
+        })
+        .collect()
+}
+
+/// The spacing (points) below which egui_plot labels no tick: its defaults for x and y.
+const X_LABEL_SPACING: f32 = 60.0;
+const Y_LABEL_SPACING: f32 = 20.0;
+
+/// Whether egui_plot may label `mark` on an axis showing `range` over at most `length`
+/// points: it labels no mark whose step is `min_spacing` points or closer. egui_plot formats
+/// each mark's text before it checks (about 30 marks an axis, 18 axes: ~0.35 ms of a WebGL2
+/// frame in the page's profile); an empty text it skips at once.
+fn may_label(
+    mark: GridMark,
+    range: &std::ops::RangeInclusive<f64>,
+    length: f32,
+    min_spacing: f32,
+) -> bool {
+    let spacing = mark.step_size.abs() / (range.end() - range.start()).abs() * f64::from(length);
+    // NaN (an empty range) too: egui_plot judges.
+    spacing.is_nan() || spacing > f64::from(min_spacing)
+}
+
+/// egui_plot's default tick label (as many decimals as the step needs), for the marks it may
+/// label ([`may_label`]), else nothing.
+fn tick_label(
+    mark: GridMark,
+    range: &std::ops::RangeInclusive<f64>,
+    length: f32,
+    min_spacing: f32,
+) -> String {
+    if !may_label(mark, range, length, min_spacing) {
+        return String::new();
+    }
+    let decimals = -mark.step_size.log10().round() as usize;
+    egui::emath::format_with_decimals_in_range(mark.value, decimals..=decimals)
+}
+
+/// A plot `height` points high in a column `width` points wide (bounds on its axes' lengths).
+fn plot(id: &str, title: &str, width: f32, height: f32) -> Plot<'static> {
     Plot::new(id.to_owned())
         .height(height)
-        .legend(Legend::default().position(egui_plot::Corner::RightTop))
+        .x_grid_spacer(decade_marks)
+        .y_grid_spacer(decade_marks)
+        .x_axis_formatter(move |mark, range| tick_label(mark, range, width, X_LABEL_SPACING))
+        .y_axis_formatter(move |mark, range| tick_label(mark, range, height, Y_LABEL_SPACING))
         .allow_drag(false)
         .allow_zoom(false)
         .allow_scroll(false)
@@ -144,11 +370,8 @@ fn vector_plot(
         })
         .chain(extra)
         .collect();
-    plot(id, title, height).show(ui, |p| {
-        for l in lines {
-            p.line(l);
-        }
-    });
+    let plot = plot(id, title, ui.available_width(), height);
+    show_plot(ui, id, plot, lines);
 }
 
 fn thrust_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
@@ -166,16 +389,10 @@ fn thrust_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
         })
         .collect();
     let compare = compare_line(app, "T", |s| s.thrust);
-    plot("thrust", "Fig. 3: T, Td [N], n1–n3 [N m]", height).show(ui, |p| {
-        p.line(t);
-        p.line(td);
-        for l in n {
-            p.line(l);
-        }
-        if let Some(l) = compare {
-            p.line(l);
-        }
-    });
+    let lines = [t, td].into_iter().chain(n).chain(compare).collect();
+    let title = "Fig. 3: T, Td [N], n1–n3 [N m]";
+    let plot = plot("thrust", title, ui.available_width(), height);
+    show_plot(ui, "thrust", plot, lines);
 }
 
 fn altitude_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
@@ -195,16 +412,13 @@ fn altitude_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
         .color(T_COLOR.gamma_multiply(0.5))
         .width(1.0)
     });
-    plot("altitude", "altitude −z [m]", height).show(ui, |p| {
-        if let Some(l) = measured {
-            p.line(l);
-        }
-        p.line(main);
-        p.line(reference);
-        if let Some(l) = compare {
-            p.line(l);
-        }
-    });
+    let lines = measured
+        .into_iter()
+        .chain([main, reference])
+        .chain(compare)
+        .collect();
+    let plot = plot("altitude", "altitude −z [m]", ui.available_width(), height);
+    show_plot(ui, "altitude", plot, lines);
 }
 
 fn gamma_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
@@ -214,10 +428,8 @@ fn gamma_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
     let gd = Line::new("dγ/dt", series(app, |s| s.gamma_dot))
         .color(TD_COLOR)
         .width(1.5);
-    plot("gamma", "Fig. 4: γ, dγ/dt", height).show(ui, |p| {
-        p.line(g);
-        p.line(gd);
-    });
+    let plot = plot("gamma", "Fig. 4: γ, dγ/dt", ui.available_width(), height);
+    show_plot(ui, "gamma", plot, vec![g, gd]);
 }
 
 /// Axis label for a log10 value: `1e-3` on whole decades, `2.5e-3` between them.
@@ -234,16 +446,22 @@ fn v4_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
     let v4 = Line::new("V4", series(app, |s| s.v4.max(1e-30).log10()))
         .color(V4_COLOR)
         .width(2.0);
-    plot("v4", "V4, eq. (20), log axis", height)
-        .y_axis_formatter(|mark, _range| log_label(mark.value))
+    let plot = plot("v4", "V4, eq. (20), log axis", ui.available_width(), height)
+        .y_axis_formatter(move |mark, range| {
+            if may_label(mark, range, height, Y_LABEL_SPACING) {
+                log_label(mark.value)
+            } else {
+                String::new()
+            }
+        })
         .label_formatter(|hover| {
             let p = match hover {
                 egui_plot::HoverPosition::NearDataPoint { position, .. }
                 | egui_plot::HoverPosition::Elsewhere { position } => position,
             };
             Some(format!("t = {:.2} s\nV4 = {:.3e}", p.x, 10f64.powf(p.y)))
-        })
-        .show(ui, |p| p.line(v4));
+        });
+    show_plot(ui, "v4", plot, vec![v4]);
 }
 
 fn rotor_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
@@ -264,11 +482,9 @@ fn rotor_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
             .width(1.0)
         })
         .collect();
-    plot("rotors", "Rotor forces F1–F4 [N], eqs. (4)–(7)", height).show(ui, |p| {
-        for l in lines {
-            p.line(l);
-        }
-    });
+    let title = "Rotor forces F1–F4 [N], eqs. (4)–(7)";
+    let plot = plot("rotors", title, ui.available_width(), height);
+    show_plot(ui, "rotors", plot, lines);
 }
 
 /// The plots for a narrow screen: two columns of fixed height, in the caller's scroll area.
@@ -405,6 +621,195 @@ mod tests {
             .map(|(n, _)| *n)
             .collect();
         assert_eq!(names, ["|e1|"], "without [sensors] only the truth");
+    }
+
+    /// The grid marks are egui_plot's `log_grid_spacer(10)`'s: the same values (to rounding)
+    /// with the same step sizes, in order, over ranges of the page's plots and odd ones. (At
+    /// the bounds' very ends the two may differ by a mark, as rounding falls.)
+    #[test]
+    fn decade_marks_are_egui_plots_log_grid_marks() {
+        let theirs = egui_plot::log_grid_spacer(10);
+        let mut compared = 0;
+        for (bounds, base_step_size) in [
+            ((-0.5, 25.0), 0.11),
+            ((0.0, 10.0), 0.04),
+            ((-21.7, 25.3), 0.35),
+            ((-1e-3, 2.5e-3), 3e-5),
+            ((-30.0, 1.5), 0.2),
+            ((0.0, 1.0), 1.0),
+            ((1234.5, 1299.0), 0.7),
+            ((-3.0, -2.0), 0.001),
+            ((0.0, 1.0), 0.0),
+        ] {
+            let input = || super::GridInput {
+                bounds,
+                base_step_size,
+            };
+            let inside = |marks: Vec<super::GridMark>| -> Vec<super::GridMark> {
+                let edge = marks
+                    .iter()
+                    .map(|m| m.step_size)
+                    .fold(f64::INFINITY, f64::min);
+                marks
+                    .into_iter()
+                    .filter(|m| m.value > bounds.0 + edge * 0.5 && m.value < bounds.1 - edge * 0.5)
+                    .collect()
+            };
+            let want = inside(theirs(input()));
+            let got = inside(super::decade_marks(input()));
+            assert_eq!(got.len(), want.len(), "{bounds:?} by {base_step_size}");
+            for (g, w) in got.iter().zip(&want) {
+                assert!(
+                    (g.value - w.value).abs() <= 1e-9 * w.step_size,
+                    "{bounds:?}: {} vs {}",
+                    g.value,
+                    w.value
+                );
+                assert_eq!(g.step_size, w.step_size, "{bounds:?} at {}", w.value);
+                compared += 1;
+            }
+        }
+        assert!(compared > 300, "compared {compared} marks");
+    }
+
+    /// A tick is left unlabelled only where egui_plot labels none: its step `min` points
+    /// apart or closer over the axis's longest possible length; else it is egui_plot's text.
+    #[test]
+    fn ticks_are_skipped_only_where_too_close_to_label() {
+        use super::{GridMark, may_label, tick_label};
+        let range = 0.0..=10.0;
+        // 200 points for 10 units: 20 points a unit.
+        let at = |value, step_size| GridMark { value, step_size };
+        assert!(
+            !may_label(at(3.0, 1.0), &range, 200.0, 20.0),
+            "exactly 20 points"
+        );
+        assert!(may_label(at(3.0, 1.0), &range, 201.0, 20.0));
+        assert!(!may_label(at(2.0, 1.0), &range, 200.0, 60.0));
+        assert_eq!(tick_label(at(0.5, 0.1), &range, 200.0, 20.0), "");
+        assert_eq!(tick_label(at(4.0, 2.0), &range, 200.0, 20.0), "4");
+        assert_eq!(
+            tick_label(at(0.25, 0.01), &(0.0..=0.5), 3000.0, 20.0),
+            "0.25"
+        );
+        assert_eq!(
+            tick_label(at(-20.0, 10.0), &(-25.0..=25.0), 300.0, 20.0),
+            "-20"
+        );
+        assert!(
+            may_label(at(1.0, 1.0), &(1.0..=1.0), 100.0, 20.0),
+            "an empty range"
+        );
+    }
+
+    /// The bounds set from [`super::auto_bounds`] are the ones egui_plot's automatic bounds
+    /// give the same lines: a plot's transform ends the same either way (spread lines, a flat
+    /// one, a single point, no point).
+    #[test]
+    fn bounds_are_egui_plots_automatic_ones() {
+        use egui_plot::{Line, Plot, PlotPoints};
+        let cases: Vec<Vec<Vec<[f64; 2]>>> = vec![
+            vec![
+                vec![[0.0, -2.0], [3.0, 5.0], [4.5, 1.0]],
+                vec![[1.0, 7.5], [2.0, -0.25]],
+            ],
+            vec![vec![[0.0, 0.0], [10.0, 0.0]]],
+            vec![vec![[2.0, 3.0]]],
+            vec![vec![[-1e-9, 1e6], [25.0, -3e5]], vec![]],
+            vec![],
+        ];
+        let ctx = egui::Context::default();
+        for (k, case) in cases.iter().enumerate() {
+            let lines = || -> Vec<Line<'static>> {
+                case.iter()
+                    .enumerate()
+                    .map(|(i, points)| Line::new(format!("l{i}"), PlotPoints::from(points.clone())))
+                    .collect()
+            };
+            let (mut theirs, mut ours) = (None, None);
+            // Two passes: the second starts from the first's memory, as frames do.
+            for _ in 0..2 {
+                let mut out = ctx.run_ui(egui::RawInput::default(), |ui| {
+                    let auto = Plot::new(("auto", k)).height(100.0).show(ui, |p| {
+                        for l in lines() {
+                            p.line(l);
+                        }
+                    });
+                    theirs = Some(*auto.transform.bounds());
+                    let bounds = super::auto_bounds(&lines());
+                    let set = Plot::new(("set", k)).height(100.0).show(ui, |p| {
+                        match bounds {
+                            Some(b) => {
+                                p.set_plot_bounds_x(b.min()[0]..=b.max()[0]);
+                                p.set_plot_bounds_y(b.min()[1]..=b.max()[1]);
+                            }
+                            None => p.set_auto_bounds(true),
+                        }
+                        for l in lines() {
+                            p.line(l);
+                        }
+                    });
+                    ours = Some(*set.transform.bounds());
+                });
+                out.textures_delta.clear();
+                assert_eq!(ours, theirs, "case {k}: {case:?}");
+            }
+        }
+    }
+
+    /// Clicking an entry of a plot's colour key hides its line (the plot's bounds drop it),
+    /// clicking it again shows it.
+    #[test]
+    fn the_key_hides_and_shows_a_line_by_a_click() {
+        use egui_plot::{Line, Plot, PlotPoints};
+        let ctx = egui::Context::default();
+        let lines = || {
+            vec![
+                Line::new("big", PlotPoints::from(vec![[0.0, 0.0], [1.0, 100.0]])),
+                Line::new("small", PlotPoints::from(vec![[0.0, 0.0], [1.0, 1.0]])),
+            ]
+        };
+        let mut frame = |events: Vec<egui::Event>| {
+            let input = egui::RawInput {
+                screen_rect: Some(egui::Rect::from_min_size(
+                    egui::Pos2::ZERO,
+                    egui::vec2(400.0, 300.0),
+                )),
+                events,
+                ..Default::default()
+            };
+            let mut shown = None;
+            let mut out = ctx.run_ui(input, |ui| {
+                let plot = Plot::new("key-test").height(250.0);
+                shown = Some(super::show_plot(ui, "key-test", plot, lines()));
+            });
+            out.textures_delta.clear();
+            let shown = shown.expect("shown");
+            (*shown.transform.frame(), shown.transform.bounds().max()[1])
+        };
+        let (plot_frame, top) = frame(Vec::new());
+        assert!(top > 100.0, "both lines shown: y up to {top}");
+        // The first entry ("big", sorted by name): its dot at the key's right, first row.
+        let dot = egui::pos2(
+            plot_frame.right() - 4.0 - 8.0 - 7.0,
+            plot_frame.top() + 4.0 + 4.0 + 7.0,
+        );
+        let click = |ctx_frame: &mut dyn FnMut(Vec<egui::Event>) -> (egui::Rect, f64)| {
+            ctx_frame(vec![egui::Event::PointerMoved(dot)]);
+            for pressed in [true, false] {
+                ctx_frame(vec![egui::Event::PointerButton {
+                    pos: dot,
+                    button: egui::PointerButton::Primary,
+                    pressed,
+                    modifiers: egui::Modifiers::NONE,
+                }]);
+            }
+            ctx_frame(Vec::new()).1
+        };
+        let top = click(&mut frame);
+        assert!(top < 2.0, "\"big\" hidden: y up to {top}");
+        let top = click(&mut frame);
+        assert!(top > 100.0, "\"big\" shown again: y up to {top}");
     }
 
     #[test]
