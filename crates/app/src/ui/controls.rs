@@ -11,9 +11,38 @@ use crate::params::{self, Group, Param, Slot};
 const NOT_FOR_LEE: &str = "Lee's controller does not read the paper's [gains]: its gains are \
      [controller] kx, kv, kr, komega (edit them in the scenario TOML)";
 
+/// Lay out a row of controls (`add`) only where it can be seen. Scrolled out of the panel's
+/// view, it takes the room it took when last drawn and lays out nothing: a slider costs its
+/// layout every frame whether it shows or not, and at 1280 × 800 the start's controls are
+/// below the fold. While a widget has the keyboard focus (or Tab is pressed) every row is laid
+/// out, so that Tab still walks every control in order.
+fn visible_row(ui: &mut egui::Ui, id: egui::Id, add: impl FnOnce(&mut egui::Ui)) {
+    let top = ui.cursor().min.y;
+    if let Some(advance) = ui.data(|d| d.get_temp::<f32>(id)) {
+        let width = ui.available_width();
+        let room = egui::Rect::from_min_size(ui.cursor().min, egui::vec2(width, advance));
+        let keyboard =
+            ui.memory(|m| m.focused().is_some()) || ui.input(|i| i.key_pressed(egui::Key::Tab));
+        if !keyboard && !ui.is_rect_visible(room) {
+            let spacing = ui.spacing().item_spacing.y;
+            ui.allocate_space(egui::vec2(width, (advance - spacing).max(0.0)));
+            return;
+        }
+    }
+    add(ui);
+    let advance = ui.cursor().min.y - top;
+    ui.data_mut(|d| d.insert_temp(id, advance));
+}
+
 /// A slider for one named parameter: label, span, scale and hover text from the table. The
-/// paper's gains are disabled under Lee's controller (the core refuses them there).
+/// paper's gains are disabled under Lee's controller (the core refuses them there). Laid out
+/// only when in view ([`visible_row`]).
 fn param_slider(app: &mut RotorApp, ui: &mut egui::Ui, p: &Param) {
+    let id = ui.make_persistent_id(("param-row", p.name));
+    visible_row(ui, id, |ui| param_slider_row(app, ui, p));
+}
+
+fn param_slider_row(app: &mut RotorApp, ui: &mut egui::Ui, p: &Param) {
     let Some(mut value) = app.flight.param(p.name) else {
         return;
     };
@@ -54,16 +83,30 @@ fn section(app: &mut RotorApp, ui: &mut egui::Ui, title: &str, group: Group, ope
 
 fn vec3_edit(ui: &mut egui::Ui, label: &str, hover: &str, v: &mut [f64; 3], speed: f64) -> bool {
     let mut changed = false;
+    let id = ui.make_persistent_id(("vec3-row", label));
+    visible_row(ui, id, |ui| {
+        vec3_row(ui, label, hover, v, speed, &mut changed);
+    });
+    changed
+}
+
+fn vec3_row(
+    ui: &mut egui::Ui,
+    label: &str,
+    hover: &str,
+    v: &mut [f64; 3],
+    speed: f64,
+    changed: &mut bool,
+) {
     ui.horizontal(|ui| {
         ui.label(label).on_hover_text(hover);
         for c in v.iter_mut() {
-            changed |= ui
+            *changed |= ui
                 .add(egui::DragValue::new(c).speed(speed).max_decimals(3))
                 .on_hover_text(hover)
                 .changed();
         }
     });
-    changed
 }
 
 fn flight_buttons(app: &mut RotorApp, ui: &mut egui::Ui) {
@@ -324,5 +367,60 @@ pub fn toml_window(app: &mut RotorApp, ctx: &egui::Context) {
         if app.report(loaded) {
             app.frame_camera();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    /// Rows scrolled out of view are not laid out but keep their room (the scrolled content
+    /// keeps its height); with a widget focused every row is laid out again.
+    #[test]
+    fn rows_out_of_view_keep_their_room_and_lay_out_nothing() {
+        let ctx = egui::Context::default();
+        // Any widget's focus: the rows do not ask whose.
+        let focus_id = egui::Id::NULL.with("focused");
+        let frame = |focus: bool| {
+            let input = egui::RawInput {
+                screen_rect: Some(egui::Rect::from_min_size(
+                    egui::Pos2::ZERO,
+                    egui::vec2(300.0, 200.0),
+                )),
+                ..Default::default()
+            };
+            let (mut laid_out, mut height) = (0, 0.0);
+            let mut out = ctx.run_ui(input, |ui| {
+                if focus {
+                    ui.memory_mut(|m| m.request_focus(focus_id));
+                }
+                let shown = egui::ScrollArea::vertical().show(ui, |ui| {
+                    for i in 0..40 {
+                        let id = ui.make_persistent_id(("row", i));
+                        super::visible_row(ui, id, |ui| {
+                            laid_out += 1;
+                            ui.add(egui::Slider::new(&mut 1.0, 0.0..=2.0).text(format!("row {i}")));
+                        });
+                    }
+                });
+                height = shown.content_size.y;
+            });
+            out.textures_delta.clear();
+            (laid_out, height)
+        };
+        let (all, full) = frame(false);
+        assert_eq!(
+            all, 40,
+            "the first frame lays out every row (to learn their heights)"
+        );
+        let (seen, height) = frame(false);
+        assert!(
+            (3..20).contains(&seen),
+            "{seen} of 40 rows laid out in a 200-point view"
+        );
+        assert_eq!(height, full, "the scrolled content keeps its height");
+        let (focused, _) = frame(true);
+        assert_eq!(focused, 40, "with a widget focused, every row");
     }
 }
