@@ -421,6 +421,21 @@ fn the_papers_checks_are_ticked_in_the_panel() {
         h.query_all_by_label("pass").next().is_some(),
         "T(0) < 0 while Td(0) > 0 is passed from the first sample"
     );
+    // What was seen is the check's hover text (asked for only while hovered), and the status
+    // bar's numbers say what they are.
+    assert!(h.query_by_label_contains("T(0) = ").is_none());
+    h.get_by_label_contains("T(0) < 0 while Td(0) > 0").hover();
+    h.run_steps(8);
+    assert!(
+        h.query_by_label_contains("T(0) = ").is_some(),
+        "hovering the check shows T(0) and Td(0)"
+    );
+    h.get_by_label_contains("|e1| = ").hover();
+    h.run_steps(8);
+    assert!(
+        h.query_by_label_contains("Position error e1").is_some(),
+        "hovering the status bar's |e1| says what it is"
+    );
     let lee1 = rotorpath_app::app::presets()
         .iter()
         .find(|s| s.name.contains("Lee"))

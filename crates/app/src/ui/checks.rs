@@ -8,6 +8,7 @@ use std::cell::RefCell;
 use rotorpath_core::Sample;
 
 use crate::telemetry::Telemetry;
+use crate::ui::LazyHover as _;
 
 /// Where a check stands.
 #[derive(Clone, Debug, PartialEq)]
@@ -431,7 +432,7 @@ pub fn show(app: &crate::RotorApp, ui: &mut egui::Ui) {
                 };
                 ui.horizontal_wrapped(|ui| {
                     ui.label(egui::RichText::new(mark).color(color).strong());
-                    ui.label(c.label).on_hover_text(if seen.is_empty() {
+                    ui.label(c.label).lazy_hover_text(if seen.is_empty() {
                         "not reached yet".to_owned()
                     } else {
                         seen

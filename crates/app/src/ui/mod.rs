@@ -20,6 +20,25 @@ pub fn num(x: f64, decimals: usize) -> String {
     }
 }
 
+/// Hover text asked for only when egui could show it.
+pub trait LazyHover {
+    /// [`egui::Response::on_hover_text`], called only while the pointer is on the widget or its
+    /// tooltip is open: egui shows a (non-interactive) tooltip only then, and asking sets up a
+    /// popup each time (~0.1 ms of a WebGL2 frame for the status bar's, whose texts change
+    /// every frame).
+    fn lazy_hover_text(self, text: impl Into<egui::WidgetText>) -> Self;
+}
+
+impl LazyHover for egui::Response {
+    fn lazy_hover_text(self, text: impl Into<egui::WidgetText>) -> Self {
+        if self.contains_pointer() || self.hovered() || self.is_tooltip_open() {
+            self.on_hover_text(text)
+        } else {
+            self
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     #[cfg(target_arch = "wasm32")]

@@ -1,6 +1,6 @@
 //! The status bar: time, speed, frame rate, |e1|, stop reason, timing-law conditions.
 
-use super::num;
+use super::{LazyHover as _, num};
 use crate::app::RotorApp;
 
 /// The status bar's words for the wind's constant part `wind` (m/s, NED): its speed and the
@@ -35,20 +35,20 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
         ui.strong("rotorpath");
         ui.separator();
         ui.label(format!("t = {} s", num(s.t, 2)))
-            .on_hover_text("Simulated time since the start of the flight");
+            .lazy_hover_text("Simulated time since the start of the flight");
         ui.label(format!("×{} real time", num(app.stats.real_time_factor, 2)))
-            .on_hover_text("Simulated seconds per wall-clock second (the speed factor when it keeps up)");
+            .lazy_hover_text("Simulated seconds per wall-clock second (the speed factor when it keeps up)");
         ui.label(format!("{} fps", num(app.stats.fps, 0)));
         ui.label(format!("{} ms/frame ({} sim)", num(app.stats.ui_ms, 2), num(app.stats.step_ms, 2)))
-            .on_hover_text("Time the app spends per frame stepping the simulation and laying out the UI and plots");
+            .lazy_hover_text("Time the app spends per frame stepping the simulation and laying out the UI and plots");
         ui.separator();
         ui.label(format!("|e1| = {} m", num(state.e1_norm, 4)))
-            .on_hover_text("Position error e1 = p − p_d(γ), eq. (11)");
-        ui.label(format!("T = {} N", num(s.thrust, 2))).on_hover_text("Applied thrust T, eq. (17)");
-        ui.label(format!("dγ/dt = {}", num(s.gamma_dot, 3))).on_hover_text("Path parameter rate, timing law (28)/(29)");
+            .lazy_hover_text("Position error e1 = p − p_d(γ), eq. (11)");
+        ui.label(format!("T = {} N", num(s.thrust, 2))).lazy_hover_text("Applied thrust T, eq. (17)");
+        ui.label(format!("dγ/dt = {}", num(s.gamma_dot, 3))).lazy_hover_text("Path parameter rate, timing law (28)/(29)");
         let environment = app.flight.sim().environment().map(rotorpath_core::environment::Environment::spec);
         if let Some(text) = environment.and_then(|e| wind_label(e.wind)) {
-            ui.label(text).on_hover_text("environment.wind, the constant part (the white arrow in the 3D view; turbulence and gusts come on top)");
+            ui.label(text).lazy_hover_text("environment.wind, the constant part (the white arrow in the 3D view; turbulence and gusts come on top)");
         }
         ui.separator();
         let status = egui::RichText::new(&state.status);
@@ -62,7 +62,7 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
         if let Some(tc) = app.flight.timing_conditions().filter(|tc| !tc.holds) {
             let text = tc.message().unwrap_or_else(|| crate::flight::timing_warning(tc));
             ui.label(egui::RichText::new(format!("! {text}")).color(ui.visuals().warn_fg_color))
-                .on_hover_text("Conditions of the timing law: (28) needs ε < g·α, (29) needs kγ < g·α (Lemma 3)");
+                .lazy_hover_text("Conditions of the timing law: (28) needs ε < g·α, (29) needs kγ < g·α (Lemma 3)");
         }
         if let Some(c) = app.flight.comparison() {
             ui.separator();
@@ -80,7 +80,7 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
                 None => format!("{}: {}", c.contender(), c.status()),
             };
             ui.label(text)
-                .on_hover_text("The comparison vehicle (translucent, pink trail): same start, same simulated time");
+                .lazy_hover_text("The comparison vehicle (translucent, pink trail): same start, same simulated time");
         }
         if let Some(msg) = &app.message {
             ui.separator();
