@@ -807,7 +807,7 @@ fn lees_case_1_ticks_every_check_by_ten_seconds() {
 }
 
 /// Thrown upward past a horizontal line (`assets/results/integrator/bump-start.toml`, the
-/// start of the core's tests/integrator.rs), the timing law (28) is in its bump: the panel says
+/// start of the core's tests/it/integrator.rs), the timing law (28) is in its bump: the panel says
 /// so while the core's timing state does.
 #[test]
 fn the_why_panel_shows_the_timing_laws_bump_when_it_acts() {

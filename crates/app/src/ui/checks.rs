@@ -1,6 +1,6 @@
 //! One-click reproductions: the facts the core's tests check of the shipped runs, ticked live
-//! as the flight passes them — the paper's Section V (`crates/core/tests/paper_scenario.rs`)
-//! and Lee's two published cases (`lee-case1`, `lee-case2`: `crates/core/tests/lee.rs`,
+//! as the flight passes them — the paper's Section V (`crates/core/tests/it/paper_scenario.rs`)
+//! and Lee's two published cases (`lee-case1`, `lee-case2`: `crates/core/tests/it/lee.rs`,
 //! `lee_scenarios.rs`). (The labels write |e1| for the norm: egui's default fonts have no ‖.)
 
 use std::cell::RefCell;
@@ -186,7 +186,7 @@ fn converged_at_end(telemetry: &Telemetry, label: &'static str, ex_limit: f64) -
 }
 
 /// The checks of Lee 2010, case 1 (tracking `x_d(t) = [0.4t, 0.4 sin πt, 0.6 cos πt]` from
-/// rest at the origin), as `core/tests/lee.rs` and `lee_scenarios.rs` check that run.
+/// rest at the origin), as `core/tests/it/lee.rs` and `lee_scenarios.rs` check that run.
 #[must_use]
 pub fn lee_case1_checks(telemetry: &Telemetry) -> Vec<Check> {
     let now = telemetry.last().map_or(0.0, |s| s.t);
@@ -240,7 +240,7 @@ pub fn lee_case1_checks(telemetry: &Telemetry) -> Vec<Check> {
 }
 
 /// The checks of Lee 2010, case 2 (recovery from 178° upside down to hover at the origin), as
-/// `core/tests/lee.rs` and `lee_scenarios.rs` check that run.
+/// `core/tests/it/lee.rs` and `lee_scenarios.rs` check that run.
 #[must_use]
 pub fn lee_case2_checks(telemetry: &Telemetry) -> Vec<Check> {
     let now = telemetry.last().map_or(0.0, |s| s.t);

@@ -338,7 +338,7 @@ fn lee(ui: &mut egui::Ui, w: &LeeWhy) {
             .on_hover_text("Lee's attitude error function, 0 at R = Rc, 2 at its antipode");
         value(ui, w.psi, 4, "");
         ui.label("dΨ/dt = e_R·e_Ω =")
-            .on_hover_text("Lee 2010, Proposition 1's identity (checked in core/tests/lee.rs)");
+            .on_hover_text("Lee 2010, Proposition 1's identity (checked in core/tests/it/lee.rs)");
         value(ui, w.psi_dot, 4, "");
         ui.label(if w.psi_dot <= 0.0 {
             "Ψ: decreasing"

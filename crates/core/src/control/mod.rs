@@ -485,7 +485,7 @@ mod tests {
         );
     }
 
-    /// Thrown upward past a horizontal line: (28) inside its bump (tests/integrator.rs).
+    /// Thrown upward past a horizontal line: (28) inside its bump (tests/it/integrator.rs).
     fn bump_start() -> Scenario {
         let mut bump = Scenario::paper();
         bump.path = PathSpec::Line {

@@ -2,7 +2,7 @@
 //! ryu's shortest round-trip digits. The standard library's shortest formatting cost ≈ 975
 //! instructions a number, a fifth of an RK4 step of the paper scenario with its CSV; ryu finds
 //! the same digits in a fraction of that, and [`push_f64`] lays them out the way `Display` does.
-//! The golden digests (`tests/golden.rs`) pin the bytes; `tests/csv_number.rs` compares with
+//! The golden digests (`tests/it/golden.rs`) pin the bytes; `tests/it/csv_number.rs` compares with
 //! `format!("{x}")` over arbitrary bit patterns and the edges.
 
 /// Append `x` to `out` exactly as `write!(out, "{x}")` does: the shortest digits that read back

@@ -9,7 +9,7 @@
 //! - Bad input (an unknown name in --controllers, a bad scenario) is one line naming the key,
 //!   exit 1, no panic, no files.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Output;

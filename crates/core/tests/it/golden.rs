@@ -4,15 +4,12 @@
 //! kept bit for bit). One table serves both targets, since the core computes the same bits on
 //! both (its transcendental functions are libm's, see `math.rs`). A change that moves
 //! any trajectory by one bit fails here; when the move is deliberate, re-pin with
-//! `ROTORPATH_PRINT_GOLDEN=1 cargo test -p rotorpath-core --test golden -- --nocapture` and say
+//! `ROTORPATH_PRINT_GOLDEN=1 cargo test -p rotorpath-core --test it golden:: -- --nocapture` and say
 //! why in the commit.
 
+use crate::common;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
-
-mod common;
 
 use rotorpath_core::csv::{Fnv1a64, HEADER, push_row};
 use rotorpath_core::scenario::SHIPPED;
@@ -127,7 +124,7 @@ fn an_environment_scenario_flies_its_pinned_trajectory() {
     use rotorpath_core::Scenario;
     use rotorpath_core::environment::{GustSpec, Intensity, TurbulenceSpec};
     let mut scenario =
-        Scenario::from_toml_str(include_str!("../scenarios/wind/hold.toml")).expect("valid");
+        Scenario::from_toml_str(include_str!("../../scenarios/wind/hold.toml")).expect("valid");
     scenario.duration_secs = 3.0;
     let env = scenario.environment.as_mut().expect("has [environment]");
     env.turbulence = Some(TurbulenceSpec {

@@ -1,6 +1,6 @@
 //! The `rotorpath` binary as a user runs it: CSV columns and values, figures, bad input.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

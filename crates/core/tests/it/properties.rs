@@ -166,7 +166,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
 
 /// 512 cases from a fixed seed, so CI runs the same cases every time; `PROPTEST_CASES` and
 /// `PROPTEST_RNG_SEED` override both to explore further (e.g. `PROPTEST_CASES=20000
-/// PROPTEST_RNG_SEED=$RANDOM cargo test -p rotorpath-core --test properties`). No regression
+/// PROPTEST_RNG_SEED=$RANDOM cargo test -p rotorpath-core --test it properties::`). No regression
 /// files next to the sources: a failure found here is pinned as a named test in robustness.rs,
 /// with its scenario under tests/regressions/.
 fn config() -> ProptestConfig {

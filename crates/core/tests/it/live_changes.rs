@@ -1,12 +1,9 @@
 //! Gains, timing and duration change mid-flight (what the app's sliders do): a valid change
 //! acts from the next step on, an invalid one is refused with a message and changes nothing.
 
+use rotorpath_core::{Scenario, Simulation, StopReason};
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
-
-use rotorpath_core::{Scenario, Simulation, StopReason};
 
 fn after(steps: usize, sim: &mut Simulation) -> f64 {
     for _ in 0..steps {

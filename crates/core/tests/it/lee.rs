@@ -16,12 +16,9 @@
 //!
 //! Then Lee's two published cases, and the typed errors where the law is undefined.
 
+use crate::common;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
-
-mod common;
 
 use common::rel;
 use core::ops::{Add, Mul, Sub};

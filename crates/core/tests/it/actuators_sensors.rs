@@ -14,12 +14,9 @@
 //! does not change between instants, dopri5 ends a step on every instant, and the draws depend on
 //! the seed alone: the same seed gives the same CSV, natively and in wasm (a pinned digest).
 
+use crate::common;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
-
-mod common;
 
 use rotorpath_core::csv::{Fnv1a64, header, push_row};
 use rotorpath_core::math::exp;

@@ -1,14 +1,11 @@
 //! Bad scenario files give one-line errors that name the key, never a panic.
 
-#[cfg(target_arch = "wasm32")]
-use wasm_bindgen_test::wasm_bindgen_test as test;
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
-
 use rotorpath_core::Scenario;
 use rotorpath_core::scenario::{SHIPPED, presets};
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
 
-const PAPER: &str = include_str!("../scenarios/paper.toml");
+const PAPER: &str = include_str!("../../scenarios/paper.toml");
 
 /// The paper file with one line replaced (or removed, with an empty replacement).
 fn edit(line_start: &str, replacement: &str) -> String {

@@ -19,12 +19,9 @@
 //! not fourth order across that step, and the differences there do not measure the rates; those
 //! few windows are skipped (and counted).
 
+use crate::common;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
-
-mod common;
 
 use common::shipped;
 use glam::DVec3;

@@ -1,12 +1,9 @@
 //! The yaw law (30)–(31): once on the path, the body y axis is perpendicular to the path
 //! velocity (no side slip), while plain yaw damping leaves the heading wherever it ends up.
 
+use rotorpath_core::{Scenario, Simulation, YawLaw};
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
-
-use rotorpath_core::{Scenario, Simulation, YawLaw};
 
 /// |v_y| / ‖v‖ in the body frame at the end of a 20 s paper run.
 fn side_slip(yaw: YawLaw) -> f64 {

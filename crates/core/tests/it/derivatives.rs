@@ -7,12 +7,9 @@
 //! and the O(h⁴) error of RK4. With h = 1e-4 s both are far below the tolerances used here, while
 //! a wrong chain-rule term (a missing γ⃛, a wrong sign) gives errors of order one.
 
+use crate::common;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
-
-mod common;
 
 use common::{outputs, rel, shipped};
 use glam::DVec3;

@@ -15,9 +15,7 @@
 // Native only: an hour of flight and a counting global allocator are for native runs.
 #![cfg(not(target_arch = "wasm32"))]
 
-#[path = "support/counting_alloc.rs"]
-mod counting_alloc;
-use counting_alloc::allocations;
+use crate::counting_alloc::allocations;
 
 use rotorpath_core::control::TimingConditions;
 use rotorpath_core::math::{GRAVITY, orthonormality_error};
@@ -103,7 +101,7 @@ fn run_to_stop(name: &str, s: &Scenario) -> (StopReason, f64) {
 }
 
 /// The paper scenario under fixed-step RK4 at `dt`: these are RK4's stress tests (coarse steps,
-/// stiff gains); dopri5's own are in `tests/integrator.rs`.
+/// stiff gains); dopri5's own are in `tests/it/integrator.rs`.
 fn paper(dt: f64, duration: f64) -> Scenario {
     let mut s = Scenario::paper();
     s.integrator = IntegratorSpec::rk4();
@@ -300,7 +298,7 @@ fn one_hour_of_flight_stays_a_rotation_on_the_path_without_allocating() {
 /// core: such a step now stops the run as step_too_coarse, and the state stays a rotation.
 #[test]
 fn attitude_is_a_rotation_even_when_dt_is_too_coarse() {
-    let s = Scenario::from_toml_str(include_str!("regressions/so3-coarse-step.toml"))
+    let s = Scenario::from_toml_str(include_str!("../regressions/so3-coarse-step.toml"))
         .expect("the regression scenario parses");
     let mut sim = Simulation::new(&s).expect("valid");
     let reason = loop {
@@ -332,9 +330,10 @@ fn attitude_is_a_rotation_even_when_dt_is_too_coarse() {
 /// into garbage; at 1 ms the same start converges, at those rates.
 #[test]
 fn fast_spin_up_needs_a_finer_step() {
-    let coarse =
-        Scenario::from_toml_str(include_str!("regressions/paper-sweep-run26-fast-spin.toml"))
-            .expect("the regression scenario parses");
+    let coarse = Scenario::from_toml_str(include_str!(
+        "../regressions/paper-sweep-run26-fast-spin.toml"
+    ))
+    .expect("the regression scenario parses");
     let (reason, t) = run_to_stop("run 26 at dt = 5 ms", &coarse);
     assert_eq!(
         reason,

@@ -11,7 +11,7 @@ use rotorpath_core::environment::{
 use rotorpath_core::math;
 use rotorpath_core::{Sample, Scenario, Simulation, StopReason};
 
-const HOLD: &str = include_str!("../scenarios/wind/hold.toml");
+const HOLD: &str = include_str!("../../scenarios/wind/hold.toml");
 
 fn hold(wind: [f64; 3]) -> Scenario {
     let mut s = Scenario::from_toml_str(HOLD).expect("wind/hold.toml is valid");

@@ -5,12 +5,9 @@
 //! V5 does not grow, and V̇4 (20) ≤ 0 wherever the paper claims it (see common.rs,
 //! `LyapunovWatch`). (The browser build runs 10 starts per kind.)
 
+use crate::common;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
-
-mod common;
 
 use common::{LyapunovWatch, shipped};
 use rotorpath_core::math::{SplitMix64, rpy_from_world_from_body};

@@ -3,9 +3,7 @@
 //! allocator of `support/counting_alloc.rs`).
 #![cfg(not(target_arch = "wasm32"))]
 
-#[path = "support/counting_alloc.rs"]
-mod counting_alloc;
-use counting_alloc::allocations;
+use crate::counting_alloc::allocations;
 
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;

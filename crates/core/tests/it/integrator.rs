@@ -2,37 +2,14 @@
 //! samples on the output grid from the dense output, steps that depend on the state only, the
 //! step floor, and no allocation per step. (The pair's own order is tested in
 //! `src/integrator.rs`.)
-#![allow(unsafe_code)] // Only for the counting allocator below, which forwards to `System`.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+use crate::counting_alloc::allocations;
 
 use glam::DVec3;
 use rotorpath_core::math::world_from_body_rpy;
 use rotorpath_core::{
     IntegratorSpec, Method, PathSpec, Sample, Scenario, Simulation, StopReason, YawLaw,
 };
-
-struct Counting;
-thread_local!(static ALLOCATIONS: Cell<u64> = const { Cell::new(0) });
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|a| a.set(a.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|a| a.set(a.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-fn allocations() -> u64 {
-    ALLOCATIONS.with(|a| a.get())
-}
 
 /// Thrown upward past a horizontal path: 7 m below the line `z = −10` (altitude 10 m), rolled
 /// 30°, rising at 12 m/s, damping yaw law. The vertical desired acceleration `v3 + g r33` (for a
@@ -226,7 +203,7 @@ fn stepping_with_dopri5_does_not_allocate() {
 
 #[test]
 fn bad_integrator_keys_name_the_key() {
-    let paper = include_str!("../scenarios/paper.toml");
+    let paper = include_str!("../../scenarios/paper.toml");
     for (table, key, what) in [
         ("method = \"euler\"", "integrator.method", "unknown variant"),
         ("tolerance = 0.0", "integrator.tolerance", "> 0"),

@@ -4,12 +4,9 @@
 // Reference values from the platform's own functions, independent of the core's libm.
 #![allow(clippy::disallowed_methods)]
 
+use crate::common;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
-
-mod common;
 
 use rotorpath_core::{Sample, Scenario, Simulation, StopReason};
 

@@ -1,6 +1,6 @@
-//! A per-thread counting global allocator for the native tests that check "no allocation per
-//! step" (included with `#[path]` by each such test binary; tests run on parallel threads, and
-//! each reads only its own count).
+//! A per-thread counting global allocator for the tests that check "no allocation per step"
+//! (the whole test binary's allocator; tests run on parallel threads, and each reads only its
+//! own count).
 #![allow(unsafe_code)] // Only for the allocator below, which forwards to `System`.
 
 use std::alloc::{GlobalAlloc, Layout, System};

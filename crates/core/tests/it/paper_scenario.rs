@@ -5,12 +5,9 @@
 //! reconstruction's reference run (controller.md), not the paper's. Along the run, every sample
 //! meets Theorem 1's Lyapunov claims (common.rs, `LyapunovWatch`).
 
+use crate::common;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
-
-mod common;
 
 use common::{LyapunovWatch, shipped};
 use rotorpath_core::{Scenario, Simulation, StopReason};

@@ -4,18 +4,15 @@
 // Reference values from the platform's own functions, independent of the core's libm.
 #![allow(clippy::disallowed_methods)]
 
+use crate::common;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
-#[cfg(target_arch = "wasm32")]
-wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
-
-mod common;
 
 use rotorpath_core::expr::{Expr, MAX_DEPTH};
 use rotorpath_core::jet::{JVec3, Jet};
 use rotorpath_core::{Path, PathSpec, Sample, Scenario, Simulation, TimingLaw};
 
-const PAPER: &str = include_str!("../scenarios/paper.toml");
+const PAPER: &str = include_str!("../../scenarios/paper.toml");
 
 /// The paper file with its `[path]` table's `kind` line replaced by `path_keys`.
 fn with_path(path_keys: &str) -> String {
