@@ -118,8 +118,9 @@ fn altitude(s: &Sample) -> f64 {
 
 /// Show `plot` with `lines` and their colour key in its top-right corner: a name and a dot
 /// of the line's colour each, sorted by name, as egui_plot's `Legend` draws them; clicking
-/// an entry hides its line (a hollow dot) or shows it again. Painted as one block with one
-/// click area, not a widget per entry: nine legends of egui_plot were ~35 widgets a frame.
+/// an entry (or Space on it, reached by Tab) hides its line (a hollow dot) or shows it again.
+/// Painted, with a bare click area per entry: egui_plot's legends, nine of them, laid out ~35
+/// widgets in child areas every frame.
 fn show_plot(
     ui: &mut Ui,
     id: &str,
@@ -232,8 +233,6 @@ fn paint_key(
         ),
         vec2(width, height) + 2.0 * margin,
     );
-    let response = ui.interact(outer, id, Sense::CLICK);
-    let pointer = response.hover_pos();
     let opacity = 0.75;
     let mut stroke = visuals.window_stroke();
     stroke.color = stroke.color.gamma_multiply(opacity);
@@ -253,20 +252,37 @@ fn paint_key(
             Pos2::new(outer.right() - margin.x - size.x - icon * 1.2, y),
             Pos2::new(outer.right() - margin.x, y + size.y),
         );
-        let over = pointer.is_some_and(|p| entry.expand2(vec2(0.0, spacing * 0.5)).contains(p));
-        let state = if over {
+        // A bare click area per entry (no layout, no child Ui): Tab reaches it, Space or
+        // Enter toggles it, and screen readers get its name and state.
+        let on = !hidden.iter().any(|h| h == name);
+        let response = ui.interact(
+            entry.expand2(vec2(0.0, spacing * 0.5)),
+            id.with(name),
+            Sense::click(),
+        );
+        response.widget_info(|| {
+            egui::WidgetInfo::selected(egui::Role::CheckBox, true, on, name.as_str())
+        });
+        let state = if response.hovered() || response.has_focus() {
             &visuals.widgets.hovered
         } else {
             &visuals.widgets.inactive
         };
+        if response.has_focus() {
+            painter.rect_stroke(
+                entry.expand(2.0),
+                2.0,
+                visuals.selection.stroke,
+                egui::StrokeKind::Outside,
+            );
+        }
         let center = Pos2::new(entry.right() - icon * 0.5, entry.center().y);
         painter.circle(center, icon * 0.35, state.bg_fill, state.bg_stroke);
-        let on = !hidden.iter().any(|h| h == name);
         if on {
             painter.circle_filled(center, icon * 0.25, *color);
         }
         painter.galley(entry.min, galley, state.text_color());
-        if over && response.clicked() {
+        if response.clicked() {
             clicked = Some(name.clone());
         }
         y += row.max(size.y) + spacing;
@@ -810,6 +826,36 @@ mod tests {
         assert!(top < 2.0, "\"big\" hidden: y up to {top}");
         let top = click(&mut frame);
         assert!(top > 100.0, "\"big\" shown again: y up to {top}");
+        // By keyboard: Tab to the first entry (after the plot itself, if that takes focus),
+        // Space toggles it.
+        let key = |key: egui::Key, pressed: bool| egui::Event::Key {
+            key,
+            physical_key: None,
+            pressed,
+            repeat: false,
+            modifiers: egui::Modifiers::NONE,
+        };
+        let mut hidden_at = None;
+        for tabs in 1..=3 {
+            frame(vec![key(egui::Key::Tab, true), key(egui::Key::Tab, false)]);
+            frame(vec![
+                key(egui::Key::Space, true),
+                key(egui::Key::Space, false),
+            ]);
+            let top = frame(Vec::new()).1;
+            if top < 2.0 {
+                hidden_at = Some(tabs);
+                break;
+            }
+            assert!(
+                top > 100.0,
+                "Space hid something other than \"big\": y up to {top}"
+            );
+        }
+        assert!(
+            hidden_at.is_some(),
+            "the key's \"big\" entry cannot be reached by Tab and toggled by Space"
+        );
     }
 
     #[test]
