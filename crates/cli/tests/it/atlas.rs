@@ -1,27 +1,20 @@
 //! `rotorpath atlas` and `rotorpath merge` as a user runs them: deterministic rows, shards that
 //! merge to the unsharded file byte for byte, the cells the core computes, bad input refused.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 use rotorpath_core::atlas::Atlas;
 use rotorpath_core::contender::Contender;
 use rotorpath_core::outcome::Convergence;
 
-fn bin() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_rotorpath"));
-    c.current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../.."));
-    c
-}
+use crate::common::{self, scratch};
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "rotorpath-atlas-test-{}-{name}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
+/// The binary, run from the repository's root (the grids name `assets/…` files).
+fn bin() -> Command {
+    let mut c = common::bin();
+    c.current_dir(common::repo());
+    c
 }
 
 /// A small, quick atlas: 3 tilts × 2 values of k1, paper and Lee, 20 s at most per cell.
@@ -61,7 +54,7 @@ fn read(p: &Path) -> String {
 
 #[test]
 fn shards_merge_to_the_unsharded_file_byte_for_byte() {
-    let dir = scratch("shards");
+    let dir = scratch("atlas-shards");
     let whole = dir.join("whole.csv");
     ok(&atlas(&["--out", whole.to_str().expect("utf-8")]));
     let text = read(&whole);
@@ -112,12 +105,12 @@ fn shards_merge_to_the_unsharded_file_byte_for_byte() {
 
 #[test]
 fn a_cell_is_the_cores_verdict_for_that_start() {
-    let dir = scratch("core");
+    let dir = scratch("atlas-core");
     let out = dir.join("a.csv");
     ok(&atlas(&["--out", out.to_str().expect("utf-8")]));
     let text = read(&out);
     let mut scenario = rotorpath_core::Scenario::from_toml_str(&read(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenarios/paper.toml"),
+        &common::repo().join("assets/scenarios/paper.toml"),
     ))
     .expect("paper.toml");
     // What `--dt 0.005` sets: RK4's step and dopri5's largest.
@@ -161,7 +154,7 @@ fn a_cell_is_the_cores_verdict_for_that_start() {
 
 #[test]
 fn merge_refuses_what_does_not_belong() {
-    let dir = scratch("refuse");
+    let dir = scratch("atlas-refuse");
     let p = |n: &str| dir.join(n);
     let path = |n: &str| p(n).to_str().expect("utf-8").to_string();
     ok(&atlas(&["--shard", "0/2", "--out", &path("a0.csv")]));
@@ -288,7 +281,7 @@ fn bad_grids_and_shards_get_one_line_and_exit_1() {
 /// accuracy the atlas's columns claim.
 #[test]
 fn cells_at_defaults_match_a_tight_tolerance_rerun() {
-    let dir = scratch("tight");
+    let dir = scratch("atlas-tight");
     let (loose, tight) = (dir.join("loose.csv"), dir.join("tight.csv"));
     ok(&atlas(&["--out", loose.to_str().expect("utf-8")]));
     ok(&atlas(&[

@@ -1,27 +1,8 @@
 //! The `rotorpath` binary as a user runs it: CSV columns and values, figures, bad input.
 
-use crate::common;
-
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use crate::common::{self, bin, repo, scratch};
 
 use rotorpath_core::{Scenario, Simulation};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_rotorpath"))
-}
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("rotorpath-cli-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
-}
 
 const REQUIRED: &str = "t,px,py,pz,vx,vy,vz,r3x,r3y,r3z,gamma,gamma_dot,T,Td,e1x,e1y,e1z,e2x,e2y,e2z,e3x,e3y,e3z,e4x,e4y,e4z,V4";
 

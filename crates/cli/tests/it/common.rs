@@ -14,7 +14,19 @@ pub fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
+/// A fresh directory for one test. The tests share one process (and so one id in the
+/// path) and run in parallel, so a name used twice would have two tests clear each other's
+/// files: that panics.
 pub fn scratch(name: &str) -> PathBuf {
+    static TAKEN: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+    let mut taken = TAKEN
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    assert!(
+        !taken.iter().any(|t| t == name),
+        "scratch directory {name:?} taken by two tests"
+    );
+    taken.push(name.to_owned());
     let dir =
         std::env::temp_dir().join(format!("rotorpath-cli-test-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);

@@ -10,28 +10,12 @@
 //!   distance grows by 100×.
 //! - Bad flags fail with one line naming the flag.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Output;
 
 use rotorpath_core::{Scenario, Simulation};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_rotorpath"))
-}
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "rotorpath-sweep-test-{}-{name}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
-}
+use crate::common::{bin, repo, scratch};
 
 fn sweep(args: &[&str]) -> Output {
     bin()
@@ -77,7 +61,7 @@ fn col(header: &[String], name: &str) -> usize {
 
 #[test]
 fn five_hundred_random_starts_all_converge() {
-    let dir = scratch("500");
+    let dir = scratch("sweep-500");
     let (csv, png) = (dir.join("runs.csv"), dir.join("runs.png"));
     let out = sweep(&[
         "--runs",
@@ -148,7 +132,7 @@ fn five_hundred_random_starts_all_converge() {
 
 #[test]
 fn replay_writes_a_scenario_that_reproduces_the_run_exactly() {
-    let dir = scratch("replay");
+    let dir = scratch("sweep-replay");
     let csv = dir.join("runs.csv");
     let common = ["--seed", "9", "--antipodal-fraction", "0.3"];
     let out = sweep(
@@ -224,7 +208,7 @@ fn replay_writes_a_scenario_that_reproduces_the_run_exactly() {
 
 #[test]
 fn distance_scan_keeps_peak_thrust_bounded() {
-    let dir = scratch("scan");
+    let dir = scratch("sweep-scan");
     let csv = dir.join("scan.csv");
     let png = dir.join("scan.png");
     let out = sweep(&[
@@ -352,7 +336,7 @@ fn a_start_that_spins_up_too_fast_is_refined_not_failed() {
 /// 0.01 s, and the new columns filled in.
 #[test]
 fn the_default_sweep_agrees_with_a_tight_tolerance_rerun() {
-    let dir = scratch("tight");
+    let dir = scratch("sweep-tight");
     let (a, b) = (dir.join("default.csv"), dir.join("tight.csv"));
     let sample = ["--runs", "24", "--seed", "7", "--time-limit", "30"];
     stdout_of(&sweep(
@@ -407,7 +391,7 @@ fn the_default_sweep_agrees_with_a_tight_tolerance_rerun() {
 /// merge refuses shards that do not make one sweep, writing nothing.
 #[test]
 fn sweep_shards_merge_to_the_unsharded_file_byte_for_byte() {
-    let dir = scratch("shards");
+    let dir = scratch("sweep-shards");
     let common = ["--runs", "9", "--seed", "3", "--time-limit", "8"];
     let whole = dir.join("whole.csv");
     stdout_of(&sweep(
