@@ -10,6 +10,7 @@ use crate::atlas::AtlasState;
 use crate::export::{self, Export, ExportError};
 use crate::flight::{Flight, StepGoal};
 use crate::render::camera::{OrbitCamera, render_from_ned};
+use crate::render::fill::FillResources;
 use crate::render::frame::{self, Grid, SceneState, ThrustArrow};
 use crate::render::scene::{DEPTH_FORMAT, SceneCallback, SceneResources};
 use crate::ui;
@@ -233,6 +234,7 @@ impl RotorApp {
     ) -> Self {
         let (scene, backend) = if let Some(rs) = cc.wgpu_render_state.as_ref() {
             let held = SceneResources::install(rs, depth);
+            FillResources::install(rs, depth);
             (
                 Some(SceneState::new(held)),
                 format!("{:?}", rs.adapter.get_info().backend),
@@ -360,6 +362,12 @@ impl RotorApp {
         &self.ctx
     }
 
+    /// Where the plots panel was drawn in the last frame (points), `None` with the plots off.
+    #[must_use]
+    pub fn plots_rect(&self) -> Option<egui::Rect> {
+        self.plots_rect
+    }
+
     /// Ask egui for a new frame (after a change made from outside the UI).
     pub fn request_repaint(&self) {
         self.ctx.request_repaint();
@@ -455,8 +463,6 @@ impl RotorApp {
             );
             return;
         };
-        // The scene's own background: egui's clear colour differs between hosts.
-        ui.painter().rect_filled(rect, 0.0, frame::BACKGROUND);
         let scale = self.view.model_scale;
         let (upload, floor) = scene.frame(&self.flight, scale);
         let ppp = ui.ctx().pixels_per_point();
@@ -605,6 +611,7 @@ impl RotorApp {
     fn wide_layout(&mut self, ui: &mut egui::Ui) {
         let t = Instant::now();
         egui::Panel::left("controls")
+            .frame(unfilled(egui::Frame::side_top_panel(ui.style())))
             .resizable(true)
             .default_size(290.0)
             .show(ui, |ui| {
@@ -616,6 +623,7 @@ impl RotorApp {
             // Sized from the window, not from the content, so the plots cannot shrink the panel.
             let height = (ui.available_height() * 0.40).clamp(180.0, 600.0);
             let shown = egui::Panel::bottom("plots")
+                .frame(unfilled(egui::Frame::side_top_panel(ui.style())))
                 .exact_size(height)
                 .show(ui, |ui| ui::plots::show(self, ui));
             self.plots_rect = Some(shown.response.rect);
@@ -632,27 +640,29 @@ impl RotorApp {
 
     /// A phone: a row of tabs, then one pane (scene, plots or controls) filling the rest.
     fn narrow_layout(&mut self, ui: &mut egui::Ui) {
-        egui::Panel::top("panes").show(ui, |ui| {
-            ui.horizontal(|ui| {
-                for (pane, label) in [
-                    (Pane::Scene, "Scene"),
-                    (Pane::Plots, "Plots"),
-                    (Pane::Controls, "Controls"),
-                ] {
-                    if ui.selectable_label(self.view.pane == pane, label).clicked() {
-                        self.view.pane = pane;
+        egui::Panel::top("panes")
+            .frame(unfilled(egui::Frame::side_top_panel(ui.style())))
+            .show(ui, |ui| {
+                ui.horizontal(|ui| {
+                    for (pane, label) in [
+                        (Pane::Scene, "Scene"),
+                        (Pane::Plots, "Plots"),
+                        (Pane::Controls, "Controls"),
+                    ] {
+                        if ui.selectable_label(self.view.pane == pane, label).clicked() {
+                            self.view.pane = pane;
+                        }
                     }
-                }
-                let running = self.flight.is_running();
-                if ui.button(if running { "Pause" } else { "Play" }).clicked() {
-                    if running {
-                        self.flight.pause();
-                    } else {
-                        self.flight.play();
+                    let running = self.flight.is_running();
+                    if ui.button(if running { "Pause" } else { "Play" }).clicked() {
+                        if running {
+                            self.flight.pause();
+                        } else {
+                            self.flight.play();
+                        }
                     }
-                }
+                });
             });
-        });
         self.plots_rect = None;
         match self.view.pane {
             Pane::Scene => {
@@ -661,21 +671,38 @@ impl RotorApp {
                     .show(ui, |ui| self.scene(ui));
             }
             Pane::Plots => {
-                let shown = egui::CentralPanel::default().show(ui, |ui| {
-                    egui::ScrollArea::vertical().show(ui, |ui| ui::plots::show_narrow(self, ui));
-                });
+                let shown = egui::CentralPanel::default()
+                    .frame(unfilled(egui::Frame::central_panel(ui.style())))
+                    .show(ui, |ui| {
+                        egui::ScrollArea::vertical()
+                            .show(ui, |ui| ui::plots::show_narrow(self, ui));
+                    });
                 self.plots_rect = Some(shown.response.rect);
             }
             Pane::Controls => {
-                egui::CentralPanel::default().show(ui, |ui| {
-                    egui::ScrollArea::vertical().show(ui, |ui| ui::controls::show(self, ui));
-                });
+                egui::CentralPanel::default()
+                    .frame(unfilled(egui::Frame::central_panel(ui.style())))
+                    .show(ui, |ui| {
+                        egui::ScrollArea::vertical().show(ui, |ui| ui::controls::show(self, ui));
+                    });
             }
         }
     }
 }
 
+/// A panel's frame without its fill: the panels' background is the clear colour
+/// ([`RotorApp::clear_color`]), which costs nothing, where egui's rectangle over ~0.5 Mpx of
+/// panels cost ~30 ms a frame on SwiftShader (render/fill.rs).
+fn unfilled(frame: egui::Frame) -> egui::Frame {
+    frame.fill(egui::Color32::TRANSPARENT)
+}
+
 impl eframe::App for RotorApp {
+    /// The panels' fill: the panels draw none ([`unfilled`]).
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         if let Some(message) = self.forced_panic.take() {
             // Test-only (see `forced_panic`): the page's panic panel must show this.
@@ -693,7 +720,9 @@ impl eframe::App for RotorApp {
 
         self.shortcuts(ui.ctx());
         let t = Instant::now();
-        egui::Panel::top("status").show(ui, |ui| ui::status::show(self, ui));
+        egui::Panel::top("status")
+            .frame(unfilled(egui::Frame::side_top_panel(ui.style())))
+            .show(ui, |ui| ui::status::show(self, ui));
         self.stats.sections_ms = [ms_since(t), 0.0, 0.0, 0.0];
         if ui.available_width() < NARROW_WIDTH {
             self.narrow_layout(ui);

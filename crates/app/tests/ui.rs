@@ -861,3 +861,36 @@ fn the_why_panel_shows_the_timing_laws_bump_when_it_acts() {
     );
     assert_glyphs(&h);
 }
+
+/// The large backgrounds are drawn by the page's own one-colour pipelines, not by egui's
+/// shader (render/fill.rs; on SwiftShader egui's cost ~15× as much a pixel): the scene's
+/// backdrop and every plot's background must still be there, in their colours.
+#[test]
+fn the_scene_and_every_plot_keep_their_backgrounds() {
+    let mut h = harness();
+    h.run_steps(4);
+    let image = h.render().expect("render");
+    let plots = h.state().plots_rect().expect("the plots are shown");
+    let bg = egui::Visuals::dark().extreme_bg_color.to_array();
+    let (mut plot_bg, mut scene_bg) = (0usize, 0usize);
+    for (x, y, p) in image.enumerate_pixels() {
+        let inside = plots.contains(egui::pos2(x as f32 + 0.5, y as f32 + 0.5));
+        if inside && p.0 == bg {
+            plot_bg += 1;
+        }
+        // render/frame.rs BACKGROUND, (14, 16, 20).
+        if !inside && p.0 == [14, 16, 20, 255] {
+            scene_bg += 1;
+        }
+    }
+    let share = plot_bg as f32 / plots.area();
+    assert!(
+        share > 0.4,
+        "the plots' background (extreme_bg_color) should cover most of the plots panel: {:.0} %",
+        share * 100.0
+    );
+    assert!(
+        scene_bg > 200_000,
+        "the scene's backdrop should fill the 3D view: {scene_bg} px"
+    );
+}

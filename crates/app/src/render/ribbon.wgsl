@@ -1,6 +1,7 @@
-// Ribbon pipeline: polylines (the path, the trails) as one instance per segment, each drawn
-// as two triangles (six vertices, from the vertex index) that face the eye and keep a width
-// in pixels at any distance. The segments live on the GPU: the path is uploaded when it
+// Ribbon pipeline: polylines (the path, the trails) as two triangles per segment that face
+// the eye and keep a width in pixels at any distance. Each segment is stored six times, once
+// per vertex (uniforms.rs `corners`), and its corner is the vertex index modulo 6: no
+// instancing, which SwiftShader runs as one draw call per instance. The segments live on the GPU: the path is uploaded when it
 // changes, the trails are ring buffers that get only the new segments each frame.
 // Keep `Uniforms` and `SegmentIn` in sync with uniforms.rs.
 
@@ -30,8 +31,9 @@ struct VertexOut {
 @vertex
 fn vs_main(@builtin(vertex_index) index: u32, s: SegmentIn) -> VertexOut {
     // Corners (along, side) of the two triangles: (0,-) (0,+) (1,+), (0,-) (1,+) (1,-).
-    let along = select(0.0, 1.0, index == 2u || index == 4u || index == 5u);
-    let side_sign = select(-1.0, 1.0, index == 1u || index == 2u || index == 4u);
+    let corner = index % 6u;
+    let along = select(0.0, 1.0, corner == 2u || corner == 4u || corner == 5u);
+    let side_sign = select(-1.0, 1.0, corner == 1u || corner == 2u || corner == 4u);
     let p = mix(s.a, s.b, along);
     let to_eye = u.eye.xyz - p;
     let side = cross(s.b - s.a, to_eye);

@@ -26,7 +26,7 @@ use eframe::egui_wgpu::{self, wgpu};
 use glam::Vec3;
 
 use super::mesh::{Geometry, QuadColors, colors, quadrotor_body};
-use super::uniforms::{Instance, MeshVertex, Segment, Uniforms};
+use super::uniforms::{CORNERS, Instance, MeshVertex, Segment, Uniforms, corners};
 use crate::telemetry::Telemetry;
 
 /// The depth format eframe creates for `depth_buffer: 24` (see `egui_wgpu::depth_format_from_bits`).
@@ -205,8 +205,9 @@ impl DynamicBuffer {
     }
 }
 
-/// A ring of [`Segment`]s on the GPU: appends overwrite the oldest; drawn whole (the trail is
-/// opaque, so the order of its segments does not matter).
+/// A ring of [`Segment`]s on the GPU, each stored [`CORNERS`] times (one per vertex): appends
+/// overwrite the oldest; drawn whole (the trail is opaque, so the order of its segments does
+/// not matter).
 #[derive(Debug)]
 struct SegmentRing {
     buffer: wgpu::Buffer,
@@ -218,7 +219,11 @@ struct SegmentRing {
 impl SegmentRing {
     fn new(device: &wgpu::Device, label: &str, capacity: usize) -> Self {
         Self {
-            buffer: vertex_buffer(device, label, (capacity * size_of::<Segment>()) as u64),
+            buffer: vertex_buffer(
+                device,
+                label,
+                (capacity * CORNERS * size_of::<Segment>()) as u64,
+            ),
             capacity,
             head: 0,
             filled: 0,
@@ -231,13 +236,13 @@ impl SegmentRing {
     }
 
     fn append(&mut self, queue: &wgpu::Queue, segments: &[Segment]) {
-        let stride = size_of::<Segment>() as u64;
+        let stride = (CORNERS * size_of::<Segment>()) as u64;
         let writes = ring_writes(self.head, self.capacity, segments.len());
         for w in writes.iter().filter(|w| !w.segments.is_empty()) {
             queue.write_buffer(
                 &self.buffer,
                 w.slot as u64 * stride,
-                bytemuck::cast_slice(&segments[w.segments.clone()]),
+                bytemuck::cast_slice(&corners(&segments[w.segments.clone()])),
             );
         }
         self.head = writes[1].next_head;
@@ -483,7 +488,7 @@ impl SceneResources {
         ];
         let segment_buffers = [Some(wgpu::VertexBufferLayout {
             array_stride: size_of::<Segment>() as u64,
-            step_mode: wgpu::VertexStepMode::Instance,
+            step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &segment_attributes,
         })];
         let format = render_state.target_format;
@@ -569,8 +574,8 @@ impl SceneResources {
             self.path.upload(
                 device,
                 queue,
-                bytemuck::cast_slice(segments),
-                segments.len(),
+                bytemuck::cast_slice(&corners(segments)),
+                segments.len() * CORNERS,
             );
             held.path_version = *version;
         }
@@ -609,7 +614,7 @@ impl SceneResources {
 /// One view of one frame: what `prepare` uploads and `paint` draws.
 #[derive(Debug)]
 pub struct SceneCallback {
-    /// 0: the main view; 1: the close-up inset (drawn over its own backdrop).
+    /// 0: the main view; 1: the close-up inset. Each is drawn over its own backdrop.
     pub view: usize,
     /// Camera, light, grid.
     pub uniforms: Uniforms,
@@ -663,23 +668,23 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
             return;
         };
         render_pass.set_bind_group(0, &view.bind_group, &[]);
-        if self.view > 0 {
-            render_pass.set_pipeline(&res.backdrop_pipeline);
-            render_pass.draw(0..3, 0..1);
-        }
+        // The view's background (and, for the inset, an empty depth buffer in its rectangle).
+        render_pass.set_pipeline(&res.backdrop_pipeline);
+        render_pass.draw(0..3, 0..1);
         render_pass.set_pipeline(&res.grid_pipeline);
         render_pass.draw(0..6, 0..1);
 
         render_pass.set_pipeline(&res.ribbon_pipeline);
-        let path_count = res.path.count;
-        if path_count > 0 {
+        let path_vertices = res.path.count;
+        if path_vertices > 0 {
             render_pass.set_vertex_buffer(0, res.path.buffer.slice(..));
-            render_pass.draw(0..6, 0..path_count);
+            render_pass.draw(0..path_vertices, 0..1);
         }
         for ring in &res.trails {
             if ring.filled > 0 {
                 render_pass.set_vertex_buffer(0, ring.buffer.slice(..));
-                render_pass.draw(0..6, 0..u32::try_from(ring.filled).unwrap_or(0));
+                let vertices = u32::try_from(ring.filled * CORNERS).unwrap_or(0);
+                render_pass.draw(0..vertices, 0..1);
             }
         }
 

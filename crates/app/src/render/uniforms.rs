@@ -58,8 +58,12 @@ impl Instance {
     };
 }
 
-/// One segment of a ribbon (`ribbon.wgsl`, `SegmentIn`): an instance drawn as two triangles
-/// of `width_px` pixels that face the eye, extruded in the vertex shader.
+/// One segment of a ribbon (`ribbon.wgsl`, `SegmentIn`): two triangles of `width_px` pixels
+/// that face the eye, extruded in the vertex shader. On the GPU each segment is stored
+/// [`CORNERS`] times, once per vertex of its triangles, and drawn without instancing:
+/// SwiftShader, the software renderer headless Chromium falls back to, runs every instance of
+/// an instanced draw as a draw call of its own (~15 µs each: 6,000 trail segments drawn as
+/// instances took ~90 ms a frame, web/MEASUREMENTS.md).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Segment {
@@ -75,6 +79,43 @@ pub struct Segment {
     pub color: [f32; 4],
 }
 
+/// Vertices per ribbon segment: two triangles, corner `vertex_index % 6` (`ribbon.wgsl`).
+pub const CORNERS: usize = 6;
+
+/// Each segment repeated [`CORNERS`] times: a ribbon's vertex buffer contents.
+#[must_use]
+pub fn corners(segments: &[Segment]) -> Vec<Segment> {
+    segments
+        .iter()
+        .flat_map(|s| std::iter::repeat_n(*s, CORNERS))
+        .collect()
+}
+
 const _: () = assert!(size_of::<MeshVertex>() == 40);
 const _: () = assert!(size_of::<Instance>() == 64);
 const _: () = assert!(size_of::<Segment>() == 48);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn each_segment_is_stored_once_per_corner_in_order() {
+        let seg = |x: f32| Segment {
+            a: [x, 0.0, 0.0],
+            width_px: 2.0,
+            b: [x + 1.0, 0.0, 0.0],
+            pad: 0.0,
+            color: [1.0; 4],
+        };
+        let out = corners(&[seg(0.0), seg(5.0)]);
+        assert_eq!(out.len(), 2 * CORNERS, "six vertices a segment");
+        assert!(
+            out[..CORNERS].iter().all(|s| *s == seg(0.0))
+                && out[CORNERS..].iter().all(|s| *s == seg(5.0)),
+            "vertex 6k..6k+6 must be segment k (the shader takes its corner from index % 6)"
+        );
+    }
+}

@@ -121,12 +121,19 @@ fn altitude(s: &Sample) -> f64 {
 /// an entry (or Space on it, reached by Tab) hides its line (a hollow dot) or shows it again.
 /// Painted, with a bare click area per entry: egui_plot's legends, nine of them, laid out ~35
 /// widgets in child areas every frame.
+///
+/// The plot's background is painted here, under the plot: by the page's own fill pipeline
+/// with `gpu_fill` (egui's rectangle, shaded by egui's texture-sampling shader, cost ~3 ms a
+/// frame per plot on SwiftShader; render/fill.rs), else as egui_plot paints it.
 fn show_plot(
     ui: &mut Ui,
     id: &str,
     plot: Plot<'static>,
     lines: Vec<Line<'static>>,
+    gpu_fill: bool,
 ) -> egui_plot::PlotResponse<()> {
+    let background = ui.painter().add(egui::Shape::Noop);
+    let plot = plot.show_background(false);
     // Where the key keeps the names of the lines it hides (egui's memory, per plot).
     let key = ui.make_persistent_id(("plot-key", id));
     let mut hidden: Vec<String> = ui.data(|d| d.get_temp(key)).unwrap_or_default();
@@ -153,6 +160,7 @@ fn show_plot(
             p.line(l);
         }
     });
+    paint_background(ui, background, *shown.transform.frame(), gpu_fill);
     if let Some(name) = paint_key(ui, *shown.transform.frame(), key, &entries, &hidden) {
         if let Some(i) = hidden.iter().position(|h| *h == name) {
             hidden.remove(i);
@@ -162,6 +170,34 @@ fn show_plot(
         ui.data_mut(|d| d.insert_temp(key, hidden));
     }
     shown
+}
+
+/// egui_plot's background (its frame's fill and outline) in the `slot` reserved under the
+/// plot: the fill by the page's pipeline with `gpu_fill`.
+fn paint_background(ui: &Ui, slot: egui::layers::ShapeIdx, frame: Rect, gpu_fill: bool) {
+    let visuals = ui.visuals();
+    let (fill, stroke) = (
+        visuals.extreme_bg_color,
+        visuals.widgets.noninteractive.bg_stroke,
+    );
+    let outline = egui::epaint::RectShape::new(
+        frame,
+        2,
+        Color32::TRANSPARENT,
+        stroke,
+        egui::StrokeKind::Inside,
+    );
+    let shape = if gpu_fill {
+        // Inside the outline, so its rounded corners stay as egui_plot draws them.
+        let inner = frame.shrink(stroke.width.max(1.0));
+        egui::Shape::Vec(vec![
+            crate::render::fill::fill(inner, crate::render::fill::FillSlot::PlotBackground, fill),
+            outline.into(),
+        ])
+    } else {
+        egui::epaint::RectShape::new(frame, 2, fill, stroke, egui::StrokeKind::Inside).into()
+    };
+    ui.painter().with_clip_rect(frame).set(slot, shape);
 }
 
 /// The bounds egui_plot's automatic bounds give `lines` (every point, then 5 % of the width
@@ -387,7 +423,7 @@ fn vector_plot(
         .chain(extra)
         .collect();
     let plot = plot(id, title, ui.available_width(), height);
-    show_plot(ui, id, plot, lines);
+    show_plot(ui, id, plot, lines, app.scene.is_some());
 }
 
 fn thrust_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
@@ -408,7 +444,7 @@ fn thrust_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
     let lines = [t, td].into_iter().chain(n).chain(compare).collect();
     let title = "Fig. 3: T, Td [N], n1–n3 [N m]";
     let plot = plot("thrust", title, ui.available_width(), height);
-    show_plot(ui, "thrust", plot, lines);
+    show_plot(ui, "thrust", plot, lines, app.scene.is_some());
 }
 
 fn altitude_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
@@ -434,7 +470,7 @@ fn altitude_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
         .chain(compare)
         .collect();
     let plot = plot("altitude", "altitude −z [m]", ui.available_width(), height);
-    show_plot(ui, "altitude", plot, lines);
+    show_plot(ui, "altitude", plot, lines, app.scene.is_some());
 }
 
 fn gamma_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
@@ -445,7 +481,7 @@ fn gamma_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
         .color(TD_COLOR)
         .width(1.5);
     let plot = plot("gamma", "Fig. 4: γ, dγ/dt", ui.available_width(), height);
-    show_plot(ui, "gamma", plot, vec![g, gd]);
+    show_plot(ui, "gamma", plot, vec![g, gd], app.scene.is_some());
 }
 
 /// Axis label for a log10 value: `1e-3` on whole decades, `2.5e-3` between them.
@@ -477,7 +513,7 @@ fn v4_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
             };
             Some(format!("t = {:.2} s\nV4 = {:.3e}", p.x, 10f64.powf(p.y)))
         });
-    show_plot(ui, "v4", plot, vec![v4]);
+    show_plot(ui, "v4", plot, vec![v4], app.scene.is_some());
 }
 
 fn rotor_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
@@ -500,7 +536,7 @@ fn rotor_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
         .collect();
     let title = "Rotor forces F1–F4 [N], eqs. (4)–(7)";
     let plot = plot("rotors", title, ui.available_width(), height);
-    show_plot(ui, "rotors", plot, lines);
+    show_plot(ui, "rotors", plot, lines, app.scene.is_some());
 }
 
 /// The plots for a narrow screen: two columns of fixed height, in the caller's scroll area.
@@ -797,7 +833,7 @@ mod tests {
             let mut shown = None;
             let mut out = ctx.run_ui(input, |ui| {
                 let plot = Plot::new("key-test").height(250.0);
-                shown = Some(super::show_plot(ui, "key-test", plot, lines()));
+                shown = Some(super::show_plot(ui, "key-test", plot, lines(), false));
             });
             out.textures_delta.clear();
             let shown = shown.expect("shown");
