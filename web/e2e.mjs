@@ -1127,7 +1127,7 @@ async function shareExportChecks(context, page, backend, results) {
     const fresh = (await waitReady(b)) ?? (await b.evaluate(() => ({ err: window.rotorpathLinkError, st: window.rotorpath.state() })));
     check(
       `${backend}: a page opened on a bad link flies the default and says why`,
-      typeof fresh === "object" && /^link: version "v2"/.test(fresh.err) && fresh.st.scenario === "Paper, Section V" && fresh.st.message === fresh.err,
+      typeof fresh === "object" && /^link: version "v2"/.test(fresh.err) && fresh.st.scenario === "CDC 2009, Section V" && fresh.st.message === fresh.err,
       typeof fresh === "object" ? fresh.err : String(fresh),
     );
 

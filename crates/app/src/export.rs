@@ -248,7 +248,7 @@ mod tests {
                     .zip(want.bytes())
                     .position(|(a, b)| *a != b)
             );
-            assert_eq!(got.file_name, "paper-section-v.csv");
+            assert_eq!(got.file_name, "cdc-2009-section-v.csv");
             assert!(
                 got.summary.starts_with("exported 201 rows, t = 0 … 2 s"),
                 "{}",

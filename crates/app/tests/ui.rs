@@ -496,7 +496,7 @@ fn share_and_export_buttons() {
     h.get_by_label("TOML").click();
     h.run_steps(2);
     let toml = h.state().last_export.clone().expect("the TOML");
-    assert_eq!(toml.file_name, "paper-section-v.toml");
+    assert_eq!(toml.file_name, "cdc-2009-section-v.toml");
     assert_eq!(
         String::from_utf8(toml.bytes).expect("UTF-8"),
         h.state().flight.scenario_toml()

@@ -129,7 +129,7 @@ impl Scenario {
     /// The paper's Section V (`assets/scenarios/paper.toml`).
     pub fn paper() -> Scenario {
         Scenario {
-            name: "Paper, Section V".into(),
+            name: "CDC 2009, Section V".into(),
             duration_secs: 10.0,
             dt_secs: 0.001,
             output_every_secs: 0.01,

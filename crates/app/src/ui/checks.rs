@@ -308,10 +308,17 @@ pub enum Reproduction {
 }
 
 impl Reproduction {
+    /// The paper's scenario's name before it was "CDC 2009, Section V": a link made then
+    /// carries it, and still gets the paper's checks.
+    const PAPER_FORMER_NAME: &str = "Paper, Section V";
+
     /// The reproduction a scenario is, by its name (the shipped file's `name`; live edits keep
     /// it, and may make a check fail, which is the point).
     #[must_use]
     pub fn of_name(name: &str) -> Option<Self> {
+        if name == Self::PAPER_FORMER_NAME {
+            return Some(Self::Paper);
+        }
         static NAMES: std::sync::OnceLock<[(String, Reproduction); 3]> = std::sync::OnceLock::new();
         let names = NAMES.get_or_init(|| {
             let shipped = |stem: &str| {
@@ -558,6 +565,11 @@ mod tests {
         assert_eq!(
             Reproduction::of_name(&Scenario::paper().name),
             Some(Reproduction::Paper)
+        );
+        assert_eq!(
+            Reproduction::of_name("Paper, Section V"),
+            Some(Reproduction::Paper),
+            "a link made before the rename to \"CDC 2009, Section V\" keeps the paper's checks"
         );
         assert_eq!(Reproduction::of_name("my own flight"), None);
     }
