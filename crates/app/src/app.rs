@@ -691,8 +691,8 @@ impl RotorApp {
 }
 
 /// A panel's frame without its fill: the panels' background is the clear colour
-/// ([`RotorApp::clear_color`]), which costs nothing, where egui's rectangle over ~0.5 Mpx of
-/// panels cost ~30 ms a frame on SwiftShader (render/fill.rs).
+/// ([`RotorApp::clear_color`]), which costs nothing, where egui's rectangles over the panels'
+/// ~0.55 Mpx cost ~64 ms a frame on SwiftShader (web/MEASUREMENTS.md, render/fill.rs).
 fn unfilled(frame: egui::Frame) -> egui::Frame {
     frame.fill(egui::Color32::TRANSPARENT)
 }
