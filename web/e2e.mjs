@@ -407,8 +407,12 @@ async function atlasChecks(page, backend, results) {
   // Frames are judged (unless trimmed) on a larger atlas (16 × 16, paper, a few seconds): the
   // 4 × 4 one finishes within a frame or two.
   const pacing = !TRIM.has(backend);
-  // The same page without an atlas first: on SwiftShader one painted frame of this page
-  // alone takes longer than 50 ms, so the run's frames are judged against this baseline too.
+  const run = await runAtlas(page, { ...ATLAS_GRID, scenario: toml });
+  results.atlas = { secs: run.secs, workers: run.workers };
+  // The same page without an atlas running, its window open on the 4 × 4 result: on
+  // SwiftShader one painted frame of this page alone takes longer than 50 ms, so the run's
+  // frames are judged against this baseline too (with the window in both, since the window
+  // itself costs the software renderer a share of the frame).
   const base = !pacing ? [] : (await page.evaluate(async () => {
     const iv = [];
     let last = performance.now();
@@ -424,8 +428,6 @@ async function atlasChecks(page, backend, results) {
     });
     return iv;
   })).slice(1);
-  const run = await runAtlas(page, { ...ATLAS_GRID, scenario: toml });
-  results.atlas = { secs: run.secs, workers: run.workers };
   if (pacing) {
     // Frames are judged on a larger atlas (16 × 16, paper, a few seconds): the 4 × 4 one
     // finishes within a frame or two (and a 12 × 12 one took 1.4 s on WebGPU, two frames).
