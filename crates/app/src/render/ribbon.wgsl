@@ -1,8 +1,9 @@
 // Ribbon pipeline: polylines (the path, the trails) as two triangles per segment that face
 // the eye and keep a width in pixels at any distance. Each segment is stored six times, once
 // per vertex (uniforms.rs `corners`), and its corner is the vertex index modulo 6: no
-// instancing, which SwiftShader runs as one draw call per instance. The segments live on the GPU: the path is uploaded when it
-// changes, the trails are ring buffers that get only the new segments each frame.
+// instancing, which SwiftShader runs as one draw call per instance. The segments live on the
+// GPU: the path is uploaded when it changes, the trails are ring buffers that get only the
+// new segments each frame.
 // Keep `Uniforms` and `SegmentIn` in sync with uniforms.rs.
 
 struct Uniforms {

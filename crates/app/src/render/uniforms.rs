@@ -62,8 +62,9 @@ impl Instance {
 /// that face the eye, extruded in the vertex shader. On the GPU each segment is stored
 /// [`CORNERS`] times, once per vertex of its triangles, and drawn without instancing:
 /// SwiftShader, the software renderer headless Chromium falls back to, runs every instance of
-/// an instanced draw as a draw call of its own (~15 µs each: 6,000 trail segments drawn as
-/// instances took ~90 ms a frame, web/MEASUREMENTS.md).
+/// an instanced draw as a draw call of its own (~15 µs each: 8,000 instances of a quad took
+/// 141 ms a frame on a WebGL2 test page, the same vertices in one plain draw 16.7 ms;
+/// web/MEASUREMENTS.md).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Segment {
