@@ -863,7 +863,7 @@ fn the_why_panel_shows_the_timing_laws_bump_when_it_acts() {
 }
 
 /// The large backgrounds are drawn by the page's own one-colour pipelines, not by egui's
-/// shader (render/fill.rs; on SwiftShader egui's cost ~15× as much a pixel): the scene's
+/// shader (render/fill.rs; on SwiftShader egui's costs over 10× as much a pixel): the scene's
 /// backdrop and every plot's background must still be there, in their colours.
 #[test]
 fn the_scene_and_every_plot_keep_their_backgrounds() {

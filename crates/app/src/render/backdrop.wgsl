@@ -1,7 +1,7 @@
 // Backdrop pipeline: one triangle over the whole viewport at the far plane, depth test off and
 // depth written, so each view starts from its own background and, the close-up inset too, an
 // empty depth buffer inside its rectangle (the main view's depth is in the same attachment).
-// Not an egui rectangle: egui's shader costs ~15× this one per pixel on SwiftShader (fill.rs).
+// Not an egui rectangle: egui's shader costs over 10× this one per pixel on SwiftShader (fill.rs).
 // Keep `Uniforms` in sync with uniforms.rs.
 
 struct Uniforms {
