@@ -698,7 +698,7 @@ fn unfilled(frame: egui::Frame) -> egui::Frame {
 }
 
 impl eframe::App for RotorApp {
-    /// The panels' fill: the panels draw none ([`unfilled`]).
+    /// The panels' fill: the panels draw none (`unfilled`).
     fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
         visuals.panel_fill.to_normalized_gamma_f32()
     }

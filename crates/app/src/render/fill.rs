@@ -7,9 +7,11 @@
 //! one-colour shader costs a few (web/MEASUREMENTS.md, "What SwiftShader spent a frame on").
 //! Each [`FillSlot`] has its own uniform (the colour), written by the callback's `prepare`.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 
 use eframe::egui_wgpu::{self, wgpu};
+
+use super::gpu::{PipelineSpec, UniformSlot, log_once, pipeline, shader, uniform_layout};
 
 /// What a fill is for: one colour each per frame (the last callback's wins).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -32,7 +34,7 @@ impl FillSlot {
 #[derive(Debug)]
 pub struct FillResources {
     pipeline: wgpu::RenderPipeline,
-    slots: Vec<(wgpu::Buffer, wgpu::BindGroup)>,
+    slots: Vec<UniformSlot>,
 }
 
 /// The colour as the pipeline takes it: egui's premultiplied, gamma-encoded components, the
@@ -49,79 +51,37 @@ impl FillResources {
         depth_format: Option<wgpu::TextureFormat>,
     ) {
         let device = &render_state.device;
-        let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("rotorpath fill bind group layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: wgpu::BufferSize::new(16),
-                },
-                count: None,
-            }],
-        });
+        let bind_group_layout = uniform_layout(
+            device,
+            "rotorpath fill bind group layout",
+            wgpu::ShaderStages::FRAGMENT,
+            16,
+        );
         let slots = (0..FillSlot::COUNT)
-            .map(|_| {
-                let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("rotorpath fill colour"),
-                    size: 16,
-                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                    mapped_at_creation: false,
-                });
-                let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("rotorpath fill bind group"),
-                    layout: &bind_group_layout,
-                    entries: &[wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: buffer.as_entire_binding(),
-                    }],
-                });
-                (buffer, bind_group)
-            })
+            .map(|_| UniformSlot::new(device, &bind_group_layout, "rotorpath fill colour", 16))
             .collect();
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("rotorpath fill pipeline layout"),
             bind_group_layouts: &[Some(&bind_group_layout)],
             immediate_size: 0,
         });
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("rotorpath fill.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("fill.wgsl").into()),
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("rotorpath fill pipeline"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
+        let shader = shader(device, "rotorpath fill.wgsl", include_str!("fill.wgsl"));
+        let spec = PipelineSpec {
+            label: "rotorpath fill pipeline",
+            shader: &shader,
+            buffers: &[],
             // Over whatever is there, like egui's shapes: no depth test, no depth written.
-            depth_stencil: depth_format.map(|format| wgpu::DepthStencilState {
-                format,
-                depth_write_enabled: Some(false),
-                depth_compare: Some(wgpu::CompareFunction::Always),
-                stencil: wgpu::StencilState::default(),
-                bias: wgpu::DepthBiasState::default(),
-            }),
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: render_state.target_format,
-                    blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+            depth_compare: wgpu::CompareFunction::Always,
+            depth_write: false,
+            blend: wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING,
+        };
+        let pipeline = pipeline(
+            device,
+            &layout,
+            &spec,
+            render_state.target_format,
+            depth_format,
+        );
         render_state
             .renderer
             .write()
@@ -151,9 +111,10 @@ pub fn fill(rect: egui::Rect, slot: FillSlot, color: egui::Color32) -> egui::Sha
 static MISSING_LOGGED: AtomicBool = AtomicBool::new(false);
 
 fn log_missing_once() {
-    if !MISSING_LOGGED.swap(true, Ordering::Relaxed) {
-        log::error!("rotorpath: fill resources missing; backgrounds stay unfilled");
-    }
+    log_once(
+        &MISSING_LOGGED,
+        "rotorpath: fill resources missing; backgrounds stay unfilled",
+    );
 }
 
 impl egui_wgpu::CallbackTrait for FillCallback {
@@ -167,8 +128,8 @@ impl egui_wgpu::CallbackTrait for FillCallback {
     ) -> Vec<wgpu::CommandBuffer> {
         match callback_resources.get::<FillResources>() {
             Some(res) => {
-                let (buffer, _) = &res.slots[self.slot.index()];
-                queue.write_buffer(buffer, 0, bytemuck::cast_slice(&self.color));
+                let slot = &res.slots[self.slot.index()];
+                queue.write_buffer(&slot.buffer, 0, bytemuck::cast_slice(&self.color));
             }
             None => log_missing_once(),
         }
@@ -184,9 +145,8 @@ impl egui_wgpu::CallbackTrait for FillCallback {
         let Some(res) = callback_resources.get::<FillResources>() else {
             return;
         };
-        let (_, bind_group) = &res.slots[self.slot.index()];
         render_pass.set_pipeline(&res.pipeline);
-        render_pass.set_bind_group(0, bind_group, &[]);
+        render_pass.set_bind_group(0, &res.slots[self.slot.index()].bind_group, &[]);
         render_pass.draw(0..3, 0..1);
     }
 }

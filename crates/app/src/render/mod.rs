@@ -3,6 +3,7 @@
 pub mod camera;
 pub mod fill;
 pub mod frame;
+pub mod gpu;
 pub mod mesh;
 pub mod scene;
 pub mod uniforms;

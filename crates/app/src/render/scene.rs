@@ -19,12 +19,13 @@
 //! What the GPU holds is written back to a [`GpuHeld`] shared with the app, so the app sends
 //! exactly what is missing even when frames are laid out without being drawn (egui_kittest).
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex, PoisonError};
 
 use eframe::egui_wgpu::{self, wgpu};
 use glam::Vec3;
 
+use super::gpu::{PipelineSpec, UniformSlot, log_once, pipeline, shader, uniform_layout};
 use super::mesh::{Geometry, QuadColors, colors, quadrotor_body};
 use super::uniforms::{CORNERS, Instance, MeshVertex, Segment, Uniforms, corners};
 use crate::telemetry::Telemetry;
@@ -305,13 +306,6 @@ impl StaticMesh {
     }
 }
 
-/// One view's uniforms.
-#[derive(Debug)]
-struct ViewGpu {
-    uniforms: wgpu::Buffer,
-    bind_group: wgpu::BindGroup,
-}
-
 /// GPU resources of the scene, one set per render state.
 #[derive(Debug)]
 pub struct SceneResources {
@@ -319,7 +313,8 @@ pub struct SceneResources {
     ribbon_pipeline: wgpu::RenderPipeline,
     grid_pipeline: wgpu::RenderPipeline,
     backdrop_pipeline: wgpu::RenderPipeline,
-    views: Vec<ViewGpu>,
+    /// One view's uniforms each (the main view, the inset).
+    views: Vec<UniformSlot>,
     instances: wgpu::Buffer,
     quad: StaticMesh,
     ghost_quad: StaticMesh,
@@ -330,67 +325,6 @@ pub struct SceneResources {
     wind: DynamicBuffer,
     trails: [SegmentRing; 2],
     held: SharedHeld,
-}
-
-/// What differs between the pipelines.
-struct PipelineSpec<'a> {
-    label: &'a str,
-    shader: &'a wgpu::ShaderModule,
-    buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
-    /// Depth test and write (`LessEqual`), or write only (`Always`: the backdrop).
-    depth_compare: wgpu::CompareFunction,
-}
-
-fn pipeline(
-    device: &wgpu::Device,
-    layout: &wgpu::PipelineLayout,
-    spec: &PipelineSpec<'_>,
-    target_format: wgpu::TextureFormat,
-    depth_format: Option<wgpu::TextureFormat>,
-) -> wgpu::RenderPipeline {
-    let shader = spec.shader;
-    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(spec.label),
-        layout: Some(layout),
-        vertex: wgpu::VertexState {
-            module: shader,
-            entry_point: Some("vs_main"),
-            compilation_options: wgpu::PipelineCompilationOptions::default(),
-            buffers: spec.buffers,
-        },
-        primitive: wgpu::PrimitiveState {
-            topology: wgpu::PrimitiveTopology::TriangleList,
-            cull_mode: None,
-            ..Default::default()
-        },
-        depth_stencil: depth_format.map(|format| wgpu::DepthStencilState {
-            format,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(spec.depth_compare),
-            stencil: wgpu::StencilState::default(),
-            bias: wgpu::DepthBiasState::default(),
-        }),
-        multisample: wgpu::MultisampleState::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: shader,
-            entry_point: Some("fs_main"),
-            compilation_options: wgpu::PipelineCompilationOptions::default(),
-            targets: &[Some(wgpu::ColorTargetState {
-                format: target_format,
-                blend: Some(wgpu::BlendState::ALPHA_BLENDING),
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
-        }),
-        multiview_mask: None,
-        cache: None,
-    })
-}
-
-fn shader(device: &wgpu::Device, label: &str, source: &'static str) -> wgpu::ShaderModule {
-    device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some(label),
-        source: wgpu::ShaderSource::Wgsl(source.into()),
-    })
 }
 
 impl SceneResources {
@@ -405,39 +339,21 @@ impl SceneResources {
     ) -> SharedHeld {
         let device = &render_state.device;
         let queue = &render_state.queue;
-        let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("rotorpath scene bind group layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: wgpu::BufferSize::new(size_of::<Uniforms>() as u64),
-                },
-                count: None,
-            }],
-        });
+        let uniform_bytes = size_of::<Uniforms>() as u64;
+        let bind_group_layout = uniform_layout(
+            device,
+            "rotorpath scene bind group layout",
+            wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT,
+            uniform_bytes,
+        );
         let views = (0..VIEWS)
             .map(|_| {
-                let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("rotorpath scene uniforms"),
-                    size: size_of::<Uniforms>() as u64,
-                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                    mapped_at_creation: false,
-                });
-                let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("rotorpath scene bind group"),
-                    layout: &bind_group_layout,
-                    entries: &[wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: uniforms.as_entire_binding(),
-                    }],
-                });
-                ViewGpu {
-                    uniforms,
-                    bind_group,
-                }
+                UniformSlot::new(
+                    device,
+                    &bind_group_layout,
+                    "rotorpath scene uniforms",
+                    uniform_bytes,
+                )
             })
             .collect();
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -499,6 +415,8 @@ impl SceneResources {
                 shader,
                 buffers,
                 depth_compare,
+                depth_write: true,
+                blend: wgpu::BlendState::ALPHA_BLENDING,
             };
             pipeline(device, &layout, &spec, format, depth_format)
         };
@@ -626,9 +544,10 @@ pub struct SceneCallback {
 static MISSING_LOGGED: AtomicBool = AtomicBool::new(false);
 
 fn log_missing_once() {
-    if !MISSING_LOGGED.swap(true, Ordering::Relaxed) {
-        log::error!("rotorpath: scene resources missing; the 3D view stays empty");
-    }
+    log_once(
+        &MISSING_LOGGED,
+        "rotorpath: scene resources missing; the 3D view stays empty",
+    );
 }
 
 impl egui_wgpu::CallbackTrait for SceneCallback {
@@ -647,7 +566,7 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
         let Some(view) = res.views.get(self.view) else {
             return Vec::new();
         };
-        queue.write_buffer(&view.uniforms, 0, bytemuck::bytes_of(&self.uniforms));
+        queue.write_buffer(&view.buffer, 0, bytemuck::bytes_of(&self.uniforms));
         if let Some(frame) = &self.upload {
             res.upload(device, queue, frame);
         }
