@@ -10,6 +10,18 @@ pub fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_rotorpath"))
 }
 
+/// The standard output of `rotorpath <what>`, which must have succeeded (else its status and
+/// standard error in the panic).
+pub fn stdout_of(out: &Output, what: &str) -> String {
+    assert!(
+        out.status.success(),
+        "rotorpath {what} failed ({}): {}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
 pub fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }

@@ -33,13 +33,7 @@ fn compare(scenario: &Path, out_dir: &Path, extra: &[&str]) -> Output {
 }
 
 fn stdout_of(out: &Output) -> String {
-    assert!(
-        out.status.success(),
-        "rotorpath compare failed ({}): {}",
-        out.status,
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
+    common::stdout_of(out, "compare")
 }
 
 /// summary.csv as (controller, column → cell).

@@ -15,7 +15,7 @@ use std::process::Output;
 
 use rotorpath_core::{Scenario, Simulation};
 
-use crate::common::{bin, repo, scratch};
+use crate::common::{self, bin, repo, scratch};
 
 fn sweep(args: &[&str]) -> Output {
     bin()
@@ -27,13 +27,7 @@ fn sweep(args: &[&str]) -> Output {
 }
 
 fn stdout_of(out: &Output) -> String {
-    assert!(
-        out.status.success(),
-        "rotorpath sweep failed ({}): {}",
-        out.status,
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
+    common::stdout_of(out, "sweep")
 }
 
 /// The CSV as a header and rows of cells.
