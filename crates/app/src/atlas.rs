@@ -573,7 +573,7 @@ mod tests {
         }
         let want = atlas.file_text(None, cells.iter().map(Cell::row));
         assert_eq!(run.csv().as_deref(), Some(want.as_str()));
-        assert!(want.starts_with("# rotorpath atlas v1\n"));
+        assert!(want.starts_with("# rotorpath atlas v2\n"));
         assert_eq!(run.tally(0).0, 4);
         let e = run.receive(0, &cells[0].row()).expect_err("twice");
         assert!(e.contains("twice"), "{e}");

@@ -273,6 +273,10 @@ pub struct Cell {
     pub verdict: Result<Verdict, &'static str>,
 }
 
+/// The first line of an atlas file: the kind of file and its format (v2: with the build line
+/// and the trailer of [`crate::provenance`]).
+pub const MAGIC: &str = "# rotorpath atlas v2";
+
 /// The CSV columns of one row.
 pub const COLUMNS: &str = "controller,ix,iy,x,y,stop,convergence_secs,peak_thrust_n,peak_rate_radps,altitude_lost_m,negative_thrust_secs,dt_secs,method,accepted_steps,rejected_steps,min_step_secs,error_estimate";
 
@@ -333,7 +337,8 @@ impl Atlas {
     }
 
     /// The whole file: [`Self::header`], a `# shard: K/N` line for a shard, [`COLUMNS`], then
-    /// `rows` ([`Cell::row`]), each line ending in a newline.
+    /// `rows` ([`Cell::row`]), then the trailer that proves them whole
+    /// ([`crate::provenance`]), each line ending in a newline.
     pub fn file_text<S: AsRef<str>>(
         &self,
         shard: Option<(usize, usize)>,
@@ -345,10 +350,13 @@ impl Atlas {
         }
         text.push_str(COLUMNS);
         text.push('\n');
+        let mut n = 0;
         for r in rows {
             text.push_str(r.as_ref());
             text.push('\n');
+            n += 1;
         }
+        crate::provenance::seal(&mut text, n);
         text
     }
 
@@ -424,8 +432,10 @@ impl Atlas {
         }
     }
 
-    /// The header lines (each starting `# `) that identify the atlas: a shard or a merge of
-    /// shards must carry the same ones. The scenario enters as the FNV-1a digest of its TOML.
+    /// The header lines (each starting `# `): the format ([`MAGIC`]), the build that computed
+    /// the rows ([`crate::provenance::build_line`]), then what identifies the atlas — a shard
+    /// or a merge of shards must carry the same ones. The scenario enters as the FNV-1a digest
+    /// of its TOML.
     pub fn header(&self) -> String {
         let toml = self
             .scenario
@@ -433,7 +443,8 @@ impl Atlas {
             .unwrap_or_else(|e| e.to_string());
         let c = &self.convergence;
         format!(
-            "# rotorpath atlas v1\n# scenario: {} (fnv1a64 {:#018x})\n# x: {}\n# y: {}\n# controllers: {}\n# convergence: tolerance_m {} hold_secs {} time_limit_secs {} dt_secs {} refine {}\n# integrator: {} tolerance {}\n",
+            "{MAGIC}\n{}# scenario: {} (fnv1a64 {:#018x})\n# x: {}\n# y: {}\n# controllers: {}\n# convergence: tolerance_m {} hold_secs {} time_limit_secs {} dt_secs {} refine {}\n# integrator: {} tolerance {}\n",
+            crate::provenance::build_line(),
             self.scenario.name.replace('\n', " "),
             fnv1a64(toml.as_bytes()),
             self.x,
@@ -708,8 +719,11 @@ mod tests {
         assert!(e.contains("listed twice"), "{e}");
         let text = a.file_text(Some((1, 3)), ["r0", "r1"]);
         assert!(text.starts_with(&a.header()), "{text}");
+        assert!(crate::provenance::check(&text).is_ok(), "{text}");
         assert!(
-            text.ends_with(&format!("# shard: 1/3\n{COLUMNS}\nr0\nr1\n")),
+            text.contains(&format!(
+                "# shard: 1/3\n{COLUMNS}\nr0\nr1\n# end: rows 2 fnv1a64 0x"
+            )),
             "{text}"
         );
     }

@@ -29,50 +29,60 @@ pub fn header(measured: bool) -> String {
 
 /// Append one row for `s` to `out` (no newline): [`HEADER`]'s columns, then
 /// [`MEASURED_COLUMNS`] if the sample has a measured position.
+///
+/// Where the controller could not be evaluated ([`Sample::controlled`] false: the row where a
+/// run stops as thrust- or heading-undefined or non-finite), the controller's columns — `T`,
+/// `Td`, `e1..e4`, `V4`, `n`, `F`, `tau`, `V4_dot`, `gamma_dot_d`, `r3d`, `pd` — are empty:
+/// no number is written that was not computed at that state.
 pub fn push_row(s: &Sample, out: &mut String) {
-    let start = out.len();
-    let mut put = |x: f64| {
-        if out.len() > start {
+    let mut first = true;
+    let mut put = |x: Option<f64>| {
+        if !first {
             out.push(',');
         }
-        push_f64(out, x);
+        first = false;
+        if let Some(x) = x {
+            push_f64(out, x);
+        }
     };
-    put(s.t);
+    let c = s.controlled;
+    let ctl = |x: f64| c.then_some(x);
+    put(Some(s.t));
     for v in [s.position_world, s.velocity_world, s.r3] {
-        put(v.x);
-        put(v.y);
-        put(v.z);
+        put(Some(v.x));
+        put(Some(v.y));
+        put(Some(v.z));
     }
-    put(s.gamma);
-    put(s.gamma_dot);
-    put(s.thrust);
-    put(s.thrust_desired);
+    put(Some(s.gamma));
+    put(Some(s.gamma_dot));
+    put(ctl(s.thrust));
+    put(ctl(s.thrust_desired));
     for v in [s.e1, s.e2, s.e3, s.e4] {
-        put(v.x);
-        put(v.y);
-        put(v.z);
+        put(ctl(v.x));
+        put(ctl(v.y));
+        put(ctl(v.z));
     }
-    put(s.v4);
+    put(ctl(s.v4));
     for x in s.torque.to_array() {
-        put(x);
+        put(ctl(x));
     }
     for x in s.rotor_forces {
-        put(x);
+        put(ctl(x));
     }
     for x in s.tau.to_array() {
-        put(x);
+        put(ctl(x));
     }
-    put(s.v4_dot);
-    put(s.gamma_dot_d);
+    put(ctl(s.v4_dot));
+    put(ctl(s.gamma_dot_d));
     for v in [s.r3d, s.reference] {
-        put(v.x);
-        put(v.y);
-        put(v.z);
+        put(ctl(v.x));
+        put(ctl(v.y));
+        put(ctl(v.z));
     }
     if let Some(v) = s.measured_position {
-        put(v.x);
-        put(v.y);
-        put(v.z);
+        put(Some(v.x));
+        put(Some(v.y));
+        put(Some(v.z));
     }
 }
 

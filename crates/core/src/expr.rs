@@ -585,6 +585,15 @@ impl Parser<'_> {
         }
         self.pos = i;
         match self.src[start..i].parse::<f64>() {
+            // Rust reads `1e999` as infinity: a number too large for f64 is an error, not ∞.
+            Ok(x) if x.is_infinite() => Err((
+                start,
+                format!(
+                    "the number `{}` overflows (larger than {:e})",
+                    &self.src[start..i],
+                    f64::MAX
+                ),
+            )),
             Ok(x) => Ok(Val::Const(x)),
             Err(_) => Err((start, format!("malformed number `{}`", &self.src[start..i]))),
         }

@@ -33,6 +33,7 @@ pub mod math;
 pub mod model;
 pub mod outcome;
 pub mod path;
+pub mod provenance;
 pub mod scenario;
 pub mod sensors;
 pub mod sim;

@@ -17,7 +17,7 @@ use crate::environment::EnvironmentSpec;
 use crate::integrator::{IntegratorSpec, Method};
 use crate::jet::Jet;
 use crate::model::Vehicle;
-use crate::path::{Path, PathSpec};
+use crate::path::{ExpressionPath, Path, PathSpec};
 use crate::sensors::SensorSpec;
 use crate::sim::{Clock, check_rotor_lag};
 
@@ -381,8 +381,17 @@ impl Scenario {
                 vec3("path.center", center)?;
                 positive("path.a", a)?;
             }
-            // Parsed (and so well-formed) when read; checked for the controller below.
-            PathSpec::Expression { .. } => {}
+            // Parsed (and so well-formed) when read; finite at the start for any controller
+            // (and followable by the paper's: `validate_controller`).
+            PathSpec::Expression {
+                ref x,
+                ref y,
+                ref z,
+            } => {
+                ExpressionPath::new(x, y, z)
+                    .check_finite_at(self.initial.gamma)
+                    .map_err(|(key, m)| ScenarioError::invalid(format!("path.{key}"), m))?;
+            }
         }
         Ok(())
     }

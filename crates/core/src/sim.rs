@@ -338,6 +338,14 @@ pub struct Sample {
     /// `p̃`, the position the controller was reading (its held measurement), m; `None`
     /// without `[sensors]`.
     pub measured_position: Option<DVec3>,
+    /// Whether the controller's fields (`r3d`, `γ̈`, `γ̇_d`, `T`, `Td`, `e1..e4`, `V4`, `V̇4`, `τ`,
+    /// `n`, `F1..F4`, `p_d`) were computed at this state. `false` only where the controller
+    /// could not be evaluated (the sample where a run stops as thrust- or heading-undefined or
+    /// non-finite): those fields then repeat the last instant it had an output (zeros if it
+    /// never had one) and are not this state's — the CSV leaves them empty, the page shows
+    /// `null`. The state fields (`t`, `p`, `ṗ`, `R`, `ω`, `r3`, `γ`, `γ̇`, `p̃`) are always the
+    /// state's.
+    pub controlled: bool,
 }
 
 /// How long and how finely a run is simulated.
@@ -389,6 +397,9 @@ pub struct Simulation<P: Path = PathSpec> {
     stiff_run: u32,
     /// Time of the last sample emitted by [`Simulation::step_sampled`] or `run`.
     last_emitted: Option<f64>,
+    /// RK4: the instant inside the last step where the run ended on an event (the ground),
+    /// which [`Simulation::time_secs`] reports instead of `step_index · dt`.
+    event_time: Option<f64>,
     /// Wind, turbulence, gust, ground (`None`: still air, no ground).
     environment: Option<Environment>,
     /// The vehicle as the controller believes it (`[controller] mass, inertia`): its inertia
@@ -399,10 +410,14 @@ pub struct Simulation<P: Path = PathSpec> {
 }
 
 impl Simulation<PathSpec> {
-    /// A simulation of a scenario, validated first.
+    /// A simulation of a scenario, validated first. A scenario whose controller gives a
+    /// non-finite value at the start is refused (key `controller`): a run of it could only
+    /// stop at `t = 0` with nothing computed. (A controller that is merely undefined there —
+    /// thrust or heading undefined at a genuine singular point — is a valid scenario: its run
+    /// stops at once with that reason.)
     pub fn new(scenario: &Scenario) -> Result<Simulation, ScenarioError> {
         scenario.validate()?;
-        Simulation::from_parts(
+        let sim = Simulation::from_parts(
             scenario.name.clone(),
             scenario.build_controller()?,
             scenario.vehicle,
@@ -412,7 +427,18 @@ impl Simulation<PathSpec> {
         .with_integrator(scenario.integrator)?
         .with_controller_inertia(scenario.controller_inertia())?
         .with_environment(scenario.environment.clone())?
-        .with_sensors(scenario.sensors)
+        .with_sensors(scenario.sensors)?;
+        if sim.current == Err(ControlError::NonFinite) {
+            return Err(ScenarioError::invalid(
+                "controller",
+                format!(
+                    "the {} controller gives a non-finite value at the start (t = 0, s = γ(0) = {}): check the gains, the path and the start",
+                    scenario.controller.kind.as_str(),
+                    scenario.initial.gamma
+                ),
+            ));
+        }
+        Ok(sim)
     }
 
     /// The scenario as currently set: live gain, timing and duration changes included, the
@@ -498,6 +524,7 @@ impl<P: Path + Clone> Simulation<P> {
             next_output: 0,
             stiff_run: 0,
             last_emitted: None,
+            event_time: None,
             environment: None,
             controller_vehicle: vehicle,
             sensors: None,
@@ -748,6 +775,9 @@ impl<P: Path + Clone> Simulation<P> {
     /// Simulated time, s (for dopri5, the end of the last accepted step, which may lie past the
     /// duration: the sample at the duration comes from the dense output).
     pub fn time_secs(&self) -> f64 {
+        if let Some(t) = self.event_time {
+            return t;
+        }
         match self.integrator.method {
             Method::Rk4 => self.step_index as f64 * self.clock.dt_secs,
             Method::Dopri5 => self.t,
@@ -996,9 +1026,13 @@ impl<P: Path + Clone> Simulation<P> {
                 return self.stop;
             }
             self.step_index += 1;
+            if let Some(ground) = self.ground_crossed() {
+                self.land_on_ground_dopri5(ground);
+            }
             self.stop = self.check_limits();
             return self.stop;
         }
+        let x0 = self.state;
         match self.rk4(&command0) {
             Ok(next) => {
                 self.state = next;
@@ -1012,6 +1046,9 @@ impl<P: Path + Clone> Simulation<P> {
                 return self.stop;
             }
         }
+        if let Some(ground) = self.ground_crossed() {
+            self.land_on_ground_rk4(&x0, t, &command0, ground);
+        }
         self.refresh();
         if self.stop.is_none() {
             self.stop = self.check_limits();
@@ -1019,10 +1056,69 @@ impl<P: Path + Clone> Simulation<P> {
         self.stop
     }
 
+    /// The ground altitude when the step just taken ended at or below it (the run ends there
+    /// as crashed: [`Self::check_limits`]); `None` otherwise or without a ground.
+    fn ground_crossed(&self) -> Option<f64> {
+        let env = self.environment.as_ref()?;
+        let ground = env.spec().ground_altitude?;
+        env.crashed(self.state.body.position_world)
+            .then_some(ground)
+    }
+
+    /// The impact inside the step just taken, from dopri5's dense output: the root of
+    /// `altitude − ground` bracketed by the step (above at its start — else the run had
+    /// stopped — and at or below at its end), bisected to [`EVENT_TIME_TOLERANCE_SECS`]; the run
+    /// then ends at the bracket's upper end (at the ground, or below it by at most the distance
+    /// flown in that tolerance), the state, the time and the controller's output taken there.
+    fn land_on_ground_dopri5(&mut self, ground: f64) {
+        let Some(dense) = &self.dense else { return };
+        let lagged = self.lagged();
+        let at = |t: f64| {
+            let mut x = unpack(&dense.at(t), lagged);
+            x.body.world_from_body = orthonormalize(x.body.world_from_body);
+            x
+        };
+        let (t_impact, x) = locate_event(dense.t0, self.t, |t| {
+            let x = at(t);
+            (-x.body.position_world.z - ground, x)
+        });
+        if let Some(x) = x {
+            self.state = x;
+            self.t = t_impact;
+            self.refresh();
+        }
+    }
+
+    /// [`Self::land_on_ground_dopri5`] under RK4: the state at an instant inside the step is
+    /// one RK4 step of the shorter length from the step's start `x0` at `t0` (the same
+    /// method, so exact for a free fall), and the run's time becomes the impact's.
+    fn land_on_ground_rk4(&mut self, x0: &SimState, t0: f64, command0: &Command, ground: f64) {
+        let (t_impact, x) = locate_event(t0, t0 + self.clock.dt_secs, |t| {
+            match self.rk4_from(x0, t0, t - t0, command0) {
+                Ok(x) => (-x.body.position_world.z - ground, x),
+                // An undefined stage: not below the ground as far as can be told.
+                Err(_) => (f64::INFINITY, *x0),
+            }
+        });
+        if let Some(x) = x {
+            self.state = x;
+            self.event_time = Some(t_impact);
+        }
+    }
+
     fn rk4(&self, command0: &Command) -> Result<SimState, StopReason> {
-        let h = self.clock.dt_secs;
-        let t = self.time_secs();
-        let x = self.state;
+        self.rk4_from(&self.state, self.time_secs(), self.clock.dt_secs, command0)
+    }
+
+    /// One RK4 step of `h` from `x` at `t` (`command0` the controller's output at `x`).
+    fn rk4_from(
+        &self,
+        x: &SimState,
+        t: f64,
+        h: f64,
+        command0: &Command,
+    ) -> Result<SimState, StopReason> {
+        let x = *x;
         let k1 = self.rate(t, &x, command0);
         let k2 = self.stage(t + 0.5 * h, &x.advanced(&k1, 0.5 * h))?;
         let k3 = self.stage(t + 0.5 * h, &x.advanced(&k2, 0.5 * h))?;
@@ -1171,12 +1267,13 @@ impl<P: Path + Clone> Simulation<P> {
     /// The record at the current state. After a stop where the controller has no output, the
     /// controller's fields repeat the last instant it had one (never NaN).
     pub fn sample(&self) -> Sample {
-        let out = match (self.current, self.last_good) {
-            (Ok(o), _) | (Err(_), Some(o)) => o,
-            // Only a run whose very first evaluation failed: all zeros, never NaN.
-            (Err(_), None) => ControlOutput::default(),
+        let (out, controlled) = match (self.current, self.last_good) {
+            (Ok(o), _) => (o, true),
+            (Err(_), Some(o)) => (o, false),
+            // Only a run whose very first evaluation failed: zeros, never NaN, not controlled.
+            (Err(_), None) => (ControlOutput::default(), false),
         };
-        self.sample_of(&self.state, &out, self.time_secs())
+        self.sample_of(&self.state, &out, self.time_secs(), controlled)
     }
 
     /// The record where the run ends: for a completed dopri5 run whose last step went past the
@@ -1203,17 +1300,18 @@ impl<P: Path + Clone> Simulation<P> {
         };
         let mut x = unpack(&dense.at(t), self.lagged());
         x.body.world_from_body = orthonormalize(x.body.world_from_body);
-        let out = match (
+        let (out, controlled) = match (
             self.controller.evaluate(&self.input_at(&x, t)),
             self.last_good,
         ) {
-            (Ok(o), _) | (Err(_), Some(o)) => o,
-            (Err(_), None) => ControlOutput::default(),
+            (Ok(o), _) => (o, true),
+            (Err(_), Some(o)) => (o, false),
+            (Err(_), None) => (ControlOutput::default(), false),
         };
-        self.sample_of(&x, &out, t)
+        self.sample_of(&x, &out, t, controlled)
     }
 
-    fn sample_of(&self, x: &SimState, out: &ControlOutput, t: f64) -> Sample {
+    fn sample_of(&self, x: &SimState, out: &ControlOutput, t: f64, controlled: bool) -> Sample {
         let (thrust, torque, rotor_forces) = self.actuation(x, &out.command);
         Sample {
             t,
@@ -1240,6 +1338,7 @@ impl<P: Path + Clone> Simulation<P> {
             rotor_forces,
             reference: out.reference,
             measured_position: self.sensors.as_ref().map(|s| s.held_at(t).position_world),
+            controlled,
         }
     }
 
@@ -1392,6 +1491,34 @@ impl<P: Path + Clone> Simulation<P> {
         }
         ControlFlow::Continue(stopped)
     }
+}
+
+/// How closely an event that ends a run inside a step (the ground) is located, s.
+pub const EVENT_TIME_TOLERANCE_SECS: f64 = 1e-9;
+
+/// The instant in `(t_lo, t_hi]` where `g` goes from above zero (at `t_lo`) to at or below
+/// it, bisected until the bracket is at most [`EVENT_TIME_TOLERANCE_SECS`] wide: the bracket's
+/// upper end and what `g` gave with it there. `None` when `g(t_hi)` is above zero (no event).
+fn locate_event<X>(t_lo: f64, t_hi: f64, mut g: impl FnMut(f64) -> (f64, X)) -> (f64, Option<X>) {
+    let (g_hi, x_hi) = g(t_hi);
+    if g_hi > 0.0 || g_hi.is_nan() {
+        return (t_hi, None);
+    }
+    let (mut lo, mut hi, mut x_hi) = (t_lo, t_hi, x_hi);
+    while hi - lo > EVENT_TIME_TOLERANCE_SECS {
+        let mid = lo + 0.5 * (hi - lo);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        let (g_mid, x_mid) = g(mid);
+        if g_mid <= 0.0 {
+            hi = mid;
+            x_hi = x_mid;
+        } else {
+            lo = mid;
+        }
+    }
+    (hi, Some(x_hi))
 }
 
 /// The rotor lag against the integrator: a finite, positive time constant, and under RK4 at

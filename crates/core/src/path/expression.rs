@@ -131,6 +131,30 @@ impl<'a> ExpressionPath<'a> {
         Ok(())
     }
 
+    /// Whether each coordinate and its first four derivatives in `s` (what the controllers
+    /// read: `p_d, p_d', p_d''` on second-order jets) are finite at `s = gamma0`; if not, the
+    /// coordinate's key (`x`, `y`, `z`) and a message naming the first derivative that is not
+    /// and `s`.
+    pub fn check_finite_at(&self, gamma0: f64) -> Result<(), (&'static str, String)> {
+        let s = Jet::<5>::from_derivatives(&[gamma0, 1.0]);
+        for (key, e) in [("x", self.x), ("y", self.y), ("z", self.z)] {
+            let jet = e.eval_jet(s);
+            if let Some((order, v)) = (0..5)
+                .map(|k| (k, jet.derivative(k)))
+                .find(|(_, v)| !v.is_finite())
+            {
+                return Err((
+                    key,
+                    format!(
+                        "{key}{}(s) is not finite at s = γ(0) = {gamma0} (got {v})",
+                        "'".repeat(order)
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// `p_d'` of a line (any `s`; meaningful when [`Self::is_line`]).
     fn line_direction(&self) -> DVec3 {
         self.eval::<1>(Jet::constant(0.0)).pd1.value()

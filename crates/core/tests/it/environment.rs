@@ -301,6 +301,58 @@ fn touching_the_ground_ends_the_run_as_crashed() {
     assert_eq!(last_sample(&s).1, StopReason::Completed);
 }
 
+/// The impact is located inside the step (issue 20, item 7): a free fall from 3 m (upside
+/// down, rotor forces clipped at 0, so no thrust and no torque: an exact parabola) ends at
+/// √(2h/g) to 1e-6 s under both integrators, and the last sample is at the impact — on the
+/// ground, not up to a step below it. Without the location the run ended at the end of the
+/// step that crossed: 0.78539 s under dopri5 (2.6 cm below), 0.783 s under RK4.
+#[test]
+fn a_free_fall_meets_the_ground_at_the_instant_of_impact() {
+    let height_m = 3.0;
+    let exact_secs = (2.0 * height_m / math::GRAVITY).sqrt();
+    for method in [rotorpath_core::Method::Dopri5, rotorpath_core::Method::Rk4] {
+        let mut s = hold([0.0; 3]);
+        s.initial.position = [0.0, 0.0, -height_m];
+        s.initial.attitude_rpy_deg = [180.0, 0.0, 0.0];
+        s.vehicle.thrust_limits = Some([0.0, 0.5 * 4.76 * 9.81]);
+        s.environment.as_mut().expect("[environment]").drag = 0.0;
+        s.integrator.method = method;
+        let mut sim = Simulation::new(&s).expect("valid");
+        let mut samples = Vec::new();
+        let reason = sim.run(|x| samples.push(*x));
+        assert_eq!(reason, StopReason::Crashed, "{method:?}");
+        let last = samples.last().expect("samples");
+        assert!(
+            (sim.time_secs() - exact_secs).abs() < 1e-6,
+            "{method:?}: the run ended at t = {} s, the fall takes {exact_secs} s",
+            sim.time_secs()
+        );
+        assert_eq!(
+            last.t,
+            sim.time_secs(),
+            "{method:?}: the last sample is the impact's"
+        );
+        assert!(
+            last.thrust == 0.0 && last.torque == DVec3::ZERO,
+            "{method:?}: not a free fall (T = {}, n = {:?})",
+            last.thrust,
+            last.torque
+        );
+        let altitude = -last.position_world.z;
+        assert!(
+            altitude <= 0.0 && altitude > -1e-6,
+            "{method:?}: the last sample is at altitude {altitude} m, not at the ground (0)"
+        );
+        // Every sample before it is above the ground.
+        assert!(
+            samples[..samples.len() - 1]
+                .iter()
+                .all(|x| -x.position_world.z > 0.0),
+            "{method:?}: a sample below the ground before the impact"
+        );
+    }
+}
+
 fn csv_digest(s: &Scenario) -> u64 {
     let mut sim = Simulation::new(s).expect("valid");
     let mut h = Fnv1a64::default();

@@ -6,7 +6,6 @@
 use crate::counting_alloc::allocations;
 
 use proptest::prelude::*;
-use proptest::test_runner::RngSeed;
 use rotorpath_core::expr::Expr;
 use rotorpath_core::jet::Jet;
 use rotorpath_core::{Path, PathSpec, Scenario, Simulation};
@@ -70,22 +69,7 @@ fn expression_text() -> impl Strategy<Value = String> {
 }
 
 fn config() -> ProptestConfig {
-    let base = ProptestConfig::default();
-    let set = |name: &str| std::env::var_os(name).is_some();
-    ProptestConfig {
-        cases: if set("PROPTEST_CASES") {
-            base.cases
-        } else {
-            512
-        },
-        rng_seed: if set("PROPTEST_RNG_SEED") {
-            base.rng_seed
-        } else {
-            RngSeed::Fixed(2009)
-        },
-        failure_persistence: None,
-        ..base
-    }
+    crate::proptest_config::config(512)
 }
 
 proptest! {

@@ -9,6 +9,9 @@ wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 mod common;
 #[path = "support/counting_alloc.rs"]
 mod counting_alloc;
+#[cfg(not(target_arch = "wasm32"))]
+#[path = "support/proptest_config.rs"]
+mod proptest_config;
 
 mod actuators_sensors;
 mod csv_number;
@@ -16,6 +19,7 @@ mod derivatives;
 mod environment;
 mod expression_native;
 mod expression_paths;
+mod fuzz;
 mod golden;
 mod integrator;
 mod lee;

@@ -132,20 +132,21 @@ fn rotor_limits_stop_negative_thrust() {
 }
 
 /// `k1 = 1e308` makes `k1²k2` infinite and `k1 = 5e-324` makes `ė1/k1` infinite with
-/// `k1²k2 = 0`: `a` of (14) is NaN or infinite, not zero, and the stop must say non-finite (it
-/// used to say "desired thrust undefined", because a NaN ‖a‖ was read as a = 0).
+/// `k1²k2 = 0`: `a` of (14) is NaN or infinite, not zero, and the controller's error must say
+/// non-finite (it used to say "desired thrust undefined", because a NaN ‖a‖ was read as
+/// a = 0). From a file such a scenario is refused (a run could only stop at t = 0 with nothing
+/// computed); set live on a flying run, the run stops as non-finite.
 #[test]
 fn overflowing_gains_stop_as_non_finite_not_as_a_zero_thrust() {
     for k1 in [1e308, 5e-324] {
         let mut s = Scenario::paper();
         s.gains.k1 = k1;
-        let mut sim = Simulation::new(&s).expect("any positive finite k1 is a valid scenario");
-        assert_eq!(
-            sim.control_output().map(|_| ()),
-            Err(ControlError::NonFinite),
-            "k1 = {k1:e}"
+        let err = Simulation::new(&s).expect_err("non-finite at the start");
+        assert_eq!(err.key(), Some("controller"), "k1 = {k1:e}: {err}");
+        assert!(
+            err.to_string().contains("non-finite value at the start"),
+            "k1 = {k1:e}: {err}"
         );
-        assert_eq!(sim.step(), Some(StopReason::NonFinite), "k1 = {k1:e}");
         // Set live on a flying run, the same.
         let mut sim = Simulation::new(&Scenario::paper()).expect("valid");
         assert_eq!(sim.step(), None);
@@ -188,6 +189,39 @@ fn a_genuine_zero_of_a_stops_as_thrust_undefined() {
         Err(ControlError::ThrustUndefined),
         "a = 0 at the start"
     );
+    // Nothing was computed there: the sample says so, and its CSV row leaves the controller's
+    // columns empty instead of writing zeros (issue 20, item 1).
+    let first = sim.sample();
+    assert!(
+        !first.controlled,
+        "a sample where the controller is undefined"
+    );
+    let mut row = String::new();
+    rotorpath_core::csv::push_row(&first, &mut row);
+    let cells: Vec<&str> = row.split(',').collect();
+    let header: Vec<&str> = rotorpath_core::csv::HEADER.split(',').collect();
+    assert_eq!(cells.len(), header.len(), "{row}");
+    for (name, cell) in header.iter().zip(&cells) {
+        let state = matches!(
+            *name,
+            "t" | "px"
+                | "py"
+                | "pz"
+                | "vx"
+                | "vy"
+                | "vz"
+                | "r3x"
+                | "r3y"
+                | "r3z"
+                | "gamma"
+                | "gamma_dot"
+        );
+        assert_eq!(
+            cell.is_empty(),
+            !state,
+            "column {name} = {cell:?} in a row where the controller is undefined: {row}"
+        );
+    }
     assert_eq!(sim.step(), Some(StopReason::ThrustUndefined));
     // One percent off that speed error, a ≠ 0 and the controller is defined.
     s.initial.gamma_dot = s.timing.cruise - 1.01 * q / (1.0 - q);

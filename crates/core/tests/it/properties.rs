@@ -30,7 +30,6 @@
 
 use glam::{DMat3, DVec3};
 use proptest::prelude::*;
-use proptest::test_runner::RngSeed;
 use rotorpath_core::control::{ControllerSpec, lyapunov};
 use rotorpath_core::math::{SplitMix64, orthonormality_error, rpy_from_world_from_body};
 use rotorpath_core::scenario::SHIPPED;
@@ -164,28 +163,10 @@ fn scenario() -> impl Strategy<Value = Scenario> {
         )
 }
 
-/// 512 cases from a fixed seed, so CI runs the same cases every time; `PROPTEST_CASES` and
-/// `PROPTEST_RNG_SEED` override both to explore further (e.g. `PROPTEST_CASES=20000
-/// PROPTEST_RNG_SEED=$RANDOM cargo test -p rotorpath-core --test it properties::`). No regression
-/// files next to the sources: a failure found here is pinned as a named test in robustness.rs,
-/// with its scenario under tests/regressions/.
+/// 512 cases ([`crate::proptest_config`]); a failure found here is pinned as a named test in
+/// robustness.rs, with its scenario under tests/regressions/.
 fn config() -> ProptestConfig {
-    let base = ProptestConfig::default();
-    let set = |name: &str| std::env::var_os(name).is_some();
-    ProptestConfig {
-        cases: if set("PROPTEST_CASES") {
-            base.cases
-        } else {
-            512
-        },
-        rng_seed: if set("PROPTEST_RNG_SEED") {
-            base.rng_seed
-        } else {
-            RngSeed::Fixed(2009)
-        },
-        failure_persistence: None,
-        ..base
-    }
+    crate::proptest_config::config(512)
 }
 
 fn finite_mat(m: DMat3) -> bool {

@@ -159,3 +159,47 @@ fn non_finite_and_non_positive_values_are_rejected() {
         "below max",
     );
 }
+
+/// A path that is not finite at `γ(0)` — the value or a derivative the controllers read — is
+/// refused when it is loaded, for every controller, naming the coordinate and `s` (issue 20,
+/// item 1: Lee used to load it, stop at t = 0 as non-finite, and write a row of zeros).
+#[test]
+fn a_path_not_finite_at_the_start_is_refused_for_every_controller() {
+    let lee = |x: &str| {
+        let mut s = Scenario::paper();
+        s.path = rotorpath_core::PathSpec::expression(x, "s", "-10").expect("parses");
+        s.controller.kind = rotorpath_core::control::spec::ControllerKind::Lee;
+        s.controller.b1d = Some(rotorpath_core::control::spec::HeadingSpec::Fixed([
+            1.0, 0.0, 0.0,
+        ]));
+        s.initial.gamma = 0.0;
+        s
+    };
+    for (x, what) in [
+        ("sqrt(-1-s*s)", "x(s) is not finite at s = γ(0) = 0"),
+        ("1/(s-s)", "x(s) is not finite at s = γ(0) = 0"),
+        ("sqrt(s)", "x'(s) is not finite at s = γ(0) = 0"),
+    ] {
+        let text = lee(x).to_toml_string().expect("serialises");
+        expect(&text, "path.x", what);
+        // And the paper's controller refuses it too.
+        let mut paper = lee(x);
+        paper.controller = Default::default();
+        let text = paper.to_toml_string().expect("serialises");
+        let msg = error_of(&text);
+        assert!(msg.contains("path"), "{x}: {msg}");
+    }
+}
+
+/// A literal too large for f64 is refused with its position, not read as infinity.
+#[test]
+fn an_overflowing_number_is_refused_with_its_position() {
+    let err = rotorpath_core::PathSpec::expression("s + 1e999*s", "s", "0")
+        .expect_err("1e999 is not a number");
+    assert!(
+        err.contains("x:") && err.contains("`1e999` overflows") && err.contains("position 5"),
+        "{err}"
+    );
+    // The largest finite literal is a number.
+    assert!(rotorpath_core::PathSpec::expression("1.7976931348623157e308*0+s", "s", "0").is_ok());
+}
