@@ -11,7 +11,7 @@ use clap::Args;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
-use rotorpath_core::{Sample, Simulation, StopReason};
+use rotorpath_core::{Sample, StopReason};
 
 /// Arguments of `rotorpath figures`.
 #[derive(Debug, Args)]
@@ -308,23 +308,22 @@ pub fn write_all(samples: &[Sample], dir: &Path) -> Result<Vec<PathBuf>, String>
 }
 
 /// `rotorpath figures`.
-pub fn run(args: &FiguresArgs) -> Result<(), String> {
-    let mut scenario = crate::load::scenario(&args.scenario, args.duration, args.dt)?;
-    args.integrator
-        .apply(&mut scenario)
-        .map_err(|e| format!("{}: {e}", args.scenario.display()))?;
-    let mut sim = Simulation::new(&scenario).map_err(|e| e.to_string())?;
+///
+/// Exit status 3 when the run stopped before its duration (the figures are drawn up to there).
+pub fn run(args: &FiguresArgs) -> Result<(), crate::failure::Failure> {
+    let scenario = crate::load::scenario(&args.scenario, args.duration, args.dt)?;
+    let mut sim = crate::load::simulation(&args.scenario, scenario, &args.integrator)?;
     let mut samples = Vec::new();
     let reason = sim.run(|s| samples.push(*s));
     eprintln!("rotorpath: {}", crate::load::summary_of(&sim));
-    if reason != StopReason::Completed {
-        eprintln!(
-            "rotorpath: {reason} at t = {} s; plotting up to there",
-            sim.time_secs()
-        );
-    }
     for path in write_all(&samples, &args.out_dir)? {
         println!("{}", path.display());
+    }
+    if reason != StopReason::Completed {
+        return Err(crate::failure::Failure::Stopped(format!(
+            "{reason} at t = {} s; plotted up to there",
+            sim.time_secs()
+        )));
     }
     Ok(())
 }

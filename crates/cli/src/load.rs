@@ -5,6 +5,8 @@ use std::path::Path;
 use clap::Args;
 use rotorpath_core::{IntegratorSpec, Method, Scenario, Simulation, StepStats};
 
+use crate::failure::Failure;
+
 /// `--method` / `--integrator-tolerance`: override the scenario's `[integrator]`.
 #[derive(Clone, Debug, Default, Args)]
 pub struct IntegratorArgs {
@@ -67,13 +69,26 @@ pub fn summary_of(sim: &Simulation) -> String {
     integrator_summary(sim.integrator(), &sim.step_stats())
 }
 
+/// The scenario with `--method` / `--integrator-tolerance` applied, and its simulation: errors
+/// are bad input, naming the file.
+pub fn simulation(
+    path: &Path,
+    mut scenario: Scenario,
+    integrator: &IntegratorArgs,
+) -> Result<Simulation, Failure> {
+    integrator
+        .apply(&mut scenario)
+        .map_err(|e| Failure::input(format!("{}: {e}", path.display())))?;
+    Simulation::new(&scenario).map_err(|e| Failure::input(format!("{}: {e}", path.display())))
+}
+
 /// Read and validate a scenario file, with `--duration` / `--dt` overrides; errors are one line
 /// naming the file and the key.
-pub fn scenario(path: &Path, duration: Option<f64>, dt: Option<f64>) -> Result<Scenario, String> {
+pub fn scenario(path: &Path, duration: Option<f64>, dt: Option<f64>) -> Result<Scenario, Failure> {
     let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-    let mut scenario =
-        Scenario::from_toml_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        .map_err(|e| Failure::input(format!("{}: cannot read: {e}", path.display())))?;
+    let mut scenario = Scenario::from_toml_str(&text)
+        .map_err(|e| Failure::input(format!("{}: {e}", path.display())))?;
     if let Some(d) = duration {
         scenario.duration_secs = d;
     }
@@ -90,7 +105,7 @@ pub fn scenario(path: &Path, duration: Option<f64>, dt: Option<f64>) -> Result<S
             Some("dt") => " (--dt)",
             _ => "",
         };
-        format!("{}: {e}{flag}", path.display())
+        Failure::input(format!("{}: {e}{flag}", path.display()))
     })?;
     Ok(scenario)
 }

@@ -4,10 +4,12 @@
 mod atlas;
 mod compare;
 mod convergence;
+mod failure;
 mod figures;
 mod load;
 mod simulate;
 mod sweep;
+mod verify;
 
 use std::process::ExitCode;
 
@@ -15,7 +17,17 @@ use clap::{Parser, Subcommand};
 
 /// The Cabecinhas–Cunha–Silvestre (CDC 2009) quadrotor path-following controller.
 #[derive(Debug, Parser)]
-#[command(name = "rotorpath", version, about)]
+#[command(
+    name = "rotorpath",
+    version,
+    about,
+    after_long_help = "Exit status: 0 when the work was done (for simulate, figures and compare: every run
+completed); 1 when it could not be done (an output could not be written; merge or verify
+refused a file); 2 for bad input (a flag, an unreadable or invalid scenario file); 3 when a
+run of simulate, figures or compare stopped early (diverged, non-finite, hit the ground, …),
+its output written up to the stop and the reason on standard error. sweep and atlas exit 0
+when runs fail: a failed run is a row of their file."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -38,6 +50,9 @@ enum Command {
     /// The paper's controller with signed thrust and with rotor limits, Lee's SE(3) controller
     /// with signed and with non-negative thrust.
     Compare(compare::CompareArgs),
+    /// Check that atlas and sweep files (or their shards) are whole: their trailer's row count
+    /// and digest.
+    Verify(verify::VerifyArgs),
 }
 
 fn main() -> ExitCode {
@@ -49,12 +64,13 @@ fn main() -> ExitCode {
         Command::Atlas(args) => atlas::run(args),
         Command::Merge(args) => atlas::merge(args),
         Command::Compare(args) => compare::run(args),
+        Command::Verify(args) => verify::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
-            eprintln!("rotorpath: {message}");
-            ExitCode::FAILURE
+        Err(failure) => {
+            eprintln!("rotorpath: {}", failure.message());
+            failure.exit_code()
         }
     }
 }

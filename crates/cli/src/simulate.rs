@@ -8,6 +8,8 @@ use clap::Args;
 use rotorpath_core::csv::{header, push_row};
 use rotorpath_core::{Simulation, StopReason};
 
+use crate::failure::Failure;
+
 /// Arguments of `rotorpath simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
@@ -54,12 +56,12 @@ pub fn write_csv(sim: &mut Simulation, w: &mut dyn Write) -> Result<StopReason, 
 }
 
 /// `rotorpath simulate`.
-pub fn run(args: &SimulateArgs) -> Result<(), String> {
-    let mut scenario = crate::load::scenario(&args.scenario, args.duration, args.dt)?;
-    args.integrator
-        .apply(&mut scenario)
-        .map_err(|e| format!("{}: {e}", args.scenario.display()))?;
-    let mut sim = Simulation::new(&scenario).map_err(|e| e.to_string())?;
+///
+/// Exit status ([`crate::failure`]): 3 when the run stopped before its duration (the CSV holds
+/// the rows up to the stop, and standard error says why).
+pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
+    let scenario = crate::load::scenario(&args.scenario, args.duration, args.dt)?;
+    let mut sim = crate::load::simulation(&args.scenario, scenario, &args.integrator)?;
     if let Some(m) = sim.timing_conditions().and_then(|tc| tc.message()) {
         eprintln!("rotorpath: warning: {m}");
     }
@@ -75,11 +77,14 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
             write_csv(&mut sim, &mut BufWriter::new(stdout.lock()))?
         }
     };
-    if reason != StopReason::Completed {
-        eprintln!("rotorpath: {reason} at t = {} s", sim.time_secs());
-    }
     if !args.quiet {
         eprintln!("rotorpath: {}", crate::load::summary_of(&sim));
+    }
+    if reason != StopReason::Completed {
+        return Err(Failure::Stopped(format!(
+            "{reason} at t = {} s",
+            sim.time_secs()
+        )));
     }
     Ok(())
 }

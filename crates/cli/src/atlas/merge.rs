@@ -15,51 +15,101 @@ pub struct MergeArgs {
     /// Write the merged atlas here.
     #[arg(long)]
     pub out: PathBuf,
+    /// Merge shards written by different builds of rotorpath (their `# build:` lines differ):
+    /// the merged file takes the first shard's build line, and standard error names the others.
+    /// Without it such shards are refused.
+    #[arg(long)]
+    pub allow_mixed_builds: bool,
 }
 
-/// One shard file, split into its parts.
-struct Shard {
-    /// The `# ` lines before the shard line (what identifies the atlas).
-    header: String,
-    k: usize,
-    n: usize,
-    columns: String,
-    rows: Vec<String>,
+/// One shard file, proven whole by its trailer and split into its parts.
+pub(crate) struct Shard {
+    /// The first line (the format) and the build line, as written.
+    pub magic_and_build: String,
+    /// The build line's text after `# build: `.
+    pub build: String,
+    /// The other `# ` lines before the column line, but the shard line: what identifies the
+    /// atlas or sweep.
+    pub identity: String,
+    pub k: usize,
+    pub n: usize,
+    pub columns: String,
+    pub rows: Vec<String>,
 }
 
-fn read(path: &std::path::Path) -> Result<Shard, String> {
+/// Read a shard of the kind whose first line is `magic`: it must be whole (its trailer's count
+/// and digest: [`rotorpath_core::provenance::check`]), name its build and its shard.
+pub(crate) fn read_shard(path: &std::path::Path, magic: &str, kind: &str) -> Result<Shard, String> {
     let at = |what: String| format!("{}: {what}", path.display());
     let text = std::fs::read_to_string(path).map_err(|e| at(format!("cannot read: {e}")))?;
-    if !text.starts_with("# rotorpath atlas v1\n") {
-        return Err(at(
-            "not an atlas file (no `# rotorpath atlas v1` line)".into()
-        ));
-    }
-    if !text.ends_with('\n') {
-        return Err(at("ends mid-line: an incomplete file".into()));
-    }
-    let mut header = String::new();
-    let mut shard = None;
-    let mut lines = text.lines();
-    let columns = loop {
-        let line = lines.next().ok_or_else(|| at("no column line".into()))?;
-        if let Some(kn) = line.strip_prefix("# shard: ") {
-            shard = Some(super::parse_shard(kn).map_err(at)?);
-        } else if line.starts_with("# ") {
-            header.push_str(line);
-            header.push('\n');
+    if !text.starts_with(&format!("{magic}\n")) {
+        let older = text.starts_with(&format!("{}1\n", &magic[..magic.len() - 1]));
+        return Err(at(if older {
+            format!(
+                "a {kind} file of format v1 (rotorpath before 0.2.0, no build line or trailer): compute it again with this build"
+            )
         } else {
-            break line.to_string();
+            format!("not a {kind} file of this format (no `{magic}` line)")
+        }));
+    }
+    let checked = rotorpath_core::provenance::check(&text).map_err(at)?;
+    let mut magic_and_build = String::new();
+    let mut identity = String::new();
+    let mut shard = None;
+    for line in &checked.header {
+        if let Some(kn) = line.trim_end().strip_prefix("# shard: ") {
+            shard = Some(super::parse_shard(kn).map_err(at)?);
+        } else if line.starts_with(rotorpath_core::provenance::BUILD_PREFIX)
+            || line.trim_end() == magic
+        {
+            magic_and_build.push_str(line);
+        } else {
+            identity.push_str(line);
         }
-    };
+    }
+    let build = checked
+        .build
+        .ok_or_else(|| at("no `# build:` line".into()))?
+        .to_string();
     let (k, n) = shard.ok_or_else(|| at("not a shard (no `# shard: K/N` line)".into()))?;
     Ok(Shard {
-        header,
+        magic_and_build,
+        build,
+        identity,
         k,
         n,
-        columns,
-        rows: lines.map(str::to_string).collect(),
+        columns: checked.columns.to_string(),
+        rows: checked.rows.iter().map(|r| r.to_string()).collect(),
     })
+}
+
+/// Every shard from the same build as the first, or (with `--allow-mixed-builds`) a warning
+/// naming the others.
+pub(crate) fn check_builds(
+    shards: &[(&std::path::Path, &str)],
+    allow_mixed: bool,
+) -> Result<(), String> {
+    let Some(&(first_path, first)) = shards.first() else {
+        return Ok(());
+    };
+    for &(path, build) in &shards[1..] {
+        if build != first {
+            if allow_mixed {
+                eprintln!(
+                    "rotorpath: warning: {} was written by `{build}`, {} by `{first}`: merged as asked (--allow-mixed-builds)",
+                    path.display(),
+                    first_path.display()
+                );
+            } else {
+                return Err(format!(
+                    "{}: written by `{build}`, {} by `{first}`: shards of two builds (--allow-mixed-builds to merge them anyway)",
+                    path.display(),
+                    first_path.display()
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The key rows sort by: controller in the header's order, then ix, then iy.
@@ -116,33 +166,46 @@ pub(crate) fn check_shard_set(
 }
 
 /// `rotorpath merge`: sweep shards (`# rotorpath sweep v1`) or atlas shards.
-pub fn run(args: &MergeArgs) -> Result<(), String> {
+///
+/// Exit status 1 when the files are refused (nothing is written then).
+pub fn run(args: &MergeArgs) -> Result<(), crate::failure::Failure> {
+    Ok(merge(args)?)
+}
+
+fn merge(args: &MergeArgs) -> Result<(), String> {
     if args
         .files
         .first()
         .is_some_and(|f| crate::sweep::merge::is_sweep_file(f))
     {
-        return crate::sweep::merge::run(&args.files, &args.out);
+        return crate::sweep::merge::run(&args.files, &args.out, args.allow_mixed_builds);
     }
     let shards = args
         .files
         .iter()
-        .map(|p| read(p).map(|s| (p, s)))
+        .map(|p| read_shard(p, rotorpath_core::atlas::MAGIC, "atlas").map(|s| (p, s)))
         .collect::<Result<Vec<_>, _>>()?;
     let (_, first) = &shards[0];
     check_shard_set(
         &shards
             .iter()
             .map(|(p, s)| {
-                let same = s.header == first.header && s.columns == first.columns;
+                let same = s.identity == first.identity && s.columns == first.columns;
                 (p.as_path(), s.k, s.n, same)
             })
             .collect::<Vec<_>>(),
         "atlas",
         "its grid, scenario or settings differ",
     )?;
+    check_builds(
+        &shards
+            .iter()
+            .map(|(p, s)| (p.as_path(), s.build.as_str()))
+            .collect::<Vec<_>>(),
+        args.allow_mixed_builds,
+    )?;
     let controllers: Vec<&str> = first
-        .header
+        .identity
         .lines()
         .find_map(|l| l.strip_prefix("# controllers: "))
         .ok_or("no `# controllers:` line in the header")?
@@ -150,7 +213,7 @@ pub fn run(args: &MergeArgs) -> Result<(), String> {
         .collect();
     let axis_cells = |name: &str| -> Result<usize, String> {
         first
-            .header
+            .identity
             .lines()
             .find_map(|l| l.strip_prefix(name))
             .ok_or_else(|| format!("no `{name}` line in the header"))?
@@ -175,12 +238,15 @@ pub fn run(args: &MergeArgs) -> Result<(), String> {
     if let Some(w) = rows.windows(2).find(|w| w[0].0 == w[1].0) {
         return Err(format!("cell {:?} appears twice", w[0].0));
     }
-    let mut text = first.header.clone();
+    let mut text = first.magic_and_build.clone();
+    text.push_str(&first.identity);
     text.push_str(&first.columns);
     text.push('\n');
+    let n = rows.len();
     for (_, r) in rows {
         text.push_str(r);
         text.push('\n');
     }
+    rotorpath_core::provenance::seal(&mut text, n);
     super::write_whole(&args.out, &text)
 }

@@ -15,8 +15,10 @@ use rotorpath_core::atlas::{Atlas, Axis, Cell, Settings};
 use rotorpath_core::contender::Contender;
 use rotorpath_core::outcome::Convergence;
 
-pub(crate) use merge::check_shard_set;
+use crate::failure::Failure;
+
 pub use merge::{MergeArgs, run as merge};
+pub(crate) use merge::{check_builds, check_shard_set, read_shard};
 
 /// Arguments of `rotorpath atlas`.
 #[derive(Debug, Args)]
@@ -76,9 +78,11 @@ pub fn parse_shard(text: &str) -> Result<(usize, usize), String> {
 }
 
 impl AtlasArgs {
-    fn atlas(&self) -> Result<Atlas, String> {
+    fn atlas(&self) -> Result<Atlas, Failure> {
         let mut scenario = crate::load::scenario(&self.scenario, None, Some(self.run.dt))?;
-        self.integrator.apply(&mut scenario)?;
+        self.integrator
+            .apply(&mut scenario)
+            .map_err(Failure::input)?;
         let controllers = self
             .controller
             .iter()
@@ -86,9 +90,16 @@ impl AtlasArgs {
                 c.parse::<Contender>()
                     .map_err(|e| format!("--controller: {e}"))
             })
-            .collect::<Result<Vec<_>, _>>()?;
-        let x = self.x.parse::<Axis>().map_err(|e| format!("--x: {e}"))?;
-        let y = self.y.parse::<Axis>().map_err(|e| format!("--y: {e}"))?;
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(Failure::input)?;
+        let x = self
+            .x
+            .parse::<Axis>()
+            .map_err(|e| Failure::input(format!("--x: {e}")))?;
+        let y = self
+            .y
+            .parse::<Axis>()
+            .map_err(|e| Failure::input(format!("--y: {e}")))?;
         let settings = Settings {
             convergence: Convergence {
                 tolerance_m: self.run.tolerance,
@@ -99,11 +110,11 @@ impl AtlasArgs {
             refine: self.refine,
         };
         Atlas::build(scenario, x, y, controllers, settings).map_err(|e| {
-            if e.contains("listed twice") {
+            Failure::input(if e.contains("listed twice") {
                 format!("--controller: {e}")
             } else {
                 e
-            }
+            })
         })
     }
 }
@@ -132,14 +143,26 @@ pub fn write_whole(path: &Path, text: &str) -> Result<(), String> {
 }
 
 /// `rotorpath atlas`.
-pub fn run(args: &AtlasArgs) -> Result<(), String> {
+///
+/// Exit status 0 when every cell was computed, however its run ended (a failed run is a row); 2
+/// for bad flags or a bad scenario file; 1 when the work could not be done.
+pub fn run(args: &AtlasArgs) -> Result<(), Failure> {
     let atlas = args.atlas()?;
-    let shard = args.shard.as_deref().map(parse_shard).transpose()?;
+    let shard = args
+        .shard
+        .as_deref()
+        .map(parse_shard)
+        .transpose()
+        .map_err(Failure::input)?;
     if shard.is_some() && args.out.is_none() {
-        return Err("--shard needs --out (the shard's rows go to a file for merge)".into());
+        return Err(Failure::input(
+            "--shard needs --out (the shard's rows go to a file for merge)",
+        ));
     }
     if shard.is_some() && args.plot.is_some() {
-        return Err("--plot draws the whole atlas: merge the shards, then plot the merge".into());
+        return Err(Failure::input(
+            "--plot draws the whole atlas: merge the shards, then plot the merge",
+        ));
     }
     let rows: Vec<usize> = match shard {
         Some((k, n)) => (k..atlas.len()).step_by(n).collect(),
@@ -148,7 +171,7 @@ pub fn run(args: &AtlasArgs) -> Result<(), String> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads.unwrap_or(0))
         .build()
-        .map_err(|e| format!("cannot start worker threads: {e}"))?;
+        .map_err(|e| Failure::input(format!("--threads: cannot start worker threads: {e}")))?;
     let bar = progress_bar(rows.len() as u64, args.quiet);
     let started = Instant::now();
     let cells: Vec<Cell> = pool.install(|| {

@@ -1,5 +1,5 @@
 //! Flying one contender: the CSV `rotorpath simulate` would write, and what the table reports,
-//! measured at every RK4 step.
+//! measured at every integrator step.
 
 use std::io::{BufWriter, Write};
 use std::ops::ControlFlow;
@@ -51,7 +51,7 @@ pub struct Measured {
     pub stop: StopReason,
     /// Simulated time at the end, s.
     pub end_secs: f64,
-    /// The RK4 step, s.
+    /// The scenario's `dt`, s (RK4's step; dopri5's largest).
     pub dt_secs: f64,
     /// When the run converged ([`crate::convergence`]), s.
     pub convergence_secs: Option<f64>,

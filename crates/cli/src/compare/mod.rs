@@ -11,6 +11,8 @@ use clap::Args;
 use plotters::style::RGBColor;
 use rayon::prelude::*;
 use rotorpath_core::StopReason;
+
+use crate::failure::Failure;
 use rotorpath_core::contender::Contender;
 
 use crate::convergence::Convergence;
@@ -46,8 +48,10 @@ The table (stdout, Markdown), measured at every RK4 step:
                 torque after rotor limits, N m
   T < 0         time with negative applied thrust, s
 
-Exit status 1 for a bad scenario file, flag or output directory; a contender that cannot fly
-is a row of the table, not an error.";
+Exit status: 0 when every contender flew its run to the end; 3 when one stopped early or
+cannot fly the scenario (the table, the figure and the files are written all the same, and
+standard error names each); 2 for a bad flag or scenario file; 1 when an output cannot be
+written.";
 
 /// Arguments of `rotorpath compare`.
 #[derive(Debug, Args)]
@@ -89,19 +93,19 @@ pub fn contenders(list: &str) -> Result<Vec<Contender>, String> {
 }
 
 /// `rotorpath compare`.
-pub fn run(args: &CompareArgs) -> Result<(), String> {
-    let contenders = contenders(&args.controllers)?;
+pub fn run(args: &CompareArgs) -> Result<(), Failure> {
+    let contenders = contenders(&args.controllers).map_err(Failure::input)?;
     if !(args.tolerance.is_finite() && args.tolerance > 0.0) {
-        return Err(format!(
+        return Err(Failure::input(format!(
             "--tolerance: must be a finite number > 0 (got {})",
             args.tolerance
-        ));
+        )));
     }
     if !(args.hold.is_finite() && args.hold >= 0.0) {
-        return Err(format!(
+        return Err(Failure::input(format!(
             "--hold: must be a finite number ≥ 0 (got {})",
             args.hold
-        ));
+        )));
     }
     let base = crate::load::scenario(&args.scenario, args.duration, args.dt)?;
     let dir = &args.out_dir;
@@ -132,7 +136,20 @@ pub fn run(args: &CompareArgs) -> Result<(), String> {
     let mut out = stdout.lock();
     out.write_all(table(&flights).as_bytes())
         .and_then(|()| out.flush())
-        .map_err(|e| format!("stdout: {e}"))
+        .map_err(|e| format!("stdout: {e}"))?;
+    let unfinished: Vec<String> = flights
+        .iter()
+        .filter_map(|f| match &f.outcome {
+            Ok(m) if m.stop == StopReason::Completed => None,
+            Ok(m) => Some(format!("{}: {}", f.contender, run_cell(m))),
+            Err(reason) => Some(format!("{}: cannot fly: {reason}", f.contender)),
+        })
+        .collect();
+    if unfinished.is_empty() {
+        Ok(())
+    } else {
+        Err(Failure::Stopped(unfinished.join("; ")))
+    }
 }
 
 /// The contender's colour, the same in every figure whichever contenders are flown.

@@ -4,75 +4,52 @@
 
 use std::path::{Path, PathBuf};
 
-/// The first line of a sweep shard file.
-pub const MAGIC: &str = "# rotorpath sweep v1";
+/// The first line of a sweep file (v2: with the build line and the trailer of
+/// [`rotorpath_core::provenance`]).
+pub const MAGIC: &str = "# rotorpath sweep v2";
 
 /// The prefix of the line giving the sweep's number of runs.
 pub const RUNS: &str = "# runs: ";
 
-/// One shard file, split into its parts.
-struct Shard {
-    /// The `# ` lines other than the shard line (what identifies the sweep).
-    identity: String,
-    k: usize,
-    n: usize,
-    columns: String,
-    rows: Vec<String>,
+/// The build line of a sweep file, with its newline: the core's and the CLI's sources (the
+/// starts are drawn here, the runs flown by the core).
+pub fn build_line() -> String {
+    format!(
+        "{}rotorpath {} core {} cli {}\n",
+        rotorpath_core::provenance::BUILD_PREFIX,
+        rotorpath_core::provenance::VERSION,
+        rotorpath_core::provenance::CORE_SOURCE,
+        env!("ROTORPATH_CLI_SOURCE")
+    )
 }
 
-/// Whether the file at `path` starts like a sweep shard (so `merge` reads it as one).
+/// Whether the file at `path` starts like a sweep file of some version (so `merge` reads it
+/// as one).
 pub fn is_sweep_file(path: &Path) -> bool {
     use std::io::Read;
-    let mut head = [0u8; MAGIC.len()];
+    let prefix = &MAGIC[..MAGIC.len() - 1];
+    let mut head = vec![0u8; prefix.len()];
     std::fs::File::open(path)
         .and_then(|mut f| f.read_exact(&mut head))
         .is_ok()
-        && head == *MAGIC.as_bytes()
-}
-
-fn read(path: &Path) -> Result<Shard, String> {
-    let at = |what: String| format!("{}: {what}", path.display());
-    let text = std::fs::read_to_string(path).map_err(|e| at(format!("cannot read: {e}")))?;
-    if !text.starts_with(&format!("{MAGIC}\n")) {
-        return Err(at(format!("not a sweep shard (no `{MAGIC}` line)")));
-    }
-    if !text.ends_with('\n') {
-        return Err(at("ends mid-line: an incomplete file".into()));
-    }
-    let mut identity = String::new();
-    let mut shard = None;
-    let mut lines = text.lines();
-    let columns = loop {
-        let line = lines.next().ok_or_else(|| at("no column line".into()))?;
-        if let Some(kn) = line.strip_prefix("# shard: ") {
-            shard = Some(crate::atlas::parse_shard(kn).map_err(at)?);
-        } else if line.starts_with("# ") {
-            identity.push_str(line);
-            identity.push('\n');
-        } else {
-            break line.to_string();
-        }
-    };
-    if columns != super::HEADER {
-        return Err(at("its columns are not this version's sweep columns".into()));
-    }
-    let (k, n) = shard.ok_or_else(|| at("not a shard (no `# shard: K/N` line)".into()))?;
-    Ok(Shard {
-        identity,
-        k,
-        n,
-        columns,
-        rows: lines.map(str::to_string).collect(),
-    })
+        && head == prefix.as_bytes()
 }
 
 /// `rotorpath merge` of sweep shards into `out`.
-pub fn run(files: &[PathBuf], out: &Path) -> Result<(), String> {
+pub fn run(files: &[PathBuf], out: &Path, allow_mixed_builds: bool) -> Result<(), String> {
     let shards = files
         .iter()
-        .map(|p| read(p).map(|s| (p, s)))
+        .map(|p| crate::atlas::read_shard(p, MAGIC, "sweep").map(|s| (p, s)))
         .collect::<Result<Vec<_>, _>>()?;
     let (first_path, first) = shards.first().ok_or("no shard files given")?;
+    for (p, s) in &shards {
+        if s.columns != super::HEADER {
+            return Err(format!(
+                "{}: its columns are not this version's sweep columns",
+                p.display()
+            ));
+        }
+    }
     crate::atlas::check_shard_set(
         &shards
             .iter()
@@ -80,6 +57,13 @@ pub fn run(files: &[PathBuf], out: &Path) -> Result<(), String> {
             .collect::<Vec<_>>(),
         "sweep",
         "its scenario or settings differ",
+    )?;
+    crate::atlas::check_builds(
+        &shards
+            .iter()
+            .map(|(p, s)| (p.as_path(), s.build.as_str()))
+            .collect::<Vec<_>>(),
+        allow_mixed_builds,
     )?;
     let runs: u64 = first
         .identity
@@ -116,11 +100,15 @@ pub fn run(files: &[PathBuf], out: &Path) -> Result<(), String> {
             rows.len()
         ));
     }
-    let mut text = first.columns.clone();
+    let mut text = first.magic_and_build.clone();
+    text.push_str(&first.identity);
+    text.push_str(&first.columns);
     text.push('\n');
+    let n = rows.len();
     for (_, r) in rows {
         text.push_str(r);
         text.push('\n');
     }
+    rotorpath_core::provenance::seal(&mut text, n);
     crate::atlas::write_whole(out, &text)
 }

@@ -15,7 +15,6 @@ mod plot;
 mod run;
 mod start;
 
-use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
@@ -26,6 +25,7 @@ use rayon::prelude::*;
 use rotorpath_core::StopReason;
 
 use crate::convergence::Convergence;
+use crate::failure::Failure;
 use run::{Ending, Outcome};
 use start::{Bounds, RunLength};
 
@@ -164,8 +164,8 @@ impl SweepArgs {
         self.bounds().validate()
     }
 
-    /// The lines that identify this sweep (everything a row depends on), written at the top of
-    /// a shard file so that `merge` joins only shards of one sweep.
+    /// The lines at the top of the file: the format, the build, and what identifies this sweep
+    /// (everything a row depends on), so that `merge` joins only shards of one sweep.
     fn identity(&self, base: &rotorpath_core::Scenario) -> Result<String, String> {
         let toml = base
             .to_toml_string()
@@ -177,8 +177,9 @@ impl SweepArgs {
             .collect::<Vec<_>>()
             .join(",");
         Ok(format!(
-            "{}\n# scenario: {} (fnv1a64 {:#018x})\n{}{}\n# starts: seed {} radius {} speed {} rate {} gamma_span {} gamma_dot_max {} antipodal_fraction {} antipodal_deg {} distances [{}] secs_per_metre {}\n# convergence: tolerance_m {} hold_secs {} time_limit_secs {} dt_secs {} refine {}\n",
+            "{}\n{}# scenario: {} (fnv1a64 {:#018x})\n{}{}\n# starts: seed {} radius {} speed {} rate {} gamma_span {} gamma_dot_max {} antipodal_fraction {} antipodal_deg {} distances [{}] secs_per_metre {}\n# convergence: tolerance_m {} hold_secs {} time_limit_secs {} dt_secs {} refine {}\n",
             merge::MAGIC,
+            merge::build_line(),
             base.name,
             rotorpath_core::csv::fnv1a64(toml.as_bytes()),
             merge::RUNS,
@@ -239,12 +240,15 @@ fn row(o: &Outcome) -> String {
 }
 
 /// `rotorpath sweep`.
-pub fn run(args: &SweepArgs) -> Result<(), String> {
-    args.check()?;
+///
+/// Exit status 0 when every run was flown, however it ended (a failed run is a row); 2 for bad
+/// flags or a bad scenario file; 1 when the work could not be done.
+pub fn run(args: &SweepArgs) -> Result<(), Failure> {
+    args.check().map_err(Failure::input)?;
     let mut base = crate::load::scenario(&args.scenario, None, None)?;
     args.integrator
         .apply(&mut base)
-        .map_err(|e| format!("{}: {e}", args.scenario.display()))?;
+        .map_err(|e| Failure::input(format!("{}: {e}", args.scenario.display())))?;
     let bounds = args.bounds();
     let timing = RunLength {
         dt_secs: args.run.dt,
@@ -276,9 +280,9 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
         let scenario = rotorpath_core::Scenario::from_toml_str(&text)
             .map_err(|e| format!("run {index}: the written scenario does not read back: {e}"))?;
         if scenario != start.scenario {
-            return Err(format!(
+            return Err(Failure::Failed(format!(
                 "run {index}: the scenario changed in its TOML round trip"
-            ));
+            )));
         }
         let outcome = run::simulate(&start::Start { scenario, ..start }, &convergence)?;
         println!("{HEADER}\n{}", row(&outcome));
@@ -289,7 +293,8 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
         .shard
         .as_deref()
         .map(crate::atlas::parse_shard)
-        .transpose()?;
+        .transpose()
+        .map_err(Failure::input)?;
     let indices: Vec<u64> = match shard {
         None => (0..args.runs).collect(),
         Some((k, n)) => (0..args.runs)
@@ -302,7 +307,8 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
         if let Some(n) = args.threads {
             b = b.num_threads(n);
         }
-        b.build().map_err(|e| format!("--threads: {e}"))?
+        b.build()
+            .map_err(|e| Failure::input(format!("--threads: {e}")))?
     };
     let bar = progress_bar(indices.len() as u64, args.quiet);
     let converged = AtomicU64::new(0);
@@ -327,7 +333,7 @@ pub fn run(args: &SweepArgs) -> Result<(), String> {
 
     if let Some(path) = &args.out {
         let identity = match shard {
-            None => String::new(),
+            None => args.identity(&base)?,
             Some((k, n)) => format!("{}# shard: {k}/{n}\n", args.identity(&base)?),
         };
         write_csv(path, &identity, &outcomes)?;
@@ -398,20 +404,18 @@ fn progress_bar(len: u64, quiet: bool) -> ProgressBar {
     bar
 }
 
-/// The CSV: `identity` (a shard's `# ` lines, empty for a whole sweep), the header, a row per run.
+/// The file: `identity` (the `# ` lines: format, build, what the rows depend on, and a shard's
+/// `# shard:` line), the header, a row per run, and the trailer that proves them whole
+/// ([`rotorpath_core::provenance`]). Written through a temporary file, so a failed run leaves
+/// no partial file under the final name.
 fn write_csv(path: &Path, identity: &str, outcomes: &[Outcome]) -> Result<(), String> {
-    let file = std::fs::File::create(path)
-        .map_err(|e| format!("{}: cannot create: {e}", path.display()))?;
-    let mut w = BufWriter::new(file);
-    let mut write = || -> std::io::Result<()> {
-        w.write_all(identity.as_bytes())?;
-        writeln!(w, "{HEADER}")?;
-        for o in outcomes {
-            writeln!(w, "{}", row(o))?;
-        }
-        w.flush()
-    };
-    write().map_err(|e| format!("{}: {e}", path.display()))
+    let mut text = format!("{identity}{HEADER}\n");
+    for o in outcomes {
+        text.push_str(&row(o));
+        text.push('\n');
+    }
+    rotorpath_core::provenance::seal(&mut text, outcomes.len());
+    crate::atlas::write_whole(path, &text)
 }
 
 /// Nearest-rank percentile of sorted values.

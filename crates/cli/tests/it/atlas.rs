@@ -58,7 +58,7 @@ fn shards_merge_to_the_unsharded_file_byte_for_byte() {
     let whole = dir.join("whole.csv");
     ok(&atlas(&["--out", whole.to_str().expect("utf-8")]));
     let text = read(&whole);
-    assert!(text.starts_with("# rotorpath atlas v1\n"), "{text}");
+    assert!(text.starts_with("# rotorpath atlas v2\n"), "{text}");
     let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
     assert_eq!(rows.len(), 1 + 3 * 2 * 2, "columns + 12 rows:\n{text}");
     assert!(rows[1].starts_with("paper,0,0,"), "{}", rows[1]);
@@ -132,7 +132,9 @@ fn a_cell_is_the_cores_verdict_for_that_start() {
         .lines()
         .skip_while(|l| l.starts_with('#'))
         .skip(1)
+        .filter(|l| !l.starts_with("# end: "))
         .collect();
+    assert_eq!(rows.len(), a.len(), "a row per cell");
     for (k, row) in rows.iter().enumerate() {
         assert_eq!(
             *row,
@@ -183,6 +185,25 @@ fn merge_refuses_what_does_not_belong() {
             + "\n",
     )
     .expect("write");
+    // A shard whose numbers were changed, and one of the format before the trailer.
+    let a1 = read(&p("a1.csv"));
+    let row = a1
+        .lines()
+        .find(|l| l.starts_with("paper,") || l.starts_with("lee,"))
+        .expect("a row");
+    std::fs::write(
+        p("tampered.csv"),
+        a1.replacen(row, &row.replacen(",", ",1", 2), 1),
+    )
+    .expect("write");
+    let v1 = a1
+        .replacen("# rotorpath atlas v2\n", "# rotorpath atlas v1\n", 1)
+        .lines()
+        .filter(|l| !l.starts_with("# build: ") && !l.starts_with("# end: "))
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n";
+    std::fs::write(p("v1.csv"), v1).expect("write");
     let merge = |files: &[&str]| {
         bin()
             .arg("merge")
@@ -196,7 +217,9 @@ fn merge_refuses_what_does_not_belong() {
         (&["a0.csv", "b1.csv"][..], "another atlas"),
         (&["a0.csv"][..], "missing"),
         (&["a0.csv", "a0.csv"][..], "both are shard 0/2"),
-        (&["a0.csv", "cut.csv"][..], "incomplete"),
+        (&["a0.csv", "cut.csv"][..], "no trailer"),
+        (&["a0.csv", "tampered.csv"][..], "a line was changed"),
+        (&["a0.csv", "v1.csv"][..], "format v1"),
         (&["a0.csv", "nothing.csv"][..], "cannot read"),
     ] {
         let o = merge(files);
@@ -268,7 +291,11 @@ fn bad_grids_and_shards_get_one_line_and_exit_1() {
     ] {
         let o = bin().args(base).args(args).output().expect("runs");
         let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(1), "{args:?} accepted: {err}");
+        assert_eq!(
+            o.status.code(),
+            Some(common::EXIT_BAD_INPUT),
+            "{args:?} accepted: {err}"
+        );
         assert!(
             err.contains(what) && err.lines().count() == 1,
             "{args:?}: {err}"

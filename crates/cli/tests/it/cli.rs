@@ -97,8 +97,8 @@ fn bad_input_gives_one_line_and_a_failure_exit() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(
             out.status.code(),
-            Some(1),
-            "{to}: expected exit 1, stderr {err:?}"
+            Some(common::EXIT_BAD_INPUT),
+            "{to}: expected exit 2 (bad input), stderr {err:?}"
         );
         assert_eq!(
             err.trim_end().lines().count(),
@@ -115,14 +115,18 @@ fn bad_input_gives_one_line_and_a_failure_exit() {
         .args(["simulate", "/nonexistent.toml"])
         .output()
         .expect("run");
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(common::EXIT_BAD_INPUT));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read"));
     let out = bin()
         .args(["simulate", "assets/scenarios/paper.toml", "--dt", "nan"])
         .current_dir(repo())
         .output()
         .expect("run");
-    assert_eq!(out.status.code(), Some(1), "--dt nan must be refused");
+    assert_eq!(
+        out.status.code(),
+        Some(common::EXIT_BAD_INPUT),
+        "--dt nan must be refused"
+    );
     assert!(String::from_utf8_lossy(&out.stderr).contains("--dt"));
 }
 
@@ -197,4 +201,158 @@ fn simulate_refuses_bad_lee_scenarios_naming_the_key() {
             .expect("run rotorpath");
         common::assert_refused(&out, key, what);
     }
+}
+
+/// The exit status says how the run ended (issue 20, item 2), one case per stop reason: 0
+/// completed, 3 for every early stop — with the reason on standard error and the CSV written
+/// up to the stop — and the same from `figures` and `compare`.
+#[test]
+fn the_exit_status_says_how_the_run_ended() {
+    use rotorpath_core::control::spec::{ControllerKind, HeadingSpec};
+    use rotorpath_core::{Method, PathSpec};
+    let dir = scratch("exit-status");
+    let paper = Scenario::paper();
+    // Upside down 3 m above the ground, rotor forces ≥ 0: a free fall onto it.
+    let mut fall = Scenario::from_toml_str(&common::read("crates/core/scenarios/wind/hold.toml"))
+        .expect("hold.toml");
+    fall.initial.position = [0.0, 0.0, -3.0];
+    fall.initial.attitude_rpy_deg = [180.0, 0.0, 0.0];
+    fall.vehicle.thrust_limits = Some([0.0, 0.5 * 4.76 * 9.81]);
+    fall.environment
+        .as_mut()
+        .expect("[environment]")
+        .ground_altitude = Some(0.0);
+    // Upside down under RK4 at dt = 0.05 s: one step throws R off SO(3).
+    let mut coarse =
+        Scenario::from_toml_str(&common::read("assets/scenarios/inverted.toml")).expect("inverted");
+    coarse.integrator.method = Method::Rk4;
+    coarse.dt_secs = 0.05;
+    coarse.output_every_secs = 0.05;
+    // A pole on the path ahead (s = 0.3): dopri5's step collapses before it.
+    let mut pole = paper.clone();
+    pole.path = PathSpec::expression("s+1/(s-0.3)", "s", "-10").expect("parses");
+    pole.initial.gamma = 0.0;
+    pole.duration_secs = 5.0;
+    // Lee on a path that runs away (a cubic over s − 1): the vehicle diverges.
+    let mut runaway = paper.clone();
+    runaway.path = PathSpec::expression("s*s*s/(s-1)", "s", "-10").expect("parses");
+    runaway.initial.gamma = 0.0;
+    runaway.initial.position = [0.0, 10.0, -15.0];
+    runaway.controller.kind = ControllerKind::Lee;
+    runaway.controller.b1d = Some(HeadingSpec::Fixed([1.0, 0.0, 0.0]));
+    runaway.duration_secs = 10.0;
+    let mut short = paper.clone();
+    short.duration_secs = 0.2;
+    for (name, scenario, code, reason) in [
+        ("completed", &short, 0, None),
+        ("crashed", &fall, 3, Some("hit the ground")),
+        ("step-too-coarse", &coarse, 3, Some("dt too coarse")),
+        ("step-too-small", &pole, 3, Some("the step fell below")),
+        ("diverged", &runaway, 3, Some("diverged")),
+    ] {
+        let file = dir.join(format!("{name}.toml"));
+        let csv = dir.join(format!("{name}.csv"));
+        std::fs::write(&file, scenario.to_toml_string().expect("toml")).expect("write");
+        let out = bin()
+            .arg("simulate")
+            .arg(&file)
+            .arg("--out")
+            .arg(&csv)
+            .arg("--quiet")
+            .output()
+            .expect("run");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "{name}: stderr {err:?}");
+        match reason {
+            None => assert!(err.is_empty(), "{name}: {err}"),
+            Some(r) => {
+                assert!(
+                    err.contains(r) && err.contains(" at t = ") && err.lines().count() == 1,
+                    "{name}: stderr {err:?} does not give the reason {r:?}"
+                );
+                let rows = std::fs::read_to_string(&csv).expect("CSV written");
+                assert!(
+                    rows.lines().count() >= 2,
+                    "{name}: the CSV is written up to the stop"
+                );
+            }
+        }
+    }
+    // figures and compare say the same of the fall.
+    let file = dir.join("crashed.toml");
+    let out = bin()
+        .arg("figures")
+        .arg(&file)
+        .arg("--out-dir")
+        .arg(dir.join("fig"))
+        .output()
+        .expect("run");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "figures: {err}");
+    assert!(err.contains("hit the ground"), "figures: {err}");
+    assert!(dir.join("fig").read_dir().expect("figures written").count() > 0);
+    let out = bin()
+        .arg("compare")
+        .arg(&file)
+        .args(["--controllers", "paper-limited", "--out-dir"])
+        .arg(dir.join("cmp"))
+        .output()
+        .expect("run");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "compare: {err}");
+    assert!(
+        err.contains("paper-limited: stopped: the vehicle hit the ground"),
+        "compare: {err}"
+    );
+    assert!(
+        dir.join("cmp/summary.csv").exists(),
+        "compare wrote its summary"
+    );
+}
+
+/// Where the controller is undefined at the start (a = 0 of (14) exactly), the run stops at
+/// once: exit 3, and the one row leaves every controller column empty instead of writing
+/// zeros that would read as "on the path, no error" (issue 20, item 1).
+#[test]
+fn a_row_where_the_controller_is_undefined_has_empty_controller_columns() {
+    use rotorpath_core::PathSpec;
+    let mut s = Scenario::paper();
+    s.path = PathSpec::Line {
+        origin: [0.0, 0.0, 0.0],
+        direction: [0.0, 0.0, 1.0],
+    };
+    s.gains.kgamma = 20.0;
+    let q = 9.81 / s.gains.kgamma;
+    let gamma_dot = s.timing.cruise - q / (1.0 - q);
+    s.initial.gamma = 3.0;
+    s.initial.gamma_dot = gamma_dot;
+    s.initial.position = [0.0, 0.0, 3.0];
+    s.initial.attitude_rpy_deg = [0.0; 3];
+    s.initial.velocity_body = [0.0, 0.0, gamma_dot];
+    s.initial.omega_body = [0.0; 3];
+    let dir = scratch("undefined-start");
+    let file = dir.join("a0.toml");
+    std::fs::write(&file, s.to_toml_string().expect("toml")).expect("write");
+    let out = bin().arg("simulate").arg(&file).output().expect("run");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "{err}");
+    assert!(
+        err.contains("thrust") && err.contains("at t = 0 s"),
+        "{err}"
+    );
+    let csv = String::from_utf8_lossy(&out.stdout);
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let row: Vec<&str> = lines.next().expect("the row at t = 0").split(',').collect();
+    assert_eq!(lines.next(), None, "one row");
+    let cell = |name: &str| row[header.iter().position(|c| *c == name).expect(name)];
+    for name in ["T", "Td", "e1x", "V4", "n1", "F1", "tau1", "pdx", "r3dz"] {
+        assert_eq!(
+            cell(name),
+            "",
+            "column {name} holds {:?}, not computed",
+            cell(name)
+        );
+    }
+    assert_eq!(cell("pz"), "3", "the state is written");
 }

@@ -22,6 +22,19 @@ pub fn stdout_of(out: &Output, what: &str) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
+/// The standard output of `rotorpath <what>`, whose runs must all have been flown: exit 0, or
+/// 3 when one stopped early (a result like any other here; else its status and standard error
+/// in the panic).
+pub fn stdout_of_flown(out: &Output, what: &str) -> String {
+    assert!(
+        out.status.success() || out.status.code() == Some(EXIT_STOPPED),
+        "rotorpath {what} failed ({}): {}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
 pub fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
@@ -94,14 +107,19 @@ pub fn bad_lee_scenarios() -> Vec<(&'static str, String, &'static str)> {
     ]
 }
 
-/// The run failed with exit status 1 and one line on stderr naming `key`, no panic and
-/// nothing on stdout.
+/// The exit status of bad input (a flag, a scenario file).
+pub const EXIT_BAD_INPUT: i32 = 2;
+/// The exit status of a run that stopped before its end.
+pub const EXIT_STOPPED: i32 = 3;
+
+/// The run was refused as bad input (exit status 2) with one line on stderr naming `key`, no
+/// panic and nothing on stdout.
 pub fn assert_refused(out: &Output, key: &str, what: &str) {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(
         out.status.code(),
-        Some(1),
-        "{what}: expected exit 1, stderr {err:?}"
+        Some(EXIT_BAD_INPUT),
+        "{what}: expected exit 2 (bad input), stderr {err:?}"
     );
     assert!(!err.contains("panicked"), "{what}: panicked: {err}");
     assert_eq!(

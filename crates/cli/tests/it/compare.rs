@@ -32,8 +32,10 @@ fn compare(scenario: &Path, out_dir: &Path, extra: &[&str]) -> Output {
         .expect("run rotorpath compare")
 }
 
+/// The table of a compare whose contenders all flew (exit 0) or some stopped early or could
+/// not fly (exit 3).
 fn stdout_of(out: &Output) -> String {
-    common::stdout_of(out, "compare")
+    common::stdout_of_flown(out, "compare")
 }
 
 /// summary.csv as (controller, column → cell).
@@ -168,7 +170,10 @@ fn assert_csvs_equal_simulate(name: &str, rel: &str, duration: f64, contenders: 
             .arg(&expected)
             .status()
             .expect("run rotorpath simulate");
-        assert!(status.success(), "simulate {c}: {status}");
+        assert!(
+            status.success() || status.code() == Some(common::EXIT_STOPPED),
+            "simulate {c}: {status}"
+        );
         let want = std::fs::read(&expected).expect("simulate's CSV");
         let got = std::fs::read(out_dir.join(format!("{c}.csv"))).expect("compare's CSV");
         assert!(
@@ -242,11 +247,17 @@ fn on_the_paper_start_only_the_unlimited_paper_controller_thrusts_negative() {
 fn a_contender_that_cannot_fly_is_a_row_and_the_others_fly() {
     // A fixed point: Lee hovers there, the paper's controller needs p_d' ≠ 0.
     let dir = scratch("compare-cannot-paper");
-    let table = stdout_of(&compare(
+    let out = compare(
         Path::new("assets/scenarios/lee-case2.toml"),
         &dir,
         &["--duration", "1"],
-    ));
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(common::EXIT_STOPPED),
+        "a contender that cannot fly is a run that did not complete"
+    );
+    let table = stdout_of(&out);
     let row = |name: &str| {
         table
             .lines()

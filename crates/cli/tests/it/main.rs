@@ -7,4 +7,5 @@ mod common;
 mod atlas;
 mod cli;
 mod compare;
+mod fuzz;
 mod sweep;

@@ -30,10 +30,11 @@ fn stdout_of(out: &Output) -> String {
     common::stdout_of(out, "sweep")
 }
 
-/// The CSV as a header and rows of cells.
+/// The CSV as a header and rows of cells (the `# ` lines — format, build, settings, trailer —
+/// left out).
 fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
     let text = std::fs::read_to_string(path).expect("CSV written");
-    let mut lines = text.lines();
+    let mut lines = text.lines().filter(|l| !l.starts_with("# "));
     let header = lines
         .next()
         .expect("a header")
@@ -441,6 +442,33 @@ fn sweep_shards_merge_to_the_unsharded_file_byte_for_byte() {
         "--out",
         other.to_str().expect("utf-8 path"),
     ]));
+    // A shard whose numbers were changed, one cut short of its trailer, one of another build.
+    let text = std::fs::read_to_string(&shards[1]).expect("shard");
+    let tampered = dir.join("tampered.csv");
+    let row = text
+        .lines()
+        .find(|l| l.starts_with("1,"))
+        .expect("run 1's row");
+    let cells: Vec<&str> = row.split(',').collect();
+    let changed = row.replacen(cells[3], &format!("{}1", cells[3]), 1);
+    std::fs::write(&tampered, text.replacen(row, &changed, 1)).expect("write");
+    let cut = dir.join("cut.csv");
+    std::fs::write(&cut, &text[..text.rfind("# end: ").expect("a trailer")]).expect("write");
+    let rebuilt = dir.join("rebuilt.csv");
+    let build = text
+        .lines()
+        .find(|l| l.starts_with("# build: "))
+        .expect("a build line");
+    // Another build's shard, whole (its trailer made anew over the other build line).
+    let mut other_build = text[..text.rfind("# end: ").expect("a trailer")].replacen(
+        build,
+        "# build: rotorpath 9.9.9 core 0 cli 0",
+        1,
+    );
+    rotorpath_core::provenance::seal(&mut other_build, 3);
+    std::fs::write(&rebuilt, other_build).expect("write");
+    let path_of = |p: &Path| p.to_str().expect("utf-8 path").to_string();
+    let (tampered, cut, rebuilt) = (path_of(&tampered), path_of(&cut), path_of(&rebuilt));
     for (files, what) in [
         (
             vec![
@@ -449,6 +477,18 @@ fn sweep_shards_merge_to_the_unsharded_file_byte_for_byte() {
                 shards[2].as_str(),
             ],
             "another sweep",
+        ),
+        (
+            vec![shards[0].as_str(), tampered.as_str(), shards[2].as_str()],
+            "a line was changed",
+        ),
+        (
+            vec![shards[0].as_str(), cut.as_str(), shards[2].as_str()],
+            "no trailer",
+        ),
+        (
+            vec![shards[0].as_str(), rebuilt.as_str(), shards[2].as_str()],
+            "shards of two builds",
         ),
         (vec![shards[0].as_str(), shards[1].as_str()], "missing"),
         (
@@ -463,6 +503,43 @@ fn sweep_shards_merge_to_the_unsharded_file_byte_for_byte() {
         assert!(err.contains(what), "{files:?}: {err}");
         assert_eq!(err.trim_end().lines().count(), 1, "{err}");
         assert!(!out.exists(), "{files:?}: a merge was written");
+    }
+    // Knowingly, shards of two builds merge (the first's build line, a warning).
+    let o = bin()
+        .arg("merge")
+        .args([&shards[0], &rebuilt, &shards[2]])
+        .arg("--allow-mixed-builds")
+        .arg("--out")
+        .arg(&merged)
+        .output()
+        .expect("merge runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("9.9.9"));
+    assert_eq!(
+        std::fs::read(&merged).expect("merged"),
+        std::fs::read(&whole).expect("whole"),
+        "the rows are the same ones"
+    );
+    // verify: the whole file and a shard are whole; the tampered and cut ones are not.
+    let o = bin()
+        .arg("verify")
+        .args([whole.to_str().expect("utf-8"), &shards[0]])
+        .output()
+        .expect("verify runs");
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{out}");
+    assert!(
+        out.contains("whole: 9 rows") && out.contains("whole: 3 rows"),
+        "{out}"
+    );
+    for (file, what) in [(&tampered, "a line was changed"), (&cut, "no trailer")] {
+        let o = bin().arg("verify").arg(file).output().expect("verify runs");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{file}: {err}");
+        assert!(
+            err.contains(what) && err.lines().count() == 1,
+            "{file}: {err}"
+        );
     }
 
     // --shard needs --out, and does not go with --plot.
@@ -483,7 +560,11 @@ fn sweep_shards_merge_to_the_unsharded_file_byte_for_byte() {
     ] {
         let o = sweep(args);
         let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert_eq!(
+            o.status.code(),
+            Some(common::EXIT_BAD_INPUT),
+            "{args:?}: {err}"
+        );
         assert!(err.contains(what), "{args:?}: {err}");
     }
 }
