@@ -4,7 +4,7 @@
 # each with precompressed .gz (gzip -9) and .br (brotli -q 11, when web/setup.sh could install
 # Debian's brotli; else gzip only, and this says so).
 # Installs what it needs first (web/setup.sh). Never runs Debian's wasm-opt: binaryen 108
-# corrupts wasm-bindgen 0.2.130 output (see shared/design/web-stack.md).
+# corrupts wasm-bindgen 0.2.130 output (see docs/web-stack.md).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
