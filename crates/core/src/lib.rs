@@ -5,7 +5,46 @@
 //! controller on SO(3) with a saturated position error, thrust that may go negative, and a timing
 //! law for the path parameter that keeps the controller defined from any start.
 //!
-//! Conventions (see `shared/design/controller.md`; equation numbers are the paper's):
+//! It also flies Lee, Leok & McClamroch's geometric SE(3) tracking controller (IEEE CDC 2010) as
+//! a baseline, six kinds of path, real-world effects (wind, turbulence, the ground, model
+//! mismatch, rotor limits and lag, noisy sampled sensors), and integrates with Dormand–Prince
+//! 5(4) (error control and dense output) by default or fixed-step RK4 on request. It has no UI
+//! dependency and builds for `wasm32-unknown-unknown` unchanged.
+//!
+//! # Flying a scenario
+//!
+//! A [`Scenario`] is what a TOML scenario file holds (the format: `docs/scenario-format.md` in
+//! the repository); a [`Simulation`] flies it and hands every [`Sample`] (one per
+//! `output_every`) to a callback:
+//!
+//! ```
+//! use rotorpath_core::{Scenario, Simulation, StopReason};
+//!
+//! // The paper's Section V: 25 m from the path and upside down.
+//! let scenario = Scenario::paper();
+//! let mut sim = Simulation::new(&scenario)?;
+//! let mut samples = Vec::new();
+//! let reason = sim.run(|s| samples.push(*s));
+//! assert_eq!(reason, StopReason::Completed);
+//!
+//! let first = samples.first().expect("a sample at t = 0");
+//! let last = samples.last().expect("a sample at the end");
+//! // The paper's controller starts with negative thrust (it pushes toward the belly) ...
+//! assert!(first.thrust < 0.0);
+//! // ... and 10 s later the vehicle is on the path.
+//! assert!((last.t - 10.0).abs() < 1e-9);
+//! assert!(last.e1.length() < 1e-3, "|e1| = {} m", last.e1.length());
+//! # Ok::<(), rotorpath_core::ScenarioError>(())
+//! ```
+//!
+//! A file is read with [`Scenario::from_toml_str`]; the shipped files are in
+//! [`scenario::SHIPPED`]. The vector types in [`Sample`] are glam's, re-exported as
+//! [`glam`] so that a caller need not match versions.
+//!
+//! # Conventions
+//!
+//! The theory, equation by equation, with where each equation lives in this crate, is
+//! `docs/theory.md` in the repository; equation numbers are the CDC 2009 paper's.
 //! - The inertial frame is north-east-down: `u3 = [0, 0, 1]` points down, gravity is `+g u3`,
 //!   altitude is `−z`.
 //! - `R` (`world_from_body`) rotates body to inertial; `r_i = R u_i`; thrust pushes along `−r3`.
@@ -14,9 +53,13 @@
 //! - Units are SI: m, s, kg, N, rad; degrees appear only in scenario files (`attitude_rpy_deg`).
 //!
 //! Modules: [`jet`] (automatic differentiation in time), [`expr`] (expressions in `s` on jets),
-//! [`math`], [`model`] (1)–(9), [`path`], [`control`] (11)–(33), [`sim`] (RK4), [`scenario`]
-//! (TOML files), [`csv`] (the flight CSV every front end writes), [`contender`] (the controllers
-//! compared), [`sensors`] (what the controller reads: sample-and-hold, seeded noise), [`outcome`] (a start flown to a verdict), [`explain`] (why a flight converges, sample by sample), [`atlas`] (grids of verdicts).
+//! [`math`], [`model`] (1)–(9), [`path`], [`control`] (11)–(33) and Lee's law, [`integrator`]
+//! (Dormand–Prince 5(4) and `[integrator]`), [`sim`] (the simulator: dopri5 or RK4),
+//! [`scenario`] (TOML files), [`environment`] (wind, turbulence, gusts, the ground), [`csv`]
+//! (the flight CSV every front end writes), [`contender`] (the controllers compared),
+//! [`sensors`] (what the controller reads: sample-and-hold, seeded noise), [`outcome`] (a start
+//! flown to a verdict), [`explain`] (why a flight converges, sample by sample), [`atlas`] (grids
+//! of verdicts).
 
 #![warn(missing_docs)]
 
@@ -36,6 +79,10 @@ pub mod path;
 pub mod scenario;
 pub mod sensors;
 pub mod sim;
+
+/// glam, the vector and matrix types of the API (`DVec3`, `DMat3`), re-exported so that a
+/// caller uses the same version as the core.
+pub use glam;
 
 pub use control::{
     Command, ControlError, ControlInput, ControlOutput, Controller, DesiredSpeed, Gains,
