@@ -28,4 +28,6 @@ mod properties;
 mod random_starts;
 mod robustness;
 mod scenario_errors;
+#[cfg(not(target_arch = "wasm32"))]
+mod scenario_doc;
 mod yaw;
