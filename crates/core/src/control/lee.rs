@@ -1,5 +1,6 @@
 //! The baseline: Lee, Leok & McClamroch's geometric tracking controller on SE(3) (CDC 2010),
-//! exactly as `docs/theory.md` ("Lee's SE(3) controller, as implemented") states it, in this project's NED convention.
+//! exactly as `docs/theory.md` ("Lee's SE(3) controller, as implemented") states it, in this
+//! project's NED convention.
 //!
 //! The reference is a trajectory, not a path: `x_d(t) = p_d(γ(t))` with `γ(t) = γ(0) + c t`,
 //! `γ̇ ≡ c`, `γ̈ = 0` (baseline.md, "Reference"). The law (baseline.md, "The law"):
