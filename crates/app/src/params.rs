@@ -1,7 +1,7 @@
 //! The named parameters: one table ([`PARAMS`]) of name, label, unit, accepted range, slider
 //! span, doc and the field it reads and writes. [`crate::Flight::param`] and
 //! [`crate::Flight::set_param`], the sliders (`ui/controls.rs`), the script handle's
-//! `set`/`get`/`params` (`web.rs`) and the README's table all read it; a URL fragment of
+//! `set`/`get`/`params` (`web.rs`) and docs/script-api.md's table all read it; a URL fragment of
 //! `name=value` pairs would too ([`Param::write`] applies one to a scenario before a flight
 //! exists).
 //!
@@ -90,7 +90,7 @@ pub struct Param {
     pub logarithmic: bool,
     /// The slider's section.
     pub group: Group,
-    /// What it is, with the paper's equation (the slider's hover text and the README's).
+    /// What it is, with the paper's equation (the slider's hover text and docs/script-api.md's).
     pub doc: &'static str,
     /// Where the value lives.
     pub slot: Slot,
@@ -173,7 +173,7 @@ fn write_rotor_preset(s: &mut Scenario, choice: f64) -> Result<(), ParamError> {
     Ok(())
 }
 
-/// Every named parameter, in the order the handle and the README list them.
+/// Every named parameter, in the order the handle and docs/script-api.md list them.
 pub const PARAMS: &[Param] = &[
     Param {
         name: "k1",
@@ -560,7 +560,7 @@ impl Param {
         self.read(&Scenario::paper()).unwrap_or(DEFAULT_SPEED)
     }
 
-    /// `[lo, hi] unit`, as messages and the README state the range.
+    /// `[lo, hi] unit`, as messages and docs/script-api.md state the range.
     #[must_use]
     pub fn range_text(&self) -> String {
         let (lo, hi) = self.range;
@@ -636,7 +636,7 @@ impl From<ScenarioError> for ParamError {
     }
 }
 
-/// The README's table of the handle's parameters (between its `params` markers), as a test
+/// docs/script-api.md's table of the handle's parameters (between its `params` markers), as a test
 /// checks it is.
 #[must_use]
 pub fn markdown_table() -> String {
@@ -730,27 +730,27 @@ mod tests {
         assert_eq!(e, "k1: must be within [0.001, 1000] 1/s (got 5e-324)");
     }
 
-    /// Native only: the README is read from the checkout, not built into the crate.
+    /// Native only: docs/script-api.md is read from the checkout, not built into the crate.
     #[cfg(not(target_arch = "wasm32"))]
     #[test]
     fn readme_lists_exactly_the_table() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../README.md");
-        let readme = std::fs::read_to_string(path).expect("README.md beside the workspace");
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/script-api.md");
+        let readme = std::fs::read_to_string(path).expect("docs/script-api.md in the workspace");
         let readme = readme.as_str();
         let begin = "<!-- params: begin -->\n";
         let end = "<!-- params: end -->";
         let start = readme
             .find(begin)
-            .expect("README has the params: begin marker")
+            .expect("docs/script-api.md has the params: begin marker")
             + begin.len();
         let stop = start
             + readme[start..]
                 .find(end)
-                .expect("README has the params: end marker");
+                .expect("docs/script-api.md has the params: end marker");
         let expected = markdown_table();
         assert!(
             readme[start..stop] == expected,
-            "README's parameter table differs from crates/app/src/params.rs; put this between \
+            "docs/script-api.md's parameter table differs from crates/app/src/params.rs; put this between \
              the markers:\n{expected}"
         );
     }

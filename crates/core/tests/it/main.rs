@@ -27,7 +27,7 @@ mod paper_scenario;
 mod properties;
 mod random_starts;
 mod robustness;
-mod scenario_errors;
 #[cfg(not(target_arch = "wasm32"))]
 mod scenario_doc;
+mod scenario_errors;
 mod yaw;
