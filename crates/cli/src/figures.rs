@@ -13,8 +13,21 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use rotorpath_core::{Sample, Simulation, StopReason};
 
+const FIGURES_HELP: &str = "\
+Examples:
+  rotorpath figures assets/scenarios/paper.toml --out-dir out/figures
+  rotorpath figures assets/scenarios/lemniscate.toml --out-dir out/lemniscate --duration 40
+
+Output: fig2_errors, fig3_actuation, fig4_timing and v4, each as .png and .svg, in --out-dir.
+
+Exit status: 0 when every run completed; 2 for bad input (a usage error, an unreadable or
+invalid scenario file); 3 when a run stopped early (diverged, a non-finite value, hit the
+ground, ...), with the stop reason on standard error; 1 for any other failure (e.g. the output
+cannot be written). See docs/cli.md.";
+
 /// Arguments of `rotorpath figures`.
 #[derive(Debug, Args)]
+#[command(after_long_help = FIGURES_HELP)]
 pub struct FiguresArgs {
     /// The scenario file.
     pub scenario: PathBuf,

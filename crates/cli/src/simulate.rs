@@ -8,8 +8,23 @@ use clap::Args;
 use rotorpath_core::csv::{header, push_row};
 use rotorpath_core::{Simulation, StopReason};
 
+const SIMULATE_HELP: &str = "\
+Examples:
+  rotorpath simulate assets/scenarios/paper.toml --out out/paper.csv
+  rotorpath simulate assets/scenarios/helix.toml --duration 30 --method rk4 --dt 0.002 > helix.csv
+  rotorpath simulate assets/scenarios/far.toml --integrator-tolerance 1e-11 --quiet --out far.csv
+
+Output: one CSV row per output_every (columns in docs/cli.md); under dopri5 one summary line
+on standard error (steps accepted and rejected, smallest and largest step, error estimate).
+
+Exit status: 0 when every run completed; 2 for bad input (a usage error, an unreadable or
+invalid scenario file); 3 when a run stopped early (diverged, a non-finite value, hit the
+ground, ...), with the stop reason on standard error; 1 for any other failure (e.g. the output
+cannot be written). See docs/cli.md.";
+
 /// Arguments of `rotorpath simulate`.
 #[derive(Debug, Args)]
+#[command(after_long_help = SIMULATE_HELP)]
 pub struct SimulateArgs {
     /// The scenario file (TOML).
     pub scenario: PathBuf,

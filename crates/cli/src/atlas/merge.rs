@@ -6,8 +6,20 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+const MERGE_HELP: &str = "\
+Examples:
+  rotorpath merge shard-*.csv --out atlas.csv
+  rotorpath merge out/sweep-shard-*.csv --out sweep.csv
+
+Output: the file the unsharded atlas or sweep writes, byte for byte. Shards of another atlas or
+sweep, a missing or repeated shard or a file cut short are refused with one line naming the
+file, and nothing is written.
+
+Exit status: 0 merged; 1 refused (with the reason on standard error). See docs/cli.md.";
+
 /// Arguments of `rotorpath merge`.
 #[derive(Debug, Args)]
+#[command(after_long_help = MERGE_HELP)]
 pub struct MergeArgs {
     /// The shard files (`rotorpath atlas|sweep --shard K/N --out F`), every K of one N once.
     #[arg(required = true)]

@@ -18,8 +18,23 @@ use rotorpath_core::outcome::Convergence;
 pub(crate) use merge::check_shard_set;
 pub use merge::{MergeArgs, run as merge};
 
+const ATLAS_HELP: &str = "\
+Examples:
+  rotorpath atlas assets/scenarios/paper.toml --x tilt:0:180:48 --y azimuth:0:360:48 \\
+      --controller paper,paper-limited,lee,lee-nonnegative --out atlas.csv --plot atlas.png
+  rotorpath atlas assets/scenarios/paper.toml --x k1:0.25:4:32 --y k3:1:20:32 --out k1-k3.csv
+  rotorpath atlas assets/scenarios/paper.toml --x tilt:0:180:90 --y azimuth:0:360:90 \\
+      --shard 3/16 --out shard-3.csv        # then: rotorpath merge shard-*.csv --out atlas.csv
+
+Output: one CSV row per controller and cell after `# ` header lines naming the grid, the
+controllers, the settings and the scenario's digest (docs/atlas.md); heat maps (--plot).
+
+Exit status: 0 when the work was done (failed runs are data in the file); 2 for bad input (a
+usage error, an unreadable or invalid scenario file); 1 for any other failure. See docs/cli.md.";
+
 /// Arguments of `rotorpath atlas`.
 #[derive(Debug, Args)]
+#[command(after_long_help = ATLAS_HELP)]
 pub struct AtlasArgs {
     /// The scenario every cell starts from (everything an axis does not set comes from it).
     pub scenario: PathBuf,

@@ -34,7 +34,8 @@ Files in --out-dir:
   compare.png/svg  |e1|, altitude, T and the angle between r3 and r3d, one colour each
   summary.csv      the table below with full precision
 
-The table (stdout, Markdown), measured at every RK4 step:
+The table (stdout, Markdown), measured at every integrator step (dopri5's accepted steps, or
+RK4's; --dt 0.001 caps them at 1 ms):
   run           completed, or why the simulator stopped and when; a contender that cannot fly
                 the scenario (e.g. the paper's controller on a constant path) says why
   converged     when |e1| went below --tolerance and stayed there for --hold (the sweep's
@@ -46,8 +47,17 @@ The table (stdout, Markdown), measured at every RK4 step:
                 torque after rotor limits, N m
   T < 0         time with negative applied thrust, s
 
-Exit status 1 for a bad scenario file, flag or output directory; a contender that cannot fly
-is a row of the table, not an error.";
+Examples:
+  rotorpath compare assets/scenarios/paper.toml --out-dir out/compare/paper
+  rotorpath compare assets/results/compare/fast.toml --out-dir out/compare/fast --controllers paper,lee
+  rotorpath compare assets/scenarios/lee-case2.toml --out-dir out/compare/lee-case2 --dt 0.001
+
+A contender that cannot fly the scenario is a row of the table, not an error.
+
+Exit status: 0 when every run completed; 2 for bad input (a usage error, an unreadable or
+invalid scenario file); 3 when a run stopped early (diverged, a non-finite value, hit the
+ground, ...), with the stop reason on standard error; 1 for any other failure (e.g. the output
+cannot be written). See docs/cli.md.";
 
 /// Arguments of `rotorpath compare`.
 #[derive(Debug, Args)]
@@ -64,7 +74,8 @@ pub struct CompareArgs {
     /// Override the scenario's duration, s.
     #[arg(long)]
     pub duration: Option<f64>,
-    /// Override the scenario's RK4 step, s.
+    /// The step, s: overrides the scenario's dt (RK4's step) and integrator.max_step (dopri5's
+    /// largest step).
     #[arg(long)]
     pub dt: Option<f64>,
     /// Converged when ‖e1‖ stays below this, m ... (as `sweep`)

@@ -29,8 +29,21 @@ use crate::convergence::Convergence;
 use run::{Ending, Outcome};
 use start::{Bounds, RunLength};
 
+const SWEEP_HELP: &str = "\
+Examples:
+  rotorpath sweep assets/scenarios/paper.toml --runs 10000 --out sweep.csv --plot sweep.png
+  rotorpath sweep assets/scenarios/paper.toml --runs 10000 --replay 4038 --write-scenario run.toml
+  rotorpath sweep assets/scenarios/paper.toml --runs 1000 --shard 0/4 --out shard-0.csv
+  rotorpath sweep assets/scenarios/paper.toml --distances 1,10,100,1000 --runs 80 --plot act.png
+
+Output: one CSV row per run (--out), a summary on standard output, a plot (--plot).
+
+Exit status: 0 when the work was done (failed runs are data in the file); 2 for bad input (a
+usage error, an unreadable or invalid scenario file); 1 for any other failure. See docs/cli.md.";
+
 /// Arguments of `rotorpath sweep`.
 #[derive(Debug, Args)]
+#[command(after_long_help = SWEEP_HELP)]
 pub struct SweepArgs {
     /// The scenario file the starts are drawn around.
     pub scenario: PathBuf,
