@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The README's "rotor lag, sensors, fixed pitch" numbers: sweeps of 400 random starts around the
-# paper's scenario under each effect, and `compare` on the paper's upside-down start with rotor
+# The "rotor lag, noisy sensors, fixed pitch" numbers of docs/real-world.md: sweeps of 400
+# random starts around the paper's scenario under each effect, and `compare` on the paper's upside-down start with rotor
 # limits. Run from the repository root with the rotorpath binary built:
 #   assets/results/realworld/run.sh target/debug/rotorpath   # the core is optimised in dev too
 set -euo pipefail

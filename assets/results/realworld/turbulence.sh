@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's turbulence numbers (issue 12, item 8): the tracking error under Dryden turbulence
+# The turbulence numbers of docs/real-world.md: the tracking error under Dryden turbulence
 # (light / moderate / severe, drag 0.4 N·s/m, no mean wind, the page's defaults otherwise), on
 # the paper's path and holding a point, over ten turbulence seeds; sweeps of 400 random starts
 # at moderate and severe; and a tilt × azimuth atlas of the paper's start in a steady wind.

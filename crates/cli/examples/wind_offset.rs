@@ -1,5 +1,5 @@
 //! The steady offset of the paper's controller holding a point in a constant wind, against the
-//! wind speed, beside the naive balance σ(e1) = F/(m k1² k2) — the README's wind figure.
+//! wind speed, beside the naive balance σ(e1) = F/(m k1² k2) — the wind figure of docs/real-world.md.
 //!
 //!     cargo run --release -p rotorpath --example wind_offset -- assets/results/wind
 //!

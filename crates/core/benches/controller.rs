@@ -1,4 +1,4 @@
-//! Speed of the controller and the simulator (numbers go in the README).
+//! Speed of the controller and the simulator (current numbers: docs/performance.md).
 //!
 //! - `controller/evaluate`: one full evaluation (two AD passes, torque law, yaw law) at the
 //!   paper's start.

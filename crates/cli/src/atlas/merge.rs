@@ -24,7 +24,7 @@ pub struct MergeArgs {
     /// The shard files (`rotorpath atlas|sweep --shard K/N --out F`), every K of one N once.
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
-    /// Write the merged atlas here.
+    /// Write the merged atlas or sweep here.
     #[arg(long)]
     pub out: PathBuf,
 }
