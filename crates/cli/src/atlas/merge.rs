@@ -6,13 +6,27 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+const MERGE_HELP: &str = "\
+Examples:
+  rotorpath merge shard-*.csv --out atlas.csv
+  rotorpath merge out/sweep-shard-*.csv --out sweep.csv
+
+Output: the file the unsharded atlas or sweep writes, byte for byte. Refused with one line
+naming the file, and nothing written: a shard of another atlas or sweep, a missing or repeated
+shard, a file whose trailer is missing (cut short, or format v1 from before 0.2.0) or does not
+match its rows (a line changed, lost or added), a shard of another build of rotorpath (its
+`# build:` line; --allow-mixed-builds merges those knowingly).
+
+Exit status: 0 merged; 1 refused (with the reason on standard error). See docs/cli.md.";
+
 /// Arguments of `rotorpath merge`.
 #[derive(Debug, Args)]
+#[command(after_long_help = MERGE_HELP)]
 pub struct MergeArgs {
     /// The shard files (`rotorpath atlas|sweep --shard K/N --out F`), every K of one N once.
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
-    /// Write the merged atlas here.
+    /// Write the merged atlas or sweep here.
     #[arg(long)]
     pub out: PathBuf,
     /// Merge shards written by different builds of rotorpath (their `# build:` lines differ):

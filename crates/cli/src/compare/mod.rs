@@ -36,7 +36,8 @@ Files in --out-dir:
   compare.png/svg  |e1|, altitude, T and the angle between r3 and r3d, one colour each
   summary.csv      the table below with full precision
 
-The table (stdout, Markdown), measured at every RK4 step:
+The table (stdout, Markdown), measured at every integrator step (dopri5's accepted steps, or
+RK4's; --dt 0.001 caps them at 1 ms):
   run           completed, or why the simulator stopped and when; a contender that cannot fly
                 the scenario (e.g. the paper's controller on a constant path) says why
   converged     when |e1| went below --tolerance and stayed there for --hold (the sweep's
@@ -48,10 +49,18 @@ The table (stdout, Markdown), measured at every RK4 step:
                 torque after rotor limits, N m
   T < 0         time with negative applied thrust, s
 
-Exit status: 0 when every contender flew its run to the end; 3 when one stopped early or
-cannot fly the scenario (the table, the figure and the files are written all the same, and
-standard error names each); 2 for a bad flag or scenario file; 1 when an output cannot be
-written.";
+Examples:
+  rotorpath compare assets/scenarios/paper.toml --out-dir out/compare/paper
+  rotorpath compare assets/results/compare/fast.toml --out-dir out/compare/fast --controllers paper,lee
+  rotorpath compare assets/scenarios/lee-case2.toml --out-dir out/compare/lee-case2 --dt 0.001
+
+A contender that cannot fly the scenario is a row of the table (and counts as a run that did
+not complete).
+
+Exit status: 0 when every contender flew its run to the end; 3 when one stopped early or cannot
+fly the scenario (the table, the figure and the files are written all the same, and standard
+error names each); 2 for bad input (a usage error, an unreadable or invalid scenario file); 1
+for any other failure (e.g. an output cannot be written). See docs/cli.md.";
 
 /// Arguments of `rotorpath compare`.
 #[derive(Debug, Args)]
@@ -68,7 +77,8 @@ pub struct CompareArgs {
     /// Override the scenario's duration, s.
     #[arg(long)]
     pub duration: Option<f64>,
-    /// Override the scenario's RK4 step, s.
+    /// The step, s: overrides the scenario's dt (RK4's step) and integrator.max_step (dopri5's
+    /// largest step).
     #[arg(long)]
     pub dt: Option<f64>,
     /// Converged when ‖e1‖ stays below this, m ... (as `sweep`)

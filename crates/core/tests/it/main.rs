@@ -31,5 +31,7 @@ mod paper_scenario;
 mod properties;
 mod random_starts;
 mod robustness;
+#[cfg(not(target_arch = "wasm32"))]
+mod scenario_doc;
 mod scenario_errors;
 mod yaw;
