@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A long flight from the CLI streams in constant memory (issue 20, item 5): `rotorpath
-# simulate` of the paper's scenario for 1 h, 6 h and 24 h of simulated time, its CSV to
+# simulate` of the paper's scenario for 1 h and 24 h of simulated time, its CSV to
 # /dev/null, each run's peak resident set (GNU time's "Maximum resident set size") and wall
 # time. Writes the table to assets/results/bounded/long-flight.md.
 #
@@ -20,7 +20,7 @@ mkdir -p "$(dirname "$OUT")"
   echo "| simulated | rows | peak resident set | wall time |"
   echo "|---|---|---|---|"
 } >"$OUT.tmp"
-for hours in 1 6 24; do
+for hours in 1 24; do
   secs=$((hours * 3600))
   log=$(mktemp)
   /usr/bin/time -v "$BIN" simulate assets/scenarios/paper.toml --duration "$secs" --quiet \

@@ -5,7 +5,7 @@
 //! [`CASE_BUDGET`] and [`MEMORY_BUDGET_BYTES`] of heap; a scenario that loads must then fly a
 //! few steps with every state value finite.
 //!
-//! CI runs a few hundred cases (seconds); `tools/fuzz-long.sh` runs many more and writes what
+//! CI runs a few hundred cases (seconds); `tools/fuzz-core-long.sh` runs many more and writes what
 //! it ran to `assets/results/fuzz/core.md`. A crasher found becomes a named test below.
 #![cfg(not(target_arch = "wasm32"))]
 
