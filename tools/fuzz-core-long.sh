@@ -23,6 +23,7 @@ for l in sys.stdin:
         print(m["executable"])')
 RUN=$(mktemp)
 cp "$BIN" "$RUN"
+chmod +x "$RUN"
 trap 'rm -f "$RUN"' EXIT
 start=$(date +%s)
 rounds=0

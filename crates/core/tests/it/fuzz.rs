@@ -72,25 +72,25 @@ fn load_and_fly(text: &str) {
     };
     for _ in 0..20 {
         let s = sim.sample();
-        let state = [
-            s.t,
-            s.gamma,
-            s.gamma_dot,
-            s.position_world.length(),
-            s.velocity_world.length(),
-            s.omega_body.length(),
-        ];
+        // Components, not norms: a vector of finite 1e200s has an infinite length.
+        let state = [s.t, s.gamma, s.gamma_dot];
         assert!(
-            state.iter().all(|x| x.is_finite()),
-            "a non-finite state {state:?} at t = {} for {text:?}",
+            state.iter().all(|x| x.is_finite())
+                && s.position_world.is_finite()
+                && s.velocity_world.is_finite()
+                && s.omega_body.is_finite(),
+            "a non-finite state at t = {} for {text:?}: {s:?}",
             s.t
         );
         if s.controlled {
             assert!(
-                [s.thrust, s.e1.length(), s.tau.length(), s.v4]
+                [s.thrust, s.thrust_desired, s.v4, s.v4_dot]
                     .iter()
-                    .all(|x| x.is_finite()),
-                "a non-finite controller value at t = {} for {text:?}",
+                    .all(|x| x.is_finite())
+                    && s.e1.is_finite()
+                    && s.tau.is_finite()
+                    && s.torque.is_finite(),
+                "a non-finite controller value at t = {} for {text:?}: {s:?}",
                 s.t
             );
         }
