@@ -31,12 +31,18 @@ pub fn header(measured: bool) -> String {
 /// [`MEASURED_COLUMNS`] if the sample has a measured position.
 pub fn push_row(s: &Sample, out: &mut String) {
     let start = out.len();
-    let mut put = |x: f64| {
+    for_each_value(s, |x| {
         if out.len() > start {
             out.push(',');
         }
         push_f64(out, x);
-    };
+    });
+}
+
+/// Call `put` with each number of `s`'s row, in the columns' order ([`header`]): what
+/// [`push_row`] writes, for a front end that keeps the numbers rather than the text (the
+/// Python package's arrays are built from it, so they hold the CSV's very bits).
+pub fn for_each_value(s: &Sample, mut put: impl FnMut(f64)) {
     put(s.t);
     for v in [s.position_world, s.velocity_world, s.r3] {
         put(v.x);

@@ -7,6 +7,7 @@ mod expression;
 mod helix;
 mod lemniscate;
 mod line;
+mod local;
 mod paper;
 
 pub use circle::Circle;
@@ -14,6 +15,7 @@ pub use expression::{ALPHA_WINDOW, ExpressionPath, MIN_SPEED};
 pub use helix::Helix;
 pub use lemniscate::Lemniscate;
 pub use line::Line;
+pub use local::LocalPath;
 pub use paper::PaperPath;
 
 use glam::DVec3;
