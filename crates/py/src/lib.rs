@@ -33,7 +33,16 @@ fn _rotorpath(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<atlas::AtlasResult>()?;
     m.add_function(wrap_pyfunction!(flight::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(atlas::atlas, m)?)?;
+    m.add_function(wrap_pyfunction!(test_panic, m)?)?;
     m.add("CSV_HEADER", rotorpath_core::csv::HEADER)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
+}
+
+/// A test hook: panics inside the guard every entry point uses, so the tests can see a panic
+/// arrive as a `RuntimeError` (not a crash, not pyo3's `PanicException`).
+#[pyfunction]
+#[pyo3(name = "_test_panic")]
+fn test_panic() -> PyResult<()> {
+    guard::unwinding("_test_panic", || -> () { panic!("deliberate panic for the tests") })
 }
