@@ -255,6 +255,9 @@ class _Adapter:
             x, v, q, w = (np.asarray(state[k], dtype=float) for k in ("x", "v", "q", "w"))
         except KeyError as e:
             raise ValueError(f"state: missing key {e.args[0]!r} (expected x, v, q, w)") from None
+        for key, a in (("x", x), ("v", v), ("w", w)):
+            if a.shape != (3,) or not np.all(np.isfinite(a)):
+                raise ValueError(f"state[{key!r}]: expected 3 finite numbers (got {a})")
         if q.shape != (4,) or not np.all(np.isfinite(q)) or np.linalg.norm(q) == 0.0:
             raise ValueError(f"state['q']: expected a non-zero quaternion [x, y, z, w] (got {q})")
         r_zup = rotation_from_quaternion_xyzw(q)
@@ -417,7 +420,9 @@ class Lee(_Adapter):
     With a ``trajectory`` the reference is RotorPy's flat output at ``t`` (position and its
     four derivatives, in NED) and the heading ``b1d = [cos yaw, sin yaw, 0]`` (z-up) of the
     flat output's ``yaw`` (``yaw_dot`` is not used: ``b1d`` is taken constant over a step);
-    with a ``scenario`` it is ``p_d(gamma0 + c t)`` of its path and its ``b1d``.
+    with a ``scenario`` it is ``p_d(gamma0 + c t)`` of its path and its ``b1d`` (a scenario of
+    the paper's controller may be given too: Lee then tracks its path at ``c = timing.cruise``,
+    with Lee's default heading, the path's tangent).
 
     ``gains``: ``kx`` (N/m), ``kv`` (N s/m), ``kr`` (N m), ``komega`` (N m s). Defaults: Lee's
     gains scaled to this vehicle, ``kx = 16 m``, ``kv = 5.6 m`` and ``kr = 8.81 J/J_lee``,
