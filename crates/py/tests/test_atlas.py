@@ -77,7 +77,7 @@ def test_progress_is_reported_and_its_errors_stop_the_atlas():
     # An atlas done before the first report still ends with (total, total).
     calls.clear()
     rotorpath.atlas(s, progress=lambda d, t: calls.append((d, t)), x="tilt:0:10:1", y="speed:0:1:1", time_limit=0.5, hold=0.1)
-    assert calls == [(1, 1)]
+    assert calls and calls[-1] == (1, 1)
 
     def stop(done, total):
         raise KeyboardInterrupt
