@@ -157,6 +157,38 @@ fn matrix(py: Python<'_>, m: DMat3) -> PyResult<Bound<'_, PyAny>> {
         .into_any())
 }
 
+/// `[p_d, p_d', p_d'', p_d''', p_d'''']` (NED, per unit of `γ`ᵏ) of a scenario's path at
+/// `gamma`: from one evaluation of the path on the jet `γ(t) = γ + t`, whose second-order
+/// derivatives of `p_d'` and `p_d''` are `p_d'''` and `p_d''''`.
+#[pyfunction]
+pub fn path_derivatives<'py>(
+    py: Python<'py>,
+    scenario: &Scenario,
+    gamma: f64,
+) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+    let gamma = finite("gamma", gamma)?;
+    let path = &scenario.inner.path;
+    let j = unwinding("path_derivatives", || {
+        path.eval(Jet::<3>::from_derivatives(&[gamma, 1.0, 0.0]))
+    })?;
+    let rows: Vec<Vec<f64>> = [
+        j.pd.value(),
+        j.pd.derivative(1),
+        j.pd.derivative(2),
+        j.pd1.derivative(2),
+        j.pd2.derivative(2),
+    ]
+    .iter()
+    .map(|v| v.to_array().to_vec())
+    .collect();
+    if !rows.iter().flatten().all(|x| x.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "path_derivatives: the path is not finite at gamma = {gamma}"
+        )));
+    }
+    numpy::PyArray2::from_vec2(py, &rows).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
 #[pymethods]
 impl ControllerCore {
     #[new]

@@ -33,6 +33,7 @@ fn _rotorpath(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<atlas::AtlasResult>()?;
     m.add_function(wrap_pyfunction!(flight::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(atlas::atlas, m)?)?;
+    m.add_function(wrap_pyfunction!(controller::path_derivatives, m)?)?;
     m.add_function(wrap_pyfunction!(test_panic, m)?)?;
     m.add("CSV_HEADER", rotorpath_core::csv::HEADER)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
@@ -44,5 +45,5 @@ fn _rotorpath(m: &Bound<'_, PyModule>) -> PyResult<()> {
 #[pyfunction]
 #[pyo3(name = "_test_panic")]
 fn test_panic() -> PyResult<()> {
-    guard::unwinding("_test_panic", || -> () { panic!("deliberate panic for the tests") })
+    guard::unwinding("_test_panic", || panic!("deliberate panic for the tests"))
 }

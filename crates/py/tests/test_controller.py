@@ -97,3 +97,13 @@ def test_where_the_law_is_undefined_a_control_error_says_why():
         c.evaluate(*args, None, b3c)
     assert e.value.reason == "heading_undefined"
     assert isinstance(e.value, RuntimeError)
+
+
+def test_path_derivatives_are_the_paths():
+    s = rotorpath.Scenario.shipped("paper")
+    for gamma in (0.0, 1.0, 17.3):
+        np.testing.assert_allclose(
+            rotorpath.path_derivatives(s, gamma), paper_derivatives_ned(gamma), rtol=1e-12, atol=1e-12
+        )
+    with pytest.raises(ValueError, match="gamma"):
+        rotorpath.path_derivatives(s, float("nan"))

@@ -144,6 +144,17 @@ def test_a_trajectory_is_the_scenarios_path():
     assert by_path.gamma > 1.0  # the timing law moved
 
 
+def test_a_scenario_trajectory_is_the_paper_trajectory():
+    from rotorpath.rotorpy import ScenarioTrajectory
+
+    s = rotorpath.Scenario.shipped("paper")
+    ours, hand = ScenarioTrajectory(s), PaperTrajectory(gamma0=1.0, cruise=0.5)
+    for t in (0.0, 0.5, 7.0):
+        a, b = ours.update(t), hand.update(t)
+        for key in ("x", "x_dot", "x_ddot", "x_dddot", "x_ddddot"):
+            np.testing.assert_allclose(a[key], b[key], rtol=1e-12, atol=1e-12, err_msg=key)
+
+
 def test_lee_flies_a_paper_scenarios_path():
     s = rotorpath.Scenario.shipped("paper")
     lee = Lee(paper_quad_params(s), scenario=s)

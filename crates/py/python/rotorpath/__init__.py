@@ -32,6 +32,7 @@ from ._rotorpath import (
     Scenario,
     ScenarioError,
     __version__,
+    path_derivatives,
     simulate,
 )
 from ._rotorpath import atlas as _atlas
@@ -46,6 +47,7 @@ __all__ = [
     "ScenarioError",
     "__version__",
     "atlas",
+    "path_derivatives",
     "simulate",
 ]
 

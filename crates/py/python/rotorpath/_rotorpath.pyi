@@ -158,3 +158,6 @@ class ControllerCore:
         b1d_ned: Optional[npt.ArrayLike] = None,
     ) -> dict[str, Any]:
         """Thrust (N, signed), torque (N m, body FRD), γ̈ and the controller's quantities."""
+
+def path_derivatives(scenario: Scenario, gamma: float) -> npt.NDArray[np.float64]:
+    """p_d and its first four derivatives (rows of a 5x3 array, NED) at ``gamma``."""

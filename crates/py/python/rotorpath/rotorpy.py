@@ -57,7 +57,7 @@ from typing import Any, Mapping, Optional
 
 import numpy as np
 
-from ._rotorpath import ControllerCore, Scenario
+from ._rotorpath import ControllerCore, Scenario, path_derivatives
 
 __all__ = [
     "CDC2009",
@@ -68,6 +68,7 @@ __all__ = [
     "quaternion_xyzw_from_rotation",
     "scenario_initial_state",
     "paper_quad_params",
+    "ScenarioTrajectory",
     "ideal_multirotor",
 ]
 
@@ -578,3 +579,24 @@ def ideal_multirotor(
         enable_ground=False,
         integrator_kwargs=kwargs,
     )
+
+
+class ScenarioTrajectory:
+    """A rotorpath scenario's path as a RotorPy trajectory: ``x(t) = F p_d(gamma0 + c t)``
+    (z-up world) with its four derivatives, ``c`` the scenario's ``timing.cruise`` unless
+    given, ``gamma0`` its ``initial.gamma``, yaw 0: the reference Lee's controller tracks in
+    rotorpath, for RotorPy's own controllers (``SE3Control``)."""
+
+    def __init__(self, scenario: Scenario, cruise: Optional[float] = None) -> None:
+        d = scenario.to_dict()
+        self.scenario = scenario
+        self.gamma0 = float(d["initial"]["gamma"])
+        self.cruise = float(d["timing"]["cruise"] if cruise is None else cruise)
+
+    def update(self, t: float) -> dict:
+        """RotorPy's flat outputs at time ``t``, s."""
+        d = path_derivatives(self.scenario, self.gamma0 + self.cruise * float(t))
+        keys = ("x", "x_dot", "x_ddot", "x_dddot", "x_ddddot")
+        out: dict = {k: F @ (d[i] * self.cruise**i) for i, k in enumerate(keys)}
+        out.update(yaw=0.0, yaw_dot=0.0)
+        return out
