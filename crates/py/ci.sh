@@ -14,7 +14,12 @@ if [ ! -x "$venv/bin/python" ]; then
   python3 -m venv "$venv"
 fi
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r requirements-ci.txt
-VIRTUAL_ENV="$venv" PATH="$venv/bin:$PATH" CARGO_TARGET_DIR="$target" \
-  "$venv/bin/maturin" develop --quiet
+# maturin and pip talk even when asked to be quiet: their words go to a log, shown on failure.
+log="$target/py-build.log"
+if ! VIRTUAL_ENV="$venv" PATH="$venv/bin:$PATH" CARGO_TARGET_DIR="$target" \
+  "$venv/bin/maturin" develop --quiet >"$log" 2>&1; then
+  cat "$log" >&2
+  exit 1
+fi
 ROTORPATH_REQUIRE_CLI=1 ROTORPATH_REQUIRE_ROTORPY=1 CARGO_TARGET_DIR="$target" \
   "$venv/bin/python" -m pytest -q -p no:cacheprovider tests
