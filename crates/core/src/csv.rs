@@ -36,7 +36,7 @@ pub fn header(measured: bool) -> String {
 /// no number is written that was not computed at that state.
 pub fn push_row(s: &Sample, out: &mut String) {
     let mut first = true;
-    let mut put = |x: Option<f64>| {
+    for_each_value(s, |x| {
         if !first {
             out.push(',');
         }
@@ -44,7 +44,15 @@ pub fn push_row(s: &Sample, out: &mut String) {
         if let Some(x) = x {
             push_f64(out, x);
         }
-    };
+    });
+}
+
+/// Call `put` with each cell of `s`'s row, in the columns' order ([`header`]): the number, or
+/// `None` for a controller column where the controller was not evaluated
+/// ([`Sample::controlled`]: the cell [`push_row`] leaves empty). For a front end that keeps the
+/// numbers rather than the text (the Python package's arrays are built from it, so they hold
+/// the CSV's very bits, NaN where the cell is empty).
+pub fn for_each_value(s: &Sample, mut put: impl FnMut(Option<f64>)) {
     let c = s.controlled;
     let ctl = |x: f64| c.then_some(x);
     put(Some(s.t));
