@@ -62,12 +62,13 @@ def fly_rotorpy(scenario, controller, qp, x0, seconds):
     result = env.run(t_final=seconds, plot=False, verbose=False)
     elapsed = time.perf_counter() - started
     p_ned = result["state"]["x"] @ F  # F is its own inverse
-    return result["time"], p_ned, elapsed
+    return result["time"], p_ned, elapsed, result["exit"].value
 
 
 def distance_to_path(scenario, p_ned):
-    """The distance from each point to the path, over a fine sampling of it (m)."""
-    gammas = np.linspace(0.0, 40.0, 8001)
+    """The distance from each point to the path, over a sampling of it every 0.001 in gamma
+    (about 2 mm of path: the figure's floor), m."""
+    gammas = np.linspace(0.0, 40.0, 40001)
     path = np.array([rotorpath.path_derivatives(scenario, g)[0] for g in gammas])
     return np.array([np.min(np.linalg.norm(path - p, axis=1)) for p in p_ned]), path
 
@@ -84,8 +85,8 @@ def main() -> None:
     s = rotorpath.Scenario.shipped("paper")
     ours = rotorpath.simulate(s, duration=args.seconds)
     qp, x0 = rotorpy_vehicle(s)
-    t_cdc, p_cdc, secs_cdc = fly_rotorpy(s, CDC2009(qp, scenario=s), qp, x0, args.seconds)
-    t_se3, p_se3, secs_se3 = fly_rotorpy(s, SE3Control(qp), qp, x0, args.seconds)
+    t_cdc, p_cdc, secs_cdc, exit_cdc = fly_rotorpy(s, CDC2009(qp, scenario=s), qp, x0, args.seconds)
+    t_se3, p_se3, secs_se3, exit_se3 = fly_rotorpy(s, SE3Control(qp), qp, x0, args.seconds)
     p_ours = np.column_stack([ours.px, ours.py, ours.pz])
 
     d_ours, path = distance_to_path(s, p_ours)
@@ -93,10 +94,10 @@ def main() -> None:
     d_se3, _ = distance_to_path(s, p_se3[::10])
     print(f"rotorpath (ideal, signed thrust): {ours.stop_reason}, distance to the path at "
           f"{args.seconds} s: {d_ours[-1]:.3f} m, lowest altitude {-ours.pz.max():.2f} m")
-    print(f"CDC2009 in RotorPy ({secs_cdc:.1f} s wall): distance {d_cdc[-1]:.3f} m, "
-          f"lowest altitude {-p_cdc[:, 2].max():.2f} m")
-    print(f"SE3Control in RotorPy ({secs_se3:.1f} s wall): distance {d_se3[-1]:.3f} m, "
-          f"lowest altitude {-p_se3[:, 2].max():.2f} m")
+    print(f"CDC2009 in RotorPy ({secs_cdc:.1f} s wall): {exit_cdc} at {t_cdc[-1]:.2f} s, "
+          f"distance {d_cdc[-1]:.3f} m, lowest altitude {-p_cdc[:, 2].max():.2f} m")
+    print(f"SE3Control in RotorPy ({secs_se3:.1f} s wall): {exit_se3} at {t_se3[-1]:.2f} s, "
+          f"distance {d_se3[-1]:.3f} m, lowest altitude {-p_se3[:, 2].max():.2f} m")
 
     import matplotlib
 
