@@ -15,19 +15,6 @@ OPTIONS = dict(x="tilt:0:180:3", y="speed:0:4:2", controller="paper,lee", time_l
 FLAGS = ["--x", "tilt:0:180:3", "--y", "speed:0:4:2", "--controller", "paper,lee", "--time-limit", "10"]
 
 
-def data_part(text: str) -> str:
-    lines = text.rstrip("\n").split("\n")
-    # A trailer a later CLI may add after the rows (lines starting '#') is not data.
-    while lines and lines[-1].startswith("#") and not lines[-1].startswith("# rotorpath atlas"):
-        if any(not x.startswith("#") for x in lines):
-            last_row = max(i for i, x in enumerate(lines) if not x.startswith("#"))
-            if len(lines) - 1 > last_row:
-                lines.pop()
-                continue
-        break
-    return "\n".join(lines) + "\n"
-
-
 @pytest.fixture(scope="module")
 def ours():
     return rotorpath.atlas(rotorpath.Scenario.from_file(PAPER), progress=False, **OPTIONS)
@@ -36,7 +23,8 @@ def ours():
 def test_the_atlas_is_the_clis_file(cli, tmp_path, ours):
     out = tmp_path / "atlas.csv"
     subprocess.run([str(cli), "atlas", str(PAPER), *FLAGS, "--out", str(out), "--quiet"], check=True, capture_output=True)
-    assert data_part(out.read_text()) == ours.text
+    # Byte for byte, header (the same build line: the same core sources) and trailer included.
+    assert out.read_text() == ours.text
     assert len(ours) == 12 and ours.shape == (3, 2) and ours.controllers == ["paper", "lee"]
 
 
