@@ -8,6 +8,7 @@
 //! which steps the core; the UI and the scene read samples.
 
 pub mod app;
+pub mod args;
 pub mod atlas;
 pub mod export;
 pub mod flight;

@@ -8,9 +8,10 @@ use eframe::wasm_bindgen::{self, JsCast, JsValue, prelude::wasm_bindgen};
 use rotorpath_core::atlas::{Atlas, Cell};
 
 use crate::app::{ExportKind, RotorApp, web_options};
+use crate::args::{self, Arg, SetCommand};
 use crate::atlas::AtlasRequest;
-use crate::flight::{COMPARE_NONE, FlightState, StepProgress, compare_names};
-use crate::params::{self, PARAMS};
+use crate::flight::{COMPARE_NONE, FlightState, StepProgress};
+use crate::params::PARAMS;
 use crate::{export, share};
 use rotorpath_core::Scenario;
 
@@ -128,88 +129,48 @@ fn one_line(e: &JsValue) -> String {
         .replace('\n', " ")
 }
 
-fn strings(v: &JsValue, what: &str) -> Result<Vec<String>, String> {
-    if !js_sys::Array::is_array(v) {
-        return Err(format!(
-            "{what} must be an array of names, e.g. [\"paper\", \"lee\"]"
-        ));
-    }
-    js_sys::Array::from(v)
-        .iter()
-        .map(|x| {
-            x.as_string()
-                .ok_or_else(|| format!("{what} must be an array of names (got {x:?})"))
-        })
-        .collect()
+/// `v` as plain data for [`crate::args`]: arrays and plain objects [`Arg::MAX_DEPTH`] levels
+/// deep (deeper ones, and functions, symbols and BigInts, as [`Arg::Other`]).
+fn to_arg(v: &JsValue) -> Arg {
+    to_arg_at(v, 0)
 }
 
-/// The options of `window.rotorpath.atlas`: `{x, y, controllers?, scenario?, workers?}`
-/// (`controllers` defaults to `["paper"]` as the CLI's `--controller`; `scenario` to the one
-/// flying; `workers` is [`atlas_workers`]'s).
-fn atlas_request(
-    options: &JsValue,
-    current_toml: impl FnOnce() -> Option<String>,
-) -> Result<AtlasRequest, String> {
-    const KEYS: [&str; 5] = ["x", "y", "controllers", "scenario", "workers"];
-    if !options.is_object() || js_sys::Array::is_array(options) {
-        return Err("takes an object {x: \"tilt:0:180:16\", y: \"azimuth:0:360:16\", controllers: [\"paper\"]}".into());
-    }
-    let obj: &js_sys::Object = options.unchecked_ref();
-    for key in js_sys::Object::keys(obj).iter() {
-        let key = key.as_string().unwrap_or_default();
-        if !KEYS.contains(&key.as_str()) {
-            return Err(format!(
-                "unknown option `{key}` (expected x, y, controllers, scenario, workers)"
-            ));
-        }
-    }
-    let get = |k: &str| {
-        js_sys::Reflect::get(options, &JsValue::from_str(k)).unwrap_or(JsValue::UNDEFINED)
-    };
-    let axis = |k: &str| {
-        get(k)
-            .as_string()
-            .ok_or_else(|| format!("{k} must be an axis NAME:LO:HI:N, e.g. tilt:0:180:16"))
-    };
-    let (x, y) = (axis("x")?, axis("y")?);
-    let controllers = match get("controllers") {
-        v if v.is_undefined() => vec!["paper".to_owned()],
-        v => strings(&v, "controllers")?,
-    };
-    let scenario_toml = match get("scenario") {
-        v if v.is_undefined() => current_toml().ok_or_else(|| NOT_RUNNING.to_owned())?,
-        v => v
-            .as_string()
-            .ok_or("scenario must be the scenario's TOML text")?,
-    };
-    Ok(AtlasRequest {
-        scenario_toml,
-        x,
-        y,
-        controllers,
-    })
-}
-
-/// The most Web Workers one atlas may ask for (`workers` in `window.rotorpath.atlas`).
-const MAX_ATLAS_WORKERS: u32 = 64;
-
-/// `workers` of `window.rotorpath.atlas`'s options: how many Web Workers fly the cells, a whole
-/// number within 1 … [`MAX_ATLAS_WORKERS`]; `None` (absent) leaves the page's default, one per
-/// core but one (`web/atlas.js`).
-fn atlas_workers(options: &JsValue) -> Result<Option<u32>, String> {
-    let v =
-        js_sys::Reflect::get(options, &JsValue::from_str("workers")).unwrap_or(JsValue::UNDEFINED);
+fn to_arg_at(v: &JsValue, depth: usize) -> Arg {
     if v.is_undefined() {
-        return Ok(None);
-    }
-    match v.as_f64() {
-        Some(n) if n.fract() == 0.0 && (1.0..=f64::from(MAX_ATLAS_WORKERS)).contains(&n) => {
-            Ok(Some(n as u32))
-        }
-        n => Err(format!(
-            "workers must be a whole number within 1 … {MAX_ATLAS_WORKERS} (got {})",
-            n.map_or_else(|| one_line(&v), |n| n.to_string())
-        )),
+        Arg::Undefined
+    } else if v.is_null() {
+        Arg::Null
+    } else if let Some(b) = v.as_bool() {
+        Arg::Bool(b)
+    } else if let Some(x) = v.as_f64() {
+        Arg::Number(x)
+    } else if let Some(s) = v.as_string() {
+        Arg::Text(s)
+    } else if depth >= Arg::MAX_DEPTH || v.is_function() || v.is_symbol() || v.is_bigint() {
+        Arg::Other(one_line(v))
+    } else if js_sys::Array::is_array(v) {
+        Arg::Array(
+            js_sys::Array::from(v)
+                .iter()
+                .map(|x| to_arg_at(&x, depth + 1))
+                .collect(),
+        )
+    } else if v.is_object() {
+        let obj: &js_sys::Object = v.unchecked_ref();
+        Arg::Object(
+            js_sys::Object::keys(obj)
+                .iter()
+                .map(|k| {
+                    let value = js_sys::Reflect::get(v, &k).unwrap_or(JsValue::UNDEFINED);
+                    (
+                        k.as_string().unwrap_or_default(),
+                        to_arg_at(&value, depth + 1),
+                    )
+                })
+                .collect(),
+        )
+    } else {
+        Arg::Other(one_line(v))
     }
 }
 
@@ -317,7 +278,7 @@ impl AtlasWorker {
                 scenario_toml: text(scenario, "scenario")?,
                 x: text(x, "x")?,
                 y: text(y, "y")?,
-                controllers: strings(&controllers, "controllers")?,
+                controllers: args::strings(&to_arg(&controllers), "controllers")?,
             }
             .plan()
         })();
@@ -557,54 +518,21 @@ impl WebHandle {
     /// message (and nothing changes).
     #[must_use]
     pub fn set(&self, name: JsValue, value: JsValue) -> JsValue {
-        let Some(name) = name.as_string() else {
-            return JsValue::from_str(&format!(
-                "parameter name must be a string; known: {} plots follow inset rotor_limits compare",
-                params::names()
-            ));
+        let command = match args::parse_set(&to_arg(&name), &to_arg(&value)) {
+            Ok(c) => c,
+            Err(e) => return JsValue::from_str(&e),
         };
-        if name == "compare" {
-            let Some(choice) = value.as_string() else {
-                return JsValue::from_str(&format!(
-                    "compare: value must be a string, one of: {}",
-                    compare_names()
-                ));
-            };
-            return match self.with_app(|app| app.flight.set_compare_name(&choice)) {
-                Some(Ok(())) => JsValue::NULL,
-                Some(Err(e)) => JsValue::from_str(&e.to_string()),
-                None => JsValue::from_str(NOT_RUNNING),
-            };
-        }
-        let number = value
-            .as_f64()
-            .or_else(|| value.as_string().and_then(|s| s.trim().parse::<f64>().ok()));
-        let Some(number) = number else {
-            return JsValue::from_str(&format!("{name}: value must be a number"));
-        };
-        match self.with_app(|app| match name.as_str() {
-            // View switches (not flight parameters): 0 is off, anything else on.
-            "plots" => {
-                app.view.show_plots = number != 0.0;
-                Ok(())
+        match self.with_app(|app| {
+            match command {
+                // View switches (not flight parameters).
+                SetCommand::Plots(on) => app.view.show_plots = on,
+                SetCommand::Follow(on) => app.view.follow = on,
+                SetCommand::Inset(on) => app.view.inset = on,
+                ref flight => {
+                    args::apply_to_flight(&mut app.flight, flight)?;
+                }
             }
-            "follow" => {
-                app.view.follow = number != 0.0;
-                Ok(())
-            }
-            "inset" => {
-                app.view.inset = number != 0.0;
-                Ok(())
-            }
-            "rotor_limits" if number == 0.0 || number == 1.0 => app
-                .flight
-                .set_rotor_limits(number == 1.0)
-                .map_err(|e| e.to_string()),
-            "rotor_limits" => Err(format!("rotor_limits: must be 0 or 1 (got {number:?})")),
-            _ => app
-                .flight
-                .set_param(&name, number)
-                .map_err(|e| e.to_string()),
+            Ok::<_, String>(())
         }) {
             Some(Ok(())) => JsValue::NULL,
             Some(Err(e)) => JsValue::from_str(&e),
@@ -908,18 +836,19 @@ impl WebHandle {
     /// current flight goes on then).
     #[must_use]
     pub fn load_scenario(&self, toml: JsValue) -> JsValue {
-        let Some(text) = toml.as_string() else {
+        let toml = to_arg(&toml);
+        if toml.as_str().is_none() {
             return JsValue::from_str("load_scenario takes the scenario's TOML text");
-        };
+        }
         match self.with_app(|app| {
-            let r = app.flight.load_toml(&text);
+            let r = args::load_scenario(&mut app.flight, &toml);
             if r.is_ok() {
                 app.frame_camera();
             }
             r
         }) {
             Some(Ok(())) => JsValue::NULL,
-            Some(Err(e)) => JsValue::from_str(&e.to_string()),
+            Some(Err(e)) => JsValue::from_str(&e),
             None => JsValue::from_str(NOT_RUNNING),
         }
     }
@@ -959,9 +888,11 @@ impl WebHandle {
     #[must_use]
     pub fn atlas_begin(&self, options: JsValue) -> JsValue {
         let started = self.with_app(|app| {
-            let (request, workers) = atlas_request(&options, || Some(app.flight.scenario_toml()))
-                .and_then(|r| Ok((r, atlas_workers(&options)?)))
-                .inspect_err(|e| app.atlas.message = Some(e.clone()))?;
+            let options = to_arg(&options);
+            let (request, workers) =
+                args::atlas_request(&options, || Some(app.flight.scenario_toml()), NOT_RUNNING)
+                    .and_then(|r| Ok((r, args::atlas_workers(&options)?)))
+                    .inspect_err(|e| app.atlas.message = Some(e.clone()))?;
             let (id, rows) = app.atlas.begin(request.clone())?;
             Ok::<_, String>((id, rows, request, workers))
         });
