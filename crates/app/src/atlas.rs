@@ -9,6 +9,17 @@ use rotorpath_core::atlas::{Atlas, Axis, AxisName, Settings};
 use rotorpath_core::contender::Contender;
 use web_time::Instant;
 
+/// The most rows one atlas in the page may have (x cells × y cells × controllers): 256 × 256
+/// for one controller, 128 × 128 for all four. Every row is held twice while the atlas runs —
+/// its CSV line and numbers in the app ([`Row`]), its fields as an object in `web/atlas.js`
+/// until the Promise resolves — at about [`PAGE_BYTES_PER_ROW`] bytes in all (measured,
+/// web/MEASUREMENTS.md), so the page's atlas stays under about 70 MB; a 512 × 512 atlas
+/// (262,144 rows or more) is refused with one line pointing to the CLI.
+pub const MAX_PAGE_ROWS: usize = 65_536;
+
+/// What one atlas row costs the page while its atlas is held, bytes (the bound above).
+pub const PAGE_BYTES_PER_ROW: usize = 1_000;
+
 /// What to compute: the scenario (TOML), two axes `NAME:LO:HI:N` and the controllers, with the
 /// CLI's defaults for everything else ([`Settings::default`]). Workers rebuild the same
 /// [`Atlas`] from the same request.
@@ -44,6 +55,19 @@ impl AtlasRequest {
                     .map_err(|e| format!("controllers: {e}"))
             })
             .collect::<Result<Vec<_>, _>>()?;
+        let rows = x.n * y.n * controllers.len();
+        if rows > MAX_PAGE_ROWS {
+            return Err(format!(
+                "x, y, controllers: {} × {} cells × {} controller{} = {rows} rows, more than the \
+                 {MAX_PAGE_ROWS} the page holds (about {} MB); `rotorpath atlas` computes any \
+                 size, in shards with --shard K/N",
+                x.n,
+                y.n,
+                controllers.len(),
+                if controllers.len() == 1 { "" } else { "s" },
+                MAX_PAGE_ROWS * PAGE_BYTES_PER_ROW / 1_000_000
+            ));
+        }
         let scenario =
             Scenario::from_toml_str(&self.scenario_toml).map_err(|e| format!("scenario: {e}"))?;
         Atlas::build(scenario, x, y, controllers, Settings::default()).map_err(|e| {
@@ -385,8 +409,57 @@ impl AtlasRun {
                 put(x, y, viridis(u));
             }
         }
-        crate::png::encode_rgb(u32::try_from(w).ok()?, u32::try_from(h).ok()?, &rgb).ok()
+        let note = self.incomplete_note();
+        let text: Vec<(&str, &str)> = note.iter().map(|n| ("Comment", n.as_str())).collect();
+        crate::png::encode_rgb_with_text(
+            u32::try_from(w).ok()?,
+            u32::try_from(h).ok()?,
+            &rgb,
+            &text,
+        )
+        .ok()
     }
+
+    /// `None` for a whole atlas; else the line an export of it carries (the PNG's tEXt
+    /// `Comment`, the file name's `-incomplete`): how many rows are in, and why it stopped.
+    #[must_use]
+    pub fn incomplete_note(&self) -> Option<String> {
+        if self.is_complete() {
+            return None;
+        }
+        let why = match &self.error {
+            Some(e) => format!("stopped: {}", ascii(e)),
+            None => "still running".to_owned(),
+        };
+        Some(format!(
+            "INCOMPLETE atlas: {} of {} rows in ({why}); cells not computed are dark grey",
+            self.done,
+            self.rows.len()
+        ))
+    }
+
+    /// The export's file name: `atlas.png`, or `atlas-incomplete.png` for an atlas not whole.
+    #[must_use]
+    pub fn png_name(&self) -> &'static str {
+        if self.is_complete() {
+            "atlas.png"
+        } else {
+            "atlas-incomplete.png"
+        }
+    }
+}
+
+/// `text` with every character outside printable ASCII as `?` (a PNG tEXt chunk is Latin-1).
+fn ascii(text: &str) -> String {
+    text.chars()
+        .map(|c| {
+            if c == ' ' || c.is_ascii_graphic() {
+                c
+            } else {
+                '?'
+            }
+        })
+        .collect()
 }
 
 /// The atlas part of the app: the panel's form, the current run, the panel's last message.
@@ -515,6 +588,48 @@ mod tests {
     }
 
     #[test]
+    fn an_atlas_too_large_for_the_page_is_refused_in_one_line() {
+        for (x, y, c) in [
+            ("tilt:0:180:512", "azimuth:0:360:512", &["paper"][..]),
+            (
+                "tilt:0:180:129",
+                "azimuth:0:360:128",
+                &["paper", "lee", "paper-limited", "lee-nonnegative"][..],
+            ),
+            ("tilt:0:180:257", "azimuth:0:360:256", &["paper"][..]),
+        ] {
+            let e = request(x, y, c).plan().expect_err("too large");
+            assert!(
+                e.starts_with("x, y, controllers: ")
+                    && e.contains("more than the 65536 the page holds")
+                    && e.contains("rotorpath atlas")
+                    && !e.contains('\n'),
+                "{e}"
+            );
+        }
+        let e = request("tilt:0:180:512", "azimuth:0:360:512", &["paper"])
+            .plan()
+            .expect_err("512 × 512");
+        assert!(
+            e.contains("512 × 512 cells × 1 controller = 262144 rows"),
+            "{e}"
+        );
+        // The largest the page holds is planned (not flown).
+        let a = request("tilt:0:180:256", "azimuth:0:360:256", &["paper"])
+            .plan()
+            .expect("256 × 256 × 1");
+        assert_eq!(a.len(), MAX_PAGE_ROWS);
+        let a = request(
+            "tilt:0:180:128",
+            "azimuth:0:360:128",
+            &["paper", "lee", "paper-limited", "lee-nonnegative"],
+        )
+        .plan()
+        .expect("128 × 128 × 4");
+        assert_eq!(a.len(), MAX_PAGE_ROWS);
+    }
+
+    #[test]
     fn bad_requests_name_the_option() {
         for (r, what) in [
             (
@@ -577,6 +692,44 @@ mod tests {
         assert_eq!(run.tally(0).0, 4);
         let e = run.receive(0, &cells[0].row()).expect_err("twice");
         assert!(e.contains("twice"), "{e}");
+    }
+
+    /// A run that stopped short (a worker killed) writes no CSV, and its PNG says it is not
+    /// whole, in the file and in its name.
+    #[test]
+    fn an_incomplete_atlas_is_never_exported_as_whole() {
+        let r = request("tilt:0:180:2", "azimuth:0:360:2", &["paper"]);
+        let atlas = r.plan().expect("valid");
+        let mut run = AtlasRun::new(1, atlas.clone(), r);
+        run.receive(0, &atlas.cell(0).row()).expect("row 0");
+        run.fail("atlas: an atlas worker died: killed — 1 of 4 rows".into());
+        assert!(run.csv().is_none(), "no CSV of a partial atlas");
+        let comment = |png: &[u8]| {
+            let reader = png::Decoder::new(std::io::Cursor::new(png.to_vec()))
+                .read_info()
+                .expect("a PNG");
+            reader
+                .info()
+                .uncompressed_latin1_text
+                .iter()
+                .find(|t| t.keyword == "Comment")
+                .map(|t| t.text.clone())
+        };
+        let note = comment(&run.png().expect("a PNG")).expect("a comment");
+        assert!(
+            note.starts_with("INCOMPLETE atlas: 1 of 4 rows in (stopped: atlas: an atlas worker died: killed ? 1 of 4 rows)"),
+            "{note}"
+        );
+        assert_eq!(run.png_name(), "atlas-incomplete.png");
+        // Whole: no comment, the plain name.
+        let r = request("tilt:0:180:2", "azimuth:0:360:2", &["paper"]);
+        let mut run = AtlasRun::new(2, atlas.clone(), r);
+        for k in 0..4 {
+            run.receive(k, &atlas.cell(k).row()).expect("row");
+        }
+        assert_eq!(comment(&run.png().expect("a PNG")), None);
+        assert_eq!(run.png_name(), "atlas.png");
+        assert!(run.csv().is_some());
     }
 
     #[test]

@@ -7,7 +7,20 @@
 /// # Errors
 /// When `rgb` does not hold `3 · width · height` bytes, or the image is empty.
 pub fn encode_rgb(width: u32, height: u32, rgb: &[u8]) -> Result<Vec<u8>, String> {
-    encode(width, height, png::ColorType::Rgb, rgb)
+    encode(width, height, png::ColorType::Rgb, rgb, &[])
+}
+
+/// As [`encode_rgb`], with `text` as the file's tEXt chunks (keyword, Latin-1 text).
+///
+/// # Errors
+/// As [`encode_rgb`]'s.
+pub fn encode_rgb_with_text(
+    width: u32,
+    height: u32,
+    rgb: &[u8],
+    text: &[(&str, &str)],
+) -> Result<Vec<u8>, String> {
+    encode(width, height, png::ColorType::Rgb, rgb, text)
 }
 
 /// As [`encode_rgb`], with 4 bytes per pixel (RGBA, not premultiplied).
@@ -15,7 +28,7 @@ pub fn encode_rgb(width: u32, height: u32, rgb: &[u8]) -> Result<Vec<u8>, String
 /// # Errors
 /// When `rgba` does not hold `4 · width · height` bytes, or the image is empty.
 pub fn encode_rgba(width: u32, height: u32, rgba: &[u8]) -> Result<Vec<u8>, String> {
-    encode(width, height, png::ColorType::Rgba, rgba)
+    encode(width, height, png::ColorType::Rgba, rgba, &[])
 }
 
 fn encode(
@@ -23,6 +36,7 @@ fn encode(
     height: u32,
     color: png::ColorType,
     pixels: &[u8],
+    text: &[(&str, &str)],
 ) -> Result<Vec<u8>, String> {
     let channels = color.samples();
     let needed = channels * width as usize * height as usize;
@@ -36,6 +50,11 @@ fn encode(
     let mut encoder = png::Encoder::new(&mut out, width, height);
     encoder.set_color(color);
     encoder.set_depth(png::BitDepth::Eight);
+    for (keyword, value) in text {
+        encoder
+            .add_text_chunk((*keyword).to_owned(), (*value).to_owned())
+            .map_err(|e| format!("png: {e}"))?;
+    }
     let mut writer = encoder.write_header().map_err(|e| format!("png: {e}"))?;
     writer
         .write_image_data(pixels)

@@ -130,11 +130,15 @@ fn controls(app: &mut RotorApp, ui: &mut egui::Ui) {
         }
         if ui
             .add_enabled(st.run.is_some(), egui::Button::new("PNG"))
-            .on_hover_text("The heat maps as they are now")
+            .on_hover_text(
+                "The heat maps as they are now (an atlas not whole is saved as \
+                 atlas-incomplete.png, and says so in the file)",
+            )
             .clicked()
         {
+            let name = st.run.as_ref().map_or("atlas.png", AtlasRun::png_name);
             st.message = match st.run.as_ref().and_then(AtlasRun::png) {
-                Some(png) => download("atlas.png", "image/png", &png).err(),
+                Some(png) => download(name, "image/png", &png).err(),
                 None => Some("the heat map cannot be drawn".into()),
             };
         }
