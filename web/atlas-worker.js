@@ -4,6 +4,7 @@
 // Messages in:  {kind: "init", module}                     instantiate the module
 //               {kind: "job", id, scenario, x, y, controllers}  build that run's atlas
 //               {kind: "cell", id, k}                       fly row k of run id
+//               {kind: "test-throw"}                        throw an uncaught error (tests)
 // Messages out: {kind: "ready"} | {kind: "row", id, k, line, row}
 //               | {kind: "error", id, message, fatal} (fatal: this worker is gone)
 import init, { AtlasWorker } from "./pkg/rotorpath_app.js";
@@ -38,6 +39,11 @@ self.onmessage = async (event) => {
       job = { id: m.id, atlas: new AtlasWorker(m.scenario, m.x, m.y, m.controllers) };
       const error = job.atlas.error();
       if (error) fail(m.id, error);
+    } else if (m.kind === "test-throw") {
+      // Test-only (web/atlas.js's testKill): an uncaught error, as a broken worker would throw.
+      setTimeout(() => {
+        throw new Error("an atlas worker threw (forced by a test)");
+      });
     } else if (m.kind === "cell") {
       if (!job || job.id !== m.id) return; // a cell of a run that has been replaced
       const r = job.atlas.cell(m.k);

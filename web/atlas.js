@@ -14,6 +14,12 @@
 // cells it holds of the old run first.
 const IN_FLIGHT = 16;
 
+// A worker holding cells that has sent nothing for this long (and for 20 times the slowest
+// cell of the run so far) is taken for dead: a worker the browser terminated, or one hung,
+// sends no error event. The run then fails with a message; it never resolves short.
+const STALL_MIN_MS = 20000;
+const STALL_CELLS = 20;
+
 export function atlasRunner(handle, module) {
   // One worker per core but one: the main thread (and, without a GPU, the renderer) keeps a
   // core, so frames keep coming while the atlas runs. Measured here (2 cores, software
@@ -22,10 +28,12 @@ export function atlasRunner(handle, module) {
   const defaultSize = Math.max(1, cores - 1);
   let slots = [];
   let run = null;
+  let stallMinMs = STALL_MIN_MS;
+  let watchdog = null;
 
   function spawn() {
     const w = new Worker(new URL("./atlas-worker.js", import.meta.url), { type: "module" });
-    const slot = { w, job: null, pending: new Set(), dead: false };
+    const slot = { w, job: null, pending: new Set(), dead: false, heard: performance.now() };
     w.onmessage = (e) => onMessage(slot, e.data);
     w.onerror = (e) => {
       e.preventDefault();
@@ -47,6 +55,8 @@ export function atlasRunner(handle, module) {
   function fail(r, message) {
     if (run !== r) return;
     run = null;
+    // Said in the message too: what is in is not the atlas (atlas_csv() stays null).
+    message += ` (the atlas is incomplete: ${r.done} of ${r.total} rows in; no CSV is written)`;
     try {
       handle.atlas_fail(r.id, message);
     } catch {
@@ -71,7 +81,28 @@ export function atlasRunner(handle, module) {
     }
   }
 
+  // Every second while a run goes on: a worker with cells and no word from it past the bound.
+  function watch() {
+    const r = run;
+    if (!r) {
+      clearInterval(watchdog);
+      watchdog = null;
+      return;
+    }
+    const now = performance.now();
+    const bound = Math.max(stallMinMs, STALL_CELLS * r.slowestMs);
+    for (const slot of r.slots) {
+      if (!slot.dead && slot.pending.size > 0 && now - slot.heard > bound) {
+        die(slot, `atlas: an atlas worker stopped answering (nothing for ${((now - slot.heard) / 1000).toFixed(1)} s: terminated or hung)`);
+        return;
+      }
+    }
+  }
+
   function onMessage(slot, m) {
+    const now = performance.now();
+    if (run && m.kind === "row" && m.id === run.id) run.slowestMs = Math.max(run.slowestMs, now - slot.heard);
+    slot.heard = now;
     if (m.kind === "ready") return;
     if (m.kind === "error") {
       if (m.fatal) die(slot, "atlas: " + m.message);
@@ -102,7 +133,7 @@ export function atlasRunner(handle, module) {
     feed(slot);
   }
 
-  return function atlas(options) {
+  function atlas(options) {
     return new Promise((resolve, reject) => {
       if (handle.has_panicked()) {
         reject(new Error("rotorpath has panicked: " + (handle.panic_message() ?? "")));
@@ -124,10 +155,31 @@ export function atlasRunner(handle, module) {
       // old run first, and its rows of that run are dropped).
       const size = Math.max(1, plan.workers ?? defaultSize);
       while (slots.length < size) slots.push(spawn());
-      run = { id: plan.id, plan, total: plan.rows, next: 0, done: 0, rows: new Array(plan.rows), slots: slots.slice(0, size), resolve, reject };
-      for (const slot of run.slots) feed(slot);
+      run = { id: plan.id, plan, total: plan.rows, next: 0, done: 0, rows: new Array(plan.rows), slots: slots.slice(0, size), slowestMs: 0, resolve, reject };
+      const now = performance.now();
+      for (const slot of run.slots) {
+        slot.heard = now;
+        feed(slot);
+      }
+      watchdog ??= setInterval(watch, 1000);
     });
+  }
+
+  // Test-only (web/loader.js exposes these with ?test): kill a worker of the running atlas as
+  // the browser would, without a word ("terminate"), or make it throw an uncaught error
+  // ("error"); and shorten the stall bound (ms).
+  atlas.testKill = (how) => {
+    const slot = run?.slots.find((s) => !s.dead);
+    if (!slot) return "no atlas is running";
+    if (how === "terminate") slot.w.terminate();
+    else if (how === "error") slot.w.postMessage({ kind: "test-throw" });
+    else return `unknown way to kill a worker: ${how}`;
+    return null;
   };
+  atlas.testStallMs = (ms) => {
+    stallMinMs = Number.isFinite(ms) && ms > 0 ? ms : STALL_MIN_MS;
+  };
+  return atlas;
 }
 
 // Save `bytes` as a file named `name` (the atlas window's CSV and PNG buttons).

@@ -95,7 +95,7 @@ function expose(handle, module) {
   window.rotorpathAtlasStart = (options) => atlas(options).catch(() => {});
   window.rotorpathDownload = download;
   window.rotorpath = {
-    atlas,
+    atlas: (options) => atlas(options),
     atlas_csv: guard(handle, () => handle.atlas_csv(), null),
     atlas_png: guard(handle, () => handle.atlas_png(), null),
     atlas_fly: guard(handle, (c, ix, iy) => handle.atlas_fly(c, ix, iy)),
@@ -123,7 +123,11 @@ function expose(handle, module) {
   };
   // Test-only handles, only when the address asks for them (?test).
   if (new URLSearchParams(location.search).has("test")) {
-    window.rotorpath.test = { panic: (message) => handle.test_panic(message) };
+    window.rotorpath.test = {
+      panic: (message) => handle.test_panic(message),
+      atlas_kill_worker: (how) => atlas.testKill(how),
+      atlas_stall_ms: (ms) => atlas.testStallMs(ms),
+    };
   }
 }
 
@@ -180,10 +184,10 @@ async function compile() {
 }
 
 async function main() {
-  let module;
+  let module, wasm;
   try {
     module = await compile();
-    await init({ module_or_path: module });
+    wasm = await init({ module_or_path: module });
   } catch (e) {
     showError("Could not load the WebAssembly module: " + e);
     return;
@@ -199,6 +203,8 @@ async function main() {
     return;
   }
   expose(handle, module);
+  // The wasm instance's linear memory, bytes (it only grows: web/soak.mjs watches it).
+  window.rotorpath.memory_bytes = () => wasm.memory.buffer.byteLength;
   openLink(handle);
   window.addEventListener("hashchange", () => openLink(handle));
   watchFirstFrame(handle);
