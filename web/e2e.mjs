@@ -21,6 +21,8 @@
 //      ROTORPATH_E2E_BACKENDS (default "webgl2,webgpu,firefox-webgl2"), ROTORPATH_E2E_PORT (default: any free port),
 //      ROTORPATH_NATIVE_ATLAS_CSV (`rotorpath atlas assets/scenarios/paper.toml --x tilt:0:180:4
 //      --y azimuth:0:360:4 --controller paper,lee --out F`, made by web/test.sh),
+//      ROTORPATH_NATIVE_REPLAY_DIR (the CSVs of `rotorpath simulate` for REPLAYS below, named
+//      <name>.csv, made by web/test.sh; default out/replay),
 //      ROTORPATH_E2E_ATLAS_BENCH=N (also time an N×N tilt×azimuth paper atlas: a measurement,
 //      not a check), CHROMIUM (default /usr/bin/chromium), FIREFOX (default /usr/bin/firefox-esr).
 import { chromium, firefox } from "playwright-core";
@@ -39,6 +41,16 @@ let ORIGIN = "";
 const CSV = process.env.ROTORPATH_NATIVE_CSV || path.join(ROOT, "out", "paper-native.csv");
 const ATLAS_CSV = process.env.ROTORPATH_NATIVE_ATLAS_CSV || path.join(ROOT, "out", "atlas-native.csv");
 const ATLAS_BENCH = Number(process.env.ROTORPATH_E2E_ATLAS_BENCH || 0);
+const REPLAY_DIR = process.env.ROTORPATH_NATIVE_REPLAY_DIR || path.join(ROOT, "out", "replay");
+// Replays (issue 20, item 6): each scenario's share link opened by a fresh page load, flown
+// `secs` from its start, its CSV export against the CLI's rows bit for bit. Two shipped
+// scenarios (another path, another controller) and one with turbulence and sensor noise;
+// web/test.sh writes REPLAY_DIR/<name>.csv with `rotorpath simulate <file>`.
+const REPLAYS = [
+  { name: "circle", file: "assets/scenarios/circle.toml", secs: 3 },
+  { name: "lee-case1", file: "assets/scenarios/lee-case1.toml", secs: 3 },
+  { name: "turbulence-noise", file: "tests/scenarios/turbulence-noise.toml", secs: 3 },
+];
 // The grid of the atlas check; web/test.sh writes ATLAS_CSV with the same one.
 const ATLAS_GRID = { x: "tilt:0:180:4", y: "azimuth:0:360:4", controllers: ["paper", "lee"] };
 const BACKENDS = (process.env.ROTORPATH_E2E_BACKENDS || "webgl2,webgpu,firefox-webgl2").split(",").filter(Boolean);
@@ -533,6 +545,7 @@ async function atlasChecks(page, backend, results) {
       [{ x: "spin:0:1:4", y: "azimuth:0:360:4" }, "unknown axis `spin`"],
       [{ x: "tilt:0:180:0", y: "azimuth:0:360:4" }, "N must be within 1 … 512"],
       [{ x: "tilt:0:180:4", y: "azimuth:0:360:513" }, "N must be within 1 … 512 (got 513)"],
+      [{ x: "tilt:0:180:512", y: "azimuth:0:360:512" }, "512 × 512 cells × 1 controller = 262144 rows, more than the 65536 the page holds"],
       [{ x: "tilt:0:180:4", y: "azimuth:0:360:4", controllers: ["pid"] }, "controllers: unknown controller `pid`"],
       [{ x: "tilt:90:10:4", y: "azimuth:0:360:4" }, "LO must be below HI"],
       [{ x: "tilt:0:180:4" }, "y must be an axis"],
@@ -974,6 +987,10 @@ async function runBackend(backend, display) {
     lap("atlas");
     await shareExportChecks(context, page, backend, results);
     lap("share, export, step(n), panic, dist");
+    await replayChecks(context, page, backend, results);
+    lap("replays from links after a reload");
+    await atlasKillChecks(context, backend, results);
+    lap("atlas workers killed");
 
     check(`${backend}: no panic`, !(await page.evaluate(() => window.rotorpath.has_panicked())));
     check(`${backend}: no GPU validation error`, gpuErrors.length === 0, gpuErrors.slice(0, 2).join(" | "));
@@ -1227,6 +1244,122 @@ async function shareExportChecks(context, page, backend, results) {
   results.page_transfer_bytes = transfer;
   check(`${backend}: the page loads under 3 MB over the wire`, transfer > 0 && transfer < 3e6, `${(transfer / 1e6).toFixed(2)} MB`);
   console.log(`# ${backend}: share/export/step/panic/dist checks took ${((Date.now() - started) / 1000).toFixed(1)} s`);
+}
+
+// ---- Replays and killed workers (issue 20, items 5 and 6) ----
+
+// Each REPLAYS scenario: its link from the main page, opened in another tab by a fresh page
+// load (set as the fragment, then a reload), flown `secs` from the start with step(n); the CSV
+// export (csv()) must be the first rows of `rotorpath simulate`'s file, byte for byte.
+async function replayChecks(context, page, backend, results) {
+  const started = Date.now();
+  const tab = await context.newPage();
+  results.replays = {};
+  try {
+    await tab.goto(ORIGIN + "/", { waitUntil: "load" });
+    await waitReady(tab);
+    for (const { name, file, secs } of REPLAYS) {
+      const nativeFile = path.join(REPLAY_DIR, `${name}.csv`);
+      if (!fs.existsSync(nativeFile)) {
+        check(`${backend}: native CSV of ${name} present for the replay`, false, nativeFile);
+        continue;
+      }
+      const toml = fs.readFileSync(path.join(ROOT, file), "utf8");
+      const link = await page.evaluate((t) => {
+        const r = window.rotorpath;
+        const err = r.load_scenario(t);
+        r.pause();
+        return err ?? r.link();
+      }, toml);
+      if (!/#v1=/.test(link)) {
+        check(`${backend}: ${name} loads in the page`, false, link);
+        continue;
+      }
+      const fragment = link.slice(link.indexOf("#"));
+      await tab.evaluate((h) => { location.hash = h; }, fragment);
+      await tab.reload({ waitUntil: "load" });
+      const startErr = await waitReady(tab);
+      const got = await tab.evaluate(async (secs) => {
+        const r = window.rotorpath;
+        const linkError = window.rotorpathLinkError ?? null;
+        r.pause();
+        r.reset();
+        const dt = r.state().dt;
+        const stepped = await r.step(Math.round(secs / dt));
+        return { linkError, stepped, scenario: r.state().scenario, t: r.state().t, csv: r.csv() };
+      }, secs);
+      const native = fs.readFileSync(nativeFile, "utf8").split("\n");
+      const lines = typeof got.csv === "string" ? got.csv.replace(/\n$/, "").split("\n") : [];
+      const bad = lines.findIndex((l, k) => l !== native[k]);
+      const rows = lines.length - 1;
+      results.replays[name] = { rows, t: got.t, link_chars: link.length };
+      check(
+        `${backend}: ${name}: its link opened after a reload flies rotorpath simulate's rows bit for bit`,
+        startErr === null && got.linkError === null && got.stepped === null && got.t === secs && rows >= Math.round(secs * 100) && bad === -1,
+        bad === -1
+          ? `${rows} rows to t = ${got.t} s equal (${got.scenario}, link ${link.length} chars)`
+          : `line ${bad}: page ${String(lines[bad]).slice(0, 70)} vs CLI ${String(native[bad]).slice(0, 70)}; ${startErr ?? got.linkError ?? got.stepped ?? ""}`,
+      );
+    }
+  } finally {
+    await tab.close();
+  }
+  console.log(`# ${backend}: replays took ${((Date.now() - started) / 1000).toFixed(1)} s`);
+}
+
+// A worker of a running atlas killed (terminated without a word, as a browser may, or dying
+// of an uncaught error): the run stops with one line, atlas_csv() stays null, the PNG says it
+// is incomplete, and the next atlas runs whole (on a new worker).
+async function atlasKillChecks(context, backend, results) {
+  const started = Date.now();
+  const c = await context.newPage();
+  results.atlas_kill = {};
+  try {
+    await c.goto(ORIGIN + "/?test", { waitUntil: "load" });
+    await waitReady(c);
+    for (const how of ["terminate", "error"]) {
+      const got = await c.evaluate(async (how) => {
+        const r = window.rotorpath;
+        r.pause();
+        r.test.atlas_stall_ms(1500);
+        const t0 = performance.now();
+        const p = r.atlas({ x: "tilt:0:180:12", y: "azimuth:0:360:12", workers: 1 }).then(
+          (rows) => ({ resolved: rows.length }),
+          (e) => ({ error: e instanceof Error ? e.message : "not an Error: " + String(e) }),
+        );
+        while ((r.state().atlas?.done ?? 0) < 1 && performance.now() - t0 < 20000) await new Promise((res) => setTimeout(res, 10));
+        const killed = r.test.atlas_kill_worker(how);
+        const outcome = await p;
+        const a = r.state().atlas;
+        const png = r.atlas_png();
+        // The PNG's tEXt chunk "Comment" (chunks: length, type, data, CRC; after 8 bytes).
+        let comment = null;
+        for (let at = 8; png && at + 8 <= png.length; ) {
+          const len = new DataView(png.buffer, png.byteOffset + at).getUint32(0);
+          const type = String.fromCharCode(...png.subarray(at + 4, at + 8));
+          const data = type === "tEXt" ? String.fromCharCode(...png.subarray(at + 8, at + 8 + len)) : "";
+          if (data.startsWith("Comment\0")) comment = data.slice(8);
+          at += 12 + len;
+        }
+        r.test.atlas_stall_ms(0);
+        const again = await r.atlas({ x: "tilt:0:180:2", y: "azimuth:0:360:2" }).then((rows) => rows.length, (e) => String(e));
+        return { killed, outcome, state: a, csv: r.atlas_csv(), comment, again, secs: (performance.now() - t0) / 1000 };
+      }, how);
+      results.atlas_kill[how] = { secs: got.secs, done: got.state?.done, total: got.state?.total, error: got.outcome.error };
+      const e = got.outcome.error ?? "";
+      const want = how === "terminate" ? /stopped answering/ : /worker died: .*forced by a test/;
+      check(
+        `${backend}: an atlas worker killed (${how}) stops the run with one line, no CSV, a PNG marked incomplete`,
+        got.killed === null && want.test(e) && /incomplete: \d+ of 144 rows in/.test(e) && !e.includes("\n") &&
+          got.state?.error === e && got.state?.complete === false && got.csv === null &&
+          /^INCOMPLETE atlas: \d+ of 144 rows in \(stopped: /.test(got.comment ?? "") && got.again === 4,
+        `${e.slice(0, 140)}; PNG: ${String(got.comment).slice(0, 50)}; next atlas: ${got.again} rows; ${got.secs.toFixed(1)} s`,
+      );
+    }
+  } finally {
+    await c.close();
+  }
+  console.log(`# ${backend}: atlas kill checks took ${((Date.now() - started) / 1000).toFixed(1)} s`);
 }
 
 async function main() {

@@ -43,10 +43,18 @@ echo "test.sh: $total wasm tests passed in Chromium" >&2
 echo "test.sh: native CSV of the paper scenario" >&2
 cargo run --quiet -p rotorpath -- simulate assets/scenarios/paper.toml --out "$ROOT/out/paper-native.csv" >/dev/null
 
+# The replays' CSVs (web/e2e.mjs REPLAYS: each opened from its share link after a reload).
+echo "test.sh: native CSVs of the replays (circle, lee-case1, turbulence-noise)" >&2
+mkdir -p "$ROOT/out/replay"
+for f in assets/scenarios/circle.toml assets/scenarios/lee-case1.toml tests/scenarios/turbulence-noise.toml; do
+  cargo run --quiet -p rotorpath -- simulate "$f" --out "$ROOT/out/replay/$(basename "$f" .toml).csv" >/dev/null
+done
+
 echo "test.sh: native atlas of the paper scenario (4 × 4, paper and lee)" >&2
 cargo run --quiet -p rotorpath -- atlas assets/scenarios/paper.toml \
   --x tilt:0:180:4 --y azimuth:0:360:4 --controller paper,lee --quiet --out "$ROOT/out/atlas-native.csv"
 
 "$ROOT/web/build.sh"
 ROTORPATH_NATIVE_CSV="$ROOT/out/paper-native.csv" ROTORPATH_NATIVE_ATLAS_CSV="$ROOT/out/atlas-native.csv" \
+  ROTORPATH_NATIVE_REPLAY_DIR="$ROOT/out/replay" \
   node "$ROOT/web/e2e.mjs"
