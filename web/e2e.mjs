@@ -1341,9 +1341,10 @@ async function atlasKillChecks(context, backend, results) {
           if (data.startsWith("Comment\0")) comment = data.slice(8);
           at += 12 + len;
         }
+        const csv = r.atlas_csv();
         r.test.atlas_stall_ms(0);
         const again = await r.atlas({ x: "tilt:0:180:2", y: "azimuth:0:360:2" }).then((rows) => rows.length, (e) => String(e));
-        return { killed, outcome, state: a, csv: r.atlas_csv(), comment, again, secs: (performance.now() - t0) / 1000 };
+        return { killed, outcome, state: a, csv, comment, again, secs: (performance.now() - t0) / 1000 };
       }, how);
       results.atlas_kill[how] = { secs: got.secs, done: got.state?.done, total: got.state?.total, error: got.outcome.error };
       const e = got.outcome.error ?? "";
