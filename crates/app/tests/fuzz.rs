@@ -94,15 +94,17 @@ fn measured<R>(f: impl FnOnce() -> R) -> (R, Duration, usize) {
 /// How a target ran: cases, seconds, the slowest case and the largest peak.
 struct Tally {
     cases: u64,
+    accepted: u64,
     slowest: Duration,
     peak: usize,
 }
 
 /// Run `check` on inputs of `strategy`: `PROPTEST_CASES` (or [`DEFAULT_CASES`]) of them, or
-/// for `ROTORPATH_FUZZ_SECS` seconds. `check` returns `Err` with why an answer is wrong; the
+/// for `ROTORPATH_FUZZ_SECS` seconds. `check` returns whether the input was accepted (`false`:
+/// refused, rightly), or `Err` with why an answer is wrong; the
 /// driver adds the time and memory bounds (a slow case is tried again, and fails only if it
 /// is slow twice). A failure is shrunk by proptest and reported with its input.
-fn fuzz<S>(target: &str, strategy: S, check: impl Fn(&S::Value) -> Result<(), String>)
+fn fuzz<S>(target: &str, strategy: S, check: impl Fn(&S::Value) -> Result<bool, String>)
 where
     S: Strategy,
     S::Value: std::fmt::Debug,
@@ -118,10 +120,15 @@ where
     let mut runner = TestRunner::new(Config {
         cases: chunk,
         failure_persistence: None,
+        // Shrinking a slow case re-runs it (twice) per step: bounded, so a failure is
+        // reported within a minute.
+        max_shrink_time: 30_000,
+        max_shrink_iters: 2_000,
         ..Config::default()
     });
     let tally = std::cell::RefCell::new(Tally {
         cases: 0,
+        accepted: 0,
         slowest: Duration::ZERO,
         peak: 0,
     });
@@ -146,7 +153,7 @@ where
             match r {
                 Err(_) => return Err(TestCaseError::fail("panicked")),
                 Ok(Err(why)) => return Err(TestCaseError::fail(why)),
-                Ok(Ok(())) => {}
+                Ok(Ok(accepted)) => tally.borrow_mut().accepted += u64::from(accepted),
             }
             if t.as_millis() > CASE_MS {
                 return Err(TestCaseError::fail(format!(
@@ -170,8 +177,9 @@ where
     }
     let tl = tally.into_inner();
     eprintln!(
-        "fuzz {target}: {} cases in {:.1} s, slowest {:.1} ms, peak {:.1} MB",
+        "fuzz {target}: {} cases ({} accepted) in {:.1} s, slowest {:.1} ms, peak {:.1} MB",
         tl.cases,
+        tl.accepted,
         started.elapsed().as_secs_f64(),
         tl.slowest.as_secs_f64() * 1e3,
         tl.peak as f64 / 1e6
@@ -369,8 +377,9 @@ fn arb_toml() -> impl Strategy<Value = String> {
     let expr = "(s|1|0|-s|pi|2\\.5|1e3|1e999|sin\\(s\\)|sqrt\\(s\\)|log\\(s\\)|1/s|s\\^s|exp\\(s\\*s\\)|\\(s\\+1\\)\\*s){1,3}";
     let paper = Scenario::paper().to_toml_string().expect("paper");
     prop_oneof![
-        6 => (0..n, prop::collection::vec(arb_edit(), 1..5))
-            .prop_map(move |(i, edits)| apply(&seeds[i], &edits)),
+        // Often none or one edit: most inputs should reach the load (and the flight) itself.
+        6 => (0..n, prop::collection::vec(arb_edit(), 0..4))
+            .prop_map(move |(i, edits)| apply(&seeds[i], &edits[..edits.len().min(1 + i % 3)])),
         2 => (expr, expr, expr).prop_map(move |(x, y, z)| {
             let head = paper.split("[path]").next().unwrap_or_default().to_owned();
             let tail = paper.split_once("[initial]").map_or(String::new(), |(_, t)| t.to_owned());
@@ -437,7 +446,7 @@ fn share_link_fragments() {
         Ok(link) => {
             // A link that opens is one the page can fly.
             Flight::new(link.scenario)
-                .map(|_| ())
+                .map(|_| true)
                 .map_err(|e| format!("parsed, then {e}"))
         }
         Err(e) => {
@@ -445,7 +454,7 @@ fn share_link_fragments() {
             if !e.starts_with("link: ") || e.contains('\n') {
                 return Err(format!("not one `link: ` line: {e:?}"));
             }
-            one_line(&e, f.len())
+            one_line(&e, f.len()).map(|()| false)
         }
     });
 }
@@ -527,22 +536,24 @@ fn set_name_value() {
         ),
         |(i, calls)| {
             let mut flight = Flight::new(scenarios[*i].clone()).map_err(|e| e.to_string())?;
+            let mut all = true;
             for (name, value) in calls {
                 let r = args::parse_set(name, value)
                     .and_then(|c| args::apply_to_flight(&mut flight, &c));
+                all &= r.is_ok();
                 if let Err(e) = r {
                     one_line(&e, 200)?;
                     if e.contains('\n') {
                         return Err(format!("a message of several lines: {e:?}"));
                     }
                 }
-                flight.step_n(20);
+                flight.step_n(5);
                 let st = flight.state();
                 if !st.sample.t.is_finite() {
                     return Err(format!("t = {} after set", st.sample.t));
                 }
             }
-            Ok(())
+            Ok(all)
         },
     );
 }
@@ -557,10 +568,13 @@ fn load_scenario_text() {
             let mut flight = Flight::new(paper.clone()).map_err(|e| e.to_string())?;
             match args::load_scenario(&mut flight, toml) {
                 Ok(()) => {
-                    // What the page does next: fly a few frames.
-                    flight.step_n(50);
+                    // What the page does next: fly (five steps of dt; a frame at ×1 flies
+                    // about 17, but a steep expression path may cost dopri5 hundreds of steps
+                    // for each: that is the flight's cost, not the input's, and is timed by
+                    // the e2e test's frames).
+                    flight.step_n(5);
                     let _ = flight.state();
-                    Ok(())
+                    Ok(true)
                 }
                 Err(e) => {
                     one_line(&e, toml.as_str().map_or(0, str::len))?;
@@ -568,7 +582,7 @@ fn load_scenario_text() {
                     if flight.scenario().name != paper.name {
                         return Err("a refused load changed the flight".into());
                     }
-                    Ok(())
+                    Ok(false)
                 }
             }
         },
@@ -582,6 +596,7 @@ fn arb_axis() -> impl Strategy<Value = String> {
         1 => "\\PC{0,8}",
     ];
     let num = prop_oneof![
+        4 => (0u32..181).prop_map(|x| x.to_string()),
         2 => (-400f64..400.0).prop_map(|x| x.to_string()),
         1 => prop::sample::select(TOKENS).prop_map(str::to_owned),
         1 => any::<f64>().prop_map(|x| x.to_string()),
@@ -600,20 +615,24 @@ fn arb_axis() -> impl Strategy<Value = String> {
 #[test]
 fn atlas_options() {
     let controllers = prop_oneof![
-        4 => prop::collection::vec(
+        6 => prop::sample::subsequence(vec!["paper", "lee", "paper-limited", "lee-nonnegative"], 1..=4)
+            .prop_map(|v| Arg::Array(v.into_iter().map(|s| Arg::Text(s.to_owned())).collect())),
+        2 => prop::collection::vec(
             prop::sample::select(&["paper", "lee", "paper-limited", "lee-nonnegative", "pid", ""][..]).prop_map(|s| Arg::Text(s.to_owned())),
             0..5,
         ).prop_map(Arg::Array),
         1 => arb_js(),
     ];
     let scenario = prop_oneof![3 => arb_toml().prop_map(Arg::Text), 1 => arb_js_scalar()];
+    let workers =
+        prop_oneof![3 => (1u32..65).prop_map(|n| Arg::Number(f64::from(n))), 1 => arb_js_scalar()];
     let options = (
         arb_axis(),
         arb_axis(),
-        prop::option::of(controllers),
-        prop::option::of(scenario),
-        prop::option::of(arb_js_scalar()),
-        prop::option::of(("[a-z]{1,8}", arb_js())),
+        prop::option::weighted(0.7, controllers),
+        prop::option::weighted(0.6, scenario),
+        prop::option::weighted(0.3, workers),
+        prop::option::weighted(0.1, ("[a-z]{1,8}", arb_js())),
     )
         .prop_map(|(x, y, c, s, w, extra)| {
             let mut pairs = vec![
@@ -634,10 +653,47 @@ fn atlas_options() {
             }
             Arg::Object(pairs)
         });
+    // Well-formed options, so that plans are made too (and the row bound met).
+    const AXIS_NAMES: [&str; 15] = [
+        "tilt", "azimuth", "yaw", "distance", "speed", "rate", "k1", "k2", "k3", "k4", "pmax",
+        "kx", "kv", "kr", "komega",
+    ];
+    let good_axis = || {
+        (
+            prop::sample::select(&AXIS_NAMES[..]),
+            0.0f64..1.0,
+            0.0f64..1.0,
+            1usize..600,
+        )
+            .prop_map(|(name, a, b, n)| format!("{name}:{}:{}:{n}", 2.0 * a, 2.0 + 100.0 * b))
+    };
+    let good = (
+        good_axis(),
+        good_axis(),
+        prop::sample::subsequence(
+            vec!["paper", "lee", "paper-limited", "lee-nonnegative"],
+            1..=4,
+        ),
+        prop::option::of(1u32..65),
+    )
+        .prop_map(|(x, y, c, w)| {
+            let mut pairs = vec![
+                ("x".to_owned(), Arg::Text(x)),
+                ("y".to_owned(), Arg::Text(y)),
+                (
+                    "controllers".to_owned(),
+                    Arg::Array(c.into_iter().map(|s| Arg::Text(s.to_owned())).collect()),
+                ),
+            ];
+            if let Some(w) = w {
+                pairs.push(("workers".into(), Arg::Number(f64::from(w))));
+            }
+            Arg::Object(pairs)
+        });
     let paper = Scenario::paper().to_toml_string().expect("paper");
     fuzz(
         "atlas",
-        prop_oneof![8 => options, 1 => arb_js()],
+        prop_oneof![4 => good, 4 => options, 1 => arb_js()],
         |options| {
             let r = args::atlas_request(options, || Some(paper.clone()), "not running")
                 .and_then(|r| Ok((args::atlas_workers(options)?, r)))
@@ -650,13 +706,16 @@ fn atlas_options() {
                     // What a worker does first: the same plan, then the first cell's scenario.
                     let again = request.plan()?;
                     let _ = again.cell_scenario(atlas.controllers[0], 0, 0);
-                    Ok(())
+                    Ok(true)
                 }
                 Err(e) => {
                     if e.contains('\n') {
                         return Err(format!("a message of several lines: {e:?}"));
                     }
-                    one_line(&e, 40_000)
+                    if std::env::var_os("ROTORPATH_FUZZ_SHOW").is_some() {
+                        eprintln!("atlas refused: {e}");
+                    }
+                    one_line(&e, 40_000).map(|()| false)
                 }
             }
         },
