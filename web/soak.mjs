@@ -56,6 +56,32 @@ async function main() {
     const page = context.pages()[0] ?? (await context.newPage());
     await page.goto(origin + "/", { waitUntil: "load" });
     await page.waitForFunction(() => window.rotorpath?.state()?.frames >= 1, null, { timeout: 60000 });
+    const cdp0 = await context.newCDPSession(page);
+    await cdp0.send("HeapProfiler.enable");
+    // First, what an atlas row costs the page (crates/app/src/atlas.rs, PAGE_BYTES_PER_ROW):
+    // the JS heap (after GC) and the wasm memory before and after a 32 × 32 × 4 atlas (4,096
+    // rows), its rows held as a script holds the Promise's result.
+    const usage = async () => {
+      await cdp0.send("HeapProfiler.collectGarbage");
+      const h = await cdp0.send("Runtime.getHeapUsage");
+      return { heap: h.usedSize, wasm: await page.evaluate(() => window.rotorpath.memory_bytes()) };
+    };
+    if (process.env.ROTORPATH_SOAK_ATLAS !== "0") {
+      const before = await usage();
+      const atlas = await page.evaluate(async () => {
+        window.rotorpath.pause();
+        const t0 = performance.now();
+        window.soakRows = await window.rotorpath.atlas({ x: "tilt:0:180:32", y: "azimuth:0:360:32", controllers: ["paper", "lee", "paper-limited", "lee-nonnegative"] });
+        return { rows: window.soakRows.length, secs: (performance.now() - t0) / 1000 };
+      });
+      const after = await usage();
+      const perRow = (after.heap - before.heap + after.wasm - before.wasm) / atlas.rows;
+      console.log(
+        `# atlas memory: ${atlas.rows} rows in ${atlas.secs.toFixed(1)} s: JS heap +${((after.heap - before.heap) / 1e6).toFixed(2)} MB, ` +
+          `wasm +${((after.wasm - before.wasm) / 1e6).toFixed(2)} MB: ${perRow.toFixed(0)} bytes a row`,
+      );
+      await page.evaluate(() => { delete window.soakRows; });
+    }
     // The paper's flight at ×10, flying on past its 10 s: opened from its own link.
     const link = await page.evaluate(() => {
       window.rotorpath.set("speed", 10);

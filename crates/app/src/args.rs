@@ -325,7 +325,7 @@ mod tests {
         );
         assert!(
             parse_set(&Arg::Number(42.0), &Arg::Number(1.0))
-                .unwrap_err()
+                .expect_err("refused")
                 .starts_with("parameter name must be a string")
         );
         assert_eq!(
@@ -334,7 +334,7 @@ mod tests {
         );
         assert!(
             parse_set(&t("rotor_limits"), &Arg::Number(0.5))
-                .unwrap_err()
+                .expect_err("refused")
                 .contains("must be 0 or 1")
         );
         let mut f = Flight::new(Scenario::paper()).expect("paper");

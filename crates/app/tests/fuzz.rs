@@ -700,7 +700,7 @@ fn atlas_options() {
                 .and_then(|(_, r)| r.plan().map(|a| (a, r)));
             match r {
                 Ok((atlas, request)) => {
-                    if atlas.len() == 0 || atlas.len() > rotorpath_app::atlas::MAX_PAGE_ROWS {
+                    if atlas.is_empty() || atlas.len() > rotorpath_app::atlas::MAX_PAGE_ROWS {
                         return Err(format!("planned {} rows", atlas.len()));
                     }
                     // What a worker does first: the same plan, then the first cell's scenario.
