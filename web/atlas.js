@@ -19,6 +19,7 @@ const IN_FLIGHT = 16;
 // sends no error event. The run then fails with a message; it never resolves short.
 const STALL_MIN_MS = 20000;
 const STALL_CELLS = 20;
+const STALL_START_MS = 60000;
 
 export function atlasRunner(handle, module) {
   // One worker per core but one: the main thread (and, without a GPU, the renderer) keeps a
@@ -33,7 +34,7 @@ export function atlasRunner(handle, module) {
 
   function spawn() {
     const w = new Worker(new URL("./atlas-worker.js", import.meta.url), { type: "module" });
-    const slot = { w, job: null, pending: new Set(), dead: false, heard: performance.now() };
+    const slot = { w, job: null, pending: new Set(), dead: false, ready: false, heard: performance.now() };
     w.onmessage = (e) => onMessage(slot, e.data);
     w.onerror = (e) => {
       e.preventDefault();
@@ -92,7 +93,10 @@ export function atlasRunner(handle, module) {
     const now = performance.now();
     const bound = Math.max(stallMinMs, STALL_CELLS * r.slowestMs);
     for (const slot of r.slots) {
-      if (!slot.dead && slot.pending.size > 0 && now - slot.heard > bound) {
+      // A new worker compiles and instantiates the module first: judged from its "ready" on
+      // (until then, only past STALL_START_MS).
+      const limit = slot.ready ? bound : Math.max(bound, STALL_START_MS);
+      if (!slot.dead && slot.pending.size > 0 && now - slot.heard > limit) {
         die(slot, `atlas: an atlas worker stopped answering (nothing for ${((now - slot.heard) / 1000).toFixed(1)} s: terminated or hung)`);
         return;
       }
@@ -103,7 +107,10 @@ export function atlasRunner(handle, module) {
     const now = performance.now();
     if (run && m.kind === "row" && m.id === run.id) run.slowestMs = Math.max(run.slowestMs, now - slot.heard);
     slot.heard = now;
-    if (m.kind === "ready") return;
+    if (m.kind === "ready") {
+      slot.ready = true;
+      return;
+    }
     if (m.kind === "error") {
       if (m.fatal) die(slot, "atlas: " + m.message);
       else if (run && (m.id === null || m.id === run.id)) fail(run, m.message);

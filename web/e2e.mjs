@@ -1321,13 +1321,14 @@ async function atlasKillChecks(context, backend, results) {
       const got = await c.evaluate(async (how) => {
         const r = window.rotorpath;
         r.pause();
-        r.test.atlas_stall_ms(1500);
         const t0 = performance.now();
         const p = r.atlas({ x: "tilt:0:180:12", y: "azimuth:0:360:12", workers: 1 }).then(
           (rows) => ({ resolved: rows.length }),
           (e) => ({ error: e instanceof Error ? e.message : "not an Error: " + String(e) }),
         );
         while ((r.state().atlas?.done ?? 0) < 1 && performance.now() - t0 < 20000) await new Promise((res) => setTimeout(res, 10));
+        // From the first row on, a worker silent for 1.5 s (and 20 cells' time) is taken for dead.
+        r.test.atlas_stall_ms(1500);
         const killed = r.test.atlas_kill_worker(how);
         const outcome = await p;
         const a = r.state().atlas;

@@ -2,7 +2,7 @@
 //! scenario as TOML, the plots as PNG. Pure functions of the flight or of a screenshot, so the
 //! native tests check the bytes; the page hands them to the browser as downloads (`web.rs`).
 
-use rotorpath_core::csv::{HEADER, push_row};
+use rotorpath_core::csv::{header, push_row};
 
 use crate::flight::Flight;
 
@@ -66,7 +66,9 @@ pub fn flight_csv(flight: &Flight) -> Result<Export, ExportError> {
     }
     let telemetry = flight.telemetry();
     let mut text = String::with_capacity(64 + telemetry.len() * 900);
-    text.push_str(HEADER);
+    // With `[sensors]` each row ends with the measured position: the header says so, as
+    // `rotorpath simulate`'s does (crates/cli/src/simulate.rs).
+    text.push_str(&header(flight.scenario().sensors.is_some()));
     text.push('\n');
     for s in telemetry.iter() {
         push_row(s, &mut text);
@@ -204,7 +206,7 @@ mod tests {
     /// What `rotorpath simulate` writes (crates/cli/src/simulate.rs), up to `t_max`.
     fn cli_csv(scenario: &Scenario, t_max: f64) -> String {
         let mut sim = Simulation::new(scenario).expect("flies");
-        let mut text = format!("{HEADER}\n");
+        let mut text = format!("{}\n", header(sim.sensors().is_some()));
         let _ = sim.run_with(|s| {
             if s.t > t_max {
                 return ControlFlow::Break(());
@@ -220,6 +222,12 @@ mod tests {
     fn csv_is_the_cli_csv_byte_for_byte() {
         for scenario in [
             Scenario::paper(),
+            // Sensors add three columns to the header and to each row (web/e2e.mjs's replay of
+            // this file found the page's header without them).
+            Scenario::from_toml_str(include_str!(
+                "../../../tests/scenarios/turbulence-noise.toml"
+            ))
+            .expect("turbulence-noise"),
             Scenario {
                 integrator: rotorpath_core::IntegratorSpec {
                     method: rotorpath_core::Method::Rk4,
