@@ -59,7 +59,7 @@ async function main() {
     const cdp0 = await context.newCDPSession(page);
     await cdp0.send("HeapProfiler.enable");
     // First, what an atlas row costs the page (crates/app/src/atlas.rs, PAGE_BYTES_PER_ROW):
-    // the JS heap (after GC) and the wasm memory before and after a 32 × 32 × 4 atlas (4,096
+    // the JS heap (after GC) and the wasm memory before and after a 16 × 16 × 4 atlas (1,024
     // rows), its rows held as a script holds the Promise's result.
     const usage = async () => {
       await cdp0.send("HeapProfiler.collectGarbage");
@@ -71,7 +71,7 @@ async function main() {
       const atlas = await page.evaluate(async () => {
         window.rotorpath.pause();
         const t0 = performance.now();
-        window.soakRows = await window.rotorpath.atlas({ x: "tilt:0:180:32", y: "azimuth:0:360:32", controllers: ["paper", "lee", "paper-limited", "lee-nonnegative"] });
+        window.soakRows = await window.rotorpath.atlas({ x: "tilt:0:180:16", y: "azimuth:0:360:16", controllers: ["paper", "lee", "paper-limited", "lee-nonnegative"] });
         return { rows: window.soakRows.length, secs: (performance.now() - t0) / 1000 };
       });
       const after = await usage();
