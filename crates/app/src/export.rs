@@ -256,7 +256,12 @@ mod tests {
                     .zip(want.bytes())
                     .position(|(a, b)| *a != b)
             );
-            assert_eq!(got.file_name, "cdc-2009-section-v.csv");
+            let slug = if scenario.sensors.is_some() {
+                "turbulence-noise.csv"
+            } else {
+                "cdc-2009-section-v.csv"
+            };
+            assert_eq!(got.file_name, slug);
             assert!(
                 got.summary.starts_with("exported 201 rows, t = 0 … 2 s"),
                 "{}",

@@ -117,15 +117,6 @@ where
         .and_then(|s| s.parse().ok())
         .unwrap_or(DEFAULT_CASES);
     let chunk = if secs.is_some() { 256 } else { cases };
-    let mut runner = TestRunner::new(Config {
-        cases: chunk,
-        failure_persistence: None,
-        // Shrinking a slow case re-runs it (twice) per step: bounded, so a failure is
-        // reported within a minute.
-        max_shrink_time: 30_000,
-        max_shrink_iters: 2_000,
-        ..Config::default()
-    });
     let tally = std::cell::RefCell::new(Tally {
         cases: 0,
         accepted: 0,
@@ -134,6 +125,17 @@ where
     });
     let started = Instant::now();
     loop {
+        // A new runner (a new seed) for each chunk: a runner that has run its cases runs
+        // no more.
+        let mut runner = TestRunner::new(Config {
+            cases: chunk,
+            failure_persistence: None,
+            // Shrinking a slow case re-runs it (twice) per step: bounded, so a failure is
+            // reported within a minute.
+            max_shrink_time: 30_000,
+            max_shrink_iters: 2_000,
+            ..Config::default()
+        });
         let result = runner.run(&strategy, |input| {
             let once = || {
                 measured(|| {
