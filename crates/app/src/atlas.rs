@@ -12,13 +12,14 @@ use web_time::Instant;
 /// The most rows one atlas in the page may have (x cells × y cells × controllers): 256 × 256
 /// for one controller, 128 × 128 for all four. Every row is held twice while the atlas runs —
 /// its CSV line and numbers in the app ([`Row`]), its fields as an object in `web/atlas.js`
-/// until the Promise resolves — at about [`PAGE_BYTES_PER_ROW`] bytes in all (measured,
-/// web/MEASUREMENTS.md), so the page's atlas stays under about 70 MB; a 512 × 512 atlas
-/// (262,144 rows or more) is refused with one line pointing to the CLI.
+/// until the Promise resolves — at about [`PAGE_BYTES_PER_ROW`] bytes in all (measured: 1,910
+/// bytes a row of a 16 × 16 × 4 atlas, web/MEASUREMENTS.md), so the page's atlas stays under
+/// about 130 MB; a 512 × 512 atlas (262,144 rows or more) is refused with one line pointing to
+/// the CLI.
 pub const MAX_PAGE_ROWS: usize = 65_536;
 
 /// What one atlas row costs the page while its atlas is held, bytes (the bound above).
-pub const PAGE_BYTES_PER_ROW: usize = 1_000;
+pub const PAGE_BYTES_PER_ROW: usize = 2_000;
 
 /// What to compute: the scenario (TOML), two axes `NAME:LO:HI:N` and the controllers, with the
 /// CLI's defaults for everything else ([`Settings::default`]). Workers rebuild the same
