@@ -723,3 +723,25 @@ fn atlas_options() {
         },
     );
 }
+
+/// Crashers the long run found (tools/fuzz-long.sh, assets/results/fuzz/page.md), kept as
+/// tests. Not yet fixed, so ignored (run with `--ignored`): the lemniscate with `l2 = 840954`
+/// loads, then five steps of dt took 1.4 s twice (dopri5 on the stiff flight such a gain
+/// makes, or its load: not yet told apart).
+#[test]
+#[ignore = "found by the long fuzz run, 21 December 2026: 1.4 s for load + 5 steps; not fixed yet"]
+fn regression_lemniscate_huge_l2_is_slow() {
+    let text = include_str!("../../../assets/scenarios/lemniscate.toml")
+        .replace("l2 = 2.0", "l2 = 840954.4710935993");
+    assert!(text.contains("l2 = 840954"), "the edit applies");
+    let mut flight = Flight::new(Scenario::paper()).expect("paper");
+    let ((), t, _) = measured(|| {
+        args::load_scenario(&mut flight, &Arg::Text(text.clone())).expect("loads");
+        flight.step_n(5);
+    });
+    assert!(
+        t.as_millis() <= CASE_MS,
+        "load + 5 steps took {} ms",
+        t.as_millis()
+    );
+}
