@@ -65,8 +65,9 @@ fn compare_state(name: &str, state: Option<FlightState>, status: &str) -> JsValu
             v.x,
             v.y,
             v.z,
-            s.thrust,
-            st.e1_norm,
+            // Not computed where the controller could not be evaluated: null.
+            if s.controlled { s.thrust } else { f64::NAN },
+            if s.controlled { st.e1_norm } else { f64::NAN },
             st.steps as f64,
         ]
     });
@@ -432,6 +433,9 @@ impl WebHandle {
             let st = app.flight.state();
             let s = &st.sample;
             let obj = js_sys::Object::new();
+            // What the controller computed is `null` where it could not be evaluated
+            // (`Sample::controlled`): never a number that was not computed at this state.
+            let ctl = |x: f64| if s.controlled { x } else { f64::NAN };
             let fields = [
                 ("t", s.t),
                 ("px", s.position_world.x),
@@ -442,12 +446,12 @@ impl WebHandle {
                 ("vz", s.velocity_world.z),
                 ("gamma", s.gamma),
                 ("gamma_dot", s.gamma_dot),
-                ("T", s.thrust),
-                ("Td", s.thrust_desired),
-                ("e1_norm", st.e1_norm),
+                ("T", ctl(s.thrust)),
+                ("Td", ctl(s.thrust_desired)),
+                ("e1_norm", ctl(st.e1_norm)),
                 // The controller's own e1 (from what its sensors saw; the truth without them).
-                ("e1_seen_norm", s.e1.length()),
-                ("V4", s.v4),
+                ("e1_seen_norm", ctl(s.e1.length())),
+                ("V4", ctl(s.v4)),
                 ("fps", app.stats.fps),
                 ("frame_ms", app.stats.ui_ms),
                 ("step_ms", app.stats.step_ms),

@@ -35,15 +35,33 @@ pub const COMPARE_COLOR: Color32 = Color32::from_rgb(
 /// Points per line: about a plot's width in pixels at 1280 px (200–250); more gains nothing.
 const MAX_POINTS: usize = 200;
 
+/// A line of what the controller computed (errors, thrust, torques, V4, …): samples where it
+/// could not be evaluated ([`Sample::controlled`] false) have no point.
 fn series(app: &RotorApp, f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
     series_of(app.flight.telemetry(), f)
 }
 
+/// A line of the state (altitude, γ, γ̇): a point at every sample.
+fn state_series(app: &RotorApp, f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
+    points_of(app.flight.telemetry(), f, false)
+}
+
 fn series_of(telemetry: &Telemetry, f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
+    points_of(telemetry, f, true)
+}
+
+fn points_of(
+    telemetry: &Telemetry,
+    f: impl Fn(&Sample) -> f64,
+    controlled_only: bool,
+) -> PlotPoints<'static> {
     // Room for all at once: grown by doubling, the ~35 lines' buffers were reallocated ~250
     // times a frame.
     let mut points = Vec::with_capacity(MAX_POINTS + 1);
     points.extend(telemetry.decimated(MAX_POINTS).filter_map(|s| {
+        if controlled_only && !s.controlled {
+            return None;
+        }
         let y = f(s);
         (y.is_finite() && s.t.is_finite()).then(|| PlotPoint::new(s.t, y))
     }));
@@ -448,7 +466,7 @@ fn thrust_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
 }
 
 fn altitude_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
-    let main = Line::new("altitude", series(app, altitude))
+    let main = Line::new("altitude", state_series(app, altitude))
         .color(T_COLOR)
         .width(1.5);
     let reference = Line::new("p_d altitude", series(app, |s| -s.reference.z))
@@ -459,7 +477,7 @@ fn altitude_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
     let measured = app.flight.sim().sensors().is_some().then(|| {
         Line::new(
             "measured altitude",
-            series(app, |s| -s.measured_position.unwrap_or(s.position_world).z),
+            state_series(app, |s| -s.measured_position.unwrap_or(s.position_world).z),
         )
         .color(T_COLOR.gamma_multiply(0.5))
         .width(1.0)
@@ -474,10 +492,10 @@ fn altitude_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
 }
 
 fn gamma_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
-    let g = Line::new("γ", series(app, |s| s.gamma))
+    let g = Line::new("γ", state_series(app, |s| s.gamma))
         .color(T_COLOR)
         .width(1.5);
-    let gd = Line::new("dγ/dt", series(app, |s| s.gamma_dot))
+    let gd = Line::new("dγ/dt", state_series(app, |s| s.gamma_dot))
         .color(TD_COLOR)
         .width(1.5);
     let plot = plot("gamma", "Fig. 4: γ, dγ/dt", ui.available_width(), height);
@@ -599,6 +617,31 @@ mod tests {
     use crate::flight::Flight;
     use rotorpath_core::Scenario;
     use rotorpath_core::sensors::SensorSpec;
+
+    /// A sample where the controller could not be evaluated gives no point to a line of what
+    /// the controller computes (issue 20: no plot shows a value that was not computed), and
+    /// its point to a line of the state.
+    #[test]
+    fn a_sample_the_controller_did_not_compute_has_no_controller_point() {
+        let base = rotorpath_core::Simulation::new(&Scenario::paper())
+            .expect("paper")
+            .sample();
+        let mut telemetry = crate::telemetry::Telemetry::new(8);
+        for (i, controlled) in [true, false, true].into_iter().enumerate() {
+            telemetry.push(rotorpath_core::Sample {
+                t: i as f64,
+                controlled,
+                ..base
+            });
+        }
+        let count = |p: egui_plot::PlotPoints<'static>| p.points().len();
+        assert_eq!(
+            count(super::series_of(&telemetry, |s| s.thrust)),
+            2,
+            "the thrust line has a point where the controller was undefined"
+        );
+        assert_eq!(count(super::points_of(&telemetry, |s| s.gamma, false)), 3);
+    }
 
     fn flown(sensors: Option<SensorSpec>) -> Flight {
         let scenario = Scenario {

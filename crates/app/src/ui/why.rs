@@ -379,6 +379,17 @@ pub fn show(app: &RotorApp, ui: &mut egui::Ui) {
         .show(ui, |ui| {
             let sim = app.flight.sim();
             let sample = sim.sample();
+            if !sample.controlled {
+                // Nothing to explain with: no number of the controller's is this state's.
+                let reason = sim
+                    .control_output()
+                    .err()
+                    .map_or_else(|| "undefined".to_owned(), |e| e.to_string());
+                ui.label(format!(
+                    "The controller is undefined here ({reason}): V4 and its terms are not computed at this state."
+                ));
+                return;
+            }
             match sim.controller() {
                 AnyController::Paper(c) => {
                     let w = PaperWhy::of(&c.gains, &sample);
