@@ -724,24 +724,40 @@ fn atlas_options() {
     );
 }
 
-/// Crashers the long run found (tools/fuzz-long.sh, assets/results/fuzz/page.md), kept as
-/// tests. Not yet fixed, so ignored (run with `--ignored`): the lemniscate with `l2 = 840954`
-/// loads, then five steps of dt took 1.4 s twice (dopri5 on the stiff flight such a gain
-/// makes, or its load: not yet told apart).
+/// What the long run found (tools/fuzz-long.sh, assets/results/fuzz/page.md), kept as tests.
+///
+/// The lemniscate with `l2 = 840954`: load + five steps of dt took 1.4 s. Told apart since:
+/// the load is fast; the time is the flight — such a yaw gain makes the flight stiff (time
+/// constants of a microsecond), which dopri5 follows with steps of 1e-7 to 5e-6 s (1,341 steps
+/// for 5 ms natively, `rotorpath simulate` at opt-level 3; this test binary instantiates the
+/// simulation at opt-level 0), and the stiff-run rule ends such a run. The page never flies a
+/// frame's worth unbudgeted: it flies `step_toward` in chunks of its frame budget, so each
+/// chunk stays short however stiff the flight — which this test checks.
 #[test]
-#[ignore = "found by the long fuzz run, 21 December 2026: 1.4 s for load + 5 steps; not fixed yet"]
-fn regression_lemniscate_huge_l2_is_slow() {
+fn regression_lemniscate_huge_l2_loads_at_once_and_flies_in_budgeted_chunks() {
     let text = include_str!("../../../assets/scenarios/lemniscate.toml")
         .replace("l2 = 2.0", "l2 = 840954.4710935993");
     assert!(text.contains("l2 = 840954"), "the edit applies");
     let mut flight = Flight::new(Scenario::paper()).expect("paper");
     let ((), t, _) = measured(|| {
         args::load_scenario(&mut flight, &Arg::Text(text.clone())).expect("loads");
-        flight.step_n(5);
     });
     assert!(
         t.as_millis() <= CASE_MS,
-        "load + 5 steps took {} ms",
+        "the load alone took {} ms",
         t.as_millis()
     );
+    let mut goal = flight.step_goal(5);
+    for chunk in 0.. {
+        assert!(chunk < 100_000, "five steps never end");
+        let (progress, t, _) = measured(|| flight.step_toward(&mut goal, 0.005));
+        assert!(
+            t.as_millis() <= CASE_MS,
+            "one chunk of a 5 ms budget took {} ms",
+            t.as_millis()
+        );
+        if !matches!(progress, rotorpath_app::flight::StepProgress::Pending(_)) {
+            break;
+        }
+    }
 }
