@@ -1,12 +1,9 @@
-//! When a run counts as converged: the one definition `sweep`, `compare` and the atlas share,
-//! the core's [`Watch`].
-//!
-//! Converged at `t` when `‖e1‖` (the controller's own position error: `p − p_d(γ)` for the
-//! paper's controller, `e_x = p − x_d(t)` for Lee's) is below the tolerance at every state from
-//! `t` for the hold time, in simulated time. The time reported is the start of that window.
+//! The flags that say how `sweep` and `atlas` fly and judge each run. When a run counts as
+//! converged is the core's one definition ([`rotorpath_core::outcome::Watch`]): `‖e1‖` (the
+//! controller's own position error: `p − p_d(γ)` for the paper's controller, `e_x = p − x_d(t)`
+//! for Lee's) below the tolerance at every state from `t` for the hold time, in simulated time.
 
 use clap::Args;
-pub use rotorpath_core::outcome::Watch;
 
 /// `--tolerance`, `--hold`, `--time-limit`, `--dt`: how `sweep` and `atlas` fly and judge
 /// each run (each command checks the values its own way).
@@ -26,30 +23,4 @@ pub struct JudgeArgs {
     /// 1 ms; a run whose integration fails is refined (--refine).
     #[arg(long, default_value_t = 0.005)]
     pub dt: f64,
-}
-
-impl JudgeArgs {
-    /// The convergence rule these flags set.
-    pub fn convergence(&self) -> Convergence {
-        Convergence {
-            tolerance_m: self.tolerance,
-            hold_secs: self.hold,
-        }
-    }
-}
-
-/// The tolerance and hold time.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Convergence {
-    /// `‖e1‖` must stay below this, m.
-    pub tolerance_m: f64,
-    /// ... for this long, s.
-    pub hold_secs: f64,
-}
-
-impl Convergence {
-    /// A watch for a run whose largest step is `dt_secs`.
-    pub fn watch(&self, dt_secs: f64) -> Watch {
-        Watch::new(self.tolerance_m, self.hold_secs, dt_secs)
-    }
 }

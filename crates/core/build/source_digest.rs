@@ -1,7 +1,7 @@
 // The digest of a crate's sources that its `build.rs` hands to the code as its build identity:
 // FNV-1a 64 over the files under `src/`, sorted, each as its path relative to the crate (with
-// `/` on every host) and its bytes, NUL after each. Included by the core's `build.rs` and the
-// CLI's, so both digest alike.
+// `/` on every host) and its bytes, NUL after each. Included by the core's `build.rs`; a second
+// crate whose files a results file depends on would include it too, to digest alike.
 
 use std::path::{Path, PathBuf};
 

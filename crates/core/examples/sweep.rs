@@ -4,7 +4,8 @@
 //!     cargo run --release -p rotorpath-core --example sweep
 //!
 //! `rotorpath sweep` and `rotorpath atlas` do the same at scale (random starts, grids, shards);
-//! this is the library's way in. Each flight is independent and deterministic, so the table is
+//! this is the library's way in, and `rotorpath_core::sweep::Sweep` is the CLI's random starts
+//! as a library (`Sweep::run(i)` flies run `i`). Each flight is independent and deterministic, so the table is
 //! the same whatever the number of threads.
 
 #[cfg(not(target_arch = "wasm32"))]

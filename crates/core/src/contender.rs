@@ -103,6 +103,22 @@ impl fmt::Display for Contender {
     }
 }
 
+impl Contender {
+    /// A comma-separated list of names (`paper,lee`): known names, each once, at least one,
+    /// in the order given.
+    pub fn parse_list(list: &str) -> Result<Vec<Contender>, String> {
+        let mut out: Vec<Contender> = Vec::new();
+        for name in list.split(',').map(str::trim) {
+            let c: Contender = name.parse()?;
+            if out.contains(&c) {
+                return Err(format!("`{c}` is listed twice"));
+            }
+            out.push(c);
+        }
+        Ok(out)
+    }
+}
+
 impl FromStr for Contender {
     type Err = String;
 

@@ -59,11 +59,13 @@
 //! (the flight CSV every front end writes), [`contender`] (the controllers compared),
 //! [`sensors`] (what the controller reads: sample-and-hold, seeded noise), [`outcome`] (a start
 //! flown to a verdict), [`explain`] (why a flight converges, sample by sample), [`atlas`] (grids
-//! of verdicts).
+//! of verdicts), [`sweep`] (random starts flown to a row each), [`compare`] (one start, several
+//! controllers).
 
 #![warn(missing_docs)]
 
 pub mod atlas;
+pub mod compare;
 pub mod contender;
 pub mod control;
 pub mod csv;
@@ -80,6 +82,7 @@ pub mod provenance;
 pub mod scenario;
 pub mod sensors;
 pub mod sim;
+pub mod sweep;
 
 /// glam, the vector and matrix types of the API (`DVec3`, `DMat3`), re-exported so that a
 /// caller uses the same version as the core.

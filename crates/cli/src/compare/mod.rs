@@ -2,22 +2,21 @@
 //! limits, and Lee's SE(3) controller with signed and with non-negative thrust; a CSV each, one
 //! figure overlaying them, and a table.
 
-mod fly;
-
-use std::io::Write;
-use std::path::PathBuf;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 use plotters::style::RGBColor;
 use rayon::prelude::*;
-use rotorpath_core::StopReason;
+use rotorpath_core::compare::{Flight, Judge, Measured, Point, summary_csv};
+use rotorpath_core::contender::Contender;
+use rotorpath_core::csv::{header, push_row};
+use rotorpath_core::{Scenario, StopReason};
 
 use crate::failure::Failure;
-use rotorpath_core::contender::Contender;
-
-use crate::convergence::Convergence;
 use crate::figures::{Panel, Series};
-use fly::{Flight, Measured, Point};
 
 const AFTER_HELP: &str = "\
 Contenders (each flies the scenario's vehicle, path, start and clock; rotorpath_core::contender):
@@ -91,44 +90,27 @@ pub struct CompareArgs {
 
 /// Parse `--controllers`: known names, each once, at least one; listed in the given order.
 pub fn contenders(list: &str) -> Result<Vec<Contender>, String> {
-    let mut out: Vec<Contender> = Vec::new();
-    for name in list.split(',').map(str::trim) {
-        let c: Contender = name.parse().map_err(|e| format!("--controllers: {e}"))?;
-        if out.contains(&c) {
-            return Err(format!("--controllers: `{c}` is listed twice"));
-        }
-        out.push(c);
-    }
-    Ok(out)
+    Contender::parse_list(list).map_err(|e| format!("--controllers: {e}"))
 }
 
 /// `rotorpath compare`.
 pub fn run(args: &CompareArgs) -> Result<(), Failure> {
     let contenders = contenders(&args.controllers).map_err(Failure::input)?;
-    if !(args.tolerance.is_finite() && args.tolerance > 0.0) {
-        return Err(Failure::input(format!(
-            "--tolerance: must be a finite number > 0 (got {})",
-            args.tolerance
-        )));
-    }
-    if !(args.hold.is_finite() && args.hold >= 0.0) {
-        return Err(Failure::input(format!(
-            "--hold: must be a finite number ≥ 0 (got {})",
-            args.hold
-        )));
-    }
-    let base = crate::load::scenario(&args.scenario, args.duration, args.dt)?;
-    let dir = &args.out_dir;
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
-    let convergence = Convergence {
+    let judge = Judge {
         tolerance_m: args.tolerance,
         hold_secs: args.hold,
     };
+    judge
+        .validate()
+        .map_err(|(option, message)| Failure::input(format!("--{option}: {message}")))?;
+    let base = crate::load::scenario(&args.scenario, args.duration, args.dt)?;
+    let dir = &args.out_dir;
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
     // Each contender is an independent simulation writing its own file; collecting keeps the
     // order, so the output does not depend on the schedule.
     let flights = contenders
         .par_iter()
-        .map(|&c| fly::fly(c, &base, &convergence, dir))
+        .map(|&c| fly(c, &base, judge, dir))
         .collect::<Result<Vec<Flight>, String>>()?;
     for f in &flights {
         if let Ok(Measured {
@@ -160,6 +142,44 @@ pub fn run(args: &CompareArgs) -> Result<(), Failure> {
     } else {
         Err(Failure::Stopped(unfinished.join("; ")))
     }
+}
+
+/// Fly `contender` from `base`'s start, writing the CSV `rotorpath simulate` would write for
+/// its scenario to `dir/<contender>.csv`. A contender that cannot fly the scenario gets its
+/// reason and no CSV (a stale one is removed). `Err` only for a file that cannot be written.
+fn fly(contender: Contender, base: &Scenario, judge: Judge, dir: &Path) -> Result<Flight, String> {
+    let path = dir.join(format!("{contender}.csv"));
+    let with_sensors = base.sensors.is_some();
+    let mut file: Option<BufWriter<File>> = None;
+    let mut line = String::with_capacity(1024);
+    let mut write = |s: &rotorpath_core::Sample| -> std::io::Result<()> {
+        let w = match &mut file {
+            Some(w) => w,
+            None => {
+                let mut w = BufWriter::new(File::create(&path)?);
+                writeln!(w, "{}", header(with_sensors))?;
+                file.insert(w)
+            }
+        };
+        line.clear();
+        push_row(s, &mut line);
+        line.push('\n');
+        w.write_all(line.as_bytes())
+    };
+    let flight = rotorpath_core::compare::fly(contender, base, judge, |s| match write(s) {
+        Ok(()) => ControlFlow::Continue(()),
+        Err(e) => ControlFlow::Break(e),
+    })
+    .and_then(|flight| {
+        match file.take() {
+            Some(mut w) => w.flush()?,
+            None if flight.outcome.is_err() && path.exists() => std::fs::remove_file(&path)?,
+            None => {}
+        }
+        Ok(flight)
+    })
+    .map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(flight)
 }
 
 /// The contender's colour, the same in every figure whichever contenders are flown.
@@ -251,56 +271,6 @@ pub fn table(flights: &[Flight]) -> String {
                 "| {} | cannot fly: {} | — | — | — | — | — | — |\n",
                 f.contender,
                 reason.replace('|', "\\|")
-            ),
-        };
-        s.push_str(&row);
-    }
-    s
-}
-
-/// One CSV cell, quoted when it needs to be.
-fn cell(text: &str) -> String {
-    if text.contains([',', '"', '\n']) {
-        format!("\"{}\"", text.replace('"', "\"\""))
-    } else {
-        text.to_owned()
-    }
-}
-
-/// The header of `summary.csv`.
-pub const SUMMARY_HEADER: &str = "controller,stop,reason,end_secs,dt_secs,converged,convergence_secs,final_e1_m,altitude_lost_m,peak_thrust_n,peak_tau_radps2,peak_torque_nm,negative_thrust_secs";
-
-/// `summary.csv`: the table's numbers, full precision (empty cells where there are none).
-pub fn summary_csv(flights: &[Flight]) -> String {
-    let mut s = format!("{SUMMARY_HEADER}\n");
-    for f in flights {
-        let row = match &f.outcome {
-            Ok(m) => format!(
-                "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                f.contender,
-                m.stop.as_str(),
-                if m.stop == StopReason::Completed {
-                    String::new()
-                } else {
-                    cell(&m.stop.to_string())
-                },
-                m.end_secs,
-                m.dt_secs,
-                m.convergence_secs.is_some(),
-                m.convergence_secs
-                    .map(|t| t.to_string())
-                    .unwrap_or_default(),
-                m.final_e1_m,
-                m.altitude_lost_m,
-                m.peak_thrust_n,
-                m.peak_tau_radps2,
-                m.peak_torque_nm,
-                m.negative_thrust_secs,
-            ),
-            Err(reason) => format!(
-                "{},cannot_fly,{},,,false,,,,,,,\n",
-                f.contender,
-                cell(reason)
             ),
         };
         s.push_str(&row);

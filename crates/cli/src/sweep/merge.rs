@@ -4,24 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-/// The first line of a sweep file (v2: with the build line and the trailer of
-/// [`rotorpath_core::provenance`]).
-pub const MAGIC: &str = "# rotorpath sweep v2";
-
-/// The prefix of the line giving the sweep's number of runs.
-pub const RUNS: &str = "# runs: ";
-
-/// The build line of a sweep file, with its newline: the core's and the CLI's sources (the
-/// starts are drawn here, the runs flown by the core).
-pub fn build_line() -> String {
-    format!(
-        "{}rotorpath {} core {} cli {}\n",
-        rotorpath_core::provenance::BUILD_PREFIX,
-        rotorpath_core::provenance::VERSION,
-        rotorpath_core::provenance::CORE_SOURCE,
-        env!("ROTORPATH_CLI_SOURCE")
-    )
-}
+use rotorpath_core::sweep::{MAGIC, RUNS};
 
 /// Whether the file at `path` starts like a sweep file of some version (so `merge` reads it
 /// as one).

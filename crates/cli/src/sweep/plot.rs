@@ -6,7 +6,8 @@ use plotters::coord::Shift;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 
-use super::run::{Ending, Outcome};
+use rotorpath_core::outcome::Ending;
+use rotorpath_core::sweep::Outcome;
 
 const FONT: &str = "sans-serif";
 

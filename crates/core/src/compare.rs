@@ -1,15 +1,15 @@
-//! Flying one contender: the CSV `rotorpath simulate` would write, and what the table reports,
-//! measured at every integrator step.
+//! One start flown by several controllers ([`Contender`]s): each contender's samples (what
+//! `rotorpath simulate` would write for its scenario) and what `rotorpath compare`'s table and
+//! `summary.csv` report, measured at every integrator step. The CLI and Python's
+//! `rotorpath.compare` both fly [`fly`] and write [`summary_csv`].
 
-use std::io::{BufWriter, Write};
 use std::ops::ControlFlow;
-use std::path::Path;
 
-use rotorpath_core::contender::Contender;
-use rotorpath_core::csv::{header, push_row};
-use rotorpath_core::{Sample, Scenario, Simulation, StopReason};
-
-use crate::convergence::Convergence;
+use crate::contender::Contender;
+use crate::integrator::StepStats;
+use crate::outcome::Watch;
+use crate::scenario::Scenario;
+use crate::sim::{Sample, Simulation, StopReason};
 
 /// One output row of the figure: what the four panels plot.
 #[derive(Clone, Copy, Debug)]
@@ -49,11 +49,16 @@ pub fn attitude_error_deg(s: &Sample) -> f64 {
 pub struct Measured {
     /// Why the run ended (`Completed` at the scenario's duration).
     pub stop: StopReason,
-    /// Simulated time at the end, s.
+    /// Simulated time at the end, s (the scenario's duration for a completed run).
     pub end_secs: f64,
+    /// Where the integration ended, s (for dopri5 past the duration, where its last step
+    /// ended).
+    pub integration_end_secs: f64,
+    /// What the integrator did.
+    pub steps: StepStats,
     /// The scenario's `dt`, s (RK4's step; dopri5's largest).
     pub dt_secs: f64,
-    /// When the run converged ([`crate::convergence`]), s.
+    /// When the run converged (`‖e1‖` below the tolerance for the hold time), s.
     pub convergence_secs: Option<f64>,
     /// `‖e1‖` at the end, m.
     pub final_e1_m: f64,
@@ -79,66 +84,78 @@ pub struct Measured {
 pub struct Flight {
     /// Who flew.
     pub contender: Contender,
+    /// The scenario it flew ([`Contender::scenario`] of the base).
+    pub scenario: Scenario,
     /// The measurements, or the one-line reason the contender cannot fly this scenario.
     pub outcome: Result<Measured, String>,
 }
 
-/// The CSV file of `contender` in `dir`.
-fn csv_path(dir: &Path, contender: Contender) -> std::path::PathBuf {
-    dir.join(format!("{contender}.csv"))
+/// The tolerance and hold time a comparison judges convergence by.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Judge {
+    /// `‖e1‖` must stay below this, m ...
+    pub tolerance_m: f64,
+    /// ... for this long, s.
+    pub hold_secs: f64,
 }
 
-/// Fly `contender` from `base`'s start (its scenario from [`Contender::scenario`]), writing the
-/// CSV `rotorpath simulate` would write for that scenario to `dir/<contender>.csv`. A contender
-/// that cannot fly the scenario gets its reason and no CSV (a stale one is removed). `Err` only
-/// for a file that cannot be written.
-pub fn fly(
+impl Judge {
+    /// A finite tolerance > 0 and a finite hold ≥ 0 (the error names `tolerance` or `hold`).
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        if !(self.tolerance_m.is_finite() && self.tolerance_m > 0.0) {
+            return Err((
+                "tolerance",
+                format!("must be a finite number > 0 (got {})", self.tolerance_m),
+            ));
+        }
+        if !(self.hold_secs.is_finite() && self.hold_secs >= 0.0) {
+            return Err((
+                "hold",
+                format!("must be a finite number ≥ 0 (got {})", self.hold_secs),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Fly `contender` from `base`'s start (its scenario from [`Contender::scenario`]), handing
+/// every sample `rotorpath simulate` would write for that scenario to `on_sample` (which may
+/// stop the run with `Break`, returned as `Err`). A contender that cannot fly the scenario gets
+/// its reason and no sample.
+pub fn fly<E>(
     contender: Contender,
     base: &Scenario,
-    convergence: &Convergence,
-    dir: &Path,
-) -> Result<Flight, String> {
-    let path = csv_path(dir, contender);
+    judge: Judge,
+    on_sample: impl FnMut(&Sample) -> ControlFlow<E>,
+) -> Result<Flight, E> {
     let scenario = contender.scenario(base);
-    let mut sim = match Simulation::new(&scenario) {
-        Ok(sim) => sim,
-        Err(e) => {
-            if path.exists() {
-                std::fs::remove_file(&path)
-                    .map_err(|e| format!("{}: cannot remove: {e}", path.display()))?;
-            }
-            return Ok(Flight {
-                contender,
-                outcome: Err(e.to_string()),
-            });
-        }
+    let outcome = match Simulation::new(&scenario) {
+        Ok(mut sim) => Ok(measure(&mut sim, judge, on_sample)?),
+        Err(e) => Err(e.to_string()),
     };
-    let file = std::fs::File::create(&path)
-        .map_err(|e| format!("{}: cannot create: {e}", path.display()))?;
-    let mut w = BufWriter::new(file);
-    let measured = measure(&mut sim, convergence, &mut w)
-        .and_then(|m| w.flush().map(|()| m))
-        .map_err(|e| format!("{}: {e}", path.display()))?;
     Ok(Flight {
         contender,
-        outcome: Ok(measured),
+        scenario,
+        outcome,
     })
 }
 
-/// Run `sim` to its end, writing the CSV to `w` exactly as `rotorpath simulate` does (the
-/// samples of [`Simulation::run_observed`]), while judging every state it steps through.
-fn measure(
+/// Run `sim` to its end, handing `on_sample` the samples `rotorpath simulate` writes (those of
+/// [`Simulation::run_observed`]), while judging every state it steps through.
+fn measure<E>(
     sim: &mut Simulation,
-    convergence: &Convergence,
-    w: &mut dyn Write,
-) -> std::io::Result<Measured> {
+    judge: Judge,
+    mut on_sample: impl FnMut(&Sample) -> ControlFlow<E>,
+) -> Result<Measured, E> {
     let warning = sim.timing_conditions().and_then(|tc| tc.message());
     let dt = sim.clock().dt_secs;
-    let mut watch = convergence.watch(dt);
+    let mut watch = Watch::new(judge.tolerance_m, judge.hold_secs, dt);
     let altitude0 = -sim.state().body.position_world.z;
     let mut m = Measured {
         stop: StopReason::Completed,
         end_secs: 0.0,
+        integration_end_secs: 0.0,
+        steps: sim.step_stats(),
         dt_secs: dt,
         convergence_secs: None,
         final_e1_m: f64::NAN,
@@ -150,8 +167,6 @@ fn measure(
         warning,
         points: Vec::new(),
     };
-    writeln!(w, "{}", header(sim.sensors().is_some()))?;
-    let mut line = String::with_capacity(1024);
     let mut points = Vec::new();
     // The state before the step being taken: its time and whether T < 0 there.
     let mut previous: Option<(f64, bool)> = None;
@@ -185,14 +200,8 @@ fn measure(
             previous = Some((t, s.thrust < 0.0));
         },
         |s| {
-            line.clear();
-            push_row(s, &mut line);
-            line.push('\n');
             points.push(Point::of(s));
-            match w.write_all(line.as_bytes()) {
-                Ok(()) => ControlFlow::Continue(()),
-                Err(e) => ControlFlow::Break(e),
-            }
+            on_sample(s)
         },
     );
     m.stop = match flow {
@@ -205,6 +214,58 @@ fn measure(
         StopReason::Completed => sim.time_secs().min(sim.clock().duration_secs),
         _ => sim.time_secs(),
     };
+    m.integration_end_secs = sim.time_secs();
+    m.steps = sim.step_stats();
     m.convergence_secs = watch.converged_at();
     Ok(m)
+}
+
+/// One CSV cell, quoted when it needs to be.
+fn cell(text: &str) -> String {
+    if text.contains([',', '"', '\n']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_owned()
+    }
+}
+
+/// The header of `summary.csv`.
+pub const SUMMARY_HEADER: &str = "controller,stop,reason,end_secs,dt_secs,converged,convergence_secs,final_e1_m,altitude_lost_m,peak_thrust_n,peak_tau_radps2,peak_torque_nm,negative_thrust_secs";
+
+/// `summary.csv`: the table's numbers, full precision (empty cells where there are none).
+pub fn summary_csv(flights: &[Flight]) -> String {
+    let mut s = format!("{SUMMARY_HEADER}\n");
+    for f in flights {
+        let row = match &f.outcome {
+            Ok(m) => format!(
+                "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                f.contender,
+                m.stop.as_str(),
+                if m.stop == StopReason::Completed {
+                    String::new()
+                } else {
+                    cell(&m.stop.to_string())
+                },
+                m.end_secs,
+                m.dt_secs,
+                m.convergence_secs.is_some(),
+                m.convergence_secs
+                    .map(|t| t.to_string())
+                    .unwrap_or_default(),
+                m.final_e1_m,
+                m.altitude_lost_m,
+                m.peak_thrust_n,
+                m.peak_tau_radps2,
+                m.peak_torque_nm,
+                m.negative_thrust_secs,
+            ),
+            Err(reason) => format!(
+                "{},cannot_fly,{},,,false,,,,,,,\n",
+                f.contender,
+                cell(reason)
+            ),
+        };
+        s.push_str(&row);
+    }
+    s
 }

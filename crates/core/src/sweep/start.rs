@@ -11,77 +11,12 @@
 //! not reshuffle the other runs.
 
 use glam::{DMat3, DQuat, DVec3};
-use rotorpath_core::math::{SplitMix64, U3, rpy_from_world_from_body, world_from_body_rpy};
-use rotorpath_core::{Path, Scenario, Simulation};
 
-/// The bounds the starts are drawn within (all from the command line).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Bounds {
-    /// Positions uniform in the ball of this radius around the scenario's start, m.
-    pub radius_m: f64,
-    /// Inertial velocity uniform in the ball of this radius, m/s.
-    pub speed_mps: f64,
-    /// Body angular velocity uniform in the ball of this radius, rad/s.
-    pub rate_radps: f64,
-    /// `γ(0)` uniform in the scenario's `γ(0) ± gamma_span`.
-    pub gamma_span: f64,
-    /// `γ̇(0)` uniform in `[−gamma_dot_max, gamma_dot_max]`, 1/s.
-    pub gamma_dot_max: f64,
-    /// Probability that a run starts near-antipodal, `r3 ≈ −r3d(0)`.
-    pub antipodal_fraction: f64,
-    /// A near-antipodal start has `r3` within this angle of `−r3d(0)`, rad.
-    pub antipodal_cone_rad: f64,
-    /// Distance-scan mode: when not empty, run `i` starts at exactly
-    /// `distances_m[i % len]` from the reference point `p_d(γ(0))`, in the direction and with
-    /// the attitude, velocity and rate of draw `i / len` (so each draw is seen at every
-    /// distance).
-    pub distances_m: Vec<f64>,
-}
-
-impl Bounds {
-    /// Check the flags: finite, non-negative, a fraction in `[0, 1]`, distances positive.
-    pub fn validate(&self) -> Result<(), String> {
-        for (flag, x) in [
-            ("--radius", self.radius_m),
-            ("--speed", self.speed_mps),
-            ("--rate", self.rate_radps),
-            ("--gamma-span", self.gamma_span),
-            ("--gamma-dot-max", self.gamma_dot_max),
-            ("--antipodal-deg", self.antipodal_cone_rad),
-        ] {
-            if !(x.is_finite() && x >= 0.0) {
-                return Err(format!("{flag}: must be a finite number ≥ 0 (got {x})"));
-            }
-        }
-        if !(0.0..=1.0).contains(&self.antipodal_fraction) {
-            return Err(format!(
-                "--antipodal-fraction: must be in [0, 1] (got {})",
-                self.antipodal_fraction
-            ));
-        }
-        if let Some(d) = self
-            .distances_m
-            .iter()
-            .find(|d| !(d.is_finite() && **d > 0.0))
-        {
-            return Err(format!(
-                "--distances: every distance must be a finite number > 0 (got {d})"
-            ));
-        }
-        Ok(())
-    }
-}
-
-/// How long and finely each run is simulated.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RunLength {
-    /// RK4 step, s.
-    pub dt_secs: f64,
-    /// Time limit, s (the scenario's duration), before any distance allowance.
-    pub time_limit_secs: f64,
-    /// Extra time per metre of initial distance in scan mode, s/m.
-    pub secs_per_metre: f64,
-}
+use super::options::Options;
+use crate::math::{SplitMix64, U3, acos, rpy_from_world_from_body, sin_cos, world_from_body_rpy};
+use crate::path::Path;
+use crate::scenario::Scenario;
+use crate::sim::Simulation;
 
 /// One drawn start.
 #[derive(Clone, Debug)]
@@ -102,52 +37,39 @@ pub fn run_seed(seed: u64, index: u64) -> u64 {
     SplitMix64::new(seed ^ index.wrapping_mul(0xD1B5_4A32_D192_ED03)).next_u64()
 }
 
-/// Which draw and which distance run `index` is (draw = index outside scan mode).
-pub fn draw_and_distance(bounds: &Bounds, index: u64) -> (u64, Option<f64>) {
-    let n = bounds.distances_m.len() as u64;
-    match index.checked_div(n) {
-        None => (index, None),
-        Some(draw) => (draw, Some(bounds.distances_m[(index % n) as usize])),
-    }
-}
-
-/// Draw run `index` of a sweep with `seed` around `base`.
-pub fn draw(
-    base: &Scenario,
-    bounds: &Bounds,
-    timing: &RunLength,
-    seed: u64,
-    index: u64,
-) -> Result<Start, String> {
-    let (draw_index, distance) = draw_and_distance(bounds, index);
+/// Draw run `index` of the sweep `options` (its seed and bounds) around `base`, to be flown with
+/// the step `dt_secs` (the options' dt, or finer after a refinement).
+pub fn draw(base: &Scenario, options: &Options, dt_secs: f64, index: u64) -> Result<Start, String> {
+    let seed = options.seed;
+    let (draw_index, distance) = options.draw_and_distance(index);
     let run_seed = run_seed(seed, draw_index);
     let mut rng = SplitMix64::new(run_seed);
 
     // Fixed order of draws (see the module doc).
-    let gamma = base.initial.gamma + bounds.gamma_span * rng.range(-1.0, 1.0);
-    let gamma_dot = bounds.gamma_dot_max * rng.range(-1.0, 1.0);
+    let gamma = base.initial.gamma + options.gamma_span * rng.range(-1.0, 1.0);
+    let gamma_dot = options.gamma_dot_max * rng.range(-1.0, 1.0);
     let offset = rng.in_ball(1.0);
     let direction = rng.unit_vector();
-    let velocity_world = rng.in_ball(1.0) * bounds.speed_mps;
-    let omega_body = rng.in_ball(1.0) * bounds.rate_radps;
+    let velocity_world = rng.in_ball(1.0) * options.speed_mps;
+    let omega_body = rng.in_ball(1.0) * options.rate_radps;
     let uniform_attitude = rng.rotation();
-    let antipodal = rng.uniform() < bounds.antipodal_fraction;
+    let antipodal = rng.uniform() < options.antipodal_fraction;
     let cone_axis = rng.unit_vector();
     let cone_u = rng.uniform();
     let cone_yaw = rng.range(0.0, core::f64::consts::TAU);
 
     let position_world = match distance {
-        None => DVec3::from_array(base.initial.position) + offset * bounds.radius_m,
+        None => DVec3::from_array(base.initial.position) + offset * options.radius_m,
         Some(d) => base.path.position(gamma) + direction * d,
     };
 
     let mut scenario = base.clone();
     scenario.name = format!("{}: sweep run {index} (seed {seed})", base.name);
-    scenario.dt_secs = timing.dt_secs;
-    scenario.integrator.max_step = Some(timing.dt_secs);
-    scenario.output_every_secs = scenario.output_every_secs.max(timing.dt_secs);
+    scenario.dt_secs = dt_secs;
+    scenario.integrator.max_step = Some(dt_secs);
+    scenario.output_every_secs = scenario.output_every_secs.max(dt_secs);
     scenario.duration_secs =
-        timing.time_limit_secs + distance.unwrap_or(0.0) * timing.secs_per_metre;
+        options.time_limit_secs + distance.unwrap_or(0.0) * options.secs_per_metre;
     scenario.initial.position = position_world.to_array();
     scenario.initial.gamma = gamma;
     scenario.initial.gamma_dot = gamma_dot;
@@ -164,7 +86,7 @@ pub fn draw(
         set_attitude(&mut scenario, DMat3::IDENTITY, velocity_world);
         let sim = Simulation::new(&scenario).map_err(|e| format!("run {index}: {e}"))?;
         match sim.control_output() {
-            Ok(out) => near(-out.r3d[0], cone_axis, cone_u, cone_yaw, bounds),
+            Ok(out) => near(-out.r3d[0], cone_axis, cone_u, cone_yaw, options),
             // No r3d to oppose (a = 0 at the start): keep the uniform attitude.
             Err(_) => uniform_attitude,
         }
@@ -185,7 +107,7 @@ pub fn draw(
 
 /// A rotation whose `r3` lies within the antipodal cone around `target`, uniform in the cap's
 /// area, with a random yaw about `r3`.
-fn near(target: DVec3, axis_draw: DVec3, u: f64, yaw: f64, bounds: &Bounds) -> DMat3 {
+fn near(target: DVec3, axis_draw: DVec3, u: f64, yaw: f64, options: &Options) -> DMat3 {
     let target = target.normalize();
     // A random axis perpendicular to the target (fall back if the draw is parallel to it).
     let mut axis = axis_draw - target * axis_draw.dot(target);
@@ -193,9 +115,9 @@ fn near(target: DVec3, axis_draw: DVec3, u: f64, yaw: f64, bounds: &Bounds) -> D
         axis = target.any_orthonormal_vector();
     }
     let axis = axis.normalize();
-    let max = bounds.antipodal_cone_rad;
+    let max = options.antipodal_cone_rad();
     // Uniform on the cap: 1 − cos(angle) uniform in [0, 1 − cos(max)].
-    let angle = (1.0 - u * (1.0 - max.cos())).clamp(-1.0, 1.0).acos();
+    let angle = acos((1.0 - u * (1.0 - sin_cos(max).1)).clamp(-1.0, 1.0));
     let r3 = DQuat::from_axis_angle(axis, angle) * target;
     DMat3::from_quat(DQuat::from_rotation_arc(U3, r3.normalize())) * DMat3::from_rotation_z(yaw)
 }
@@ -215,24 +137,16 @@ fn set_attitude(scenario: &mut Scenario, world_from_body: DMat3, velocity_world:
 mod tests {
     use super::*;
 
-    fn bounds() -> Bounds {
-        Bounds {
-            radius_m: 20.0,
-            speed_mps: 5.0,
-            rate_radps: 3.0,
-            gamma_span: 10.0,
-            gamma_dot_max: 0.5,
+    const DT: f64 = 0.005;
+
+    /// The CLI's defaults, with no antipodal starts, of `seed`.
+    fn options(seed: u64) -> Options {
+        Options {
             antipodal_fraction: 0.0,
-            antipodal_cone_rad: 1f64.to_radians(),
-            distances_m: vec![],
+            seed,
+            ..Options::default()
         }
     }
-
-    const TIMING: RunLength = RunLength {
-        dt_secs: 0.005,
-        time_limit_secs: 60.0,
-        secs_per_metre: 0.3,
-    };
 
     #[test]
     fn run_seeds_differ_and_repeat() {
@@ -257,10 +171,10 @@ mod tests {
     #[test]
     fn starts_stay_within_their_bounds_and_repeat() {
         let base = Scenario::paper();
-        let b = bounds();
+        let b = options(3);
         for i in 0..200 {
-            let s = draw(&base, &b, &TIMING, 3, i).expect("paper scenario starts are valid");
-            let again = draw(&base, &b, &TIMING, 3, i).expect("valid");
+            let s = draw(&base, &b, DT, i).expect("paper scenario starts are valid");
+            let again = draw(&base, &b, DT, i).expect("valid");
             assert_eq!(s.scenario, again.scenario, "run {i} must be reproducible");
             let x = &s.scenario.initial;
             let offset = DVec3::from_array(x.position) - DVec3::from_array(base.initial.position);
@@ -269,8 +183,8 @@ mod tests {
             assert!(DVec3::from_array(x.omega_body).length() <= b.rate_radps);
             assert!((x.gamma - base.initial.gamma).abs() <= b.gamma_span);
             assert!(x.gamma_dot.abs() <= b.gamma_dot_max);
-            assert_eq!(s.scenario.dt_secs, TIMING.dt_secs);
-            assert_eq!(s.scenario.duration_secs, TIMING.time_limit_secs);
+            assert_eq!(s.scenario.dt_secs, DT);
+            assert_eq!(s.scenario.duration_secs, b.time_limit_secs);
         }
     }
 
@@ -281,7 +195,7 @@ mod tests {
         let base = Scenario::paper();
         let mut quarters = [0usize; 4];
         for i in 0..2000 {
-            let s = draw(&base, &bounds(), &TIMING, 11, i).expect("valid");
+            let s = draw(&base, &options(11), DT, i).expect("valid");
             let [r, p, y] = s.scenario.initial.attitude_rpy_deg.map(f64::to_radians);
             let c = world_from_body_rpy(r, p, y).z_axis.z;
             quarters[(((c + 1.0) * 2.0) as usize).min(3)] += 1;
@@ -297,12 +211,12 @@ mod tests {
     #[test]
     fn antipodal_starts_point_r3_against_r3d() {
         let base = Scenario::paper();
-        let b = Bounds {
+        let b = Options {
             antipodal_fraction: 1.0,
-            ..bounds()
+            ..options(5)
         };
         for i in 0..50 {
-            let s = draw(&base, &b, &TIMING, 5, i).expect("valid");
+            let s = draw(&base, &b, DT, i).expect("valid");
             assert!(s.antipodal, "fraction 1 makes every run antipodal");
             let sim = Simulation::new(&s.scenario).expect("valid");
             let out = sim
@@ -310,10 +224,10 @@ mod tests {
                 .expect("controller defined at the start");
             let angle = (-sim.state().body.r3()).angle_between(out.r3d[0]);
             assert!(
-                angle <= b.antipodal_cone_rad + 1e-9,
+                angle <= b.antipodal_cone_rad() + 1e-9,
                 "run {i}: r3 is {}° from −r3d, cone is {}°",
                 angle.to_degrees(),
-                b.antipodal_cone_rad.to_degrees()
+                b.antipodal_deg
             );
         }
     }
@@ -321,12 +235,12 @@ mod tests {
     #[test]
     fn scan_mode_places_each_draw_at_every_distance() {
         let base = Scenario::paper();
-        let b = Bounds {
+        let b = Options {
             distances_m: vec![1.0, 100.0, 10_000.0],
-            ..bounds()
+            ..options(9)
         };
         for i in 0..9 {
-            let s = draw(&base, &b, &TIMING, 9, i).expect("valid");
+            let s = draw(&base, &b, DT, i).expect("valid");
             let x = &s.scenario.initial;
             let d = (DVec3::from_array(x.position) - base.path.position(x.gamma)).length();
             let want = b.distances_m[(i % 3) as usize];
@@ -334,7 +248,7 @@ mod tests {
                 (d - want).abs() < 1e-9 * want.max(1.0),
                 "run {i}: distance {d}, want {want}"
             );
-            let first = draw(&base, &b, &TIMING, 9, i - i % 3).expect("valid");
+            let first = draw(&base, &b, DT, i - i % 3).expect("valid");
             assert_eq!(
                 s.scenario.initial.attitude_rpy_deg, first.scenario.initial.attitude_rpy_deg,
                 "run {i} must share its draw's attitude"

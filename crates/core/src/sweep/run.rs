@@ -1,13 +1,9 @@
 //! Simulating one run of a sweep until it has converged, stopped, or run out of time.
 
-use rotorpath_core::{Sample, Simulation, StepStats, StopReason};
-
 use super::start::Start;
-use crate::convergence::Convergence;
-
-/// How a run ended: the core's verdict (`converged`, `time_limit`, or the stop reason), the
-/// one the atlas writes too.
-pub use rotorpath_core::outcome::Ending;
+use crate::integrator::StepStats;
+use crate::outcome::{Ending, Watch};
+use crate::sim::{Sample, Simulation, StopReason};
 
 /// What one run measured.
 #[derive(Clone, Debug)]
@@ -35,7 +31,7 @@ pub struct Outcome {
     pub end_secs: f64,
     /// `‖e1‖` at the end, m.
     pub final_e1_m: f64,
-    /// dt the run used (RK4's step, dopri5's largest), s (finer than `--dt` after a
+    /// dt the run used (RK4's step, dopri5's largest), s (finer than the options' after a
     /// refinement).
     pub dt_secs: f64,
     /// What the integrator did: steps accepted and rejected, the smallest, the error estimate.
@@ -75,13 +71,13 @@ impl Peaks {
 /// Simulate one start: every step's sample feeds the peaks; the run ends when `‖e1‖` has stayed
 /// below the tolerance for the hold time, when the scenario's duration (the time limit) is
 /// reached, or when the simulator stops.
-pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, String> {
+pub fn simulate(start: &Start, tolerance_m: f64, hold_secs: f64) -> Result<Outcome, String> {
     let mut sim =
         Simulation::new(&start.scenario).map_err(|e| format!("run {}: {e}", start.index))?;
     let s0 = sim.sample();
     let r3d0 = sim.control_output().map(|o| o.r3d[0]).ok();
     let dt = start.scenario.dt_secs;
-    let mut watch = convergence.watch(dt);
+    let mut watch = Watch::new(tolerance_m, hold_secs, dt);
     let mut peaks = Peaks {
         rate: 0.0,
         thrust: 0.0,
@@ -120,7 +116,7 @@ pub fn simulate(start: &Start, convergence: &Convergence) -> Result<Outcome, Str
         index: start.index,
         seed: start.seed,
         antipodal: start.antipodal,
-        tilt_deg: s0.r3.z.clamp(-1.0, 1.0).acos().to_degrees(),
+        tilt_deg: crate::math::acos(s0.r3.z.clamp(-1.0, 1.0)).to_degrees(),
         r3_r3d_deg: r3d0
             .map(|r3d| s0.r3.angle_between(r3d).to_degrees())
             .unwrap_or(f64::NAN),
