@@ -3,20 +3,18 @@
 //! released), returned as the CLI's file text and as columns.
 
 use std::str::FromStr;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::time::Duration;
 
 use numpy::PyArray1;
-use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
-use rayon::prelude::*;
 use rotorpath_core::atlas::{Atlas, Axis, COLUMNS, Cell, Settings};
 use rotorpath_core::contender::Contender;
 use rotorpath_core::outcome::Convergence;
 
 use crate::flight::apply_overrides;
 use crate::guard::unwinding;
+use crate::parallel::fly_all;
 use crate::scenario::Scenario;
 
 /// An atlas: `text` is the file `rotorpath atlas --out` writes for the same options (header
@@ -165,7 +163,7 @@ impl AtlasResult {
     }
 }
 
-fn controllers_of(v: &Bound<'_, PyAny>) -> PyResult<Vec<Contender>> {
+pub fn controllers_of(v: &Bound<'_, PyAny>) -> PyResult<Vec<Contender>> {
     let names: Vec<String> = if let Ok(s) = v.cast::<PyString>() {
         s.to_cow()?
             .split(',')
@@ -188,7 +186,7 @@ fn controllers_of(v: &Bound<'_, PyAny>) -> PyResult<Vec<Contender>> {
         .collect()
 }
 
-fn parse_shard(text: &str) -> PyResult<(usize, usize)> {
+pub fn parse_shard(text: &str) -> PyResult<(usize, usize)> {
     let bad = || PyValueError::new_err(format!("shard `{text}`: expected \"K/N\" with 0 ≤ K < N"));
     let (k, n) = text.split_once('/').ok_or_else(bad)?;
     let (k, n): (usize, usize) = (
@@ -264,69 +262,9 @@ pub fn atlas(
         Some((k, n)) => (k..atlas.len()).step_by(n).collect(),
         None => (0..atlas.len()).collect(),
     };
-    if threads == Some(0) {
-        return Err(PyValueError::new_err("threads: must be at least 1"));
-    }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.unwrap_or(0))
-        .build()
-        .map_err(|e| PyRuntimeError::new_err(format!("cannot start worker threads: {e}")))?;
-    let total = rows.len();
-    let done = AtomicUsize::new(0);
-    let abort = AtomicBool::new(false);
-    let fly = || -> Vec<Option<Result<Cell, PyErr>>> {
-        pool.install(|| {
-            rows.par_iter()
-                .map(|&k| {
-                    if abort.load(Ordering::Relaxed) {
-                        return None;
-                    }
-                    let cell = unwinding("atlas", || atlas.cell(k));
-                    done.fetch_add(1, Ordering::Relaxed);
-                    Some(cell)
-                })
-                .collect()
-        })
-    };
-    let mut callback_error: Option<PyErr> = None;
-    let flown = py.detach(|| {
-        std::thread::scope(|scope| {
-            let worker = scope.spawn(fly);
-            // The progress report (and Ctrl-C) from this thread, with the GIL taken briefly.
-            while !worker.is_finished() {
-                std::thread::sleep(Duration::from_millis(100));
-                Python::attach(|py| {
-                    let outcome = py.check_signals().and_then(|()| match &progress {
-                        Some(cb) => cb
-                            .call1(py, (done.load(Ordering::Relaxed), total))
-                            .map(|_| ()),
-                        None => Ok(()),
-                    });
-                    if let Err(e) = outcome {
-                        abort.store(true, Ordering::Relaxed);
-                        callback_error.get_or_insert(e);
-                    }
-                });
-            }
-            worker.join()
-        })
-    });
-    if let Some(e) = callback_error {
-        return Err(e);
-    }
-    let flown =
-        flown.map_err(|_| PyRuntimeError::new_err("rotorpath: internal error: worker panicked"))?;
-    if let Some(cb) = &progress {
-        cb.call1(py, (total, total))?;
-    }
-    let mut cells = Vec::with_capacity(total);
-    for c in flown {
-        match c {
-            Some(Ok(cell)) => cells.push(cell),
-            Some(Err(e)) => return Err(e),
-            None => return Err(PyRuntimeError::new_err("atlas: stopped")),
-        }
-    }
+    let cells = fly_all(py, "atlas", &rows, threads, progress.as_ref(), |&k| {
+        atlas.cell(k)
+    })?;
     let text = atlas.file_text(shard, cells.iter().map(Cell::row));
     Ok(AtlasResult {
         text,

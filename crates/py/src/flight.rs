@@ -34,6 +34,33 @@ pub struct Flight {
 }
 
 impl Flight {
+    /// A finished run of `scenario`: `values` row-major, `rows` of the CSV's columns (with
+    /// `measured`'s `pmx, pmy, pmz`).
+    #[allow(clippy::too_many_arguments)]
+    pub fn of_run(
+        scenario: &rotorpath_core::Scenario,
+        values: Vec<f64>,
+        rows: usize,
+        measured: bool,
+        reason: rotorpath_core::StopReason,
+        end_time_secs: f64,
+        stats: StepStats,
+        warning: Option<String>,
+    ) -> Flight {
+        Flight {
+            columns: header(measured).split(',').map(str::to_string).collect(),
+            values,
+            rows,
+            stop_reason: reason.as_str(),
+            stop_message: reason.to_string(),
+            end_time_secs,
+            stats,
+            tolerance: scenario.integrator.tolerance,
+            warning,
+            name: scenario.name.clone(),
+        }
+    }
+
     fn column_index(&self, name: &str) -> Option<usize> {
         self.columns.iter().position(|c| c == name)
     }
@@ -232,6 +259,12 @@ pub fn apply_overrides(
     s.validate().map_err(|e| scenario_error(py, &e))
 }
 
+/// A sample's CSV row as numbers: NaN where the CSV's cell is empty (the controller was not
+/// evaluated there).
+pub fn push_values(s: &rotorpath_core::Sample, values: &mut Vec<f64>) {
+    for_each_value(s, |x| values.push(x.unwrap_or(f64::NAN)));
+}
+
 struct Run {
     values: Vec<f64>,
     rows: usize,
@@ -248,8 +281,7 @@ fn run(sim: &mut Simulation) -> Run {
     let mut values = Vec::new();
     let mut rows = 0;
     let reason = sim.run(|s| {
-        // NaN where the CSV's cell is empty: the controller was not evaluated there.
-        for_each_value(s, |x| values.push(x.unwrap_or(f64::NAN)));
+        push_values(s, &mut values);
         rows += 1;
     });
     Run {
@@ -291,24 +323,20 @@ pub fn simulate(
     })?;
     let mut s = scenario.get().inner.clone();
     apply_overrides(py, &mut s, duration, dt, method, integrator_tolerance)?;
-    let tolerance = s.integrator.tolerance;
-    let name = s.name.clone();
     let result = py.detach(|| {
         unwinding("simulate", || {
             Simulation::new(&s).map(|mut sim| run(&mut sim))
         })
     })?;
     let r = result.map_err(|e| scenario_error(py, &e))?;
-    Ok(Flight {
-        columns: header(r.measured).split(',').map(str::to_string).collect(),
-        values: r.values,
-        rows: r.rows,
-        stop_reason: r.reason.as_str(),
-        stop_message: r.reason.to_string(),
-        end_time_secs: r.end_time_secs,
-        stats: r.stats,
-        tolerance,
-        warning: r.warning,
-        name,
-    })
+    Ok(Flight::of_run(
+        &s,
+        r.values,
+        r.rows,
+        r.measured,
+        r.reason,
+        r.end_time_secs,
+        r.stats,
+        r.warning,
+    ))
 }

@@ -7,7 +7,10 @@
 //!   from the numbers [`rotorpath_core::csv::for_each_value`] enumerates for the CSV writer;
 //! - [`controller`]: `ControllerCore`, one evaluation of the paper's or Lee's controller at a
 //!   given state (what the RotorPy adapters in `rotorpath/rotorpy.py` call every step);
-//! - [`atlas`]: `atlas(scenario, x=..., y=...)`, the convergence atlas in parallel.
+//! - [`atlas`]: `atlas(scenario, x=..., y=...)`, the convergence atlas in parallel;
+//! - [`sweep`]: `sweep(scenario, runs=...)`, random starts flown in parallel;
+//! - [`compare`]: `compare(scenario)`, one start flown by several controllers;
+//! - [`parallel`]: the GIL-free, interruptible parallel loop the atlas and the sweep share.
 //!
 //! Every entry point validates its input and runs the core inside `catch_unwind`: a bad
 //! argument is a Python exception, and so is a bug (a `RuntimeError` naming it), never a Rust
@@ -16,10 +19,13 @@
 use pyo3::prelude::*;
 
 mod atlas;
+mod compare;
 mod controller;
 mod flight;
 mod guard;
+mod parallel;
 mod scenario;
+mod sweep;
 
 /// The module: classes, functions and exception types.
 #[pymodule]
@@ -31,8 +37,12 @@ fn _rotorpath(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<flight::Flight>()?;
     m.add_class::<controller::ControllerCore>()?;
     m.add_class::<atlas::AtlasResult>()?;
+    m.add_class::<sweep::SweepResult>()?;
+    m.add_class::<compare::CompareResult>()?;
     m.add_function(wrap_pyfunction!(flight::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(atlas::atlas, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(compare::compare, m)?)?;
     m.add_function(wrap_pyfunction!(controller::path_derivatives, m)?)?;
     m.add_function(wrap_pyfunction!(test_panic, m)?)?;
     m.add("CSV_HEADER", rotorpath_core::csv::HEADER)?;

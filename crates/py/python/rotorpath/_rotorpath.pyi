@@ -136,6 +136,77 @@ def atlas(
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> AtlasResult: ...
 
+class SweepResult:
+    """A sweep: ``text`` is the CLI's file, ``summary`` its summary line, ``columns()`` its rows
+    as arrays, ``scenario(i)`` run ``i`` as a scenario."""
+
+    @property
+    def text(self) -> str: ...
+    @property
+    def summary(self) -> str: ...
+    def __len__(self) -> int: ...
+    @staticmethod
+    def column_names() -> list[str]: ...
+    def columns(self) -> dict[str, Any]: ...
+    def scenario(self, index: int) -> Scenario: ...
+    def to_pandas(self) -> Any: ...
+
+def sweep(
+    scenario: Scenario,
+    *,
+    runs: int = 1000,
+    seed: int = 1,
+    radius: float = 20.0,
+    speed: float = 5.0,
+    rate: float = 3.0,
+    gamma_span: float = 10.0,
+    gamma_dot_max: float = 0.5,
+    antipodal_fraction: float = 0.05,
+    antipodal_deg: float = 1.0,
+    tolerance: float = 0.01,
+    hold: float = 1.0,
+    time_limit: float = 60.0,
+    dt: float = 0.005,
+    method: Optional[str] = None,
+    integrator_tolerance: Optional[float] = None,
+    distances: Optional[Sequence[float]] = None,
+    secs_per_metre: float = 0.3,
+    refine: int = 2,
+    threads: Optional[int] = None,
+    shard: Optional[str] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
+) -> SweepResult: ...
+
+class CompareResult:
+    """One start flown by several controllers: ``flights[name]`` each contender's Flight (its
+    ``to_csv()`` the CLI's ``<name>.csv``), ``summary_text`` the CLI's ``summary.csv``."""
+
+    @property
+    def controllers(self) -> list[str]: ...
+    @property
+    def flights(self) -> dict[str, Flight]: ...
+    @property
+    def cannot_fly(self) -> dict[str, str]: ...
+    @property
+    def summary_text(self) -> str: ...
+    def __getitem__(self, name: str) -> Flight: ...
+    def summary(self) -> dict[str, Any]: ...
+    @staticmethod
+    def summary_column_names() -> list[str]: ...
+
+def compare(
+    scenario: Scenario,
+    *,
+    controllers: Union[str, Sequence[str], None] = None,
+    duration: Optional[float] = None,
+    dt: Optional[float] = None,
+    tolerance: float = 0.01,
+    hold: float = 1.0,
+    threads: Optional[int] = None,
+) -> CompareResult:
+    """One start flown by ``paper``, ``paper-limited``, ``lee`` and ``lee-nonnegative`` (or
+    those named), as ``rotorpath compare`` flies it."""
+
 class ControllerCore:
     """One controller of a scenario, evaluated at states the caller gives (NED world, FRD
     body). With ``local_path`` (``"binormal_vertical"`` or ``"tangent_vertical"``) the path is
