@@ -2,7 +2,7 @@
 
 use glam::DVec3;
 
-use super::{Path, PathJets, trig};
+use super::curve::{Path, PathJets, trig};
 use crate::jet::{JVec3, Jet};
 
 /// `center + radius·[cos γ, sin γ, 0]`.

@@ -14,7 +14,7 @@
 
 use glam::DVec3;
 
-use super::{Path, PathJets, TimingLaw};
+use super::curve::{Path, PathJets, TimingLaw};
 use crate::expr::Expr;
 use crate::jet::{JVec3, Jet, MAX_ORDER};
 

@@ -2,7 +2,7 @@
 
 use glam::DVec3;
 
-use super::{Path, PathJets, TimingLaw};
+use super::curve::{Path, PathJets, TimingLaw};
 use crate::jet::{JVec3, Jet};
 
 /// `origin + γ·direction/‖direction‖` (unit speed, so (29) applies when it is steep).

@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 
-use super::{Path, PathJets, TimingLaw};
+use super::curve::{Path, PathJets, TimingLaw};
 use crate::jet::{JVec3, Jet};
 
 /// The Taylor polynomial of degree 4 of a path about `γ = at`:

@@ -1,6 +1,6 @@
 //! The paper's Section V path.
 
-use super::{Path, PathJets, trig};
+use super::curve::{Path, PathJets, trig};
 use crate::jet::{JVec3, Jet};
 
 /// `p_d(γ) = [20 cos(0.1γ), 10 sin(0.2γ), 0.1γ]` (Section V).
