@@ -3,8 +3,8 @@
 
 use glam::{DMat3, DVec3};
 
-use super::ControlError;
 use super::gains::{DesiredSpeed, Gains};
+use super::io::ControlError;
 use super::saturation::sigma_and_rate;
 use super::timing::{desired_speed, gamma_ddot, outside_bump};
 use crate::jet::{JVec3, Jet};

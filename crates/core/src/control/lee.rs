@@ -29,7 +29,7 @@
 use glam::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 
-use super::{Command, ControlError, ControlInput, ControlOutput};
+use super::io::{Command, ControlError, ControlInput, ControlOutput};
 use crate::jet::{JVec3, Jet};
 use crate::math::{GRAVITY, U3};
 use crate::path::{Path, PathJets};
@@ -148,26 +148,6 @@ fn derivatives(v: JVec3<3>) -> [DVec3; 3] {
 }
 
 impl<P: Path> LeeController<P> {
-    /// The `[controller]` table that builds this controller (every key written out). A
-    /// `Heading::Curve` has no file form here; it is written as its owner gives it.
-    pub fn spec(&self) -> super::ControllerSpec {
-        super::ControllerSpec {
-            kind: super::ControllerKind::Lee,
-            kx: Some(self.gains.kx),
-            kv: Some(self.gains.kv),
-            kr: Some(self.gains.kr),
-            komega: Some(self.gains.komega),
-            b1d: match self.heading {
-                Heading::Fixed(v) => Some(super::HeadingSpec::Fixed(v.to_array())),
-                Heading::Tangent => Some(super::HeadingSpec::Tangent),
-                Heading::Curve(_) => None,
-            },
-            thrust: Some(self.thrust),
-            mass: None,
-            inertia: None,
-        }
-    }
-
     /// One pass on jets of order `N`: `e_x = p − x_d`, `e_v = ṗ − ẋ_d`,
     /// `A = −k_x e_x − k_v e_v − m g u3 + m ẍ_d` with `ẋ_d = c p_d'`, `ẍ_d = c² p_d''`.
     #[inline(always)]

@@ -3,7 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::lee::{LeeGains, LeeThrust};
+use super::lee::{Heading, LeeController, LeeGains, LeeThrust};
+use crate::path::Path;
 
 /// Which law flies the vehicle.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -138,5 +139,27 @@ impl ControllerSpec {
         .into_iter()
         .filter_map(|(k, set)| set.then_some(k))
         .collect()
+    }
+}
+
+impl<P: Path> LeeController<P> {
+    /// The `[controller]` table that builds this controller (every key written out). A
+    /// `Heading::Curve` has no file form here; it is written as its owner gives it.
+    pub fn spec(&self) -> ControllerSpec {
+        ControllerSpec {
+            kind: ControllerKind::Lee,
+            kx: Some(self.gains.kx),
+            kv: Some(self.gains.kv),
+            kr: Some(self.gains.kr),
+            komega: Some(self.gains.komega),
+            b1d: match self.heading {
+                Heading::Fixed(v) => Some(HeadingSpec::Fixed(v.to_array())),
+                Heading::Tangent => Some(HeadingSpec::Tangent),
+                Heading::Curve(_) => None,
+            },
+            thrust: Some(self.thrust),
+            mass: None,
+            inertia: None,
+        }
     }
 }
