@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::math::{self, SplitMix64};
 use crate::model::RigidBodyRate;
-use crate::scenario::ScenarioError;
+use crate::validate::ScenarioError;
 
 /// The turbulence grid's rate, Hz: samples every 10 ms, linear in between.
 pub const TURBULENCE_RATE_HZ: f64 = 100.0;
@@ -488,7 +488,7 @@ impl EnvironmentSpec {
     /// for turbulence exactly one of `intensity` and `sigma`, `σ ≥ 0`, positive length scales and
     /// airspeed; for the gust a positive duration.
     pub fn validate(&self, start_altitude: f64) -> Result<(), ScenarioError> {
-        use crate::scenario::{finite, non_negative, positive, vec3};
+        use crate::validate::{finite, non_negative, positive, vec3};
         vec3("environment.wind", self.wind)?;
         non_negative("environment.drag", self.drag)?;
         if let Some(ground) = self.ground_altitude {

@@ -17,7 +17,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::math;
-use crate::scenario::ScenarioError;
+use crate::validate::ScenarioError;
 
 /// Which integrator a scenario uses (`[integrator] method`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]

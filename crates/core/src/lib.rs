@@ -59,11 +59,14 @@
 //! (the flight CSV every front end writes), [`contender`] (the controllers compared),
 //! [`sensors`] (what the controller reads: sample-and-hold, seeded noise), [`outcome`] (a start
 //! flown to a verdict), [`explain`] (why a flight converges, sample by sample), [`atlas`] (grids
-//! of verdicts).
+//! of verdicts). Below every module with a spec, two private ones: `validate` ([`ScenarioError`]
+//! and the field checks each spec's `validate`, beside its type, is built from) and `clock`
+//! ([`sim::Clock`] and [`scenario::MAX_DT_SECS`]), re-exported where they are named.
 
 #![warn(missing_docs)]
 
 pub mod atlas;
+mod clock;
 pub mod contender;
 pub mod control;
 pub mod csv;
@@ -80,6 +83,7 @@ pub mod provenance;
 pub mod scenario;
 pub mod sensors;
 pub mod sim;
+mod validate;
 
 /// glam, the vector and matrix types of the API (`DVec3`, `DMat3`), re-exported so that a
 /// caller uses the same version as the core.

@@ -6,7 +6,9 @@
 use glam::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 
+use crate::integrator::Method;
 use crate::math::{GRAVITY, U3, skew};
+use crate::validate::{ScenarioError, finite, positive};
 
 /// Physical parameters of the vehicle.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -124,6 +126,64 @@ impl Default for Vehicle {
     fn default() -> Self {
         Self::paper()
     }
+}
+
+impl Vehicle {
+    /// Positive mass, inertia and geometry; rotor limits with min below max.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        positive("vehicle.mass", self.mass)?;
+        for (i, j) in self.inertia.iter().enumerate() {
+            positive(&format!("vehicle.inertia[{i}]"), *j)?;
+        }
+        positive("vehicle.arm", self.arm)?;
+        positive("vehicle.drag_ratio", self.drag_ratio)?;
+        if let Some(tau) = self.rotor_time_constant {
+            positive("vehicle.rotor_time_constant", tau)?;
+        }
+        if let Some([lo, hi]) = self.thrust_limits {
+            finite("vehicle.thrust_limits[0]", lo)?;
+            finite("vehicle.thrust_limits[1]", hi)?;
+            if lo >= hi {
+                return Err(ScenarioError::invalid(
+                    "vehicle.thrust_limits",
+                    format!("min must be below max (got [{lo}, {hi}])"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The rotor lag against the integrator: a finite, positive time constant, and under RK4 at
+/// least `dt` (RK4 is stable on `dF/dt = −F/τ` only for `dt/τ < 2.79`; one `dt` keeps a margin
+/// and the lag resolved). dopri5 follows any lag with its step, down to `dt / 100`: below that
+/// a run would crawl at steps the stiff-run rule stops.
+pub fn check_rotor_lag(
+    vehicle: &Vehicle,
+    dt_secs: f64,
+    method: Method,
+) -> Result<(), ScenarioError> {
+    let Some(tau) = vehicle.rotor_time_constant else {
+        return Ok(());
+    };
+    let key = "vehicle.rotor_time_constant";
+    if !tau.is_finite() || tau <= 0.0 {
+        return Err(ScenarioError::invalid(
+            key,
+            format!("must be a finite number > 0, s (got {tau})"),
+        ));
+    }
+    let (floor, why) = match method {
+        Method::Rk4 => (dt_secs, "dt under rk4"),
+        Method::Dopri5 => (dt_secs / 100.0, "dt/100 under dopri5"),
+    };
+    if tau < floor {
+        return Err(ScenarioError::invalid(
+            key,
+            format!("must be at least {why} = {floor} s (got {tau})"),
+        ));
+    }
+    Ok(())
 }
 
 /// The rigid-body state integrated by the simulator (the path parameter lives beside it).

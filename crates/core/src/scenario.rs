@@ -6,8 +6,11 @@
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
-use thiserror::Error;
 
+pub use crate::clock::MAX_DT_SECS;
+pub use crate::validate::ScenarioError;
+
+use crate::clock::Clock;
 use crate::control::lee::HEADING_UNDEFINED;
 use crate::control::{
     AnyController, Controller, ControllerKind, ControllerSpec, DesiredSpeed, Gains, Heading,
@@ -16,13 +19,10 @@ use crate::control::{
 use crate::environment::EnvironmentSpec;
 use crate::integrator::{IntegratorSpec, Method};
 use crate::jet::Jet;
-use crate::model::Vehicle;
+use crate::model::{Vehicle, check_rotor_lag};
 use crate::path::{ExpressionPath, Path, PathSpec};
 use crate::sensors::SensorSpec;
-use crate::sim::{Clock, check_rotor_lag};
-
-/// Largest RK4 step a scenario may ask for, s.
-pub const MAX_DT_SECS: f64 = 0.05;
+use crate::validate::{finite, positive, vec3};
 
 /// The start of a run.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -84,45 +84,6 @@ pub struct Scenario {
     /// What the controller reads (`[sensors]`, optional: the true state, continuously).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sensors: Option<SensorSpec>,
-}
-
-/// What is wrong with a scenario. Displays as one line naming the key.
-#[derive(Clone, Debug, PartialEq, Error)]
-pub enum ScenarioError {
-    /// The text is not valid TOML or does not have the scenario's shape.
-    #[error("{message}")]
-    Parse {
-        /// The dotted key concerned, where known.
-        key: Option<String>,
-        /// One line: where and what.
-        message: String,
-    },
-    /// A value is out of its allowed range.
-    #[error("{key}: {message}")]
-    Invalid {
-        /// The dotted key, e.g. `gains.k1`.
-        key: String,
-        /// What is wrong with it.
-        message: String,
-    },
-}
-
-impl ScenarioError {
-    /// A value out of its range: `key: message`.
-    pub fn invalid(key: impl Into<String>, message: impl Into<String>) -> Self {
-        ScenarioError::Invalid {
-            key: key.into(),
-            message: message.into(),
-        }
-    }
-
-    /// The dotted key the error is about, if known.
-    pub fn key(&self) -> Option<&str> {
-        match self {
-            ScenarioError::Parse { key, .. } => key.as_deref(),
-            ScenarioError::Invalid { key, .. } => Some(key),
-        }
-    }
 }
 
 impl Scenario {
@@ -397,92 +358,6 @@ impl Scenario {
     }
 }
 
-impl Clock {
-    /// `duration > 0`, `dt` within `(0, 0.05]` s, `output_every ≥ dt`, at most 1e10 steps.
-    pub fn validate(&self) -> Result<(), ScenarioError> {
-        positive("duration", self.duration_secs)?;
-        positive("dt", self.dt_secs)?;
-        if self.dt_secs > MAX_DT_SECS {
-            return Err(ScenarioError::invalid(
-                "dt",
-                format!("must be at most {MAX_DT_SECS} s (got {})", self.dt_secs),
-            ));
-        }
-        positive("output_every", self.output_every_secs)?;
-        if self.output_every_secs < self.dt_secs {
-            return Err(ScenarioError::invalid(
-                "output_every",
-                format!(
-                    "must be at least dt = {} s (got {})",
-                    self.dt_secs, self.output_every_secs
-                ),
-            ));
-        }
-        if self.duration_secs / self.dt_secs > 1e10 {
-            return Err(ScenarioError::invalid(
-                "duration",
-                "needs more than 1e10 steps of dt",
-            ));
-        }
-        Ok(())
-    }
-}
-
-impl Vehicle {
-    /// Positive mass, inertia and geometry; rotor limits with min below max.
-    pub fn validate(&self) -> Result<(), ScenarioError> {
-        positive("vehicle.mass", self.mass)?;
-        for (i, j) in self.inertia.iter().enumerate() {
-            positive(&format!("vehicle.inertia[{i}]"), *j)?;
-        }
-        positive("vehicle.arm", self.arm)?;
-        positive("vehicle.drag_ratio", self.drag_ratio)?;
-        if let Some(tau) = self.rotor_time_constant {
-            positive("vehicle.rotor_time_constant", tau)?;
-        }
-        if let Some([lo, hi]) = self.thrust_limits {
-            finite("vehicle.thrust_limits[0]", lo)?;
-            finite("vehicle.thrust_limits[1]", hi)?;
-            if lo >= hi {
-                return Err(ScenarioError::invalid(
-                    "vehicle.thrust_limits",
-                    format!("min must be below max (got [{lo}, {hi}])"),
-                ));
-            }
-        }
-        Ok(())
-    }
-}
-
-impl Gains {
-    /// Every gain finite and positive.
-    pub fn validate(&self) -> Result<(), ScenarioError> {
-        for (key, x) in [
-            ("gains.k1", self.k1),
-            ("gains.k2", self.k2),
-            ("gains.k3", self.k3),
-            ("gains.k4", self.k4),
-            ("gains.pmax", self.pmax),
-            ("gains.kgamma", self.kgamma),
-            ("gains.epsilon", self.epsilon),
-            ("gains.l1", self.l1),
-            ("gains.l2", self.l2),
-            ("gains.kw", self.kw),
-        ] {
-            positive(key, x)?;
-        }
-        Ok(())
-    }
-}
-
-impl DesiredSpeed {
-    /// A finite cruise speed and a positive wait radius.
-    pub fn validate(&self) -> Result<(), ScenarioError> {
-        finite("timing.cruise", self.cruise)?;
-        positive("timing.wait_radius", self.wait_radius)
-    }
-}
-
 /// `b1d` as three expressions in `s`: an expression "path" whose `p_d(γ)` is `b1d`.
 fn heading_curve(e: &[String; 3]) -> Result<PathSpec, ScenarioError> {
     PathSpec::expression(&e[0], &e[1], &e[2]).map_err(|m| {
@@ -495,48 +370,6 @@ fn heading_curve(e: &[String; 3]) -> Result<PathSpec, ScenarioError> {
         };
         ScenarioError::invalid(format!("controller.b1d[{i}]"), rest.to_string())
     })
-}
-
-pub(crate) fn positive(key: &str, x: f64) -> Result<(), ScenarioError> {
-    finite(key, x)?;
-    if x > 0.0 {
-        Ok(())
-    } else {
-        Err(ScenarioError::invalid(
-            key,
-            format!("must be > 0 (got {x})"),
-        ))
-    }
-}
-
-pub(crate) fn non_negative(key: &str, x: f64) -> Result<(), ScenarioError> {
-    finite(key, x)?;
-    if x >= 0.0 {
-        Ok(())
-    } else {
-        Err(ScenarioError::invalid(
-            key,
-            format!("must be ≥ 0 (got {x})"),
-        ))
-    }
-}
-
-pub(crate) fn vec3(key: &str, v: [f64; 3]) -> Result<(), ScenarioError> {
-    for (i, x) in v.iter().enumerate() {
-        finite(&format!("{key}[{i}]"), *x)?;
-    }
-    Ok(())
-}
-
-pub(crate) fn finite(key: &str, x: f64) -> Result<(), ScenarioError> {
-    if x.is_finite() {
-        Ok(())
-    } else {
-        Err(ScenarioError::invalid(
-            key,
-            format!("must be a finite number (got {x})"),
-        ))
-    }
 }
 
 /// Turn toml's multi-line report into one line: `line N: key: message`. The key is the path

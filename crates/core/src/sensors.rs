@@ -24,7 +24,7 @@ use crate::control::ControlInput;
 use crate::integrator::Method;
 use crate::math::{SplitMix64, orthonormalize, sin_cos, skew};
 use crate::model::RigidBody;
-use crate::scenario::ScenarioError;
+use crate::validate::ScenarioError;
 
 /// The largest sensor rate accepted, Hz (any integrator): a sample instant every 100 µs.
 pub const MAX_RATE_HZ: f64 = 10_000.0;

@@ -15,6 +15,11 @@ use core::ops::ControlFlow;
 use glam::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 
+// The clock and the rotor-lag check live below the simulator (`clock`, `model`), so that
+// `scenario` can check a file without it; re-exported here, where they used to be.
+pub use crate::clock::Clock;
+pub use crate::model::check_rotor_lag;
+
 use crate::control::{
     AnyController, Command, ControlError, ControlInput, ControlOutput, ControllerSpec,
     DesiredSpeed, Gains, Heading, HeadingSpec, TimingConditions,
@@ -346,18 +351,6 @@ pub struct Sample {
     /// `null`. The state fields (`t`, `p`, `ṗ`, `R`, `ω`, `r3`, `γ`, `γ̇`, `p̃`) are always the
     /// state's.
     pub controlled: bool,
-}
-
-/// How long and how finely a run is simulated.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Clock {
-    /// Simulated time, s.
-    pub duration_secs: f64,
-    /// RK4's step, s (dopri5: the stiffness threshold is `dt · STIFF_STEP_RATIO`, and the page
-    /// flies `step(n)` as `n · dt`; its largest step is `integrator.max_step`).
-    pub dt_secs: f64,
-    /// Spacing of output samples, s (a whole number of steps, at least one).
-    pub output_every_secs: f64,
 }
 
 /// A running simulation: a controller (which owns the path and the gains — their only copy in
@@ -1519,36 +1512,4 @@ fn locate_event<X>(t_lo: f64, t_hi: f64, mut g: impl FnMut(f64) -> (f64, X)) -> 
         }
     }
     (hi, Some(x_hi))
-}
-
-/// The rotor lag against the integrator: a finite, positive time constant, and under RK4 at
-/// least `dt` (RK4 is stable on `dF/dt = −F/τ` only for `dt/τ < 2.79`; one `dt` keeps a margin
-/// and the lag resolved). dopri5 follows any lag with its step, down to `dt / 100`: below that
-/// a run would crawl at steps the stiff-run rule stops.
-pub fn check_rotor_lag(
-    vehicle: &Vehicle,
-    dt_secs: f64,
-    method: Method,
-) -> Result<(), ScenarioError> {
-    let Some(tau) = vehicle.rotor_time_constant else {
-        return Ok(());
-    };
-    let key = "vehicle.rotor_time_constant";
-    if !tau.is_finite() || tau <= 0.0 {
-        return Err(ScenarioError::invalid(
-            key,
-            format!("must be a finite number > 0, s (got {tau})"),
-        ));
-    }
-    let (floor, why) = match method {
-        Method::Rk4 => (dt_secs, "dt under rk4"),
-        Method::Dopri5 => (dt_secs / 100.0, "dt/100 under dopri5"),
-    };
-    if tau < floor {
-        return Err(ScenarioError::invalid(
-            key,
-            format!("must be at least {why} = {floor} s (got {tau})"),
-        ));
-    }
-    Ok(())
 }

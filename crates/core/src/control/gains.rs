@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::validate::{ScenarioError, finite, positive};
+
 /// Which saturation σ the position error goes through.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -119,5 +121,34 @@ impl DesiredSpeed {
 impl Default for DesiredSpeed {
     fn default() -> Self {
         Self::paper()
+    }
+}
+
+impl Gains {
+    /// Every gain finite and positive.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        for (key, x) in [
+            ("gains.k1", self.k1),
+            ("gains.k2", self.k2),
+            ("gains.k3", self.k3),
+            ("gains.k4", self.k4),
+            ("gains.pmax", self.pmax),
+            ("gains.kgamma", self.kgamma),
+            ("gains.epsilon", self.epsilon),
+            ("gains.l1", self.l1),
+            ("gains.l2", self.l2),
+            ("gains.kw", self.kw),
+        ] {
+            positive(key, x)?;
+        }
+        Ok(())
+    }
+}
+
+impl DesiredSpeed {
+    /// A finite cruise speed and a positive wait radius.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        finite("timing.cruise", self.cruise)?;
+        positive("timing.wait_radius", self.wait_radius)
     }
 }

@@ -1,0 +1,50 @@
+//! How long and how finely a run is simulated: the [`Clock`] (`duration`, `dt`,
+//! `output_every`) and its check, with the largest `dt` a scenario may ask for.
+
+use crate::validate::{ScenarioError, positive};
+
+/// Largest RK4 step a scenario may ask for, s.
+pub const MAX_DT_SECS: f64 = 0.05;
+
+/// How long and how finely a run is simulated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Clock {
+    /// Simulated time, s.
+    pub duration_secs: f64,
+    /// RK4's step, s (dopri5: the stiffness threshold is `dt · STIFF_STEP_RATIO`, and the page
+    /// flies `step(n)` as `n · dt`; its largest step is `integrator.max_step`).
+    pub dt_secs: f64,
+    /// Spacing of output samples, s (a whole number of steps, at least one).
+    pub output_every_secs: f64,
+}
+
+impl Clock {
+    /// `duration > 0`, `dt` within `(0, 0.05]` s, `output_every ≥ dt`, at most 1e10 steps.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        positive("duration", self.duration_secs)?;
+        positive("dt", self.dt_secs)?;
+        if self.dt_secs > MAX_DT_SECS {
+            return Err(ScenarioError::invalid(
+                "dt",
+                format!("must be at most {MAX_DT_SECS} s (got {})", self.dt_secs),
+            ));
+        }
+        positive("output_every", self.output_every_secs)?;
+        if self.output_every_secs < self.dt_secs {
+            return Err(ScenarioError::invalid(
+                "output_every",
+                format!(
+                    "must be at least dt = {} s (got {})",
+                    self.dt_secs, self.output_every_secs
+                ),
+            ));
+        }
+        if self.duration_secs / self.dt_secs > 1e10 {
+            return Err(ScenarioError::invalid(
+                "duration",
+                "needs more than 1e10 steps of dt",
+            ));
+        }
+        Ok(())
+    }
+}
