@@ -7,6 +7,7 @@ mod convergence;
 mod failure;
 mod figures;
 mod load;
+mod shard;
 mod simulate;
 mod sweep;
 mod verify;

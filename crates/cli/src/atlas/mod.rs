@@ -4,8 +4,7 @@
 mod merge;
 mod plot;
 
-use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
@@ -16,9 +15,9 @@ use rotorpath_core::contender::Contender;
 use rotorpath_core::outcome::Convergence;
 
 use crate::failure::Failure;
+use crate::shard::{parse_shard, write_whole};
 
 pub use merge::{MergeArgs, run as merge};
-pub(crate) use merge::{check_builds, check_shard_set, read_shard};
 
 const ATLAS_HELP: &str = "\
 Examples:
@@ -78,20 +77,6 @@ pub struct AtlasArgs {
     pub quiet: bool,
 }
 
-/// `K/N` with `K < N`.
-pub fn parse_shard(text: &str) -> Result<(usize, usize), String> {
-    let bad = || format!("--shard `{text}`: expected K/N with 0 ≤ K < N, e.g. 0/4");
-    let (k, n) = text.split_once('/').ok_or_else(bad)?;
-    let (k, n): (usize, usize) = (
-        k.trim().parse().map_err(|_| bad())?,
-        n.trim().parse().map_err(|_| bad())?,
-    );
-    if n == 0 || k >= n {
-        return Err(bad());
-    }
-    Ok((k, n))
-}
-
 impl AtlasArgs {
     fn atlas(&self) -> Result<Atlas, Failure> {
         let mut scenario = crate::load::scenario(&self.scenario, None, Some(self.run.dt))?;
@@ -138,23 +123,6 @@ impl AtlasArgs {
 /// ([`Atlas::file_text`], which the page writes too).
 pub fn file_text(atlas: &Atlas, shard: Option<(usize, usize)>, cells: &[Cell]) -> String {
     atlas.file_text(shard, cells.iter().map(Cell::row))
-}
-
-/// Write `text` to `path` through a temporary file, so a failed run leaves no partial file
-/// under the final name.
-pub fn write_whole(path: &Path, text: &str) -> Result<(), String> {
-    let tmp = path.with_extension("partial");
-    let result = (|| -> std::io::Result<()> {
-        let mut w = BufWriter::new(std::fs::File::create(&tmp)?);
-        w.write_all(text.as_bytes())?;
-        w.flush()?;
-        drop(w);
-        std::fs::rename(&tmp, path)
-    })();
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        format!("{}: cannot write: {e}", path.display())
-    })
 }
 
 /// `rotorpath atlas`.

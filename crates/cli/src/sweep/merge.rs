@@ -4,53 +4,25 @@
 
 use std::path::{Path, PathBuf};
 
-/// The first line of a sweep file (v2: with the build line and the trailer of
-/// [`rotorpath_core::provenance`]).
-pub const MAGIC: &str = "# rotorpath sweep v2";
-
-/// The prefix of the line giving the sweep's number of runs.
-pub const RUNS: &str = "# runs: ";
-
-/// The build line of a sweep file, with its newline: the core's and the CLI's sources (the
-/// starts are drawn here, the runs flown by the core).
-pub fn build_line() -> String {
-    format!(
-        "{}rotorpath {} core {} cli {}\n",
-        rotorpath_core::provenance::BUILD_PREFIX,
-        rotorpath_core::provenance::VERSION,
-        rotorpath_core::provenance::CORE_SOURCE,
-        env!("ROTORPATH_CLI_SOURCE")
-    )
-}
-
-/// Whether the file at `path` starts like a sweep file of some version (so `merge` reads it
-/// as one).
-pub fn is_sweep_file(path: &Path) -> bool {
-    use std::io::Read;
-    let prefix = &MAGIC[..MAGIC.len() - 1];
-    let mut head = vec![0u8; prefix.len()];
-    std::fs::File::open(path)
-        .and_then(|mut f| f.read_exact(&mut head))
-        .is_ok()
-        && head == prefix.as_bytes()
-}
+use super::file::{HEADER, MAGIC, RUNS};
+use crate::shard::{check_builds, check_shard_set, read_shard, write_whole};
 
 /// `rotorpath merge` of sweep shards into `out`.
 pub fn run(files: &[PathBuf], out: &Path, allow_mixed_builds: bool) -> Result<(), String> {
     let shards = files
         .iter()
-        .map(|p| crate::atlas::read_shard(p, MAGIC, "sweep").map(|s| (p, s)))
+        .map(|p| read_shard(p, MAGIC, "sweep").map(|s| (p, s)))
         .collect::<Result<Vec<_>, _>>()?;
     let (first_path, first) = shards.first().ok_or("no shard files given")?;
     for (p, s) in &shards {
-        if s.columns != super::HEADER {
+        if s.columns != HEADER {
             return Err(format!(
                 "{}: its columns are not this version's sweep columns",
                 p.display()
             ));
         }
     }
-    crate::atlas::check_shard_set(
+    check_shard_set(
         &shards
             .iter()
             .map(|(p, s)| (p.as_path(), s.k, s.n, s.identity == first.identity))
@@ -58,7 +30,7 @@ pub fn run(files: &[PathBuf], out: &Path, allow_mixed_builds: bool) -> Result<()
         "sweep",
         "its scenario or settings differ",
     )?;
-    crate::atlas::check_builds(
+    check_builds(
         &shards
             .iter()
             .map(|(p, s)| (p.as_path(), s.build.as_str()))
@@ -110,5 +82,5 @@ pub fn run(files: &[PathBuf], out: &Path, allow_mixed_builds: bool) -> Result<()
         text.push('\n');
     }
     rotorpath_core::provenance::seal(&mut text, n);
-    crate::atlas::write_whole(out, &text)
+    write_whole(out, &text)
 }

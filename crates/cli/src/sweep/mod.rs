@@ -10,6 +10,7 @@
 //! Any run can be written out as a scenario file with `--replay INDEX --write-scenario FILE`
 //! (same scenario, same flags, same `--seed`): the sweep simulates exactly that scenario.
 
+pub mod file;
 pub mod merge;
 mod plot;
 mod run;
@@ -26,6 +27,7 @@ use rotorpath_core::StopReason;
 
 use crate::convergence::Convergence;
 use crate::failure::Failure;
+use file::HEADER;
 use run::{Ending, Outcome};
 use start::{Bounds, RunLength};
 
@@ -191,11 +193,11 @@ impl SweepArgs {
             .join(",");
         Ok(format!(
             "{}\n{}# scenario: {} (fnv1a64 {:#018x})\n{}{}\n# starts: seed {} radius {} speed {} rate {} gamma_span {} gamma_dot_max {} antipodal_fraction {} antipodal_deg {} distances [{}] secs_per_metre {}\n# convergence: tolerance_m {} hold_secs {} time_limit_secs {} dt_secs {} refine {}\n",
-            merge::MAGIC,
-            merge::build_line(),
+            file::MAGIC,
+            file::build_line(),
             base.name,
             rotorpath_core::csv::fnv1a64(toml.as_bytes()),
-            merge::RUNS,
+            file::RUNS,
             self.runs,
             self.seed,
             self.radius,
@@ -215,9 +217,6 @@ impl SweepArgs {
         ))
     }
 }
-
-/// The CSV header, one column per [`Outcome`] field.
-pub const HEADER: &str = "index,seed,antipodal,tilt_deg,r3_r3d_deg,distance_m,speed_mps,rate_radps,convergence_secs,peak_thrust_n,peak_tau_radps2,peak_torque_nm,thrust_went_negative,stop,end_secs,final_e1_m,dt_secs,peak_rate_radps,method,accepted_steps,rejected_steps,min_step_secs,error_estimate";
 
 fn row(o: &Outcome) -> String {
     let conv = o
@@ -305,7 +304,7 @@ pub fn run(args: &SweepArgs) -> Result<(), Failure> {
     let shard = args
         .shard
         .as_deref()
-        .map(crate::atlas::parse_shard)
+        .map(crate::shard::parse_shard)
         .transpose()
         .map_err(Failure::input)?;
     let indices: Vec<u64> = match shard {
@@ -428,7 +427,7 @@ fn write_csv(path: &Path, identity: &str, outcomes: &[Outcome]) -> Result<(), St
         text.push('\n');
     }
     rotorpath_core::provenance::seal(&mut text, outcomes.len());
-    crate::atlas::write_whole(path, &text)
+    crate::shard::write_whole(path, &text)
 }
 
 /// Nearest-rank percentile of sorted values.
