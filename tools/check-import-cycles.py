@@ -326,6 +326,38 @@ def cycles(nodes, edges):
     return out
 
 
+def shortest_circle(comp, edges):
+    """One shortest circle inside the component, as a list of files (first = last)."""
+    succ = {n: sorted(b for (a, b) in edges if a == n and b in comp) for n in comp}
+    best = None
+    for start in sorted(comp):
+        prev, queue, found = {start: None}, [start], None
+        while queue and found is None:
+            nxt = []
+            for v in queue:
+                for w in succ[v]:
+                    if w == start:
+                        found = v
+                        break
+                    if w not in prev:
+                        prev[w] = v
+                        nxt.append(w)
+                if found is not None:
+                    break
+            queue = nxt
+        if found is None:
+            continue
+        path = [start]
+        v = found
+        while v is not None:
+            path.append(v)
+            v = prev[v]
+        path = path[::-1]  # start -> … -> found -> start
+        if best is None or len(path) < len(best):
+            best = path
+    return best
+
+
 def main():
     found = False
     for name in sys.argv[1:] or CRATES:
@@ -336,6 +368,7 @@ def main():
         for comp in comps:
             found = True
             print(f"crates/{name}/src: import circle of {len(comp)} files: {', '.join(comp)}")
+            print(f"  shortest: {' -> '.join(shortest_circle(comp, edges))}")
             for (a, b), names in sorted(edges.items()):
                 if a in comp and b in comp:
                     used = ", ".join(f"{n} (line {ln})" for n, ln in sorted(names.items()))
