@@ -1,8 +1,6 @@
 //! What the CLI test files share: running the binary, scratch directories, and the bad Lee
 //! scenarios that `simulate` and `compare` must both refuse.
 
-#![allow(dead_code)]
-
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 

@@ -1,5 +1,4 @@
 //! Shared by the integration tests (native and wasm).
-#![allow(dead_code)]
 
 use rotorpath_core::control::lyapunov;
 use rotorpath_core::{ControlOutput, Gains, Sample, Scenario, Simulation, scenario::SHIPPED};
