@@ -2,13 +2,13 @@
 //! cover the scenario TOML, expressions, axes and the trailer itself): whatever the bytes, the
 //! binary exits 0 or 1 — never a panic (101) — with at most one line on standard error, and a
 //! refused merge writes nothing. A handful of cases in CI (each is a process); more with
-//! `PROPTEST_CASES=N cargo test -p rotorpath --test it fuzz::`.
+//! `PROPTEST_CASES=N cargo test -p rotorpath --test it fuzz::`, another seed with
+//! `PROPTEST_RNG_SEED` (the core's configuration: `crates/core/tests/it/support/`).
 
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
 
 use crate::common::{bin, repo, scratch};
 
@@ -43,22 +43,8 @@ fn shards() -> &'static (PathBuf, [String; 2]) {
     })
 }
 
-fn config() -> Config {
-    let base = Config::default();
-    Config {
-        cases: if std::env::var_os("PROPTEST_CASES").is_some() {
-            base.cases
-        } else {
-            24
-        },
-        rng_seed: RngSeed::Fixed(2009),
-        failure_persistence: None,
-        ..base
-    }
-}
-
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(crate::proptest_config::config(24))]
 
     #[test]
     fn merge_of_a_mangled_shard_refuses_in_one_line_or_merges(

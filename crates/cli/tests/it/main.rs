@@ -3,6 +3,10 @@
 //! `cargo test -p rotorpath --test it sweep::`.
 
 mod common;
+// The core's one proptest configuration (a fixed seed and case count, `PROPTEST_CASES` and
+// `PROPTEST_RNG_SEED` to explore further), shared rather than copied.
+#[path = "../../../core/tests/it/support/proptest_config.rs"]
+mod proptest_config;
 
 mod atlas;
 mod cli;
