@@ -90,7 +90,7 @@ def strip(text):
         elif c == "'":
             # A char literal ('x', '\n', '\u{1F600}'), else a lifetime or label ('a).
             if i + 1 < n and text[i + 1] == "\\":
-                j = text.find("'", i + 2)
+                j = text.find("'", i + 3)
                 blank(text[i : j + 1])
                 i = j + 1
             elif i + 2 < n and text[i + 2] == "'":
