@@ -4,7 +4,9 @@
 
 use std::path::{Path, PathBuf};
 
-use rotorpath_core::sweep::{MAGIC, RUNS};
+use rotorpath_core::sweep::{HEADER, MAGIC, RUNS};
+
+use crate::shard::{check_builds, check_shard_set, read_shard, write_whole};
 
 /// Whether the file at `path` starts like a sweep file of some version (so `merge` reads it
 /// as one).
@@ -22,18 +24,18 @@ pub fn is_sweep_file(path: &Path) -> bool {
 pub fn run(files: &[PathBuf], out: &Path, allow_mixed_builds: bool) -> Result<(), String> {
     let shards = files
         .iter()
-        .map(|p| crate::atlas::read_shard(p, MAGIC, "sweep").map(|s| (p, s)))
+        .map(|p| read_shard(p, MAGIC, "sweep").map(|s| (p, s)))
         .collect::<Result<Vec<_>, _>>()?;
     let (first_path, first) = shards.first().ok_or("no shard files given")?;
     for (p, s) in &shards {
-        if s.columns != super::HEADER {
+        if s.columns != HEADER {
             return Err(format!(
                 "{}: its columns are not this version's sweep columns",
                 p.display()
             ));
         }
     }
-    crate::atlas::check_shard_set(
+    check_shard_set(
         &shards
             .iter()
             .map(|(p, s)| (p.as_path(), s.k, s.n, s.identity == first.identity))
@@ -41,7 +43,7 @@ pub fn run(files: &[PathBuf], out: &Path, allow_mixed_builds: bool) -> Result<()
         "sweep",
         "its scenario or settings differ",
     )?;
-    crate::atlas::check_builds(
+    check_builds(
         &shards
             .iter()
             .map(|(p, s)| (p.as_path(), s.build.as_str()))
@@ -93,5 +95,5 @@ pub fn run(files: &[PathBuf], out: &Path, allow_mixed_builds: bool) -> Result<()
         text.push('\n');
     }
     rotorpath_core::provenance::seal(&mut text, n);
-    crate::atlas::write_whole(out, &text)
+    write_whole(out, &text)
 }

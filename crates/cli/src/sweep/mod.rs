@@ -200,7 +200,7 @@ pub fn run(args: &SweepArgs) -> Result<(), Failure> {
     let shard = args
         .shard
         .as_deref()
-        .map(crate::atlas::parse_shard)
+        .map(crate::shard::parse_shard)
         .transpose()
         .map_err(Failure::input)?;
     let indices = sweep.indices(shard);
@@ -237,7 +237,7 @@ pub fn run(args: &SweepArgs) -> Result<(), Failure> {
     if let Some(path) = &args.out {
         // Written through a temporary file, so a failed run leaves no partial file under the
         // final name.
-        crate::atlas::write_whole(path, &sweep.file(shard, &outcomes))?;
+        crate::shard::write_whole(path, &sweep.file(shard, &outcomes))?;
     }
     if let Some(path) = &args.plot {
         if args.distances.is_empty() {
