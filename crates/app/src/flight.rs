@@ -218,7 +218,7 @@ impl Flight {
     /// The scenario as flown: the simulation's, with the gains and timing edited live; its
     /// duration is the one flown (a day while [`Self::fly_on`]). See [`Self::to_scenario`].
     #[must_use]
-    pub fn scenario(&self) -> Scenario {
+    pub fn scenario(&self) -> &Scenario {
         self.sim.scenario()
     }
 
@@ -227,7 +227,7 @@ impl Flight {
     pub fn to_scenario(&self) -> Scenario {
         Scenario {
             duration_secs: self.duration_secs,
-            ..self.sim.scenario()
+            ..self.sim.scenario().clone()
         }
     }
 
@@ -323,7 +323,7 @@ impl Flight {
     pub fn reset(&mut self) {
         // The simulation's scenario passed validation when it was loaded or edited, so this
         // only fails if the core rejects what it accepted before; keep the old flight then.
-        match Simulation::new(&self.sim.scenario()) {
+        match Simulation::new(self.sim.scenario()) {
             Ok(sim) => {
                 self.sim = sim;
                 self.restarts += 1;
@@ -666,10 +666,10 @@ impl Flight {
     pub fn param(&self, name: &str) -> Option<f64> {
         let p = params::find(name)?;
         let scenario = self.sim.scenario();
-        if p.name == "wind_dir_deg" && world::wind_speed(&scenario) == 0.0 {
+        if p.name == "wind_dir_deg" && world::wind_speed(scenario) == 0.0 {
             return Some(self.wind_toward_deg);
         }
-        Some(p.read(&scenario).unwrap_or(self.speed))
+        Some(p.read(scenario).unwrap_or(self.speed))
     }
 
     /// Set the parameter called `name` ([`params::PARAMS`]). Gains and timing act live,
@@ -1231,7 +1231,11 @@ mod tests {
         f.set_param("wind_speed", 4.0).expect("wind");
         f.set_param("drag", 0.4).expect("drag");
         assert_eq!(f.sim().time_secs(), 0.0, "restarted");
-        let env = f.scenario().environment.expect("an [environment] now");
+        let env = f
+            .scenario()
+            .environment
+            .clone()
+            .expect("an [environment] now");
         assert!(
             (env.wind[0] - 4.0).abs() < 1e-12 && env.drag == 0.4,
             "{env:?}"

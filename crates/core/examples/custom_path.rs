@@ -56,7 +56,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let conditions = controller.timing_conditions();
     println!("timing law {:?}: {conditions:?}", controller.timing_law());
 
-    let initial = Initial {
+    // Everything but the path and the controller comes from a scenario: here the paper's
+    // vehicle and clock, flown for 20 s from a start of our own.
+    let mut scenario = rotorpath_core::Scenario::paper();
+    scenario.name = "tilted ellipse".into();
+    scenario.duration_secs = 20.0;
+    scenario.initial = Initial {
         position: [12.0, -15.0, -10.0],
         velocity_body: [0.0; 3],
         attitude_rpy_deg: [180.0, 0.0, 0.0],
@@ -64,16 +69,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         gamma: 0.0,
         gamma_dot: 0.0,
     };
-    let clock = rotorpath_core::Scenario::paper().clock();
-    let mut clock = clock;
-    clock.duration_secs = 20.0;
-    let mut sim = Simulation::from_parts(
-        "tilted ellipse".into(),
-        AnyController::Paper(controller),
-        vehicle,
-        clock,
-        initial,
-    )?;
+    let mut sim = Simulation::with_controller(&scenario, AnyController::Paper(controller))?;
     let mut worst_late = 0.0_f64;
     let reason = sim.run(|s| {
         if s.t >= 15.0 {

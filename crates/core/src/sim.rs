@@ -21,10 +21,10 @@ pub use crate::clock::Clock;
 pub use crate::model::check_rotor_lag;
 
 use crate::control::{
-    AnyController, Command, ControlError, ControlInput, ControlOutput, ControllerSpec,
-    DesiredSpeed, Gains, Heading, HeadingSpec, TimingConditions,
+    AnyController, Command, ControlError, ControlInput, ControlOutput, DesiredSpeed, Gains,
+    TimingConditions,
 };
-use crate::environment::{Environment, EnvironmentSpec};
+use crate::environment::Environment;
 use crate::integrator::{
     C as STAGE_TIMES, Dense, IntegratorSpec, MIN_STEP_SECS, Method, STIFF_STEP_RATIO, STIFF_STEPS,
     StepStats, initial_step_over, next_step, quantize_step, trial,
@@ -33,7 +33,7 @@ use crate::math::{orthonormality_error, orthonormalize, world_from_body_rpy};
 use crate::model::{RigidBody, RigidBodyRate, Vehicle, torque_for_angular_acceleration};
 use crate::path::{Path, PathSpec};
 use crate::scenario::{Initial, Scenario, ScenarioError};
-use crate::sensors::{SensorSpec, Sensors};
+use crate::sensors::Sensors;
 
 /// Position error (m), speed (m/s) or rate (rad/s) beyond which a run counts as diverged.
 pub const DIVERGED_POSITION_ERROR: f64 = 1e7;
@@ -353,18 +353,21 @@ pub struct Sample {
     pub controlled: bool,
 }
 
-/// A running simulation: a controller (which owns the path and the gains — their only copy in
-/// the simulation), the vehicle, the clock and the state.
+/// A running simulation of one [`Scenario`]: the scenario as given (validated once, the only
+/// copy of its keys: [`Simulation::scenario`]), what is derived from it — the controller (which
+/// owns the path and the gains), the vehicle, the clock, the environment, the sensors — and the
+/// state.
 ///
-/// Generic over the path, so any [`Path`] can be flown; [`Simulation::new`] builds one from a
-/// scenario file's [`Scenario`] (`P = PathSpec`), and [`Simulation::scenario`] gives it back.
+/// Generic over the path, so any [`Path`] can be flown: [`Simulation::new`] flies a scenario
+/// file's own path (`P = PathSpec`), [`Simulation::with_controller`] a controller built on
+/// another path, with everything else from the scenario.
 #[derive(Clone, Debug)]
 pub struct Simulation<P: Path = PathSpec> {
-    name: String,
+    /// The scenario, validated; live edits ([`Simulation::edit`]) included.
+    scenario: Scenario,
     vehicle: Vehicle,
+    /// `scenario`'s clock (duration, dt, output spacing).
     clock: Clock,
-    /// The start as the scenario wrote it.
-    initial: Initial,
     controller: AnyController<P>,
     state: SimState,
     /// Controller output at `state`, or why there is none.
@@ -375,7 +378,6 @@ pub struct Simulation<P: Path = PathSpec> {
     total_steps: u64,
     steps_per_output: u64,
     stop: Option<StopReason>,
-    integrator: IntegratorSpec,
     /// dopri5: simulated time, s (RK4's is `step_index · dt`).
     t: f64,
     /// dopri5: the step to try next (`None` before the first).
@@ -402,6 +404,16 @@ pub struct Simulation<P: Path = PathSpec> {
     sensors: Option<Sensors>,
 }
 
+/// What an edit of a running simulation did ([`Simulation::edit`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Edited {
+    /// Only what acts mid-flight changed (the gains, the timing law, Lee's gains, the
+    /// duration): the run goes on from its state.
+    Live,
+    /// Anything else changed: the run starts again from the edited scenario's start.
+    Restarted,
+}
+
 impl Simulation<PathSpec> {
     /// A simulation of a scenario, validated first. A scenario whose controller gives a
     /// non-finite value at the start is refused (key `controller`): a run of it could only
@@ -410,17 +422,7 @@ impl Simulation<PathSpec> {
     /// stops at once with that reason.)
     pub fn new(scenario: &Scenario) -> Result<Simulation, ScenarioError> {
         scenario.validate()?;
-        let sim = Simulation::from_parts(
-            scenario.name.clone(),
-            scenario.build_controller()?,
-            scenario.vehicle,
-            scenario.clock(),
-            scenario.initial,
-        )?
-        .with_integrator(scenario.integrator)?
-        .with_controller_inertia(scenario.controller_inertia())?
-        .with_environment(scenario.environment.clone())?
-        .with_sensors(scenario.sensors)?;
+        let sim = Simulation::assemble(scenario.clone(), scenario.build_controller()?);
         if sim.current == Err(ControlError::NonFinite) {
             return Err(ScenarioError::invalid(
                 "controller",
@@ -434,73 +436,105 @@ impl Simulation<PathSpec> {
         Ok(sim)
     }
 
-    /// The scenario as currently set: live gain, timing and duration changes included, the
-    /// start as it was given. (A Lee scenario's `[gains]` are not read; the paper's defaults
-    /// stand there.)
-    pub fn scenario(&self) -> Scenario {
-        let (mut controller, gains, timing) = match &self.controller {
-            AnyController::Paper(c) => (ControllerSpec::default(), c.gains, c.timing),
-            AnyController::Lee(c) => (
-                {
-                    let mut spec = c.spec();
-                    if let Heading::Curve(PathSpec::Expression { x, y, z }) = &c.heading {
-                        spec.b1d = Some(HeadingSpec::Expressions(
-                            [x, y, z].map(|e| e.source().to_string()),
-                        ));
-                    }
-                    spec
-                },
-                Gains::paper(),
-                DesiredSpeed {
-                    cruise: c.cruise,
-                    ..DesiredSpeed::paper()
-                },
-            ),
-        };
-        if self.controller.mass() != self.vehicle.mass {
-            controller.mass = Some(self.controller.mass());
+    /// Edit the scenario: `change` is applied to a copy, which is validated once; nothing
+    /// changes on error. What acts mid-flight — `[gains]`, `[timing]`, Lee's `[controller]`
+    /// gains, `duration` — is applied to the running flight ([`Edited::Live`]: the controller
+    /// is rebuilt from the edited scenario, the state kept; for Lee a new `cruise` is also the
+    /// new `γ̇`); any other change, and any change before the first step (when the edited
+    /// scenario simply is the one flown from its start: the rotors' lagged forces and the first
+    /// measurement included), starts the run again from the edited scenario
+    /// ([`Edited::Restarted`]).
+    pub fn edit(&mut self, change: impl FnOnce(&mut Scenario)) -> Result<Edited, ScenarioError> {
+        let mut edited = self.scenario.clone();
+        change(&mut edited);
+        let mut rest = edited.clone();
+        rest.gains = self.scenario.gains;
+        rest.timing = self.scenario.timing;
+        rest.duration_secs = self.scenario.duration_secs;
+        let (now, then) = (&self.scenario.controller, &mut rest.controller);
+        (then.kx, then.kv, then.kr, then.komega) = (now.kx, now.kv, now.kr, now.komega);
+        let started = self.step_index != 0 || self.t != 0.0;
+        if rest != self.scenario || !started {
+            *self = Simulation::new(&edited)?;
+            return Ok(Edited::Restarted);
         }
-        if self.controller_vehicle.inertia != self.vehicle.inertia {
-            controller.inertia = Some(self.controller_vehicle.inertia);
+        edited.validate()?;
+        let controller = edited.build_controller()?;
+        if let (AnyController::Lee(c), true) = (
+            &controller,
+            edited.timing.cruise != self.scenario.timing.cruise,
+        ) {
+            self.state.gamma_dot = c.cruise;
         }
-        Scenario {
-            name: self.name.clone(),
-            duration_secs: self.clock.duration_secs,
-            dt_secs: self.clock.dt_secs,
-            output_every_secs: self.clock.output_every_secs,
-            vehicle: self.vehicle,
-            controller,
-            gains,
-            timing,
-            path: self.controller.path().clone(),
-            initial: self.initial,
-            integrator: self.integrator,
-            environment: self.environment.as_ref().map(|e| e.spec().clone()),
-            sensors: self.sensors.as_ref().map(|s| *s.spec()),
+        self.controller = controller;
+        self.scenario = edited;
+        self.set_clock(self.scenario.clock());
+        self.resume_after_change();
+        Ok(Edited::Live)
+    }
+
+    /// Change the paper's gains mid-flight (validated; nothing changes on error, nor for a
+    /// controller that has no such gains): [`Simulation::edit`] of `[gains]`.
+    pub fn set_gains(&mut self, gains: Gains) -> Result<(), ScenarioError> {
+        if let AnyController::Lee(_) = self.controller {
+            return Err(ScenarioError::invalid(
+                "gains",
+                "Lee's controller does not read [gains] (its gains are [controller] kx, kv, kr, komega)",
+            ));
         }
+        self.edit(|s| s.gains = gains).map(|_| ())
+    }
+
+    /// Change the desired-speed law (33) mid-flight (validated; nothing changes on error): for
+    /// Lee's controller only `cruise` applies, the reference's constant speed `c` (and `γ̇`).
+    /// [`Simulation::edit`] of `[timing]`.
+    pub fn set_timing(&mut self, timing: DesiredSpeed) -> Result<(), ScenarioError> {
+        self.edit(|s| s.timing = timing).map(|_| ())
+    }
+
+    /// Change the run's length: a finished run may go on, and a duration shorter than the time
+    /// already flown stops the run at once (as completed). [`Simulation::edit`] of `duration`.
+    pub fn set_duration_secs(&mut self, duration_secs: f64) -> Result<(), ScenarioError> {
+        self.edit(|s| s.duration_secs = duration_secs).map(|_| ())
     }
 }
 
 impl<P: Path + Clone> Simulation<P> {
-    /// A simulation of `controller` flying `vehicle` from `initial` (the vehicle and clock are
-    /// validated; the controller is taken as built), integrated by the default integrator
-    /// (see [`Simulation::with_integrator`]).
-    pub fn from_parts(
-        name: String,
+    /// A simulation of `scenario` (validated first) flown by `controller`, built on a path of
+    /// your own: the vehicle, clock, start, integrator, environment, sensors and believed
+    /// inertia are the scenario's; its `path`, `[gains]`, `[timing]` and `[controller]` are
+    /// not read (the controller is taken as built), and [`Simulation::scenario`] still names
+    /// them as the scenario has them.
+    pub fn with_controller(
+        scenario: &Scenario,
         controller: AnyController<P>,
-        vehicle: Vehicle,
-        clock: Clock,
-        initial: Initial,
     ) -> Result<Self, ScenarioError> {
-        vehicle.validate()?;
-        clock.validate()?;
-        let state =
-            SimState::from_initial(&initial, controller.initial_gamma_dot(initial.gamma_dot));
+        scenario.validate()?;
+        Ok(Self::assemble(scenario.clone(), controller))
+    }
+
+    /// The simulation of a validated scenario: the state at its start, the environment and
+    /// sensors it sets, the controller evaluated there, the rotors (with a lag) producing what
+    /// it commands.
+    fn assemble(scenario: Scenario, controller: AnyController<P>) -> Self {
+        let state = SimState::from_initial(
+            &scenario.initial,
+            controller.initial_gamma_dot(scenario.initial.gamma_dot),
+        );
+        let clock = scenario.clock();
+        let environment = scenario.environment.as_ref().map(|spec| {
+            let mut env = Environment::new(spec, scenario.start_altitude());
+            env.prepare(0.0, clock.dt_secs);
+            env
+        });
+        let sensors = scenario.sensors.map(|spec| Sensors::new(spec, &state.body));
+        let controller_vehicle = Vehicle {
+            inertia: scenario.controller_inertia(),
+            ..scenario.vehicle
+        };
         let mut sim = Simulation {
-            name,
-            vehicle,
+            vehicle: scenario.vehicle,
             clock,
-            initial,
             controller,
             state,
             current: Err(ControlError::NonFinite),
@@ -509,23 +543,28 @@ impl<P: Path + Clone> Simulation<P> {
             total_steps: 0,
             steps_per_output: 1,
             stop: None,
-            integrator: IntegratorSpec::default(),
             t: 0.0,
             h_next: None,
-            stats: StepStats::new(Method::Dopri5),
+            stats: StepStats::new(scenario.integrator.method),
             dense: None,
             next_output: 0,
             stiff_run: 0,
             last_emitted: None,
             event_time: None,
-            environment: None,
-            controller_vehicle: vehicle,
-            sensors: None,
+            environment,
+            controller_vehicle,
+            sensors,
+            scenario,
         };
         sim.update_step_counts();
         sim.refresh();
         sim.start_rotor_lag();
-        Ok(sim)
+        sim
+    }
+
+    /// The scenario as currently set: the file's keys as given, live edits included.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
     }
 
     /// With rotor lag, the rotors start out producing what the controller commands at the
@@ -569,115 +608,20 @@ impl<P: Path + Clone> Simulation<P> {
         Ok(self)
     }
 
-    /// The same simulation, not yet stepped, whose controller reads `[sensors]` (validated
-    /// against `dt` and the integrator: set the integrator first); `None` reads the truth.
-    pub fn with_sensors(mut self, spec: Option<SensorSpec>) -> Result<Self, ScenarioError> {
-        if self.step_index != 0 || self.t != 0.0 {
-            return Err(ScenarioError::invalid(
-                "sensors",
-                "cannot change once the run has started",
-            ));
-        }
-        if let Some(spec) = spec {
-            spec.validate(self.clock.dt_secs, self.integrator.method)?;
-        }
-        self.sensors = spec.map(|spec| Sensors::new(spec, &self.state.body));
-        self.refresh();
-        self.start_rotor_lag();
-        Ok(self)
-    }
-
     /// The sensors, if the controller reads any.
     pub fn sensors(&self) -> Option<&Sensors> {
         self.sensors.as_ref()
     }
 
-    /// The same simulation, not yet stepped, integrated by `spec` (validated: the tolerance,
-    /// and for dopri5 its largest step, `max_step` or `output_every`).
-    pub fn with_integrator(mut self, spec: IntegratorSpec) -> Result<Self, ScenarioError> {
-        spec.validate()?;
-        let floor = 1e3 * MIN_STEP_SECS;
-        if spec.method == Method::Dopri5
-            && spec.max_step.is_none()
-            && self.clock.output_every_secs < floor
-        {
-            return Err(ScenarioError::invalid(
-                "output_every",
-                format!(
-                    "unusable as dopri5's largest step (set integrator.max_step): at least {floor} s (got {})",
-                    self.clock.output_every_secs
-                ),
-            ));
-        }
-        if self.step_index != 0 {
-            return Err(ScenarioError::invalid(
-                "integrator",
-                "cannot change once the run has started",
-            ));
-        }
-        check_rotor_lag(&self.vehicle, self.clock.dt_secs, spec.method)?;
-        if let Some(s) = &self.sensors {
-            s.spec().validate(self.clock.dt_secs, spec.method)?;
-        }
-        self.integrator = spec;
-        self.stats = StepStats::new(spec.method);
-        Ok(self)
-    }
-
     /// dopri5's largest step, s: `integrator.max_step`, else `output_every` (RK4: `dt`).
     pub fn max_step_secs(&self) -> f64 {
-        match self.integrator.method {
+        match self.scenario.integrator.method {
             Method::Rk4 => self.clock.dt_secs,
-            Method::Dopri5 => self.integrator.max_step_secs(self.clock.output_every_secs),
+            Method::Dopri5 => self
+                .scenario
+                .integrator
+                .max_step_secs(self.clock.output_every_secs),
         }
-    }
-
-    /// The same simulation, not yet stepped, in the environment `spec` describes (validated
-    /// for this start; `None`: still air, no ground).
-    pub fn with_environment(
-        mut self,
-        spec: Option<EnvironmentSpec>,
-    ) -> Result<Self, ScenarioError> {
-        self.check_not_started("environment")?;
-        let start_altitude = -self.initial.position[2];
-        self.environment = match spec {
-            None => None,
-            Some(spec) => {
-                spec.validate(start_altitude)?;
-                let mut env = Environment::new(&spec, start_altitude);
-                env.prepare(0.0, self.clock.dt_secs);
-                Some(env)
-            }
-        };
-        Ok(self)
-    }
-
-    /// The same simulation, not yet stepped, whose controller believes the inertia is
-    /// `inertia` (kg m²) when it turns angular accelerations into torques (9).
-    pub fn with_controller_inertia(mut self, inertia: [f64; 3]) -> Result<Self, ScenarioError> {
-        self.check_not_started("controller.inertia")?;
-        let believed = Vehicle {
-            inertia,
-            ..self.vehicle
-        };
-        believed.validate().map_err(|e| match e {
-            ScenarioError::Invalid { message, .. } => {
-                ScenarioError::invalid("controller.inertia", message)
-            }
-            other => other,
-        })?;
-        self.controller_vehicle = believed;
-        Ok(self)
-    }
-
-    fn check_not_started(&self, key: &str) -> Result<(), ScenarioError> {
-        if self.step_index != 0 {
-            return Err(ScenarioError::invalid(
-                key,
-                "cannot change once the run has started",
-            ));
-        }
-        Ok(())
     }
 
     /// The environment, if the scenario has one.
@@ -695,13 +639,13 @@ impl<P: Path + Clone> Simulation<P> {
 
     /// The integrator.
     pub fn integrator(&self) -> &IntegratorSpec {
-        &self.integrator
+        &self.scenario.integrator
     }
 
     /// What the integrator has done so far: accepted and rejected steps, the smallest and
     /// largest step, the summed error estimate (RK4: every step `dt`, no estimate).
     pub fn step_stats(&self) -> StepStats {
-        match self.integrator.method {
+        match self.scenario.integrator.method {
             Method::Dopri5 => self.stats,
             Method::Rk4 => {
                 let dt = self.clock.dt_secs;
@@ -720,7 +664,7 @@ impl<P: Path + Clone> Simulation<P> {
 
     /// Has the run reached its duration?
     fn reached_end(&self) -> bool {
-        match self.integrator.method {
+        match self.scenario.integrator.method {
             Method::Rk4 => self.step_index >= self.total_steps,
             Method::Dopri5 => self.t >= self.clock.duration_secs,
         }
@@ -771,7 +715,7 @@ impl<P: Path + Clone> Simulation<P> {
         if let Some(t) = self.event_time {
             return t;
         }
-        match self.integrator.method {
+        match self.scenario.integrator.method {
             Method::Rk4 => self.step_index as f64 * self.clock.dt_secs,
             Method::Dopri5 => self.t,
         }
@@ -807,46 +751,9 @@ impl<P: Path + Clone> Simulation<P> {
         }
     }
 
-    /// Change the paper's gains mid-flight (validated; nothing changes on error, nor for a
-    /// controller that has no such gains).
-    pub fn set_gains(&mut self, gains: Gains) -> Result<(), ScenarioError> {
-        gains.validate()?;
-        match &mut self.controller {
-            AnyController::Paper(c) => c.gains = gains,
-            AnyController::Lee(_) => {
-                return Err(ScenarioError::invalid(
-                    "gains",
-                    "Lee's controller does not read [gains] (its gains are [controller] kx, kv, kr, komega)",
-                ));
-            }
-        }
-        self.resume_after_change();
-        Ok(())
-    }
-
-    /// Change the desired-speed law (33) mid-flight (validated; nothing changes on error). For
-    /// Lee's controller only `cruise` applies: the reference's constant speed `c` (and `γ̇`).
-    pub fn set_timing(&mut self, timing: DesiredSpeed) -> Result<(), ScenarioError> {
-        timing.validate()?;
-        match &mut self.controller {
-            AnyController::Paper(c) => c.timing = timing,
-            AnyController::Lee(c) => {
-                c.cruise = timing.cruise;
-                self.state.gamma_dot = timing.cruise;
-            }
-        }
-        self.resume_after_change();
-        Ok(())
-    }
-
-    /// Change the run's length: a finished run may go on, and a duration shorter than the time
-    /// already flown stops the run at once (as completed).
-    pub fn set_duration_secs(&mut self, duration_secs: f64) -> Result<(), ScenarioError> {
-        let clock = Clock {
-            duration_secs,
-            ..self.clock
-        };
-        clock.validate()?;
+    /// Set the clock (a new duration): a finished run may go on, and a duration shorter than
+    /// the time already flown stops the run at once (as completed).
+    fn set_clock(&mut self, clock: Clock) {
         self.clock = clock;
         self.update_step_counts();
         if self.stop == Some(StopReason::Completed) && !self.reached_end() {
@@ -855,7 +762,6 @@ impl<P: Path + Clone> Simulation<P> {
         if self.stop.is_none() && self.reached_end() {
             self.stop = Some(StopReason::Completed);
         }
-        Ok(())
     }
 
     fn resume_after_change(&mut self) {
@@ -1013,7 +919,7 @@ impl<P: Path + Clone> Simulation<P> {
         if let Some(env) = &mut self.environment {
             env.prepare(t, t + h);
         }
-        if self.integrator.method == Method::Dopri5 {
+        if self.scenario.integrator.method == Method::Dopri5 {
             if let Err(reason) = self.dopri5(&command0) {
                 self.stop = Some(reason);
                 return self.stop;
@@ -1137,7 +1043,7 @@ impl<P: Path + Clone> Simulation<P> {
 
     /// One accepted Dormand–Prince step from the current state (`command0` its first stage).
     fn dopri5(&mut self, command0: &Command) -> Result<(), StopReason> {
-        let tol = self.integrator.tolerance;
+        let tol = self.scenario.integrator.tolerance;
         let hmax = self.max_step_secs();
         let lagged = self.lagged();
         let active = if lagged { N } else { N_RIGID };
@@ -1276,7 +1182,7 @@ impl<P: Path + Clone> Simulation<P> {
     pub fn end_sample(&self) -> Sample {
         let end = self.clock.duration_secs;
         if self.stop == Some(StopReason::Completed)
-            && self.integrator.method == Method::Dopri5
+            && self.scenario.integrator.method == Method::Dopri5
             && self.t > end
         {
             self.sample_interpolated(end)
@@ -1386,7 +1292,7 @@ impl<P: Path + Clone> Simulation<P> {
         mut on_state: impl FnMut(&Self),
         mut on_sample: impl FnMut(&Sample) -> ControlFlow<B>,
     ) -> ControlFlow<B, StopReason> {
-        let first = match self.integrator.method {
+        let first = match self.scenario.integrator.method {
             Method::Rk4 => self.step_index.is_multiple_of(self.steps_per_output),
             Method::Dopri5 => self.next_output == 0,
         };
@@ -1436,7 +1342,7 @@ impl<P: Path + Clone> Simulation<P> {
         &mut self,
         on_sample: &mut impl FnMut(&Sample) -> ControlFlow<B>,
     ) -> ControlFlow<B, Option<StopReason>> {
-        if self.integrator.method == Method::Rk4 {
+        if self.scenario.integrator.method == Method::Rk4 {
             let stopped = self.step();
             if stopped.is_some() || self.step_index.is_multiple_of(self.steps_per_output) {
                 self.emit_current(on_sample)?;

@@ -275,7 +275,10 @@ fn mismatch_changes_what_the_controller_commands() {
         true_j.torque
     );
     // And the scenario round-trips what the controller believes.
-    let back = Simulation::new(&wrong_j).expect("as built").scenario();
+    let back = Simulation::new(&wrong_j)
+        .expect("as built")
+        .scenario()
+        .clone();
     assert_eq!(back.controller.inertia, wrong_j.controller.inertia);
     assert_eq!(back.controller.mass, None);
 }

@@ -23,11 +23,12 @@ fn a_lee_scenario_reads_back_from_its_simulation() {
     for stem in ["lee-case1", "lee-case2"] {
         let s = common::shipped(stem);
         let sim = Simulation::new(&s).expect("valid");
-        let mut back = sim.scenario();
-        // Lee's controller reads neither [gains] nor timing.wait_radius.
-        back.gains = s.gains;
-        back.timing.wait_radius = s.timing.wait_radius;
-        assert_eq!(back, s, "{stem}: Simulation::scenario() lost a key");
+        // The scenario is kept as given, the keys Lee's controller does not read included.
+        assert_eq!(
+            sim.scenario(),
+            &s,
+            "{stem}: Simulation::scenario() lost a key"
+        );
     }
 }
 
