@@ -7,7 +7,7 @@ use std::ops::ControlFlow;
 
 use crate::contender::Contender;
 use crate::integrator::StepStats;
-use crate::outcome::Watch;
+use crate::outcome::{Tracker, Watch};
 use crate::scenario::Scenario;
 use crate::sim::{Sample, Simulation, StopReason};
 
@@ -141,7 +141,7 @@ pub fn fly<E>(
 }
 
 /// Run `sim` to its end, handing `on_sample` the samples `rotorpath simulate` writes (those of
-/// [`Simulation::run_observed`]), while judging every state it steps through.
+/// [`Simulation::run_observed`]), while a [`Tracker`] judges every state it steps through.
 fn measure<E>(
     sim: &mut Simulation,
     judge: Judge,
@@ -149,27 +149,11 @@ fn measure<E>(
 ) -> Result<Measured, E> {
     let warning = sim.timing_conditions().and_then(|tc| tc.message());
     let dt = sim.clock().dt_secs;
-    let mut watch = Watch::new(judge.tolerance_m, judge.hold_secs, dt);
-    let altitude0 = -sim.state().body.position_world.z;
-    let mut m = Measured {
-        stop: StopReason::Completed,
-        end_secs: 0.0,
-        integration_end_secs: 0.0,
-        steps: sim.step_stats(),
-        dt_secs: dt,
-        convergence_secs: None,
-        final_e1_m: f64::NAN,
-        altitude_lost_m: 0.0,
-        peak_thrust_n: 0.0,
-        peak_tau_radps2: 0.0,
-        peak_torque_nm: 0.0,
-        negative_thrust_secs: 0.0,
-        warning,
-        points: Vec::new(),
-    };
+    let mut tracker = Tracker::new(
+        -sim.state().body.position_world.z,
+        Watch::new(judge.tolerance_m, judge.hold_secs, dt),
+    );
     let mut points = Vec::new();
-    // The state before the step being taken: its time and whether T < 0 there.
-    let mut previous: Option<(f64, bool)> = None;
     let flow = sim.run_observed(
         |sim| {
             // A completed run is judged up to its duration, not where dopri5's last step
@@ -180,44 +164,45 @@ fn measure<E>(
             } else {
                 sim.sample()
             };
-            let t = s.t;
-            m.altitude_lost_m = m.altitude_lost_m.max(altitude0 + s.position_world.z);
-            m.peak_thrust_n = m.peak_thrust_n.max(s.thrust.abs());
-            m.peak_tau_radps2 = m.peak_tau_radps2.max(s.tau.length());
-            m.peak_torque_nm = m.peak_torque_nm.max(s.torque.length());
+            tracker.reach(&s);
             // The controller's e1 at this state, as the sweep reads it (absent once stopped).
             // At the duration (a completed run): the record's e1, interpolated there.
             if completed {
-                m.final_e1_m = s.e1.length();
-                watch.observe(t, m.final_e1_m);
+                tracker.observe_e1(s.t, s.e1.length());
             } else if let Ok(e) = sim.tracking_error() {
-                m.final_e1_m = e.length();
-                watch.observe(t, m.final_e1_m);
+                tracker.observe_e1(s.t, e.length());
             }
-            if let Some((t0, true)) = previous {
-                m.negative_thrust_secs += t - t0;
-            }
-            previous = Some((t, s.thrust < 0.0));
         },
         |s| {
             points.push(Point::of(s));
             on_sample(s)
         },
     );
-    m.stop = match flow {
+    let stop = match flow {
         ControlFlow::Continue(stop) => stop,
         ControlFlow::Break(e) => return Err(e),
     };
-    m.points = points;
-    // dopri5's last step may end past the duration; a completed run ends at the duration.
-    m.end_secs = match m.stop {
-        StopReason::Completed => sim.time_secs().min(sim.clock().duration_secs),
-        _ => sim.time_secs(),
-    };
-    m.integration_end_secs = sim.time_secs();
-    m.steps = sim.step_stats();
-    m.convergence_secs = watch.converged_at();
-    Ok(m)
+    let measured = tracker.measures();
+    Ok(Measured {
+        stop,
+        // dopri5's last step may end past the duration; a completed run ends at the duration.
+        end_secs: match stop {
+            StopReason::Completed => sim.time_secs().min(sim.clock().duration_secs),
+            _ => sim.time_secs(),
+        },
+        integration_end_secs: sim.time_secs(),
+        steps: sim.step_stats(),
+        dt_secs: dt,
+        convergence_secs: measured.convergence_secs,
+        final_e1_m: measured.final_e1_m,
+        altitude_lost_m: measured.altitude_lost_m,
+        peak_thrust_n: measured.peak_thrust_n,
+        peak_tau_radps2: measured.peak_tau_radps2,
+        peak_torque_nm: measured.peak_torque_nm,
+        negative_thrust_secs: measured.negative_thrust_secs,
+        warning,
+        points,
+    })
 }
 
 /// One CSV cell, quoted when it needs to be.

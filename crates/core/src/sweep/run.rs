@@ -2,8 +2,8 @@
 
 use super::start::Start;
 use crate::integrator::StepStats;
-use crate::outcome::{Ending, Watch};
-use crate::sim::{Sample, Simulation, StopReason};
+use crate::outcome::{Ending, Tracker, Watch};
+use crate::sim::{Simulation, StopReason};
 
 /// What one run measured.
 #[derive(Clone, Debug)]
@@ -50,25 +50,7 @@ pub struct Outcome {
     pub ending: Ending,
 }
 
-struct Peaks {
-    rate: f64,
-    thrust: f64,
-    tau: f64,
-    torque: f64,
-    negative: bool,
-}
-
-impl Peaks {
-    fn update(&mut self, s: &Sample) {
-        self.rate = self.rate.max(s.omega_body.length());
-        self.thrust = self.thrust.max(s.thrust.abs());
-        self.tau = self.tau.max(s.tau.length());
-        self.torque = self.torque.max(s.torque.length());
-        self.negative |= s.thrust < 0.0;
-    }
-}
-
-/// Simulate one start: every step's sample feeds the peaks; the run ends when `‖e1‖` has stayed
+/// Simulate one start: the start and every step's sample feed the [`Tracker`]; the run ends when `‖e1‖` has stayed
 /// below the tolerance for the hold time, when the scenario's duration (the time limit) is
 /// reached, or when the simulator stops.
 pub fn simulate(start: &Start, tolerance_m: f64, hold_secs: f64) -> Result<Outcome, String> {
@@ -77,39 +59,33 @@ pub fn simulate(start: &Start, tolerance_m: f64, hold_secs: f64) -> Result<Outco
     let s0 = sim.sample();
     let r3d0 = sim.control_output().map(|o| o.r3d[0]).ok();
     let dt = start.scenario.dt_secs;
-    let mut watch = Watch::new(tolerance_m, hold_secs, dt);
-    let mut peaks = Peaks {
-        rate: 0.0,
-        thrust: 0.0,
-        tau: 0.0,
-        torque: 0.0,
-        negative: false,
-    };
-    peaks.update(&s0);
-    let mut e1 = s0.e1.length();
+    let mut tracker = Tracker::new(-s0.position_world.z, Watch::new(tolerance_m, hold_secs, dt));
+    tracker.reach(&s0);
+    // A run stopped before the controller read any error reports the start's.
+    tracker.set_final_e1(s0.e1.length());
     let ending = loop {
         // The controller's e1 at the current state (with sensors the true error; absent only
         // once the run has stopped).
-        if let Ok(e) = sim.tracking_error() {
-            e1 = e.length();
-            if watch.observe(sim.time_secs(), e1) {
-                break Ending::Converged;
-            }
+        if let Ok(e) = sim.tracking_error()
+            && tracker.observe_e1(sim.time_secs(), e.length())
+        {
+            break Ending::Converged;
         }
         match sim.step() {
-            None => peaks.update(&sim.sample()),
+            None => tracker.reach(&sim.sample()),
             Some(StopReason::Completed) => {
                 // The state at the time limit, not past it where dopri5's last step ended.
                 let end = sim.end_sample();
-                peaks.update(&end);
-                e1 = end.e1.length();
+                tracker.reach(&end);
+                tracker.set_final_e1(end.e1.length());
                 break Ending::TimeLimit;
             }
             Some(reason) => break Ending::Stopped(reason),
         }
     };
+    let m = tracker.measures();
     let convergence_secs = match ending {
-        Ending::Converged => watch.converged_at(),
+        Ending::Converged => m.convergence_secs,
         _ => None,
     };
     Ok(Outcome {
@@ -128,14 +104,14 @@ pub fn simulate(start: &Start, tolerance_m: f64, hold_secs: f64) -> Result<Outco
             Ending::TimeLimit => sim.time_secs().min(start.scenario.duration_secs),
             _ => sim.time_secs(),
         },
-        final_e1_m: e1,
+        final_e1_m: m.final_e1_m,
         dt_secs: dt,
         steps: sim.step_stats(),
-        peak_rate_radps: peaks.rate,
-        peak_thrust_n: peaks.thrust,
-        peak_tau_radps2: peaks.tau,
-        peak_torque_nm: peaks.torque,
-        thrust_went_negative: peaks.negative,
+        peak_rate_radps: m.peak_rate_radps,
+        peak_thrust_n: m.peak_thrust_n,
+        peak_tau_radps2: m.peak_tau_radps2,
+        peak_torque_nm: m.peak_torque_nm,
+        thrust_went_negative: m.thrust_went_negative,
         ending,
     })
 }

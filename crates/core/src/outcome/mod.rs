@@ -1,12 +1,17 @@
 //! One start flown to a verdict: converged (and when), ran out of time, or stopped — with the
-//! peaks a comparison reports. The atlas (natively and in the page) and `compare` judge runs
-//! here, so a cell computed in the browser is the CLI's to the bit.
+//! peaks a comparison reports. The atlas (natively and in the page) judges its cells here, so a
+//! cell computed in the browser is the CLI's to the bit; `tracker.rs` is the measuring that
+//! the atlas, the sweep and `compare` share.
 
 use serde::{Deserialize, Serialize};
 
 use crate::integrator::StepStats;
 use crate::scenario::{Scenario, ScenarioError};
-use crate::sim::{Sample, Simulation, StopReason};
+use crate::sim::{Simulation, StopReason};
+
+mod tracker;
+
+pub use tracker::{Measures, Tracker, Watch};
 
 /// When a run counts as converged: `‖e1‖` below `tolerance_m` for `hold_secs` in a row.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -49,52 +54,6 @@ impl Convergence {
             ));
         }
         Ok(())
-    }
-}
-
-/// [`Convergence`]'s hold rule applied state by state: `‖e1‖` below the tolerance at every
-/// state from `t` on for the hold time (to within a millionth of the largest step), in
-/// simulated time, so fixed and adaptive steps are judged alike.
-#[derive(Clone, Copy, Debug)]
-pub struct Watch {
-    tolerance_m: f64,
-    hold_secs: f64,
-    slack_secs: f64,
-    below_since: Option<f64>,
-    converged: bool,
-}
-
-impl Watch {
-    /// A watch for `‖e1‖ < tolerance_m` held `hold_secs`, on a run whose largest step is
-    /// `dt_secs`.
-    pub fn new(tolerance_m: f64, hold_secs: f64, dt_secs: f64) -> Watch {
-        Watch {
-            tolerance_m,
-            hold_secs,
-            slack_secs: 1e-6 * dt_secs,
-            below_since: None,
-            converged: false,
-        }
-    }
-
-    /// Feed `‖e1‖` at time `t` (increasing); whether the run has converged (for good, once it
-    /// has).
-    pub fn observe(&mut self, t: f64, e1_m: f64) -> bool {
-        if self.converged {
-            return true;
-        }
-        if e1_m < self.tolerance_m {
-            let since = *self.below_since.get_or_insert(t);
-            self.converged = t - since >= self.hold_secs - self.slack_secs;
-        } else {
-            self.below_since = None;
-        }
-        self.converged
-    }
-
-    /// When the window that converged began, once the run has converged.
-    pub fn converged_at(&self) -> Option<f64> {
-        self.below_since.filter(|_| self.converged)
     }
 }
 
@@ -157,89 +116,55 @@ pub struct Verdict {
     pub steps: StepStats,
 }
 
-#[derive(Clone, Copy, Debug)]
-struct Tally {
-    start_altitude: f64,
-    peak_thrust: f64,
-    peak_rate: f64,
-    peak_tau: f64,
-    lowest_altitude: f64,
-    negative_secs: f64,
-}
-
-impl Tally {
-    fn new(s: &Sample) -> Self {
-        let altitude = -s.position_world.z;
-        Self {
-            start_altitude: altitude,
-            peak_thrust: 0.0,
-            peak_rate: 0.0,
-            peak_tau: 0.0,
-            lowest_altitude: altitude,
-            negative_secs: 0.0,
-        }
-    }
-
-    /// Fold in the sample at the start of a step of `h` seconds (0 for the last sample).
-    fn update(&mut self, s: &Sample, h: f64) {
-        self.peak_thrust = self.peak_thrust.max(s.thrust.abs());
-        self.peak_rate = self.peak_rate.max(s.omega_body.length());
-        self.peak_tau = self.peak_tau.max(s.tau.length());
-        self.lowest_altitude = self.lowest_altitude.min(-s.position_world.z);
-        if s.thrust < 0.0 {
-            self.negative_secs += h;
-        }
-    }
-}
-
 /// Fly `scenario` (its duration replaced by the time limit) until it converges, runs out of
 /// time or stops. Every step's state feeds the peaks.
 pub fn fly(scenario: &Scenario, convergence: &Convergence) -> Result<Verdict, ScenarioError> {
     let mut s = scenario.clone();
     s.duration_secs = convergence.time_limit_secs;
     let mut sim = Simulation::new(&s)?;
-    let mut tally = Tally::new(&sim.sample());
-    let mut watch = Watch::new(convergence.tolerance_m, convergence.hold_secs, s.dt_secs);
-    let mut e1 = f64::NAN;
+    let mut tracker = Tracker::new(
+        -sim.sample().position_world.z,
+        Watch::new(convergence.tolerance_m, convergence.hold_secs, s.dt_secs),
+    );
     let ending = loop {
         let t = sim.time_secs();
-        if let Ok(e) = sim.tracking_error() {
-            e1 = e.length();
-            if watch.observe(t, e1) {
-                break Ending::Converged;
-            }
+        if let Ok(e) = sim.tracking_error()
+            && tracker.observe_e1(t, e.length())
+        {
+            break Ending::Converged;
         }
         let before = sim.sample();
         match sim.step() {
-            None => tally.update(&before, sim.time_secs() - t),
+            None => tracker.record(&before, sim.time_secs() - t),
             Some(StopReason::Completed) => {
                 // Judged up to the time limit, not where dopri5's last step ended past it.
                 let end = sim.end_sample();
-                tally.update(&before, end.t - t);
-                tally.update(&end, 0.0);
-                e1 = end.e1.length();
+                tracker.record(&before, end.t - t);
+                tracker.record(&end, 0.0);
+                tracker.set_final_e1(end.e1.length());
                 break Ending::TimeLimit;
             }
             Some(reason) => break Ending::Stopped(reason),
         }
     };
     if ending == Ending::Converged {
-        tally.update(&sim.sample(), 0.0);
+        tracker.record(&sim.sample(), 0.0);
     }
+    let m = tracker.measures();
     Ok(Verdict {
         ending,
-        convergence_secs: watch.converged_at(),
+        convergence_secs: m.convergence_secs,
         // dopri5's last step may end past the time limit; such a run ends at the limit.
         end_secs: match ending {
             Ending::TimeLimit => sim.time_secs().min(s.duration_secs),
             _ => sim.time_secs(),
         },
-        final_e1_m: e1,
-        peak_thrust_n: tally.peak_thrust,
-        peak_rate_radps: tally.peak_rate,
-        peak_tau_radps2: tally.peak_tau,
-        altitude_lost_m: (tally.start_altitude - tally.lowest_altitude).max(0.0),
-        negative_thrust_secs: tally.negative_secs,
+        final_e1_m: m.final_e1_m,
+        peak_thrust_n: m.peak_thrust_n,
+        peak_rate_radps: m.peak_rate_radps,
+        peak_tau_radps2: m.peak_tau_radps2,
+        altitude_lost_m: m.altitude_lost_m,
+        negative_thrust_secs: m.negative_thrust_secs,
         dt_secs: s.dt_secs,
         steps: sim.step_stats(),
     })
@@ -313,22 +238,6 @@ mod tests {
             v.peak_thrust_n
         );
         assert!(v.altitude_lost_m >= 0.0);
-    }
-
-    #[test]
-    fn the_watch_converges_at_the_start_of_the_first_window_held_long_enough() {
-        let mut w = Watch::new(0.01, 0.003, 0.001);
-        let e1 = [1.0, 0.005, 0.005, 0.5, 0.005, 0.005, 0.005, 0.005, 1.0];
-        let done: Vec<bool> = e1
-            .iter()
-            .enumerate()
-            .map(|(i, &e)| w.observe(i as f64 * 0.001, e))
-            .collect();
-        assert_eq!(
-            done,
-            [false, false, false, false, false, false, false, true, true]
-        );
-        assert_eq!(w.converged_at(), Some(0.004));
     }
 
     #[test]
