@@ -28,22 +28,14 @@ cannot be written). See docs/cli.md.";
 /// Arguments of `rotorpath figures`.
 #[derive(Debug, Args)]
 #[command(after_long_help = FIGURES_HELP)]
+#[command(mut_arg("scenario", |a| a.help("The scenario file")))]
 pub struct FiguresArgs {
-    /// The scenario file.
-    pub scenario: PathBuf,
     /// Directory for the PNG and SVG files (created if missing).
     #[arg(long)]
     pub out_dir: PathBuf,
-    /// Override the scenario's duration, s.
-    #[arg(long)]
-    pub duration: Option<f64>,
-    /// The step, s: overrides the scenario's dt (RK4's step) and integrator.max_step (dopri5's
-    /// largest step).
-    #[arg(long)]
-    pub dt: Option<f64>,
-    /// Integrator overrides.
+    /// The scenario file, `--duration`, `--dt`, `--method`, `--integrator-tolerance`.
     #[command(flatten)]
-    pub integrator: crate::load::IntegratorArgs,
+    pub flight: crate::load::FlightArgs,
 }
 
 /// One line of a panel.
@@ -324,8 +316,7 @@ pub fn write_all(samples: &[Sample], dir: &Path) -> Result<Vec<PathBuf>, String>
 ///
 /// Exit status 3 when the run stopped before its duration (the figures are drawn up to there).
 pub fn run(args: &FiguresArgs) -> Result<(), crate::failure::Failure> {
-    let scenario = crate::load::scenario(&args.scenario, args.duration, args.dt)?;
-    let mut sim = crate::load::simulation(&args.scenario, scenario, &args.integrator)?;
+    let mut sim = args.flight.simulation()?;
     let mut samples = Vec::new();
     let reason = sim.run(|s| samples.push(*s));
     eprintln!("rotorpath: {}", crate::load::summary_of(&sim));

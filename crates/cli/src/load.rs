@@ -1,11 +1,53 @@
-//! Reading scenario files at the command line's edge.
+//! Reading scenario files at the command line's edge: the scenario flags every command that
+//! flies a file shares ([`ScenarioArgs`], [`FlightArgs`], [`IntegratorArgs`]), applied by one
+//! rule (the core's [`Scenario::apply_overrides`]), errors naming the file and the flag.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 use rotorpath_core::{IntegratorSpec, Method, Scenario, Simulation, StepStats};
 
 use crate::failure::Failure;
+
+/// The scenario file and `--duration` / `--dt` (`simulate`, `figures`, `compare`; a command
+/// describes the file in its own words with `mut_arg("scenario", …)`).
+#[derive(Clone, Debug, Args)]
+pub struct ScenarioArgs {
+    /// The scenario file (TOML).
+    pub scenario: PathBuf,
+    /// Override the scenario's duration, s.
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// The step, s: overrides the scenario's dt (RK4's step) and integrator.max_step (dopri5's
+    /// largest step).
+    #[arg(long)]
+    pub dt: Option<f64>,
+}
+
+impl ScenarioArgs {
+    /// The file read and validated with `--duration` / `--dt` ([`scenario`]).
+    pub fn load(&self) -> Result<Scenario, Failure> {
+        scenario(&self.scenario, self.duration, self.dt)
+    }
+}
+
+/// [`ScenarioArgs`] and [`IntegratorArgs`]: the scenario as `simulate` and `figures` fly it.
+#[derive(Clone, Debug, Args)]
+pub struct FlightArgs {
+    /// The file, `--duration`, `--dt`.
+    #[command(flatten)]
+    pub file: ScenarioArgs,
+    /// `--method`, `--integrator-tolerance`.
+    #[command(flatten)]
+    pub integrator: IntegratorArgs,
+}
+
+impl FlightArgs {
+    /// The scenario with every override applied, and its simulation ([`simulation`]).
+    pub fn simulation(&self) -> Result<Simulation, Failure> {
+        simulation(&self.file.scenario, self.file.load()?, &self.integrator)
+    }
+}
 
 /// `--method` / `--integrator-tolerance`: override the scenario's `[integrator]`.
 #[derive(Clone, Debug, Default, Args)]
@@ -89,16 +131,9 @@ pub fn scenario(path: &Path, duration: Option<f64>, dt: Option<f64>) -> Result<S
         .map_err(|e| Failure::input(format!("{}: cannot read: {e}", path.display())))?;
     let mut scenario = Scenario::from_toml_str(&text)
         .map_err(|e| Failure::input(format!("{}: {e}", path.display())))?;
-    if let Some(d) = duration {
-        scenario.duration_secs = d;
-    }
-    if let Some(dt) = dt {
-        // `--dt` is the step: RK4's, and dopri5's largest.
-        scenario.dt_secs = dt;
-        scenario.integrator.max_step = Some(dt);
-        // A finer step keeps the scenario's output spacing; a coarser one than it widens it.
-        scenario.output_every_secs = scenario.output_every_secs.max(dt);
-    }
+    // `--dt` is the step: RK4's, and dopri5's largest; a coarser one than the output spacing
+    // widens it.
+    scenario.apply_overrides(duration, dt);
     scenario.validate().map_err(|e| {
         let flag = match e.key() {
             Some("duration") => " (--duration)",

@@ -28,21 +28,12 @@ cannot be written). See docs/cli.md.";
 #[derive(Debug, Args)]
 #[command(after_long_help = SIMULATE_HELP)]
 pub struct SimulateArgs {
-    /// The scenario file (TOML).
-    pub scenario: PathBuf,
     /// Write the CSV here instead of standard output.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Override the scenario's duration, s.
-    #[arg(long)]
-    pub duration: Option<f64>,
-    /// The step, s: overrides the scenario's dt (RK4's step) and integrator.max_step (dopri5's
-    /// largest step).
-    #[arg(long)]
-    pub dt: Option<f64>,
-    /// Integrator overrides.
+    /// The scenario file, `--duration`, `--dt`, `--method`, `--integrator-tolerance`.
     #[command(flatten)]
-    pub integrator: crate::load::IntegratorArgs,
+    pub flight: crate::load::FlightArgs,
     /// Do not print the integrator's summary line (standard error).
     #[arg(long)]
     pub quiet: bool,
@@ -75,8 +66,7 @@ pub fn write_csv(sim: &mut Simulation, w: &mut dyn Write) -> Result<StopReason, 
 /// Exit status ([`crate::failure`]): 3 when the run stopped before its duration (the CSV holds
 /// the rows up to the stop, and standard error says why).
 pub fn run(args: &SimulateArgs) -> Result<(), Failure> {
-    let scenario = crate::load::scenario(&args.scenario, args.duration, args.dt)?;
-    let mut sim = crate::load::simulation(&args.scenario, scenario, &args.integrator)?;
+    let mut sim = args.flight.simulation()?;
     if let Some(m) = sim.timing_conditions().and_then(|tc| tc.message()) {
         eprintln!("rotorpath: warning: {m}");
     }

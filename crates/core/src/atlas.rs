@@ -314,9 +314,7 @@ impl Atlas {
         settings: Settings,
     ) -> Result<Atlas, String> {
         // The step: RK4's, and dopri5's largest (what `--dt` sets in the CLI).
-        scenario.dt_secs = settings.dt_secs;
-        scenario.integrator.max_step = Some(settings.dt_secs);
-        scenario.output_every_secs = scenario.output_every_secs.max(settings.dt_secs);
+        scenario.set_step(settings.dt_secs);
         scenario.duration_secs = settings.convergence.time_limit_secs;
         let mut sorted = controllers.clone();
         sorted.sort();

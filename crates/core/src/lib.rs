@@ -63,7 +63,8 @@
 //! controllers). Below every module with a spec, two private ones: `validate`
 //! ([`ScenarioError`] and the field checks each spec's `validate`, beside its type, is built
 //! from) and `clock` ([`sim::Clock`] and [`scenario::MAX_DT_SECS`]), re-exported where they are
-//! named.
+//! named. `overrides` adds [`Scenario::apply_overrides`] and [`Scenario::set_step`]: the
+//! duration and step given from outside the file (the CLI's flags, Python's keywords).
 
 #![warn(missing_docs)]
 
@@ -81,6 +82,7 @@ pub mod jet;
 pub mod math;
 pub mod model;
 pub mod outcome;
+mod overrides;
 pub mod path;
 pub mod provenance;
 pub mod scenario;

@@ -223,9 +223,10 @@ impl Flight {
     }
 }
 
-/// The CLI's `--duration`, `--dt`, `--method`, `--integrator-tolerance` on a scenario, with
-/// the CLI's rules (crates/cli/src/load.rs): `dt` is RK4's step and dopri5's largest, and a
-/// coarser `dt` than `output_every` widens the output spacing.
+/// The CLI's `--duration`, `--dt`, `--method`, `--integrator-tolerance` on a scenario: the
+/// duration and step by the core's one rule ([`rotorpath_core::Scenario::apply_overrides`]:
+/// `dt` is RK4's step and dopri5's largest, and a coarser `dt` than `output_every` widens the
+/// output spacing), then the integrator.
 pub fn apply_overrides(
     py: Python<'_>,
     s: &mut rotorpath_core::Scenario,
@@ -234,14 +235,7 @@ pub fn apply_overrides(
     method: Option<&str>,
     integrator_tolerance: Option<f64>,
 ) -> PyResult<()> {
-    if let Some(d) = duration {
-        s.duration_secs = d;
-    }
-    if let Some(dt) = dt {
-        s.dt_secs = dt;
-        s.integrator.max_step = Some(dt);
-        s.output_every_secs = s.output_every_secs.max(dt);
-    }
+    s.apply_overrides(duration, dt);
     s.validate().map_err(|e| scenario_error(py, &e))?;
     match method {
         None => {}

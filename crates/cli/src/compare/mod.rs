@@ -64,22 +64,17 @@ for any other failure (e.g. an output cannot be written). See docs/cli.md.";
 /// Arguments of `rotorpath compare`.
 #[derive(Debug, Args)]
 #[command(after_long_help = AFTER_HELP)]
+#[command(mut_arg("scenario", |a| a.help("The scenario file; its start is flown by every contender")))]
 pub struct CompareArgs {
-    /// The scenario file; its start is flown by every contender.
-    pub scenario: PathBuf,
     /// Directory for the CSVs, the figure and summary.csv (created if missing).
     #[arg(long)]
     pub out_dir: PathBuf,
     /// Contenders to fly, comma-separated, from paper, paper-limited, lee, lee-nonnegative.
     #[arg(long, default_value = "paper,paper-limited,lee,lee-nonnegative")]
     pub controllers: String,
-    /// Override the scenario's duration, s.
-    #[arg(long)]
-    pub duration: Option<f64>,
-    /// The step, s: overrides the scenario's dt (RK4's step) and integrator.max_step (dopri5's
-    /// largest step).
-    #[arg(long)]
-    pub dt: Option<f64>,
+    /// The scenario file, `--duration`, `--dt`.
+    #[command(flatten)]
+    pub file: crate::load::ScenarioArgs,
     /// Converged when ‖e1‖ stays below this, m ... (as `sweep`)
     #[arg(long, default_value_t = 0.01)]
     pub tolerance: f64,
@@ -103,7 +98,7 @@ pub fn run(args: &CompareArgs) -> Result<(), Failure> {
     judge
         .validate()
         .map_err(|(option, message)| Failure::input(format!("--{option}: {message}")))?;
-    let base = crate::load::scenario(&args.scenario, args.duration, args.dt)?;
+    let base = args.file.load()?;
     let dir = &args.out_dir;
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
     // Each contender is an independent simulation writing its own file; collecting keeps the

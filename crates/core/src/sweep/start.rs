@@ -65,9 +65,7 @@ pub fn draw(base: &Scenario, options: &Options, dt_secs: f64, index: u64) -> Res
 
     let mut scenario = base.clone();
     scenario.name = format!("{}: sweep run {index} (seed {seed})", base.name);
-    scenario.dt_secs = dt_secs;
-    scenario.integrator.max_step = Some(dt_secs);
-    scenario.output_every_secs = scenario.output_every_secs.max(dt_secs);
+    scenario.set_step(dt_secs);
     scenario.duration_secs =
         options.time_limit_secs + distance.unwrap_or(0.0) * options.secs_per_metre;
     scenario.initial.position = position_world.to_array();
