@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import rotorpath
-from conftest import SCENARIOS
+from conftest import REPO, SCENARIOS
 
 
 def cli_csv(cli, path, *flags):
@@ -143,32 +143,19 @@ def test_simulate_releases_the_gil():
     assert ticks > 1000
 
 
-def test_a_value_not_computed_is_nan_and_an_empty_cell(cli, tmp_path):
+def test_a_value_not_computed_is_nan_and_an_empty_cell(cli):
     """Where the controller is undefined at the start (a = 0 of (14) exactly: the downward
-    vertical line, kgamma = 20 and the speed error that makes the timing law's acceleration g),
-    the run stops at once and its one row has no controller value: NaN in the arrays, an empty
-    cell in to_csv(), as the CLI writes it; the state is there."""
-    d = rotorpath.Scenario.shipped("paper").to_dict()
-    q = 9.81 / 20.0
-    gamma_dot = d["timing"]["cruise"] - q / (1.0 - q)
-    d["gains"]["kgamma"] = 20.0
-    d["path"] = {"kind": "line", "origin": [0.0, 0.0, 0.0], "direction": [0.0, 0.0, 1.0]}
-    d["initial"].update(
-        gamma=3.0,
-        gamma_dot=gamma_dot,
-        position=[0.0, 0.0, 3.0],
-        attitude_rpy_deg=[0.0, 0.0, 0.0],
-        velocity_body=[0.0, 0.0, gamma_dot],
-        omega_body=[0.0, 0.0, 0.0],
-    )
-    scenario = rotorpath.Scenario.from_dict(d)
+    vertical line, kgamma = 20 and the speed error that makes the timing law's acceleration g;
+    tests/scenarios/thrust-undefined.toml), the run stops at once and its one row has no
+    controller value: NaN in the arrays, an empty cell in to_csv(), as the CLI writes it; the
+    state is there."""
+    path = REPO / "tests" / "scenarios" / "thrust-undefined.toml"
+    scenario = rotorpath.Scenario.from_file(path)
     flight = rotorpath.simulate(scenario)
     assert flight.stop_reason == "thrust_undefined"
     for name in ("T", "Td", "e1x", "V4", "n1", "F1", "tau1", "pdx"):
         assert np.isnan(flight[name][0]), f"{name} = {flight[name][0]}, not computed"
     assert flight["pz"][0] == 3.0
-    path = tmp_path / "a0.toml"
-    path.write_text(scenario.to_toml())
     r = subprocess.run([str(cli), "simulate", str(path)], capture_output=True)
     assert r.returncode == 3, r.stderr
     assert data_part(r.stdout) == flight.to_csv().encode()

@@ -310,29 +310,13 @@ fn the_exit_status_says_how_the_run_ended() {
     );
 }
 
-/// Where the controller is undefined at the start (a = 0 of (14) exactly), the run stops at
-/// once: exit 3, and the one row leaves every controller column empty instead of writing
-/// zeros that would read as "on the path, no error" (issue 20, item 1).
+/// Where the controller is undefined at the start (a = 0 of (14) exactly:
+/// tests/scenarios/thrust-undefined.toml), the run stops at once: exit 3, and the one row leaves
+/// every controller column empty instead of writing zeros that would read as "on the path, no
+/// error" (issue 20, item 1).
 #[test]
 fn a_row_where_the_controller_is_undefined_has_empty_controller_columns() {
-    use rotorpath_core::PathSpec;
-    let mut s = Scenario::paper();
-    s.path = PathSpec::Line {
-        origin: [0.0, 0.0, 0.0],
-        direction: [0.0, 0.0, 1.0],
-    };
-    s.gains.kgamma = 20.0;
-    let q = 9.81 / s.gains.kgamma;
-    let gamma_dot = s.timing.cruise - q / (1.0 - q);
-    s.initial.gamma = 3.0;
-    s.initial.gamma_dot = gamma_dot;
-    s.initial.position = [0.0, 0.0, 3.0];
-    s.initial.attitude_rpy_deg = [0.0; 3];
-    s.initial.velocity_body = [0.0, 0.0, gamma_dot];
-    s.initial.omega_body = [0.0; 3];
-    let dir = scratch("undefined-start");
-    let file = dir.join("a0.toml");
-    std::fs::write(&file, s.to_toml_string().expect("toml")).expect("write");
+    let file = repo().join("tests/scenarios/thrust-undefined.toml");
     let out = bin().arg("simulate").arg(&file).output().expect("run");
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(3), "{err}");

@@ -14,9 +14,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 use glam::DVec3;
 use rotorpath_core::math::GRAVITY;
 use rotorpath_core::math::orthonormality_error;
-use rotorpath_core::{
-    ControlError, Path, PathSpec, Scenario, Simulation, StopReason, TimingLaw, Vehicle,
-};
+use rotorpath_core::{ControlError, Path, Scenario, Simulation, StopReason, TimingLaw, Vehicle};
 
 fn state_after(dt: f64, duration: f64) -> (DVec3, DVec3, f64) {
     let mut s = Scenario::paper();
@@ -165,24 +163,21 @@ fn overflowing_gains_stop_as_non_finite_not_as_a_zero_thrust() {
 /// and `ė1 = 0`, `e2 = σ̇ = 0` and `p_d'' = 0`, so `a = (g − γ̈) u3` with
 /// `γ̈ = −kγ σγ(γ̇ − γ̇_d)`. With `kγ = 20 > g` (Lemma 3 needs `kγ < g α`, here `α = 1`), the
 /// speed error `x` with `kγ σγ(x) = −g`, i.e. `x = −(g/kγ)/(1 − g/kγ)`, gives `γ̈ = g` and
-/// `a = 0` up to rounding: r3d (15) is undefined and the run stops as thrust-undefined.
+/// `a = 0` up to rounding: r3d (15) is undefined and the run stops as thrust-undefined. The
+/// scenario is `tests/scenarios/thrust-undefined.toml`, which the CLI's and Python's tests fly too.
 #[test]
 fn a_genuine_zero_of_a_stops_as_thrust_undefined() {
-    let mut s = Scenario::paper();
-    s.path = PathSpec::Line {
-        origin: [0.0, 0.0, 0.0],
-        direction: [0.0, 0.0, 1.0],
-    };
+    let mut s = Scenario::from_toml_str(include_str!(
+        "../../../../tests/scenarios/thrust-undefined.toml"
+    ))
+    .expect("the test scenario reads");
     assert_eq!(s.path.timing_law(), TimingLaw::TangentVertical, "(29)");
-    s.gains.kgamma = 20.0;
     let q = GRAVITY / s.gains.kgamma;
-    let gamma_dot = s.timing.cruise - q / (1.0 - q);
-    s.initial.gamma = 3.0;
-    s.initial.gamma_dot = gamma_dot;
-    s.initial.position = [0.0, 0.0, 3.0];
-    s.initial.attitude_rpy_deg = [0.0; 3];
-    s.initial.velocity_body = [0.0, 0.0, gamma_dot];
-    s.initial.omega_body = [0.0; 3];
+    assert_eq!(
+        s.initial.gamma_dot,
+        s.timing.cruise - q / (1.0 - q),
+        "the file's γ̇(0) is the speed error that makes γ̈ = g"
+    );
     let mut sim = Simulation::new(&s).expect("valid");
     assert_eq!(
         sim.control_output().map(|_| ()),
