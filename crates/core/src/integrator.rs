@@ -483,8 +483,161 @@ impl<const N: usize> Dense<N> {
     }
 }
 
-/// A plain adaptive driver over `[0, t_end]` (no projection, no dense output): what the tests
-/// check the pair's order with. Returns the final state and the statistics.
+/// One classical RK4 step of `h` from `y0` at `t0`, whose first stage `k1 = f(t0, y0)` is
+/// given: `y₁ = y₀ + h/6 (k₁ + 2k₂ + 2k₃ + k₄)` (the sum taken in that order), then `finish` on
+/// it (the simulator's SO(3) projection). A stage or `finish` that fails fails the step.
+pub fn rk4_step<const N: usize, Er>(
+    y0: &[f64; N],
+    k1: &[f64; N],
+    t0: f64,
+    h: f64,
+    mut f: impl FnMut(f64, &[f64; N]) -> StageResult<[f64; N], Er>,
+    finish: impl FnOnce(&mut [f64; N]) -> StageResult<(), Er>,
+) -> StageResult<[f64; N], Er> {
+    let along = |k: &[f64; N], h: f64| -> [f64; N] { core::array::from_fn(|i| y0[i] + k[i] * h) };
+    let k2 = f(t0 + 0.5 * h, &along(k1, 0.5 * h))?;
+    let k3 = f(t0 + 0.5 * h, &along(&k2, 0.5 * h))?;
+    let k4 = f(t0 + h, &along(&k3, h))?;
+    let slope: [f64; N] = core::array::from_fn(|i| k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i] * 1.0);
+    let mut y1 = along(&slope, h / 6.0);
+    finish(&mut y1)?;
+    Ok(y1)
+}
+
+/// Dormand–Prince 5(4) under step control, as the simulator flies it: the step to try next,
+/// the accounting, and the run of steps too small to be anything but stiff. [`Dopri5::step`]
+/// takes one accepted step of any system `ẏ = f(t, y)`; the simulator's dopri5 runs are this,
+/// and so are the tests of the pair's order and step control ([`solve`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Dopri5 {
+    /// The mixed absolute/relative tolerance per component.
+    pub tolerance: f64,
+    /// The largest step, s.
+    pub max_step_secs: f64,
+    /// A step below this counts toward the stiffness rule, s ([`STIFF_STEP_RATIO`] of the
+    /// scenario's `dt`).
+    pub stiff_step_secs: f64,
+    /// The step to try next (`None` before the first).
+    pub h_next: Option<f64>,
+    /// Accepted and rejected steps, the smallest, the error estimate.
+    pub stats: StepStats,
+    /// Accepted steps in a row below `stiff_step_secs`.
+    stiff_run: u32,
+}
+
+/// One accepted step of [`Dopri5::step`].
+#[derive(Clone, Copy, Debug)]
+pub struct Accepted<const N: usize> {
+    /// Its size, s.
+    pub h: f64,
+    /// The trial that was accepted: the solution, the seven stages, the scaled error.
+    pub trial: Trial<N>,
+    /// It ended exactly on the instant it was asked to land on.
+    pub landed: bool,
+    /// [`STIFF_STEPS`] accepted steps in a row were below the stiffness bound: the run should
+    /// stop as stiff once the caller is done with this step.
+    pub stiff: bool,
+}
+
+impl Dopri5 {
+    /// Step control for `tolerance`, steps of at most `max_step_secs`, the stiffness bound
+    /// `stiff_step_secs`.
+    pub fn new(tolerance: f64, max_step_secs: f64, stiff_step_secs: f64) -> Self {
+        Dopri5 {
+            tolerance,
+            max_step_secs,
+            stiff_step_secs,
+            h_next: None,
+            stats: StepStats::new(Method::Dopri5),
+            stiff_run: 0,
+        }
+    }
+
+    /// One accepted step from `y0` at `t0`, whose first stage `k1` is given: trial steps of
+    /// `f(i, t, y)` (stage `i`, 1-based, at time `t`; `finish` on the solution, see [`trial`])
+    /// until one is within the tolerance, each rejection shrinking the step ([`next_step`];
+    /// a trial that could not be computed, to a quarter). Never steps past `land_on`: a step
+    /// that would reach it within 0.1 % is stretched to end on it, and one that would leave a
+    /// sliver before it is split evenly. The first step's size is estimated from a probe
+    /// stage `f(1, t0, y)` ([`initial_step_over`], norms over the first `active` components).
+    /// `Err` when the step fell below [`MIN_STEP_SECS`]: the last trial's failure if there
+    /// was one, else `too_small`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn step<const N: usize, Er>(
+        &mut self,
+        active: usize,
+        t0: f64,
+        y0: &[f64; N],
+        k1: &[f64; N],
+        land_on: Option<f64>,
+        too_small: Er,
+        mut f: impl FnMut(usize, f64, &[f64; N]) -> StageResult<[f64; N], Er>,
+        finish: impl Fn(&mut [f64; N]) -> StageResult<(), Er>,
+    ) -> Result<Accepted<N>, Er> {
+        let tol = self.tolerance;
+        let hmax = self.max_step_secs;
+        let mut h = match self.h_next {
+            Some(h) => h,
+            None => initial_step_over(active, y0, k1, tol, hmax, |y| f(1, t0, y)),
+        }
+        .min(hmax);
+        let mut rejected = false;
+        let mut failure = None;
+        loop {
+            let mut landed = false;
+            if let Some(ti) = land_on {
+                let remaining = ti - t0;
+                // Stretched by at most 0.1 % (more than the 2⁻¹² the step's quantization
+                // takes off) to land, and split evenly when a full step would leave a sliver
+                // before the instant.
+                if h >= remaining * (1.0 - 1e-3) {
+                    h = remaining;
+                    landed = true;
+                } else if h > 0.5 * remaining {
+                    h = 0.5 * remaining;
+                }
+            }
+            if h.is_nan() || h < MIN_STEP_SECS {
+                return Err(failure.unwrap_or(too_small));
+            }
+            // Stage i (1-based) lies at t0 + c_i h.
+            let result = trial(y0, k1, h, tol, |i, y| f(i, t0 + C[i - 1] * h, y), &finish);
+            match result {
+                Ok(tr) if tr.err <= 1.0 => {
+                    self.stats.accept(h, tr.err * tol);
+                    self.h_next = Some(next_step(h, tr.err, rejected));
+                    let stiff = if h < self.stiff_step_secs {
+                        self.stiff_run += 1;
+                        self.stiff_run >= STIFF_STEPS
+                    } else {
+                        self.stiff_run = 0;
+                        false
+                    };
+                    return Ok(Accepted {
+                        h,
+                        trial: tr,
+                        landed,
+                        stiff,
+                    });
+                }
+                Ok(tr) => {
+                    h = next_step(h, tr.err, true);
+                    failure = None;
+                }
+                Err(reason) => {
+                    h = quantize_step(0.25 * h);
+                    failure = Some(reason);
+                }
+            }
+            self.stats.rejected += 1;
+            rejected = true;
+        }
+    }
+}
+
+/// `ẏ = f(y)` over `[0, t_end]` by [`Dopri5::step`] (the simulator's step control, landing on
+/// `t_end`; no projection): what the tests check the pair's order and step control with.
+/// Returns the final state and the statistics.
 pub fn solve<const N: usize>(
     f: impl Fn(&[f64; N]) -> [f64; N],
     y0: [f64; N],
@@ -492,31 +645,27 @@ pub fn solve<const N: usize>(
     tol: f64,
     hmax: f64,
 ) -> ([f64; N], StepStats) {
-    let mut stats = StepStats::new(Method::Dopri5);
-    let mut y = y0;
+    let mut control = Dopri5::new(tol, hmax, 0.0);
+    let (mut t, mut y) = (0.0, y0);
     let mut k1 = f(&y);
-    let mut h = initial_step::<N, ()>(&y, &k1, tol, hmax, |p| Ok(f(p)));
-    let mut t = 0.0;
-    let mut rejected = false;
     while t < t_end {
-        let last = t + h >= t_end;
-        let hh = if last { t_end - t } else { h };
-        let Ok(tr) =
-            trial::<N, core::convert::Infallible>(&y, &k1, hh, tol, |_, p| Ok(f(p)), |_| Ok(()));
-        if tr.err <= 1.0 {
-            stats.accept(hh, tr.err * tol);
-            y = tr.y;
-            k1 = tr.k[6];
-            t = if last { t_end } else { t + hh };
-            h = next_step(hh, tr.err, rejected).min(hmax);
-            rejected = false;
-        } else {
-            stats.rejected += 1;
-            h = next_step(hh, tr.err, true);
-            rejected = true;
-        }
+        let Ok(step) = control.step::<N, ()>(
+            N,
+            t,
+            &y,
+            &k1,
+            Some(t_end),
+            (),
+            |_, _, p| Ok(f(p)),
+            |_| Ok(()),
+        ) else {
+            break;
+        };
+        y = step.trial.y;
+        k1 = step.trial.k[6];
+        t = if step.landed { t_end } else { t + step.h };
     }
-    (y, stats)
+    (y, control.stats)
 }
 
 #[cfg(test)]

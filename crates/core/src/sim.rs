@@ -26,8 +26,7 @@ use crate::control::{
 };
 use crate::environment::Environment;
 use crate::integrator::{
-    C as STAGE_TIMES, Dense, IntegratorSpec, MIN_STEP_SECS, Method, STIFF_STEP_RATIO, STIFF_STEPS,
-    StepStats, initial_step_over, next_step, quantize_step, trial,
+    Dense, Dopri5, IntegratorSpec, Method, STIFF_STEP_RATIO, StepStats, rk4_step,
 };
 use crate::math::{orthonormality_error, orthonormalize, world_from_body_rpy};
 use crate::model::{RigidBody, RigidBodyRate, Vehicle, torque_for_angular_acceleration};
@@ -147,21 +146,6 @@ struct Rate {
     rotor_forces: [f64; 4],
 }
 
-impl Rate {
-    /// `self + w · other`.
-    #[inline]
-    fn plus(&self, other: &Rate, w: f64) -> Rate {
-        Rate {
-            body: self.body.plus(&other.body, w),
-            gamma: self.gamma + w * other.gamma,
-            gamma_dot: self.gamma_dot + w * other.gamma_dot,
-            rotor_forces: core::array::from_fn(|i| {
-                self.rotor_forces[i] + w * other.rotor_forces[i]
-            }),
-        }
-    }
-}
-
 /// The state as the integrator's flat vector: p, v, R (columns), ω, γ, γ̇, then the four
 /// lagged rotor forces. Without rotor lag the last four stay zero with zero rates: they add
 /// nothing to the error norm (a maximum), the interpolant or the other components, and the
@@ -237,29 +221,6 @@ fn finish(y: &mut [f64; N]) -> Result<(), StopReason> {
 }
 
 impl SimState {
-    #[inline]
-    fn advanced(&self, rate: &Rate, h: f64) -> SimState {
-        SimState {
-            body: self.body.advanced(&rate.body, h),
-            gamma: self.gamma + rate.gamma * h,
-            gamma_dot: self.gamma_dot + rate.gamma_dot * h,
-            rotor_forces: self
-                .rotor_forces
-                .map(|f| core::array::from_fn(|i| f[i] + rate.rotor_forces[i] * h)),
-        }
-    }
-
-    /// Whether every number in the state is finite.
-    #[inline]
-    fn is_finite(&self) -> bool {
-        self.body.is_finite()
-            && self.gamma.is_finite()
-            && self.gamma_dot.is_finite()
-            && self
-                .rotor_forces
-                .is_none_or(|f| f.iter().all(|x| x.is_finite()))
-    }
-
     /// What the controller reads of this state when it sees the truth.
     #[inline]
     pub fn control_input(&self) -> ControlInput {
@@ -380,16 +341,12 @@ pub struct Simulation<P: Path = PathSpec> {
     stop: Option<StopReason>,
     /// dopri5: simulated time, s (RK4's is `step_index · dt`).
     t: f64,
-    /// dopri5: the step to try next (`None` before the first).
-    h_next: Option<f64>,
-    /// dopri5: counts, smallest step, error estimate.
-    stats: StepStats,
+    /// dopri5: its step control (the step to try next, the counts, the stiffness run).
+    dopri5: Dopri5,
     /// dopri5: the interpolant of the last accepted step.
     dense: Option<Dense<N>>,
     /// dopri5: index of the next output instant `k · output_every`.
     next_output: u64,
-    /// dopri5: accepted steps in a row below `dt · STIFF_STEP_RATIO`.
-    stiff_run: u32,
     /// Time of the last sample emitted by [`Simulation::step_sampled`] or `run`.
     last_emitted: Option<f64>,
     /// RK4: the instant inside the last step where the run ended on an event (the ground),
@@ -544,11 +501,13 @@ impl<P: Path + Clone> Simulation<P> {
             steps_per_output: 1,
             stop: None,
             t: 0.0,
-            h_next: None,
-            stats: StepStats::new(scenario.integrator.method),
+            dopri5: Dopri5::new(
+                scenario.integrator.tolerance,
+                scenario.max_step_secs(),
+                clock.dt_secs * STIFF_STEP_RATIO,
+            ),
             dense: None,
             next_output: 0,
-            stiff_run: 0,
             last_emitted: None,
             event_time: None,
             environment,
@@ -646,7 +605,7 @@ impl<P: Path + Clone> Simulation<P> {
     /// largest step, the summed error estimate (RK4: every step `dt`, no estimate).
     pub fn step_stats(&self) -> StepStats {
         match self.scenario.integrator.method {
-            Method::Dopri5 => self.stats,
+            Method::Dopri5 => self.dopri5.stats,
             Method::Rk4 => {
                 let dt = self.clock.dt_secs;
                 let any = self.step_index > 0;
@@ -900,7 +859,7 @@ impl<P: Path + Clone> Simulation<P> {
 
     /// Advance one step: RK4, one `dt`; dopri5, one accepted step (trial steps whose error is
     /// too large, or where a stage is undefined, are rejected and retried smaller inside it;
-    /// below [`MIN_STEP_SECS`] the run stops). Returns the stop reason once the run has
+    /// below [`crate::integrator::MIN_STEP_SECS`] the run stops). Returns the stop reason once the run has
     /// stopped; after that, further calls change nothing.
     pub fn step(&mut self) -> Option<StopReason> {
         if self.stop.is_some() {
@@ -1009,7 +968,9 @@ impl<P: Path + Clone> Simulation<P> {
         self.rk4_from(&self.state, self.time_secs(), self.clock.dt_secs, command0)
     }
 
-    /// One RK4 step of `h` from `x` at `t` (`command0` the controller's output at `x`).
+    /// One RK4 step of `h` from `x` at `t` (`command0` the controller's output at `x`), by the
+    /// integrator's [`rk4_step`] on the packed state, finished as dopri5's trials are (finite,
+    /// not thrown off SO(3), projected back onto it).
     fn rk4_from(
         &self,
         x: &SimState,
@@ -1017,128 +978,75 @@ impl<P: Path + Clone> Simulation<P> {
         h: f64,
         command0: &Command,
     ) -> Result<SimState, StopReason> {
-        let x = *x;
-        let k1 = self.rate(t, &x, command0);
-        let k2 = self.stage(t + 0.5 * h, &x.advanced(&k1, 0.5 * h))?;
-        let k3 = self.stage(t + 0.5 * h, &x.advanced(&k2, 0.5 * h))?;
-        let k4 = self.stage(t + h, &x.advanced(&k3, h))?;
-        // x + h/6 (k1 + 2 k2 + 2 k3 + k4)
-        let slope = k1.plus(&k2, 2.0).plus(&k3, 2.0).plus(&k4, 1.0);
-        let mut next = x.advanced(&slope, h / 6.0);
-        if !next.is_finite() {
-            return Err(StopReason::NonFinite);
-        }
-        // One step that moves R this far off SO(3) means dt is far too coarse for the rates
-        // reached: the integration itself has diverged, so stop rather than carry on.
-        if orthonormality_error(next.body.world_from_body) > MAX_STEP_ATTITUDE_DRIFT {
-            return Err(StopReason::StepTooCoarse);
-        }
-        next.body.world_from_body = orthonormalize(next.body.world_from_body);
-        let r = next.body.world_from_body;
-        if !(orthonormality_error(r) < 1e-9 && r.determinant() > 0.0) {
-            return Err(StopReason::StepTooCoarse);
-        }
-        Ok(next)
+        let lagged = self.lagged();
+        let y0 = pack(x);
+        let k1 = pack_rate(&self.rate(t, x, command0));
+        let y1 = rk4_step(
+            &y0,
+            &k1,
+            t,
+            h,
+            |t, y| Ok(pack_rate(&self.stage(t, &unpack(y, lagged))?)),
+            finish,
+        )?;
+        Ok(unpack(&y1, lagged))
     }
 
-    /// One accepted Dormand–Prince step from the current state (`command0` its first stage).
+    /// One accepted Dormand–Prince step from the current state (`command0` its first stage),
+    /// by the integrator's step control ([`Dopri5::step`]): stage 7 is the controller's output
+    /// at the new state (FSAL), kept as [`Simulation::sample`]'s; with `[sensors]` the step
+    /// lands on the next sample instant and the measurement is taken there.
     fn dopri5(&mut self, command0: &Command) -> Result<(), StopReason> {
-        let tol = self.scenario.integrator.tolerance;
-        let hmax = self.max_step_secs();
         let lagged = self.lagged();
         let active = if lagged { N } else { N_RIGID };
         let x0 = self.state;
         let t0 = self.t;
         let y0 = pack(&x0);
         let k1 = pack_rate(&self.rate(t0, &x0, command0));
-        // The first step's size is estimated from a probe stage, taken at t0 (an estimate only).
-        let mut h = match self.h_next {
-            Some(h) => h,
-            None => initial_step_over(active, &y0, &k1, tol, hmax, |y| {
-                self.stage(t0, &unpack(y, lagged)).map(|r| pack_rate(&r))
-            }),
-        }
-        .min(hmax);
-        // With [sensors], never step across a sample instant: land on it.
         let instant = self.sensors.as_ref().map(|s| s.next_instant_secs());
-        let mut rejected = false;
-        let mut failure = None;
-        loop {
-            let mut landing = false;
-            if let Some(ti) = instant {
-                let remaining = ti - self.t;
-                // Stretched by at most 0.1 % (more than the 2⁻¹² the step's quantization
-                // takes off) to land, and split evenly when a full step would leave a sliver
-                // before the instant.
-                if h >= remaining * (1.0 - 1e-3) {
-                    h = remaining;
-                    landing = true;
-                } else if h > 0.5 * remaining {
-                    h = 0.5 * remaining;
+        let mut out7 = None;
+        let mut control = self.dopri5;
+        let step = control.step(
+            active,
+            t0,
+            &y0,
+            &k1,
+            instant,
+            StopReason::StepTooSmall,
+            |i, t, y| {
+                let x = unpack(y, lagged);
+                if i == 7 {
+                    let out = self.controller.evaluate(&self.input(&x))?;
+                    out7 = Some(out);
+                    Ok(pack_rate(&self.rate(t, &x, &out.command)))
+                } else {
+                    Ok(pack_rate(&self.stage(t, &x)?))
                 }
+            },
+            finish,
+        );
+        // The accounting of rejected trials stands even when no step was found.
+        self.dopri5 = control;
+        let step = step?;
+        // The accepted trial's stage 7 was the last evaluated.
+        let out = out7.ok_or(StopReason::NonFinite)?;
+        self.dense = Some(Dense::new(t0, step.h, &y0, &step.trial.y, &step.trial.k));
+        self.state = unpack(&step.trial.y, lagged);
+        self.t += step.h;
+        self.current = Ok(out);
+        self.last_good = Some(out);
+        if let (true, Some(ti)) = (step.landed, instant) {
+            self.t = ti;
+            self.take_measurement();
+            self.refresh();
+            if let Err(e) = self.current {
+                return Err(e.into());
             }
-            if h.is_nan() || h < MIN_STEP_SECS {
-                return Err(failure.unwrap_or(StopReason::StepTooSmall));
-            }
-            let mut out7 = None;
-            let result = trial(
-                &y0,
-                &k1,
-                h,
-                tol,
-                |i, y| {
-                    let x = unpack(y, lagged);
-                    // Stage i (1-based) lies at t0 + c_i h.
-                    let t = t0 + STAGE_TIMES[i - 1] * h;
-                    if i == 7 {
-                        let out = self.controller.evaluate(&self.input(&x))?;
-                        out7 = Some(out);
-                        Ok(pack_rate(&self.rate(t, &x, &out.command)))
-                    } else {
-                        Ok(pack_rate(&self.stage(t, &x)?))
-                    }
-                },
-                finish,
-            );
-            match (result, out7) {
-                (Ok(tr), Some(out)) if tr.err <= 1.0 => {
-                    self.dense = Some(Dense::new(self.t, h, &y0, &tr.y, &tr.k));
-                    self.state = unpack(&tr.y, lagged);
-                    self.t += h;
-                    self.stats.accept(h, tr.err * tol);
-                    self.h_next = Some(next_step(h, tr.err, rejected));
-                    self.current = Ok(out);
-                    self.last_good = Some(out);
-                    if let (true, Some(ti)) = (landing, instant) {
-                        self.t = ti;
-                        self.take_measurement();
-                        self.refresh();
-                        if let Err(e) = self.current {
-                            return Err(e.into());
-                        }
-                    }
-                    if h < self.clock.dt_secs * STIFF_STEP_RATIO {
-                        self.stiff_run += 1;
-                        if self.stiff_run >= STIFF_STEPS {
-                            return Err(StopReason::StepTooSmall);
-                        }
-                    } else {
-                        self.stiff_run = 0;
-                    }
-                    return Ok(());
-                }
-                (Ok(tr), _) => {
-                    h = next_step(h, tr.err, true);
-                    failure = None;
-                }
-                (Err(reason), _) => {
-                    h = quantize_step(0.25 * h);
-                    failure = Some(reason);
-                }
-            }
-            self.stats.rejected += 1;
-            rejected = true;
         }
+        if step.stiff {
+            return Err(StopReason::StepTooSmall);
+        }
+        Ok(())
     }
 
     fn check_limits(&self) -> Option<StopReason> {
