@@ -1,6 +1,7 @@
 //! How long and how finely a run is simulated: the [`Clock`] (`duration`, `dt`,
 //! `output_every`) and its check, with the largest `dt` a scenario may ask for.
 
+use crate::integrator::STIFF_STEP_RATIO;
 use crate::validate::{ScenarioError, positive};
 
 /// Largest RK4 step a scenario may ask for, s.
@@ -11,14 +12,27 @@ pub const MAX_DT_SECS: f64 = 0.05;
 pub struct Clock {
     /// Simulated time, s.
     pub duration_secs: f64,
-    /// RK4's step, s (dopri5: the stiffness threshold is `dt · STIFF_STEP_RATIO`, and the page
-    /// flies `step(n)` as `n · dt`; its largest step is `integrator.max_step`).
+    /// `dt`, s: the scenario's step, which means one thing per integrator — RK4's step
+    /// ([`Clock::rk4_step_secs`]); for dopri5 only the bound below which its steps count as
+    /// stiff ([`Clock::stiff_step_secs`]; its largest step is `integrator.max_step`) — and the
+    /// page's unit of `step(n)` (`n · dt` of simulated time).
     pub dt_secs: f64,
     /// Spacing of output samples, s (a whole number of steps, at least one).
     pub output_every_secs: f64,
 }
 
 impl Clock {
+    /// RK4's fixed step, s: `dt`.
+    pub fn rk4_step_secs(&self) -> f64 {
+        self.dt_secs
+    }
+
+    /// dopri5: a step below this counts toward the stiffness rule, s: `dt ·`
+    /// [`STIFF_STEP_RATIO`].
+    pub fn stiff_step_secs(&self) -> f64 {
+        self.dt_secs * STIFF_STEP_RATIO
+    }
+
     /// `duration > 0`, `dt` within `(0, 0.05]` s, `output_every ≥ dt`, at most 1e10 steps.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         positive("duration", self.duration_secs)?;

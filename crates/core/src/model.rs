@@ -274,6 +274,78 @@ impl RigidBody {
     }
 }
 
+/// What turns a controller's command into forces on the body: the torque (9) of the commanded
+/// angular acceleration at the rate the controller reads, from the inertia it believes, mixed
+/// onto the real vehicle's rotors (4)–(7), within their limits and through their lag.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Actuation {
+    /// The vehicle as it is: its rotors, limits and lag.
+    pub vehicle: Vehicle,
+    /// The vehicle as the controller believes it (`[controller] mass, inertia`): its inertia
+    /// turns the commanded angular acceleration into a torque (9).
+    pub believed: Vehicle,
+}
+
+impl Actuation {
+    /// Thrust, torque and rotor forces commanded for thrust `thrust` and angular acceleration
+    /// `tau` at the body rate `omega_read` the controller reads: the torque (9) from the
+    /// believed inertia, mixed onto the real rotors and limits ([`Vehicle::actuate`]).
+    pub fn commanded(&self, omega_read: DVec3, thrust: f64, tau: DVec3) -> (f64, DVec3, [f64; 4]) {
+        let torque = torque_for_angular_acceleration(&self.believed, omega_read, tau);
+        self.vehicle.actuate(thrust, torque)
+    }
+
+    /// What the rotors deliver: thrust `T`, torque `n` (9) and the rotor forces — the command
+    /// after the rotor limits if any, or with rotor lag the forces `produced` (the state's).
+    pub fn delivered(
+        &self,
+        produced: Option<[f64; 4]>,
+        omega_read: DVec3,
+        thrust: f64,
+        tau: DVec3,
+    ) -> (f64, DVec3, [f64; 4]) {
+        match produced {
+            None => self.commanded(omega_read, thrust, tau),
+            Some(f) => {
+                let (thrust, torque) = self.vehicle.thrust_and_torque(f);
+                (thrust, torque, f)
+            }
+        }
+    }
+
+    /// Thrust and torque of [`Actuation::delivered`] without the rotor forces: without rotor
+    /// limits or lag the mixing (4)–(7) onto the rotors and back is skipped, since
+    /// [`Vehicle::actuate`] passes thrust and torque through unchanged then (the same numbers,
+    /// bit for bit).
+    pub fn applied(
+        &self,
+        produced: Option<[f64; 4]>,
+        omega_read: DVec3,
+        thrust: f64,
+        tau: DVec3,
+    ) -> (f64, DVec3) {
+        if produced.is_none() && self.vehicle.thrust_limits.is_none() {
+            let torque = torque_for_angular_acceleration(&self.believed, omega_read, tau);
+            return (thrust, torque);
+        }
+        let (thrust, torque, _) = self.delivered(produced, omega_read, thrust, tau);
+        (thrust, torque)
+    }
+
+    /// The rotor lag's `dFᵢ/dt` for the forces `produced`, driven toward the command
+    /// ([`Vehicle::rotor_forces_dot`]).
+    pub fn rotor_forces_dot(
+        &self,
+        produced: [f64; 4],
+        omega_read: DVec3,
+        thrust: f64,
+        tau: DVec3,
+    ) -> [f64; 4] {
+        let commanded = self.commanded(omega_read, thrust, tau).2;
+        self.vehicle.rotor_forces_dot(commanded, produced)
+    }
+}
+
 /// The torque `n = J τ + ω × J ω` (9) that gives angular acceleration `τ`.
 pub fn torque_for_angular_acceleration(vehicle: &Vehicle, omega_body: DVec3, tau: DVec3) -> DVec3 {
     let j = vehicle.inertia_body();

@@ -25,11 +25,9 @@ use crate::control::{
     TimingConditions,
 };
 use crate::environment::Environment;
-use crate::integrator::{
-    Dense, Dopri5, IntegratorSpec, Method, STIFF_STEP_RATIO, StepStats, rk4_step,
-};
+use crate::integrator::{Dense, Dopri5, IntegratorSpec, Method, StepStats, rk4_step};
 use crate::math::{orthonormality_error, orthonormalize, world_from_body_rpy};
-use crate::model::{RigidBody, RigidBodyRate, Vehicle, torque_for_angular_acceleration};
+use crate::model::{Actuation, RigidBody, RigidBodyRate, Vehicle};
 use crate::path::{Path, PathSpec};
 use crate::scenario::{Initial, Scenario, ScenarioError};
 use crate::sensors::Sensors;
@@ -326,7 +324,8 @@ pub struct Sample {
 pub struct Simulation<P: Path = PathSpec> {
     /// The scenario, validated; live edits ([`Simulation::edit`]) included.
     scenario: Scenario,
-    vehicle: Vehicle,
+    /// The vehicle, and what turns commands into forces on it (with the believed inertia).
+    actuation: Actuation,
     /// `scenario`'s clock (duration, dt, output spacing).
     clock: Clock,
     controller: AnyController<P>,
@@ -354,9 +353,6 @@ pub struct Simulation<P: Path = PathSpec> {
     event_time: Option<f64>,
     /// Wind, turbulence, gust, ground (`None`: still air, no ground).
     environment: Option<Environment>,
-    /// The vehicle as the controller believes it (`[controller] mass, inertia`): its inertia
-    /// turns the commanded angular acceleration into a torque (9).
-    controller_vehicle: Vehicle,
     /// `[sensors]`: what the controller reads (`None`: the true state).
     sensors: Option<Sensors>,
 }
@@ -485,12 +481,15 @@ impl<P: Path + Clone> Simulation<P> {
             env
         });
         let sensors = scenario.sensors.map(|spec| Sensors::new(spec, &state.body));
-        let controller_vehicle = Vehicle {
-            inertia: scenario.controller_inertia(),
-            ..scenario.vehicle
+        let actuation = Actuation {
+            vehicle: scenario.vehicle,
+            believed: Vehicle {
+                inertia: scenario.controller_inertia(),
+                ..scenario.vehicle
+            },
         };
         let mut sim = Simulation {
-            vehicle: scenario.vehicle,
+            actuation,
             clock,
             controller,
             state,
@@ -504,14 +503,13 @@ impl<P: Path + Clone> Simulation<P> {
             dopri5: Dopri5::new(
                 scenario.integrator.tolerance,
                 scenario.max_step_secs(),
-                clock.dt_secs * STIFF_STEP_RATIO,
+                clock.stiff_step_secs(),
             ),
             dense: None,
             next_output: 0,
             last_emitted: None,
             event_time: None,
             environment,
-            controller_vehicle,
             sensors,
             scenario,
         };
@@ -529,7 +527,7 @@ impl<P: Path + Clone> Simulation<P> {
     /// With rotor lag, the rotors start out producing what the controller commands at the
     /// start (clipped to the limits): the lag acts on changes of the command, not on a spin-up.
     fn start_rotor_lag(&mut self) {
-        if self.vehicle.rotor_time_constant.is_none() {
+        if self.actuation.vehicle.rotor_time_constant.is_none() {
             self.state.rotor_forces = None;
             return;
         }
@@ -545,7 +543,7 @@ impl<P: Path + Clone> Simulation<P> {
     /// Only for a vehicle with a `rotor_time_constant`.
     pub fn with_rotor_forces(mut self, forces: [f64; 4]) -> Result<Self, ScenarioError> {
         let key = "vehicle.rotor_time_constant";
-        if self.vehicle.rotor_time_constant.is_none() {
+        if self.actuation.vehicle.rotor_time_constant.is_none() {
             return Err(ScenarioError::invalid(
                 key,
                 "not set: the rotor forces are no state without a lag",
@@ -575,7 +573,7 @@ impl<P: Path + Clone> Simulation<P> {
     /// dopri5's largest step, s: `integrator.max_step`, else `output_every` (RK4: `dt`).
     pub fn max_step_secs(&self) -> f64 {
         match self.scenario.integrator.method {
-            Method::Rk4 => self.clock.dt_secs,
+            Method::Rk4 => self.clock.rk4_step_secs(),
             Method::Dopri5 => self
                 .scenario
                 .integrator
@@ -607,7 +605,7 @@ impl<P: Path + Clone> Simulation<P> {
         match self.scenario.integrator.method {
             Method::Dopri5 => self.dopri5.stats,
             Method::Rk4 => {
-                let dt = self.clock.dt_secs;
+                let dt = self.clock.rk4_step_secs();
                 let any = self.step_index > 0;
                 StepStats {
                     method: Method::Rk4,
@@ -655,7 +653,7 @@ impl<P: Path + Clone> Simulation<P> {
 
     /// The vehicle.
     pub fn vehicle(&self) -> &Vehicle {
-        &self.vehicle
+        &self.actuation.vehicle
     }
 
     /// The clock (duration, dt, output spacing).
@@ -675,7 +673,7 @@ impl<P: Path + Clone> Simulation<P> {
             return t;
         }
         match self.scenario.integrator.method {
-            Method::Rk4 => self.step_index as f64 * self.clock.dt_secs,
+            Method::Rk4 => self.step_index as f64 * self.clock.rk4_step_secs(),
             Method::Dopri5 => self.t,
         }
     }
@@ -755,66 +753,44 @@ impl<P: Path + Clone> Simulation<P> {
     /// The commanded rotor forces for a command at state `x`, after the rotor limits: the
     /// torque (9) from the angular rate the controller reads.
     fn commanded_rotor_forces(&self, x: &SimState, command: &Command) -> [f64; 4] {
-        self.commanded(x, command).2
-    }
-
-    /// Thrust, torque and rotor forces the controller commands at state `x`: the torque (9)
-    /// from the angular rate it reads and the inertia it believes (`[controller] inertia`),
-    /// mixed onto the real vehicle's rotors and limits.
-    fn commanded(&self, x: &SimState, command: &Command) -> (f64, DVec3, [f64; 4]) {
         let omega = self.input(x).omega_body;
-        let torque = torque_for_angular_acceleration(&self.controller_vehicle, omega, command.tau);
-        self.vehicle.actuate(command.thrust, torque)
+        self.actuation
+            .commanded(omega, command.thrust, command.tau)
+            .2
     }
 
-    /// What the rotors deliver for a command at state `x`: thrust `T`, torque `n` (9) and the
-    /// rotor forces — after the rotor limits if any, or with rotor lag the forces of the state.
+    /// What the rotors deliver for a command at state `x` ([`Actuation::delivered`], at the
+    /// rate the controller reads).
     fn actuation(&self, x: &SimState, command: &Command) -> (f64, DVec3, [f64; 4]) {
-        match x.rotor_forces {
-            None => self.commanded(x, command),
-            Some(f) => {
-                let (thrust, torque) = self.vehicle.thrust_and_torque(f);
-                (thrust, torque, f)
-            }
-        }
-    }
-
-    /// Thrust and torque of [`Simulation::actuation`] without the rotor forces: without rotor
-    /// limits or lag the mixing (4)–(7) onto the rotors and back is skipped, since
-    /// [`Vehicle::actuate`] passes thrust and torque through unchanged then (the same numbers,
-    /// bit for bit; the rotor forces are computed only for the samples).
-    fn thrust_and_torque_applied(&self, x: &SimState, command: &Command) -> (f64, DVec3) {
-        if x.rotor_forces.is_none() && self.vehicle.thrust_limits.is_none() {
-            let omega = self.input(x).omega_body;
-            let torque =
-                torque_for_angular_acceleration(&self.controller_vehicle, omega, command.tau);
-            return (command.thrust, torque);
-        }
-        let (thrust, torque, _) = self.actuation(x, command);
-        (thrust, torque)
+        let omega = self.input(x).omega_body;
+        self.actuation
+            .delivered(x.rotor_forces, omega, command.thrust, command.tau)
     }
 
     /// The state's rate at time `t` (s) under `command`: the model (1)–(9), plus the drag force
     /// of the environment if there is one, and the rotor lag if there is one.
     #[inline]
     fn rate(&self, t: f64, x: &SimState, command: &Command) -> Rate {
-        let (thrust, torque) = self.thrust_and_torque_applied(x, command);
-        let mut body = x.body.rate(&self.vehicle, thrust, torque);
+        let omega = self.input(x).omega_body;
+        let (thrust, torque) =
+            self.actuation
+                .applied(x.rotor_forces, omega, command.thrust, command.tau);
+        let mut body = x.body.rate(&self.actuation.vehicle, thrust, torque);
         if let Some(env) = &self.environment {
             let b = &x.body;
             env.add_drag(
                 t,
                 b.world_from_body,
                 b.velocity_world(),
-                self.vehicle.mass,
+                self.actuation.vehicle.mass,
                 &mut body,
             );
         }
         let rotor_forces = match x.rotor_forces {
             None => [0.0; 4],
             Some(f) => self
-                .vehicle
-                .rotor_forces_dot(self.commanded_rotor_forces(x, command), f),
+                .actuation
+                .rotor_forces_dot(f, omega, command.thrust, command.tau),
         };
         Rate {
             body,
@@ -951,7 +927,7 @@ impl<P: Path + Clone> Simulation<P> {
     /// one RK4 step of the shorter length from the step's start `x0` at `t0` (the same
     /// method, so exact for a free fall), and the run's time becomes the impact's.
     fn land_on_ground_rk4(&mut self, x0: &SimState, t0: f64, command0: &Command, ground: f64) {
-        let (t_impact, x) = locate_event(t0, t0 + self.clock.dt_secs, |t| {
+        let (t_impact, x) = locate_event(t0, t0 + self.clock.rk4_step_secs(), |t| {
             match self.rk4_from(x0, t0, t - t0, command0) {
                 Ok(x) => (-x.body.position_world.z - ground, x),
                 // An undefined stage: not below the ground as far as can be told.
@@ -965,7 +941,12 @@ impl<P: Path + Clone> Simulation<P> {
     }
 
     fn rk4(&self, command0: &Command) -> Result<SimState, StopReason> {
-        self.rk4_from(&self.state, self.time_secs(), self.clock.dt_secs, command0)
+        self.rk4_from(
+            &self.state,
+            self.time_secs(),
+            self.clock.rk4_step_secs(),
+            command0,
+        )
     }
 
     /// One RK4 step of `h` from `x` at `t` (`command0` the controller's output at `x`), by the
