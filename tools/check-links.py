@@ -5,7 +5,7 @@ changelog, the core's README and docs/*.md must exist.
 - Markdown links and images `[text](target)`: a relative target (no scheme, not `#anchor`) is
   resolved against the file's directory; a `#fragment` on another Markdown file must name one of
   its headings (GitHub's slugs).
-- Paths in backticks, e.g. `crates/core/src/sim.rs` or `assets/results/atlas/*.png`: a token
+- Paths in backticks, e.g. `crates/core/src/scenario.rs` or `assets/results/atlas/*.png`: a token
   whose first component is a top-level entry of the repository is resolved against the
   repository's root (globs allowed). Paths elsewhere (`out/…`, `/tmp/…`) are outputs and are
   not checked.
