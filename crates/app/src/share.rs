@@ -22,6 +22,7 @@ use std::fmt::Write as _;
 
 use rotorpath_core::Scenario;
 use rotorpath_core::contender::Contender;
+use rotorpath_core::reproduction::Reproduction;
 
 use crate::app::RotorApp;
 use crate::flight::{COMPARE_NONE, Flight};
@@ -339,7 +340,11 @@ pub fn parse(fragment: &str) -> Result<Link, LinkError> {
         });
     };
     let toml = scenario_text(packed)?;
-    let scenario = Scenario::from_toml_str(&toml).map_err(|e| LinkError::new(e.to_string()))?;
+    let mut scenario = Scenario::from_toml_str(&toml).map_err(|e| LinkError::new(e.to_string()))?;
+    // A link made before scenarios said what they reproduce names the preset instead.
+    if scenario.reproduces.is_none() {
+        scenario.reproduces = Reproduction::of_former_name(&scenario.name);
+    }
     // The same checks a load makes (a scenario can parse and still not fly).
     Flight::new(scenario.clone()).map_err(|e| LinkError::new(e.to_string()))?;
 
@@ -530,6 +535,31 @@ mod tests {
         assert_eq!(link.view, view);
         assert_eq!(link.scenario, scenario);
         assert_eq!(link.scenario.gains.k1.to_bits(), (1.0f64 / 3.0).to_bits());
+    }
+
+    /// A link made before scenarios said what they reproduce (no `reproduces`) still gets the
+    /// preset's checks: by the name the preset had then ("Paper, Section V" before the paper
+    /// was renamed), and only by such a name.
+    #[test]
+    fn an_old_link_of_a_preset_keeps_its_checks() {
+        let keyless = paper_toml().replacen("reproduces = \"cdc2009-section-v\"\n", "", 1);
+        assert!(!keyless.contains("reproduces"), "{keyless}");
+        for (name, run) in [
+            ("Paper, Section V", Some(Reproduction::Cdc2009SectionV)),
+            ("CDC 2009, Section V", Some(Reproduction::Cdc2009SectionV)),
+            ("my own flight", None),
+        ] {
+            let text = keyless.replacen("CDC 2009, Section V", name, 1);
+            let link = parse(&fragment(&text, &LinkView::default())).expect("parses");
+            assert_eq!(link.scenario.reproduces, run, "{name}");
+        }
+        // A link of today says it with the key, whatever the name.
+        let renamed = paper_toml().replacen("CDC 2009, Section V", "mine", 1);
+        let link = parse(&fragment(&renamed, &LinkView::default())).expect("parses");
+        assert_eq!(
+            link.scenario.reproduces,
+            Some(Reproduction::Cdc2009SectionV)
+        );
     }
 
     #[test]

@@ -78,12 +78,13 @@ fn compare_state(name: &str, state: Option<FlightState>, status: &str) -> JsValu
     JsValue::from(obj)
 }
 
-/// The shipped reproduction's checks as the panel shows them (`ui::checks`): `{title, checks:
+/// The checks of the published run the scenario reproduces, as the panel shows them
+/// (`ui::checks`; the core's `reproduction`): `{title, checks:
 /// [{label, verdict: "pass" | "fail" | "pending", seen}]}`, or `null` when the flight is none
 /// of them.
 fn checks_object(app: &RotorApp) -> JsValue {
-    use crate::ui::checks::{Reproduction, Verdict};
-    let Some(run) = Reproduction::of_name(&app.flight.scenario().name) else {
+    use rotorpath_core::reproduction::Verdict;
+    let Some(run) = app.flight.scenario().reproduces else {
         return JsValue::NULL;
     };
     let list = js_sys::Array::new();

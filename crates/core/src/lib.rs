@@ -55,7 +55,8 @@
 //! Modules: [`jet`] (automatic differentiation in time), [`expr`] (expressions in `s` on jets),
 //! [`math`], [`model`] (1)–(9), [`path`], [`control`] (11)–(33) and Lee's law, [`integrator`]
 //! (Dormand–Prince 5(4) and `[integrator]`), [`sim`] (the simulator: dopri5 or RK4),
-//! [`scenario`] (TOML files), [`environment`] (wind, turbulence, gusts, the ground), [`csv`]
+//! [`scenario`] (TOML files), [`reproduction`] (what reproducing a published run means: each
+//! run's checks), [`environment`] (wind, turbulence, gusts, the ground), [`csv`]
 //! (the flight CSV every front end writes), [`contender`] (the controllers compared),
 //! [`sensors`] (what the controller reads: sample-and-hold, seeded noise), [`outcome`] (a start
 //! flown to a verdict), [`explain`] (why a flight converges, sample by sample), [`atlas`] (grids
@@ -83,6 +84,7 @@ pub mod model;
 pub mod outcome;
 pub mod path;
 pub mod provenance;
+pub mod reproduction;
 pub mod scenario;
 pub mod sensors;
 pub mod sim;

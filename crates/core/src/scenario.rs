@@ -21,6 +21,7 @@ use crate::integrator::{IntegratorSpec, Method};
 use crate::jet::Jet;
 use crate::model::{Vehicle, check_rotor_lag};
 use crate::path::{ExpressionPath, Path, PathSpec};
+use crate::reproduction::Reproduction;
 use crate::sensors::SensorSpec;
 use crate::validate::{finite, positive, vec3};
 
@@ -48,6 +49,11 @@ pub struct Initial {
 pub struct Scenario {
     /// A human-readable name.
     pub name: String,
+    /// The published run this scenario reproduces (`reproduces`, optional): the page shows
+    /// that run's checks ([`crate::reproduction`]) while it flies. An unknown value is an
+    /// error naming the key.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reproduces: Option<Reproduction>,
     /// Simulated time, s (`duration`).
     #[serde(rename = "duration")]
     pub duration_secs: f64,
@@ -91,6 +97,7 @@ impl Scenario {
     pub fn paper() -> Scenario {
         Scenario {
             name: "CDC 2009, Section V".into(),
+            reproduces: Some(Reproduction::Cdc2009SectionV),
             duration_secs: 10.0,
             dt_secs: 0.001,
             output_every_secs: 0.01,

@@ -32,6 +32,7 @@ use crate::integrator::{
 use crate::math::{orthonormality_error, orthonormalize, world_from_body_rpy};
 use crate::model::{RigidBody, RigidBodyRate, Vehicle, torque_for_angular_acceleration};
 use crate::path::{Path, PathSpec};
+use crate::reproduction::Reproduction;
 use crate::scenario::{Initial, Scenario, ScenarioError};
 use crate::sensors::{SensorSpec, Sensors};
 
@@ -361,6 +362,8 @@ pub struct Sample {
 #[derive(Clone, Debug)]
 pub struct Simulation<P: Path = PathSpec> {
     name: String,
+    /// The scenario's `reproduces`, given back by [`Simulation::scenario`].
+    reproduces: Option<Reproduction>,
     vehicle: Vehicle,
     clock: Clock,
     /// The start as the scenario wrote it.
@@ -410,7 +413,7 @@ impl Simulation<PathSpec> {
     /// stops at once with that reason.)
     pub fn new(scenario: &Scenario) -> Result<Simulation, ScenarioError> {
         scenario.validate()?;
-        let sim = Simulation::from_parts(
+        let mut sim = Simulation::from_parts(
             scenario.name.clone(),
             scenario.build_controller()?,
             scenario.vehicle,
@@ -421,6 +424,7 @@ impl Simulation<PathSpec> {
         .with_controller_inertia(scenario.controller_inertia())?
         .with_environment(scenario.environment.clone())?
         .with_sensors(scenario.sensors)?;
+        sim.reproduces = scenario.reproduces;
         if sim.current == Err(ControlError::NonFinite) {
             return Err(ScenarioError::invalid(
                 "controller",
@@ -465,6 +469,7 @@ impl Simulation<PathSpec> {
         }
         Scenario {
             name: self.name.clone(),
+            reproduces: self.reproduces,
             duration_secs: self.clock.duration_secs,
             dt_secs: self.clock.dt_secs,
             output_every_secs: self.clock.output_every_secs,
@@ -498,6 +503,7 @@ impl<P: Path + Clone> Simulation<P> {
             SimState::from_initial(&initial, controller.initial_gamma_dot(initial.gamma_dot));
         let mut sim = Simulation {
             name,
+            reproduces: None,
             vehicle,
             clock,
             initial,

@@ -8,6 +8,7 @@ use crate::common;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
+use rotorpath_core::reproduction::Reproduction;
 use rotorpath_core::{Sample, Scenario, Simulation, StopReason};
 
 fn samples(s: &Scenario) -> Vec<Sample> {
@@ -34,28 +35,21 @@ fn a_lee_scenario_reads_back_from_its_simulation() {
 #[test]
 fn case_2_rights_itself_from_upside_down_and_holds_the_point() {
     let run = samples(&common::shipped("lee-case2"));
-    let psi0 = run[0].v4;
+    // Ψ(0) ≈ 2 (Lee's Fig. 2: 178° from the desired attitude), signed f(0) < 0, righted
+    // within ~2 s, the point barely left and held: the checks the page shows.
+    let checks = Reproduction::Lee2010Case2.checks(&run);
     assert!(
-        (psi0 - 2.0).abs() < 1e-3,
-        "Ψ(0) = {psi0}, Lee's Fig. 2 starts at ≈ 2 (178° from the desired attitude)"
-    );
-    assert!(
-        run[0].thrust < 0.0,
-        "signed f(0) = {} should be negative upside down",
-        run[0].thrust
-    );
-    let righted = run
-        .iter()
-        .find(|x| x.v4 < 0.01)
-        .map(|x| x.t)
-        .expect("Ψ never fell below 0.01");
-    assert!(
-        (1.0..3.0).contains(&righted),
-        "Ψ < 0.01 from t = {righted} s (measured 1.98 s; the published figure rights within ~2 s)"
+        checks.iter().all(|c| c.verdict.passed()),
+        "{}",
+        checks
+            .iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join("; ")
     );
     let last = run.last().expect("samples");
     assert!(
-        last.e1.length() < 1e-6 && last.v4 < 1e-12,
+        last.e1.length() < 1e-8 && last.v4 < 1e-12,
         "at {} s: ‖e_x‖ = {}, Ψ = {}: the vehicle should hold the point",
         last.t,
         last.e1.length(),
@@ -66,25 +60,23 @@ fn case_2_rights_itself_from_upside_down_and_holds_the_point() {
 #[test]
 fn case_1_tracks_the_published_trajectory() {
     let run = samples(&common::shipped("lee-case1"));
+    // From 0.6 m below x_d(0), settling below 1 cm and 1 mm in time, f > 0 throughout,
+    // converged at 10 s: the checks the page shows.
+    let checks = Reproduction::Lee2010Case1.checks(&run);
+    assert!(
+        checks.iter().all(|c| c.verdict.passed()),
+        "{}",
+        checks
+            .iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join("; ")
+    );
     let at = |t: f64| {
         run.iter()
             .find(|x| (x.t - t).abs() < 1e-9)
             .unwrap_or_else(|| panic!("no sample at {t}"))
     };
-    assert!(
-        (at(0.0).e1.length() - 0.6).abs() < 1e-12,
-        "starts 0.6 m below x_d(0)"
-    );
-    assert!(
-        at(3.0).e1.length() < 1e-3,
-        "‖e_x(3 s)‖ = {}",
-        at(3.0).e1.length()
-    );
-    assert!(
-        at(10.0).e1.length() < 1e-9,
-        "‖e_x(10 s)‖ = {}",
-        at(10.0).e1.length()
-    );
     // x_d(t) = [0.4 t, 0.4 sin πt, 0.6 cos πt] with s = t.
     let t = 7.3;
     let xd = glam::DVec3::new(

@@ -30,6 +30,7 @@ mod numerics;
 mod paper_scenario;
 mod properties;
 mod random_starts;
+mod reproductions;
 mod robustness;
 #[cfg(not(target_arch = "wasm32"))]
 mod scenario_doc;

@@ -3,13 +3,16 @@
 //! last. The paper's text and figures give no numbers beyond γ̇ → 0.5; the values pinned here
 //! (T(0) = −37.0 N, Td(0) = 39.0 N, γ̇(10) = 0.495, ‖e1‖ < 1 mm by 8 s) are this
 //! reconstruction's reference run (controller.md), not the paper's. Along the run, every sample
-//! meets Theorem 1's Lyapunov claims (common.rs, `LyapunovWatch`).
+//! meets Theorem 1's Lyapunov claims (common.rs, `LyapunovWatch`). The figures' facts are
+//! `rotorpath_core::reproduction`'s checks (the page's too); the reference run's own values are
+//! pinned here.
 
 use crate::common;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use common::{LyapunovWatch, shipped};
+use rotorpath_core::reproduction::Reproduction;
 use rotorpath_core::{Scenario, Simulation, StopReason};
 
 #[test]
@@ -36,40 +39,26 @@ fn paper_scenario_reproduces_figs_2_to_4() {
         s0.thrust_desired
     );
 
-    let mut min_e33 = f64::INFINITY;
-    let mut r3_z_at_2s = f64::NAN;
-    let mut e1_at_8s = f64::NAN;
-    let mut max_gamma_dot_while_far = 0.0f64;
+    let mut samples = Vec::new();
     let mut watch = LyapunovWatch::new(Scenario::paper().gains);
     let reason = sim.run(|s| {
         if let Err(e) = watch.check(s) {
             panic!("{e}");
         }
-        if s.t <= 2.0 {
-            min_e33 = min_e33.min(s.e3.z);
-        }
-        if (s.t - 2.0).abs() < 1e-9 {
-            r3_z_at_2s = s.r3.z;
-        }
-        if (s.t - 8.0).abs() < 1e-9 {
-            e1_at_8s = s.e1.length();
-        }
-        if s.e1.length() > 5.5 {
-            max_gamma_dot_while_far = max_gamma_dot_while_far.max(s.gamma_dot.abs());
-        }
+        samples.push(*s);
     });
     assert_eq!(reason, StopReason::Completed);
+    // What "reproduces Section V" means is the core's one definition, which the page shows.
+    let checks = Reproduction::Cdc2009SectionV.checks(&samples);
+    assert_eq!(checks.len(), 5);
     assert!(
-        min_e33 < -1.8,
-        "e33 should swing to about −2 while r3 inverts; min was {min_e33}"
-    );
-    assert!(
-        r3_z_at_2s > 0.99,
-        "r3 should have inverted to point down by 2 s; r3z(2) = {r3_z_at_2s}"
-    );
-    assert!(
-        max_gamma_dot_while_far < 0.05,
-        "the reference should wait while ‖e1‖ > 5; γ̇ reached {max_gamma_dot_while_far}"
+        checks.iter().all(|c| c.verdict.passed()),
+        "the paper's checks: {}",
+        checks
+            .iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join("; ")
     );
     assert!(
         watch.samples > 1000,
@@ -82,9 +71,5 @@ fn paper_scenario_reproduces_figs_2_to_4() {
         (end.gamma_dot - 0.495).abs() < 0.003,
         "γ̇(10) = {}, the reference run's value is ≈ 0.495 (the paper: γ̇ → 0.5)",
         end.gamma_dot
-    );
-    assert!(
-        e1_at_8s < 1e-3,
-        "‖e1‖(8 s) = {e1_at_8s} m, the reference run has < 1 mm"
     );
 }

@@ -137,6 +137,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
         .prop_map(
             |(gains, timing, path, (mass, dt), (p, v, rpy, w), (gamma, gamma_dot))| Scenario {
                 name: "property".into(),
+                reproduces: None,
                 duration_secs: 1.0,
                 dt_secs: dt,
                 output_every_secs: dt,
