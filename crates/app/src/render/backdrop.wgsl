@@ -2,18 +2,7 @@
 // depth written, so each view starts from its own background and, the close-up inset too, an
 // empty depth buffer inside its rectangle (the main view's depth is in the same attachment).
 // Not an egui rectangle: egui's shader costs over 10× this one per pixel on SwiftShader (fill.rs).
-// Keep `Uniforms` in sync with uniforms.rs.
-
-struct Uniforms {
-    clip_from_world: mat4x4<f32>,
-    light_dir: vec4<f32>,
-    eye: vec4<f32>,
-    grid: vec4<f32>,
-    grid_extent: vec4<f32>,
-    backdrop: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> u: Uniforms;
+// `Uniforms` and `u` come first (uniforms.wgsl).
 
 @vertex
 fn vs_main(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {

@@ -6,6 +6,17 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use eframe::egui_wgpu::wgpu;
 
+/// The scene's shaders as compiled: each is `uniforms.wgsl` (the one `Uniforms` block and its
+/// binding) followed by the pipeline's own file.
+pub const MESH_WGSL: &str = concat!(include_str!("uniforms.wgsl"), include_str!("mesh.wgsl"));
+/// See [`MESH_WGSL`].
+pub const RIBBON_WGSL: &str = concat!(include_str!("uniforms.wgsl"), include_str!("ribbon.wgsl"));
+/// See [`MESH_WGSL`].
+pub const GRID_WGSL: &str = concat!(include_str!("uniforms.wgsl"), include_str!("grid.wgsl"));
+/// See [`MESH_WGSL`].
+pub const BACKDROP_WGSL: &str =
+    concat!(include_str!("uniforms.wgsl"), include_str!("backdrop.wgsl"));
+
 /// A WGSL module.
 pub fn shader(device: &wgpu::Device, label: &str, source: &'static str) -> wgpu::ShaderModule {
     device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -135,5 +146,37 @@ impl UniformSlot {
 pub fn log_once(logged: &AtomicBool, message: &str) {
     if !logged.swap(true, Ordering::Relaxed) {
         log::error!("{message}");
+    }
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+
+    /// Every scene shader, as compiled (the uniform block in front), parses and validates
+    /// (naga, wgpu's own WGSL front end).
+    #[test]
+    fn every_scene_shader_parses_and_validates_with_the_uniform_block_in_front() {
+        use wgpu::naga;
+        for (name, source) in [
+            ("mesh", MESH_WGSL),
+            ("ribbon", RIBBON_WGSL),
+            ("grid", GRID_WGSL),
+            ("backdrop", BACKDROP_WGSL),
+        ] {
+            let module = naga::front::wgsl::parse_str(source)
+                .unwrap_or_else(|e| panic!("{name}.wgsl: {}", e.emit_to_string(source)));
+            naga::valid::Validator::new(
+                naga::valid::ValidationFlags::all(),
+                naga::valid::Capabilities::empty(),
+            )
+            .validate(&module)
+            .unwrap_or_else(|e| panic!("{name}.wgsl does not validate: {e:?}"));
+            assert_eq!(
+                source.matches("struct Uniforms").count(),
+                1,
+                "{name}.wgsl: one Uniforms block, uniforms.wgsl's"
+            );
+        }
     }
 }

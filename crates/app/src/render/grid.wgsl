@@ -2,19 +2,8 @@
 // index, no vertex buffer) whose fragment shader keeps the pixels near a grid line (about
 // one pixel wide at any distance, from the screen-space derivatives) and drops the rest —
 // or, with `grid_extent.y` = 1 (the scenario's ground), fills them in the ground's colour.
-// Keep `Uniforms` in sync with uniforms.rs; the colours are render/mesh.rs colors::GRID,
+// `Uniforms` and `u` come first (uniforms.wgsl); the colours are render/mesh.rs colors::GRID,
 // colors::GRID_AXIS, colors::GROUND and colors::GROUND_LINE.
-
-struct Uniforms {
-    clip_from_world: mat4x4<f32>,
-    light_dir: vec4<f32>,
-    eye: vec4<f32>,
-    grid: vec4<f32>,
-    grid_extent: vec4<f32>,
-    backdrop: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> u: Uniforms;
 
 const GRID: vec4<f32> = vec4<f32>(0.32, 0.34, 0.38, 1.0);
 const GRID_AXIS: vec4<f32> = vec4<f32>(0.5, 0.52, 0.58, 1.0);

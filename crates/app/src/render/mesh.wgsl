@@ -1,18 +1,8 @@
 // Mesh pipeline: triangles with a simple Lambert term, each batch placed by a per-instance
 // model matrix (the quadrotor is built once in its body frame; world-space batches use the
 // identity); a zero normal means unlit.
-// Keep `Uniforms`, `VertexIn` and `InstanceIn` in sync with uniforms.rs.
-
-struct Uniforms {
-    clip_from_world: mat4x4<f32>,
-    light_dir: vec4<f32>,
-    eye: vec4<f32>,
-    grid: vec4<f32>,
-    grid_extent: vec4<f32>,
-    backdrop: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> u: Uniforms;
+// `Uniforms` and `u` come first (uniforms.wgsl); keep `VertexIn` and `InstanceIn` in sync
+// with uniforms.rs.
 
 struct VertexIn {
     @location(0) position: vec3<f32>,

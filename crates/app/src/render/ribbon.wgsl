@@ -4,18 +4,7 @@
 // instancing, which SwiftShader runs as one draw call per instance. The segments live on the
 // GPU: the path is uploaded when it changes, the trails are ring buffers that get only the
 // new segments each frame.
-// Keep `Uniforms` and `SegmentIn` in sync with uniforms.rs.
-
-struct Uniforms {
-    clip_from_world: mat4x4<f32>,
-    light_dir: vec4<f32>,
-    eye: vec4<f32>,
-    grid: vec4<f32>,
-    grid_extent: vec4<f32>,
-    backdrop: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> u: Uniforms;
+// `Uniforms` and `u` come first (uniforms.wgsl); keep `SegmentIn` in sync with uniforms.rs.
 
 struct SegmentIn {
     @location(0) a: vec3<f32>,

@@ -25,7 +25,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 use eframe::egui_wgpu::{self, wgpu};
 use glam::Vec3;
 
-use super::gpu::{PipelineSpec, UniformSlot, log_once, pipeline, shader, uniform_layout};
+use super::gpu::{self, PipelineSpec, UniformSlot, log_once, pipeline, shader, uniform_layout};
 use super::mesh::{Geometry, QuadColors, colors, quadrotor_body};
 use super::uniforms::{CORNERS, Instance, MeshVertex, Segment, Uniforms, corners};
 use crate::telemetry::Telemetry;
@@ -361,14 +361,10 @@ impl SceneResources {
             bind_group_layouts: &[Some(&bind_group_layout)],
             immediate_size: 0,
         });
-        let mesh_shader = shader(device, "rotorpath mesh.wgsl", include_str!("mesh.wgsl"));
-        let ribbon_shader = shader(device, "rotorpath ribbon.wgsl", include_str!("ribbon.wgsl"));
-        let grid_shader = shader(device, "rotorpath grid.wgsl", include_str!("grid.wgsl"));
-        let backdrop_shader = shader(
-            device,
-            "rotorpath backdrop.wgsl",
-            include_str!("backdrop.wgsl"),
-        );
+        let mesh_shader = shader(device, "rotorpath mesh.wgsl", gpu::MESH_WGSL);
+        let ribbon_shader = shader(device, "rotorpath ribbon.wgsl", gpu::RIBBON_WGSL);
+        let grid_shader = shader(device, "rotorpath grid.wgsl", gpu::GRID_WGSL);
+        let backdrop_shader = shader(device, "rotorpath backdrop.wgsl", gpu::BACKDROP_WGSL);
         let mesh_attributes =
             wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
         let instance_attributes = wgpu::vertex_attr_array![

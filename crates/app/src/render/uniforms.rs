@@ -1,7 +1,9 @@
-//! GPU-side data layouts. Keep every struct here in sync, field by field, with the WGSL
-//! structs of the same name in `mesh.wgsl`, `ribbon.wgsl`, `grid.wgsl` and `backdrop.wgsl`.
+//! GPU-side data layouts: the `#[repr(C)]` mirrors of the WGSL structs. `Uniforms` is
+//! `uniforms.wgsl`'s, which every scene shader includes (a test compares the two layouts);
+//! keep the vertex structs in sync, field by field, with `mesh.wgsl`'s and `ribbon.wgsl`'s.
 
-/// `struct Uniforms` in every shader: one per view (the main view and the close-up inset).
+/// `struct Uniforms` of `uniforms.wgsl`, in front of every scene shader: one per view (the
+/// main view and the close-up inset).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Uniforms {
@@ -101,6 +103,72 @@ mod tests {
     use super::*;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    /// `uniforms.wgsl`'s `struct Uniforms`, as naga (wgpu's WGSL front end) lays it out,
+    /// member by member: its names, order, offsets and sizes, and its size, are this
+    /// `Uniforms`'s.
+    #[cfg(not(target_arch = "wasm32"))]
+    #[test]
+    fn the_wgsl_uniform_block_is_laid_out_as_the_rust_struct() {
+        use eframe::egui_wgpu::wgpu::naga;
+        use std::mem::offset_of;
+        let source = include_str!("uniforms.wgsl");
+        let module = naga::front::wgsl::parse_str(source)
+            .unwrap_or_else(|e| panic!("uniforms.wgsl: {}", e.emit_to_string(source)));
+        let (members, span) = module
+            .types
+            .iter()
+            .find_map(|(_, ty)| match (&ty.name, &ty.inner) {
+                (Some(name), naga::TypeInner::Struct { members, span }) if name == "Uniforms" => {
+                    Some((members, *span))
+                }
+                _ => None,
+            })
+            .expect("struct Uniforms in uniforms.wgsl");
+        let mut layouter = naga::proc::Layouter::default();
+        layouter.update(module.to_ctx()).expect("laid out");
+        let wgsl: Vec<(&str, usize, usize)> = members
+            .iter()
+            .map(|m| {
+                let name = m.name.as_deref().unwrap_or("?");
+                (name, m.offset as usize, layouter[m.ty].size as usize)
+            })
+            .collect();
+        let u = <Uniforms as bytemuck::Zeroable>::zeroed();
+        let rust = [
+            (
+                "clip_from_world",
+                offset_of!(Uniforms, clip_from_world),
+                size_of_val(&u.clip_from_world),
+            ),
+            (
+                "light_dir",
+                offset_of!(Uniforms, light_dir),
+                size_of_val(&u.light_dir),
+            ),
+            ("eye", offset_of!(Uniforms, eye), size_of_val(&u.eye)),
+            ("grid", offset_of!(Uniforms, grid), size_of_val(&u.grid)),
+            (
+                "grid_extent",
+                offset_of!(Uniforms, grid_extent),
+                size_of_val(&u.grid_extent),
+            ),
+            (
+                "backdrop",
+                offset_of!(Uniforms, backdrop),
+                size_of_val(&u.backdrop),
+            ),
+        ];
+        assert_eq!(
+            wgsl, rust,
+            "members (name, offset, size): WGSL vs uniforms.rs"
+        );
+        assert_eq!(
+            span as usize,
+            size_of::<Uniforms>(),
+            "size: WGSL vs uniforms.rs"
+        );
+    }
 
     #[test]
     fn each_segment_is_stored_once_per_corner_in_order() {
