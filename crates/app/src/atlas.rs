@@ -110,26 +110,35 @@ impl CellNumbers {
     /// A line with too few fields or a field that is not a number.
     pub fn parse(line: &str) -> Result<Self, String> {
         let f: Vec<&str> = line.split(',').collect();
-        if f.len() < 12 {
+        if f.len() != rotorpath_core::atlas::COLUMN_COUNT {
             return Err(format!("an atlas row with {} fields: {line:?}", f.len()));
         }
-        let num = |i: usize| -> Result<Option<f64>, String> {
-            if f[i].is_empty() {
+        // Each field where the core's row puts it, found by its column name.
+        let field = |name: &str| -> &str {
+            let i = rotorpath_core::atlas::COLUMNS
+                .split(',')
+                .position(|c| c == name)
+                .expect("a column of the core's atlas row");
+            f[i]
+        };
+        let num = |name: &str| -> Result<Option<f64>, String> {
+            let text = field(name);
+            if text.is_empty() {
                 Ok(None)
             } else {
-                f[i].parse::<f64>()
+                text.parse::<f64>()
                     .map(Some)
-                    .map_err(|_| format!("field {i} of an atlas row is not a number: {line:?}"))
+                    .map_err(|_| format!("{name} of an atlas row is not a number: {line:?}"))
             }
         };
         Ok(CellNumbers {
-            stop: f[5].to_owned(),
-            convergence_secs: num(6)?,
-            peak_thrust_n: num(7)?,
-            peak_rate_radps: num(8)?,
-            altitude_lost_m: num(9)?,
-            negative_thrust_secs: num(10)?,
-            dt_secs: num(11)?,
+            stop: field("stop").to_owned(),
+            convergence_secs: num("convergence_secs")?,
+            peak_thrust_n: num("peak_thrust_n")?,
+            peak_rate_radps: num("peak_rate_radps")?,
+            altitude_lost_m: num("altitude_lost_m")?,
+            negative_thrust_secs: num("negative_thrust_secs")?,
+            dt_secs: num("dt_secs")?,
         })
     }
 }

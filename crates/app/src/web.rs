@@ -196,61 +196,19 @@ fn atlas_progress(app: &RotorApp) -> JsValue {
 }
 
 /// A cell as the object `window.rotorpath.atlas` resolves with: the CSV's fields by their
-/// column names ([`rotorpath_core::atlas::COLUMNS`]); empty fields (and non-finite numbers)
-/// are `null`.
+/// column names (the core's [`Cell::fields`], which [`Cell::row`] writes); empty fields (and
+/// non-finite numbers) are `null`.
 fn cell_object(cell: &Cell) -> JsValue {
+    use rotorpath_core::atlas::Field;
     let obj = js_sys::Object::new();
-    set_field(
-        &obj,
-        "controller",
-        &JsValue::from_str(cell.controller.as_str()),
-    );
-    set_field(&obj, "ix", &JsValue::from_f64(cell.ix as f64));
-    set_field(&obj, "iy", &JsValue::from_f64(cell.iy as f64));
-    set_field(&obj, "x", &number(cell.x));
-    set_field(&obj, "y", &number(cell.y));
-    let none = |k: &str| set_field(&obj, k, &JsValue::NULL);
-    match &cell.verdict {
-        Ok(v) => {
-            set_field(&obj, "stop", &JsValue::from_str(v.ending.as_str()));
-            set_field(
-                &obj,
-                "convergence_secs",
-                &v.convergence_secs.map_or(JsValue::NULL, number),
-            );
-            for (k, x) in [
-                ("peak_thrust_n", v.peak_thrust_n),
-                ("peak_rate_radps", v.peak_rate_radps),
-                ("altitude_lost_m", v.altitude_lost_m),
-                ("negative_thrust_secs", v.negative_thrust_secs),
-                ("dt_secs", v.dt_secs),
-            ] {
-                set_field(&obj, k, &number(x));
-            }
-            set_field(&obj, "method", &JsValue::from_str(v.steps.method.as_str()));
-            set_field(&obj, "accepted_steps", &number(v.steps.accepted as f64));
-            set_field(&obj, "rejected_steps", &number(v.steps.rejected as f64));
-            set_field(&obj, "min_step_secs", &number(v.steps.min_step_secs));
-            set_field(&obj, "error_estimate", &number(v.steps.error_estimate));
-        }
-        Err(reason) => {
-            set_field(&obj, "stop", &JsValue::from_str(reason));
-            for k in [
-                "convergence_secs",
-                "peak_thrust_n",
-                "peak_rate_radps",
-                "altitude_lost_m",
-                "negative_thrust_secs",
-                "dt_secs",
-                "method",
-                "accepted_steps",
-                "rejected_steps",
-                "min_step_secs",
-                "error_estimate",
-            ] {
-                none(k);
-            }
-        }
+    for (name, field) in cell.fields() {
+        let value = match field {
+            Field::Text(t) => JsValue::from_str(t),
+            Field::Count(n) => number(n as f64),
+            Field::Number(x) => number(x),
+            Field::Empty => JsValue::NULL,
+        };
+        set_field(&obj, name, &value);
     }
     JsValue::from(obj)
 }

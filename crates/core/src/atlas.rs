@@ -474,33 +474,96 @@ impl Atlas {
     }
 }
 
-impl Cell {
-    /// The CSV row (no newline): shortest round-trip numbers, empty fields where not defined.
-    pub fn row(&self) -> String {
-        let head = format!(
-            "{},{},{},{},{}",
-            self.controller, self.ix, self.iy, self.x, self.y
-        );
-        match &self.verdict {
-            Ok(v) => format!(
-                "{head},{},{},{},{},{},{},{},{},{},{},{},{}",
-                v.ending.as_str(),
-                v.convergence_secs
-                    .map(|t| t.to_string())
-                    .unwrap_or_default(),
-                v.peak_thrust_n,
-                v.peak_rate_radps,
-                v.altitude_lost_m,
-                v.negative_thrust_secs,
-                v.dt_secs,
-                v.steps.method.as_str(),
-                v.steps.accepted,
-                v.steps.rejected,
-                v.steps.min_step_secs,
-                v.steps.error_estimate
-            ),
-            Err(reason) => format!("{head},{reason},,,,,,,,,,,"),
+/// One field of an atlas row, typed: what the CSV writes ([`Cell::row`]) and the page's
+/// `window.rotorpath.atlas` gives as a JS value are both made from it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Field {
+    /// A name (the controller, the stop, the method).
+    Text(&'static str),
+    /// An index or a count.
+    Count(u64),
+    /// A number, written shortest round-trip.
+    Number(f64),
+    /// Not defined (a cell that could not be flown; no convergence time).
+    Empty,
+}
+
+impl fmt::Display for Field {
+    /// The field as the CSV writes it: empty where not defined.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Field::Text(t) => f.write_str(t),
+            Field::Count(n) => write!(f, "{n}"),
+            Field::Number(x) => write!(f, "{x}"),
+            Field::Empty => Ok(()),
         }
+    }
+}
+
+/// The number of [`COLUMNS`].
+pub const COLUMN_COUNT: usize = 17;
+
+impl Cell {
+    /// The row's fields by column name, in the order of [`COLUMNS`]: the one definition of an
+    /// atlas row, for the CSV and the page's JS object alike.
+    pub fn fields(&self) -> [(&'static str, Field); COLUMN_COUNT] {
+        use Field::{Count, Empty, Number, Text};
+        let head = [
+            ("controller", Text(self.controller.as_str())),
+            ("ix", Count(self.ix as u64)),
+            ("iy", Count(self.iy as u64)),
+            ("x", Number(self.x)),
+            ("y", Number(self.y)),
+        ];
+        let tail = match &self.verdict {
+            Ok(v) => [
+                ("stop", Text(v.ending.as_str())),
+                ("convergence_secs", v.convergence_secs.map_or(Empty, Number)),
+                ("peak_thrust_n", Number(v.peak_thrust_n)),
+                ("peak_rate_radps", Number(v.peak_rate_radps)),
+                ("altitude_lost_m", Number(v.altitude_lost_m)),
+                ("negative_thrust_secs", Number(v.negative_thrust_secs)),
+                ("dt_secs", Number(v.dt_secs)),
+                ("method", Text(v.steps.method.as_str())),
+                ("accepted_steps", Count(v.steps.accepted)),
+                ("rejected_steps", Count(v.steps.rejected)),
+                ("min_step_secs", Number(v.steps.min_step_secs)),
+                ("error_estimate", Number(v.steps.error_estimate)),
+            ],
+            Err(reason) => [
+                ("stop", Text(reason)),
+                ("convergence_secs", Empty),
+                ("peak_thrust_n", Empty),
+                ("peak_rate_radps", Empty),
+                ("altitude_lost_m", Empty),
+                ("negative_thrust_secs", Empty),
+                ("dt_secs", Empty),
+                ("method", Empty),
+                ("accepted_steps", Empty),
+                ("rejected_steps", Empty),
+                ("min_step_secs", Empty),
+                ("error_estimate", Empty),
+            ],
+        };
+        let mut fields = [("", Empty); COLUMN_COUNT];
+        for (slot, field) in fields.iter_mut().zip(head.into_iter().chain(tail)) {
+            *slot = field;
+        }
+        fields
+    }
+
+    /// The CSV row (no newline): [`Self::fields`] joined by commas (shortest round-trip
+    /// numbers, empty fields where not defined).
+    pub fn row(&self) -> String {
+        let mut row = String::new();
+        for (i, (_, field)) in self.fields().iter().enumerate() {
+            if i > 0 {
+                row.push(',');
+            }
+            // Writing to a String cannot fail.
+            let _ = fmt::Write::write_fmt(&mut row, format_args!("{field}"));
+        }
+        row
     }
 }
 
@@ -725,6 +788,63 @@ mod tests {
                 "# shard: 1/3\n{COLUMNS}\nr0\nr1\n# end: rows 2 fnv1a64 0x"
             )),
             "{text}"
+        );
+    }
+
+    /// The row's fields are [`COLUMNS`], in order; the CSV row is the committed files' bytes
+    /// (a row of `assets/results/atlas/paper-k1-k3.csv`, with `ix` 3), and a cell that could
+    /// not be flown has only its head and reason.
+    #[test]
+    fn a_row_is_its_fields_in_the_columns_order() {
+        let mut steps = crate::integrator::StepStats::new(crate::integrator::Method::Dopri5);
+        steps.accepted = 6577;
+        steps.rejected = 1;
+        steps.min_step_secs = 0.0006213188171386719;
+        steps.error_estimate = 0.0000013846281118516534;
+        let verdict = Verdict {
+            ending: crate::outcome::Ending::Converged,
+            convergence_secs: Some(25.275503487586285),
+            end_secs: 26.3,
+            final_e1_m: 0.001,
+            peak_thrust_n: 49.939491949045944,
+            peak_rate_radps: 6.79414094515656,
+            peak_tau_radps2: 100.0,
+            altitude_lost_m: 11.270724037341163,
+            negative_thrust_secs: 0.2941020727157593,
+            dt_secs: 0.005,
+            steps,
+        };
+        let mut cell = Cell {
+            controller: Contender::Paper,
+            ix: 3,
+            iy: 0,
+            x: 0.25,
+            y: 1.0,
+            verdict: Ok(verdict),
+        };
+        let names: Vec<&str> = cell.fields().iter().map(|(name, _)| *name).collect();
+        assert_eq!(names.join(","), COLUMNS);
+        assert_eq!(
+            cell.row(),
+            "paper,3,0,0.25,1,converged,25.275503487586285,49.939491949045944,6.79414094515656,11.270724037341163,0.2941020727157593,0.005,dopri5,6577,1,0.0006213188171386719,0.0000013846281118516534"
+        );
+        cell.verdict = Ok(Verdict {
+            ending: crate::outcome::Ending::TimeLimit,
+            convergence_secs: None,
+            ..verdict
+        });
+        assert!(
+            cell.row().starts_with("paper,3,0,0.25,1,time_limit,,49.9"),
+            "{}",
+            cell.row()
+        );
+        cell.controller = Contender::LeeNonnegative;
+        cell.verdict = Err("cannot fly");
+        let names: Vec<&str> = cell.fields().iter().map(|(name, _)| *name).collect();
+        assert_eq!(names.join(","), COLUMNS);
+        assert_eq!(
+            cell.row(),
+            "lee-nonnegative,3,0,0.25,1,cannot fly,,,,,,,,,,,"
         );
     }
 
