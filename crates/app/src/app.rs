@@ -1,12 +1,18 @@
-//! The eframe app: the flight, the camera and the panels.
+//! The eframe app: the flight, the camera and the panels. Each panel gets the state it edits
+//! and returns [`Command`]s for the rest, which [`RotorApp::apply`] carries out here, in one
+//! place; `link.rs` is what a share link does to the app.
 
-use std::sync::{Arc, OnceLock};
+mod link;
+
+use std::sync::Arc;
 
 use eframe::egui_wgpu::{self, wgpu};
 use rotorpath_core::Scenario;
 use web_time::Instant;
 
 use crate::atlas::AtlasState;
+use crate::command::{Command, Commands};
+pub use crate::export::ExportKind;
 use crate::export::{self, Export, ExportError};
 use crate::flight::{Flight, StepGoal};
 use crate::render::camera::{OrbitCamera, render_from_ned};
@@ -14,109 +20,12 @@ use crate::render::fill::FillResources;
 use crate::render::frame::{self, Grid, SceneState, ThrustArrow};
 use crate::render::scene::{DEPTH_FORMAT, SceneCallback, SceneResources};
 use crate::ui;
-
-/// The core's shipped scenarios, parsed once (the preset menu reads them every frame).
-#[must_use]
-pub fn presets() -> &'static [Scenario] {
-    static PRESETS: OnceLock<Vec<Scenario>> = OnceLock::new();
-    PRESETS.get_or_init(rotorpath_core::scenario::presets)
-}
-
-/// Below this width (points) the page lays out for a phone: one pane at a time.
-pub const NARROW_WIDTH: f32 = 700.0;
-
-/// The pane a narrow screen shows below the status bar.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Pane {
-    /// The 3D view.
-    #[default]
-    Scene,
-    /// The live plots.
-    Plots,
-    /// The controls.
-    Controls,
-}
-
-/// Frame-rate and frame-cost statistics (exponential moving averages).
-#[derive(Clone, Copy, Debug, Default)]
-pub struct FrameStats {
-    /// Frames shown since start.
-    pub frames: u64,
-    /// Frames per second, smoothed.
-    pub fps: f64,
-    /// Milliseconds spent in [`eframe::App::ui`] (stepping, plots, scene building), smoothed.
-    pub ui_ms: f64,
-    /// Of which stepping the simulation, smoothed.
-    pub step_ms: f64,
-    /// [`Self::ui_ms`] of the last frame alone.
-    pub last_ui_ms: f64,
-    /// [`Self::step_ms`] of the last frame alone.
-    pub last_step_ms: f64,
-    /// Simulated seconds per wall-clock second, smoothed.
-    pub real_time_factor: f64,
-    /// The last frame's milliseconds in the status bar, the controls, the plots and the 3D
-    /// view's CPU side (wide layout; the narrow one fills only the pane it shows).
-    pub sections_ms: [f64; 4],
-}
+use crate::ui::controls::{Controls, ControlsState};
+use crate::ui::plots::Plotted;
+pub use crate::view::{FrameStats, NARROW_WIDTH, Pane, ViewSettings, presets};
 
 fn ms_since(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
-}
-
-impl FrameStats {
-    fn update(&mut self, wall_dt: f64, sim_dt: f64, ui_ms: f64, step_ms: f64) {
-        self.frames += 1;
-        self.last_ui_ms = ui_ms;
-        self.last_step_ms = step_ms;
-        let a = 0.05;
-        if wall_dt > 0.0 {
-            let fps = 1.0 / wall_dt;
-            self.fps = if self.fps == 0.0 {
-                fps
-            } else {
-                self.fps + a * (fps - self.fps)
-            };
-            let rtf = sim_dt / wall_dt;
-            self.real_time_factor += a * (rtf - self.real_time_factor);
-        }
-        self.ui_ms = if self.frames == 1 {
-            ui_ms
-        } else {
-            self.ui_ms + a * (ui_ms - self.ui_ms)
-        };
-        self.step_ms = if self.frames == 1 {
-            step_ms
-        } else {
-            self.step_ms + a * (step_ms - self.step_ms)
-        };
-    }
-}
-
-/// View settings that are not part of the flight.
-#[derive(Clone, Copy, Debug)]
-pub struct ViewSettings {
-    /// Camera target follows the vehicle.
-    pub follow: bool,
-    /// Model enlargement (the real vehicle is 0.6 m across next to a 40 m path).
-    pub model_scale: f32,
-    /// Show the plots panel.
-    pub show_plots: bool,
-    /// Show the close-up inset of the vehicle in the 3D view.
-    pub inset: bool,
-    /// What a narrow screen shows ([`NARROW_WIDTH`]).
-    pub pane: Pane,
-}
-
-impl Default for ViewSettings {
-    fn default() -> Self {
-        Self {
-            follow: false,
-            model_scale: 4.0,
-            show_plots: true,
-            inset: true,
-            pane: Pane::Scene,
-        }
-    }
 }
 
 /// The rotorpath demo app.
@@ -132,12 +41,8 @@ pub struct RotorApp {
     pub view: ViewSettings,
     /// Frame statistics.
     pub stats: FrameStats,
-    /// Index into [`rotorpath_core::scenario::presets`] of the last preset chosen.
-    pub preset: usize,
-    /// Text of the scenario editor window.
-    pub toml_text: String,
-    /// Scenario editor window open?
-    pub show_toml: bool,
+    /// The controls panel's own state (the preset menu, the scenario editor).
+    pub controls: ControlsState,
     /// The wgpu backend in use (`BrowserWebGpu`, `Gl`, `Vulkan`, …), or `none`.
     pub backend: String,
     /// The 3D view's CPU side (`None` without wgpu).
@@ -146,6 +51,8 @@ pub struct RotorApp {
     pub atlas: AtlasState,
     /// The shipped reproduction's verdicts, judged again only when the history changes.
     pub checks: crate::ui::checks::ChecksCache,
+    /// What the panels asked for and [`Self::apply`] has not yet carried out.
+    commands: Commands,
     /// A `step(n)` in progress (the page flies it in chunks: `web.rs`).
     pub pending_steps: Option<StepGoal>,
     /// When a long `step(n)` last asked for a frame (`web.rs`).
@@ -163,31 +70,6 @@ pub struct RotorApp {
     png_requested: bool,
     last_time: Option<f64>,
     ctx: egui::Context,
-}
-
-/// What the export buttons (and `window.rotorpath.export`) make.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ExportKind {
-    /// The flight's samples, as `rotorpath simulate` writes them.
-    Csv,
-    /// The scenario as flown.
-    Toml,
-    /// The plots panel as an image.
-    Png,
-}
-
-impl std::str::FromStr for ExportKind {
-    type Err = ExportError;
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "csv" => Ok(Self::Csv),
-            "toml" => Ok(Self::Toml),
-            "png" => Ok(Self::Png),
-            _ => Err(ExportError(format!(
-                "unknown kind {s:?}: one of csv, toml, png"
-            ))),
-        }
-    }
 }
 
 impl RotorApp {
@@ -245,18 +127,17 @@ impl RotorApp {
         };
         cc.egui_ctx.set_theme(egui::Theme::Dark);
         let mut app = Self {
-            toml_text: String::new(),
             flight,
             message: None,
             camera: OrbitCamera::default(),
             view: ViewSettings::default(),
             stats: FrameStats::default(),
-            preset: 0,
-            show_toml: false,
+            controls: ControlsState::default(),
             scene,
             backend,
             atlas: AtlasState::default(),
             checks: crate::ui::checks::ChecksCache::default(),
+            commands: Commands::default(),
             pending_steps: None,
             last_step_frame: None,
             last_export: None,
@@ -607,6 +488,81 @@ fn panic_free_fallback() -> Flight {
 }
 
 impl RotorApp {
+    /// The controls panel's borrow of the app: what it edits, what it reads, where it asks.
+    fn controls_of(&mut self) -> Controls<'_> {
+        Controls {
+            flight: &mut self.flight,
+            view: &mut self.view,
+            own: &mut self.controls,
+            atlas_open: &mut self.atlas.open,
+            checks: &self.checks,
+            commands: &mut self.commands,
+        }
+    }
+
+    /// The controls panel, then what it asked for.
+    fn controls_panel(&mut self, ui: &mut egui::Ui) {
+        ui::controls::show(&mut self.controls_of(), ui);
+        self.apply();
+    }
+
+    /// What the plots read.
+    fn plotted(&self) -> Plotted<'_> {
+        Plotted {
+            flight: &self.flight,
+            has_scene: self.scene.is_some(),
+        }
+    }
+
+    /// Carry out what the panels asked for ([`Command`]), in the order asked: the one place
+    /// where a panel's action reaches the rest of the app.
+    pub fn apply(&mut self) {
+        for command in self.commands.take() {
+            match command {
+                Command::Message(message) => self.message = message,
+                Command::FrameCamera => self.frame_camera(),
+                Command::Export(kind) => {
+                    // The outcome (or why not) is in the status bar.
+                    let _ = self.export(kind);
+                }
+                Command::CopyLink => {
+                    let ctx = self.ctx.clone();
+                    self.copy_link(&ctx);
+                }
+                Command::FlyAtlasCell { controller, ix, iy } => {
+                    self.fly_atlas_cell(controller, ix, iy);
+                }
+            }
+        }
+    }
+
+    /// Fly cell `(c, ix, iy)` of the current run in the 3D view (the comparison, if any, restarts
+    /// beside it).
+    pub fn fly_atlas_cell(&mut self, c: usize, ix: usize, iy: usize) {
+        let Some(run) = self.atlas.run.as_ref() else {
+            return;
+        };
+        let Some(scenario) = run.cell_scenario(c, ix, iy) else {
+            return;
+        };
+        let what = format!(
+            "atlas cell {} ({ix}, {iy}): {} = {}, {} = {}",
+            run.atlas.controllers[c],
+            run.atlas.x.name.as_str(),
+            ui::num(run.atlas.x.centre(ix), 3),
+            run.atlas.y.name.as_str(),
+            ui::num(run.atlas.y.centre(iy), 3)
+        );
+        match self.flight.load(scenario) {
+            Ok(()) => {
+                self.frame_camera();
+                self.flight.play();
+                self.message = Some(format!("flying {what}"));
+            }
+            Err(e) => self.message = Some(format!("{what}: {e}")),
+        }
+    }
+
     /// Controls left, plots below, the scene in the middle.
     fn wide_layout(&mut self, ui: &mut egui::Ui) {
         let t = Instant::now();
@@ -615,7 +571,7 @@ impl RotorApp {
             .resizable(true)
             .default_size(290.0)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| ui::controls::show(self, ui));
+                egui::ScrollArea::vertical().show(ui, |ui| self.controls_panel(ui));
             });
         self.stats.sections_ms[1] = ms_since(t);
         let t = Instant::now();
@@ -625,7 +581,7 @@ impl RotorApp {
             let shown = egui::Panel::bottom("plots")
                 .frame(unfilled(egui::Frame::side_top_panel(ui.style())))
                 .exact_size(height)
-                .show(ui, |ui| ui::plots::show(self, ui));
+                .show(ui, |ui| ui::plots::show(&self.plotted(), ui));
             self.plots_rect = Some(shown.response.rect);
         } else {
             self.plots_rect = None;
@@ -675,7 +631,7 @@ impl RotorApp {
                     .frame(unfilled(egui::Frame::central_panel(ui.style())))
                     .show(ui, |ui| {
                         egui::ScrollArea::vertical()
-                            .show(ui, |ui| ui::plots::show_narrow(self, ui));
+                            .show(ui, |ui| ui::plots::show_narrow(&self.plotted(), ui));
                     });
                 self.plots_rect = Some(shown.response.rect);
             }
@@ -683,7 +639,7 @@ impl RotorApp {
                 egui::CentralPanel::default()
                     .frame(unfilled(egui::Frame::central_panel(ui.style())))
                     .show(ui, |ui| {
-                        egui::ScrollArea::vertical().show(ui, |ui| ui::controls::show(self, ui));
+                        egui::ScrollArea::vertical().show(ui, |ui| self.controls_panel(ui));
                     });
             }
         }
@@ -722,16 +678,20 @@ impl eframe::App for RotorApp {
         let t = Instant::now();
         egui::Panel::top("status")
             .frame(unfilled(egui::Frame::side_top_panel(ui.style())))
-            .show(ui, |ui| ui::status::show(self, ui));
+            .show(ui, |ui| {
+                ui::status::show(ui, &self.flight, &self.stats, self.message.as_deref());
+            });
         self.stats.sections_ms = [ms_since(t), 0.0, 0.0, 0.0];
         if ui.available_width() < NARROW_WIDTH {
             self.narrow_layout(ui);
         } else {
             self.wide_layout(ui);
         }
-        ui::controls::toml_window(self, ui.ctx());
+        ui::controls::toml_window(&mut self.controls_of(), ui.ctx());
+        self.apply();
         if self.atlas.open {
-            ui::atlas::window(self, &ui.ctx().clone());
+            ui::atlas::window(&mut self.atlas, &ui.ctx().clone(), &mut self.commands);
+            self.apply();
         }
 
         if self.flight.is_running() && !self.flight.is_stopped() {

@@ -166,33 +166,39 @@ pub fn offer(export: &Export) -> Result<(), ExportError> {
     }
 }
 
-/// Offer `export` to the browser as a download: [`download_bytes`].
+/// Offer `export` to the browser as a download: [`crate::page::download_bytes`].
 ///
 /// # Errors
 /// The browser's exception, as text.
 #[cfg(target_arch = "wasm32")]
 pub fn download(export: &Export) -> Result<(), ExportError> {
-    download_bytes(&export.file_name, export.mime, &export.bytes)
+    crate::page::download_bytes(&export.file_name, export.mime, &export.bytes)
         .map_err(|why| ExportError(format!("the browser refused the download: {why}")))
 }
 
-/// Hand a file to the page to download: `window.rotorpathDownload(name, mime, bytes)`
-/// (`web/atlas.js`: a Blob URL clicked through a hidden link). The atlas's exports use it too.
-///
-/// # Errors
-/// No such function in the page, or it threw (one line).
-#[cfg(target_arch = "wasm32")]
-pub fn download_bytes(name: &str, mime: &str, bytes: &[u8]) -> Result<(), String> {
-    use eframe::wasm_bindgen::JsValue;
-    crate::web::call_page(
-        "rotorpathDownload",
-        &[
-            JsValue::from_str(name),
-            JsValue::from_str(mime),
-            js_sys::Uint8Array::from(bytes).into(),
-        ],
-    )
-    .map(|_| ())
+/// What the export buttons (and `window.rotorpath.export`) make.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExportKind {
+    /// The flight's samples, as `rotorpath simulate` writes them.
+    Csv,
+    /// The scenario as flown.
+    Toml,
+    /// The plots panel as an image.
+    Png,
+}
+
+impl std::str::FromStr for ExportKind {
+    type Err = ExportError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "csv" => Ok(Self::Csv),
+            "toml" => Ok(Self::Toml),
+            "png" => Ok(Self::Png),
+            _ => Err(ExportError(format!(
+                "unknown kind {s:?}: one of csv, toml, png"
+            ))),
+        }
+    }
 }
 
 #[cfg(test)]

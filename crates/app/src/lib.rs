@@ -10,14 +10,17 @@
 pub mod app;
 pub mod args;
 pub mod atlas;
+pub mod command;
 pub mod export;
 pub mod flight;
+pub mod page;
 pub mod params;
 pub mod png;
 pub mod render;
 pub mod share;
 pub mod telemetry;
 pub mod ui;
+pub mod view;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 pub mod world;

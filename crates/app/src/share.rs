@@ -24,7 +24,6 @@ use rotorpath_core::Scenario;
 use rotorpath_core::contender::Contender;
 use rotorpath_core::reproduction::Reproduction;
 
-use crate::app::RotorApp;
 use crate::flight::{COMPARE_NONE, Flight};
 use crate::params;
 
@@ -50,7 +49,8 @@ impl std::fmt::Display for LinkError {
 impl std::error::Error for LinkError {}
 
 impl LinkError {
-    fn new(message: impl Into<String>) -> Self {
+    /// An error of a link: `message` (shown after "link: ").
+    pub fn new(message: impl Into<String>) -> Self {
         Self(message.into())
     }
 }
@@ -146,23 +146,6 @@ pub fn base64url_decode(text: &str) -> Result<Vec<u8>, LinkError> {
 // ---------------------------------------------------------------------------------------------
 // Writing
 
-/// The view of `app` as a link carries it.
-#[must_use]
-pub fn view_of(app: &RotorApp) -> LinkView {
-    let c = &app.camera;
-    LinkView {
-        camera: Some([
-            c.yaw, c.pitch, c.distance, c.target.x, c.target.y, c.target.z,
-        ]),
-        follow: Some(app.view.follow),
-        plots: Some(app.view.show_plots),
-        model_scale: Some(app.view.model_scale),
-        compare: Some(app.flight.compare()),
-        speed: Some(app.flight.speed()),
-        fly_on: Some(app.flight.fly_on()),
-    }
-}
-
 /// The fragment (without `#`) for `scenario_toml` and `view`.
 #[must_use]
 pub fn fragment(scenario_toml: &str, view: &LinkView) -> String {
@@ -196,57 +179,6 @@ pub fn fragment(scenario_toml: &str, view: &LinkView) -> String {
         let _ = write!(out, "&flyon={}", flag(b));
     }
     out
-}
-
-/// The fragment (without `#`) that reproduces `app`'s flight and view.
-#[must_use]
-pub fn fragment_of(app: &RotorApp) -> String {
-    fragment(&app.flight.scenario_toml(), &view_of(app))
-}
-
-/// The page's address (without its fragment) followed by `#fragment`; natively a relative
-/// `index.html#…`.
-#[must_use]
-pub fn page_url(fragment: &str) -> String {
-    #[cfg(target_arch = "wasm32")]
-    let base = js_sys::Function::new_no_args("return location.href.split('#')[0]")
-        .call0(&eframe::wasm_bindgen::JsValue::NULL)
-        .ok()
-        .and_then(|href| href.as_string())
-        .unwrap_or_default();
-    #[cfg(not(target_arch = "wasm32"))]
-    let base = "index.html".to_owned();
-    format!("{base}#{fragment}")
-}
-
-/// Show `fragment` in the address bar without reloading or adding a history entry (the page
-/// only; natively nothing).
-pub fn show_in_address_bar(fragment: &str) {
-    #[cfg(target_arch = "wasm32")]
-    {
-        let replace = js_sys::Function::new_with_args("h", "history.replaceState(null, '', h)");
-        // A browser that refuses (sandboxed frame) keeps its address; the link is copied anyway.
-        let _ = replace.call1(
-            &eframe::wasm_bindgen::JsValue::NULL,
-            &eframe::wasm_bindgen::JsValue::from_str(&format!("#{fragment}")),
-        );
-    }
-    #[cfg(not(target_arch = "wasm32"))]
-    let _ = fragment;
-}
-
-/// The "copy link" button: the link to the clipboard and the address bar, and a line in the
-/// status bar.
-pub fn copy_link(app: &mut RotorApp, ctx: &egui::Context) -> String {
-    let fragment = fragment_of(app);
-    let url = page_url(&fragment);
-    show_in_address_bar(&fragment);
-    ctx.copy_text(url.clone());
-    app.message = Some(format!(
-        "link copied ({} characters): it opens this scenario and view",
-        url.len()
-    ));
-    url
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -429,48 +361,6 @@ pub fn parse(fragment: &str) -> Result<Link, LinkError> {
         }
     }
     Ok(Link { scenario, view })
-}
-
-/// Open `fragment` in `app`: its scenario restarts the flight (play/pause as before) and its
-/// view replaces the view.
-///
-/// # Errors
-/// [`parse`]'s; `app` is unchanged then.
-pub fn open(app: &mut RotorApp, fragment: &str) -> Result<(), LinkError> {
-    let link = parse(fragment)?;
-    app.flight
-        .load(link.scenario)
-        .map_err(|e| LinkError::new(e.to_string()))?;
-    app.frame_camera();
-    let v = link.view;
-    if let Some(fly_on) = v.fly_on {
-        app.flight.set_fly_on(fly_on);
-    }
-    if let Some(speed) = v.speed {
-        // Checked by `parse`.
-        let _ = app.flight.set_param("speed", speed);
-    }
-    if let Some(compare) = v.compare
-        && compare != app.flight.compare()
-    {
-        app.flight.set_compare(compare);
-    }
-    if let Some([yaw, pitch, distance, x, y, z]) = v.camera {
-        app.camera.yaw = yaw;
-        app.camera.pitch = pitch.clamp(-1.55, 1.55);
-        app.camera.distance = distance;
-        app.camera.target = glam::Vec3::new(x, y, z);
-    }
-    if let Some(b) = v.follow {
-        app.view.follow = b;
-    }
-    if let Some(b) = v.plots {
-        app.view.show_plots = b;
-    }
-    if let Some(s) = v.model_scale {
-        app.view.model_scale = s;
-    }
-    Ok(())
 }
 
 #[cfg(test)]

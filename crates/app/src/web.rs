@@ -12,7 +12,7 @@ use crate::args::{self, Arg, SetCommand};
 use crate::atlas::AtlasRequest;
 use crate::flight::{COMPARE_NONE, FlightState, StepProgress};
 use crate::params::PARAMS;
-use crate::{export, share};
+use crate::export;
 use rotorpath_core::Scenario;
 
 /// The running app, owned by the page.
@@ -106,31 +106,6 @@ fn checks_object(app: &RotorApp) -> JsValue {
     JsValue::from(obj)
 }
 
-/// Call the page's `window[name](...args)` (a function `web/loader.js` defines).
-///
-/// # Errors
-/// No such function, or it threw (the message, one line).
-pub fn call_page(name: &str, args: &[JsValue]) -> Result<JsValue, String> {
-    let window = web_sys::window().ok_or("no window")?;
-    let f = js_sys::Reflect::get(&window, &JsValue::from_str(name))
-        .ok()
-        .and_then(|f| f.dyn_into::<js_sys::Function>().ok())
-        .ok_or_else(|| format!("window.{name} is not a function"))?;
-    let list: js_sys::Array = args.iter().collect();
-    f.apply(&JsValue::NULL, &list)
-        .map_err(|e| format!("window.{name}: {}", one_line(&e)))
-}
-
-fn one_line(e: &JsValue) -> String {
-    e.as_string()
-        .or_else(|| {
-            e.dyn_ref::<js_sys::Error>()
-                .map(|e| String::from(e.message()))
-        })
-        .unwrap_or_else(|| format!("{e:?}"))
-        .replace('\n', " ")
-}
-
 /// `v` as plain data for [`crate::args`]: arrays and plain objects [`Arg::MAX_DEPTH`] levels
 /// deep (deeper ones, and functions, symbols and BigInts, as [`Arg::Other`]).
 fn to_arg(v: &JsValue) -> Arg {
@@ -149,7 +124,7 @@ fn to_arg_at(v: &JsValue, depth: usize) -> Arg {
     } else if let Some(s) = v.as_string() {
         Arg::Text(s)
     } else if depth >= Arg::MAX_DEPTH || v.is_function() || v.is_symbol() || v.is_bigint() {
-        Arg::Other(one_line(v))
+        Arg::Other(crate::page::one_line(v))
     } else if js_sys::Array::is_array(v) {
         Arg::Array(
             js_sys::Array::from(v)
@@ -172,7 +147,7 @@ fn to_arg_at(v: &JsValue, depth: usize) -> Arg {
                 .collect(),
         )
     } else {
-        Arg::Other(one_line(v))
+        Arg::Other(crate::page::one_line(v))
     }
 }
 
@@ -725,7 +700,7 @@ impl WebHandle {
     /// [`crate::share`]), or `null` when not running.
     #[must_use]
     pub fn link(&self) -> JsValue {
-        self.with_app(|app| share::page_url(&share::fragment_of(app)))
+        self.with_app(|app| crate::page::page_url(&app.link_fragment()))
             .map_or(JsValue::NULL, |s| JsValue::from_str(&s))
     }
 
@@ -735,7 +710,7 @@ impl WebHandle {
     pub fn copy_link(&self) -> JsValue {
         self.with_app(|app| {
             let ctx = app.ctx().clone();
-            share::copy_link(app, &ctx)
+            app.copy_link(&ctx)
         })
         .map_or(JsValue::NULL, |s| JsValue::from_str(&s))
     }
@@ -749,7 +724,7 @@ impl WebHandle {
             return JsValue::from_str("link: open_link takes the link's text");
         };
         match self.with_app(|app| {
-            let r = share::open(app, &text);
+            let r = app.open_link(&text);
             app.message = r.as_ref().err().map(ToString::to_string);
             r
         }) {
@@ -943,7 +918,7 @@ impl WebHandle {
                 .and_then(|r| r.cell_scenario(c, ix, iy))
                 .is_some();
             if ok {
-                crate::ui::atlas::fly_cell(app, c, ix, iy);
+                app.fly_atlas_cell(c, ix, iy);
             }
             ok
         }) {

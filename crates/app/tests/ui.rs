@@ -506,7 +506,7 @@ fn share_and_export_buttons() {
     h.get_by_label("copy link").click();
     h.run_steps(2);
     assert!(h.query_by_label_contains("link copied").is_some());
-    let fragment = rotorpath_app::share::fragment_of(h.state());
+    let fragment = h.state().link_fragment();
     let link = rotorpath_app::share::parse(&fragment).expect("the copied link parses");
     assert_eq!(link.scenario.gains.k2, 2.5, "the live edit is in the link");
 }

@@ -5,8 +5,9 @@
 use rotorpath_core::atlas::AxisName;
 use rotorpath_core::contender::Contender;
 
-use crate::app::RotorApp;
+use crate::atlas::AtlasState;
 use crate::atlas::{AtlasRun, FAILURE_COLOURS, PENDING_COLOUR, Row, cell_colour, default_range};
+use crate::command::{Command, Commands};
 use crate::ui::num;
 
 fn rgb(c: [u8; 3]) -> egui::Color32 {
@@ -70,7 +71,7 @@ fn start_in_page(x: String, y: String, controllers: Vec<String>, every_core: boo
                 &JsValue::from_f64(cores),
             );
         }
-        if let Err(e) = crate::web::call_page("rotorpathAtlasStart", &[opts.into()]) {
+        if let Err(e) = crate::page::call_page("rotorpathAtlasStart", &[opts.into()]) {
             log::error!("rotorpath: cannot start the atlas: {e}");
         }
     });
@@ -79,7 +80,7 @@ fn start_in_page(x: String, y: String, controllers: Vec<String>, every_core: boo
 /// Hand a file to the page to download.
 #[cfg(target_arch = "wasm32")]
 fn download(name: &str, mime: &str, bytes: &[u8]) -> Result<(), String> {
-    crate::export::download_bytes(name, mime, bytes)
+    crate::page::download_bytes(name, mime, bytes)
 }
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -87,8 +88,7 @@ fn download(name: &str, _mime: &str, bytes: &[u8]) -> Result<(), String> {
     std::fs::write(name, bytes).map_err(|e| format!("{name}: cannot write: {e}"))
 }
 
-fn controls(app: &mut RotorApp, ui: &mut egui::Ui) {
-    let st = &mut app.atlas;
+fn controls(st: &mut AtlasState, ui: &mut egui::Ui) {
     axis_form(ui, "x", &mut st.x);
     axis_form(ui, "y", &mut st.y);
     ui.horizontal(|ui| {
@@ -289,44 +289,18 @@ fn legend(ui: &mut egui::Ui, run: &AtlasRun) {
     });
 }
 
-/// Fly cell `(c, ix, iy)` of the current run in the 3D view (the comparison, if any, restarts
-/// beside it).
-pub fn fly_cell(app: &mut RotorApp, c: usize, ix: usize, iy: usize) {
-    let Some(run) = app.atlas.run.as_ref() else {
-        return;
-    };
-    let Some(scenario) = run.cell_scenario(c, ix, iy) else {
-        return;
-    };
-    let what = format!(
-        "atlas cell {} ({ix}, {iy}): {} = {}, {} = {}",
-        run.atlas.controllers[c],
-        run.atlas.x.name.as_str(),
-        num(run.atlas.x.centre(ix), 3),
-        run.atlas.y.name.as_str(),
-        num(run.atlas.y.centre(iy), 3)
-    );
-    match app.flight.load(scenario) {
-        Ok(()) => {
-            app.frame_camera();
-            app.flight.play();
-            app.message = Some(format!("flying {what}"));
-        }
-        Err(e) => app.message = Some(format!("{what}: {e}")),
-    }
-}
-
-/// The atlas window (when open).
-pub fn window(app: &mut RotorApp, ctx: &egui::Context) {
-    let mut open = app.atlas.open;
+/// The atlas window (when open): edits the atlas's form and run; a click on a cell asks to fly
+/// it ([`Command::FlyAtlasCell`]).
+pub fn window(atlas: &mut AtlasState, ctx: &egui::Context, commands: &mut Commands) {
+    let mut open = atlas.open;
     let mut clicked = None;
     egui::Window::new("Convergence atlas")
         .open(&mut open)
         .default_width(560.0)
         .default_pos(egui::pos2(320.0, 60.0))
         .show(ctx, |ui| {
-            controls(app, ui);
-            let Some(run) = app.atlas.run.as_ref() else {
+            controls(atlas, ui);
+            let Some(run) = atlas.run.as_ref() else {
                 ui.label("Choose two axes and the controllers, then Compute.");
                 return;
             };
@@ -350,11 +324,11 @@ pub fn window(app: &mut RotorApp, ctx: &egui::Context) {
             ));
             legend(ui, run);
         });
-    app.atlas.open = open;
-    if let Some((c, ix, iy)) = clicked {
-        fly_cell(app, c, ix, iy);
+    atlas.open = open;
+    if let Some((controller, ix, iy)) = clicked {
+        commands.push(Command::FlyAtlasCell { controller, ix, iy });
     }
-    if app.atlas.run.as_ref().is_some_and(AtlasRun::is_running) {
+    if atlas.run.as_ref().is_some_and(AtlasRun::is_running) {
         // The elapsed time ticks; new rows also ask for a frame when they arrive.
         ctx.request_repaint_after(std::time::Duration::from_millis(250));
     }

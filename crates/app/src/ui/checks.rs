@@ -7,6 +7,7 @@ use std::cell::RefCell;
 
 use rotorpath_core::reproduction::{Check, RUN_END_SECS, Reproduction, Verdict};
 
+use crate::flight::Flight;
 use crate::telemetry::Telemetry;
 use crate::ui::LazyHover as _;
 
@@ -59,14 +60,14 @@ pub fn from_start(telemetry: &Telemetry) -> bool {
 }
 
 /// The checks panel, when the scenario names a published run (`reproduces`).
-pub fn show(app: &crate::RotorApp, ui: &mut egui::Ui) {
-    let Some(run) = app.flight.scenario().reproduces else {
+pub fn show(ui: &mut egui::Ui, flight: &Flight, cache: &ChecksCache) {
+    let Some(run) = flight.scenario().reproduces else {
         return;
     };
     egui::CollapsingHeader::new(run.title())
         .default_open(true)
         .show(ui, |ui| {
-            if !from_start(app.flight.telemetry()) {
+            if !from_start(flight.telemetry()) {
                 ui.label(
                     egui::RichText::new(
                         "the flight's start has left the history (the last minute is kept): \
@@ -75,7 +76,7 @@ pub fn show(app: &crate::RotorApp, ui: &mut egui::Ui) {
                     .weak(),
                 );
             }
-            for c in app.checks.checks(run, app.flight.telemetry()) {
+            for c in cache.checks(run, flight.telemetry()) {
                 let (mark, color, seen) = match &c.verdict {
                     Verdict::Pending => ("…", ui.visuals().weak_text_color(), String::new()),
                     // Not the thrust arrow's green: the e2e test counts that colour.

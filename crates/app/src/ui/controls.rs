@@ -3,9 +3,42 @@
 
 use rotorpath_core::contender::Contender;
 
-use crate::app::RotorApp;
+use crate::command::{Command, Commands};
 use crate::flight::COMPARE_NONE;
+use crate::flight::Flight;
 use crate::params::{self, Group, Param, Slot};
+use crate::ui::checks::ChecksCache;
+use crate::view::ViewSettings;
+
+/// The controls' own state: the preset chosen last and the scenario editor window.
+#[derive(Debug, Default)]
+pub struct ControlsState {
+    /// Index into [`crate::view::presets`] of the last preset chosen.
+    pub preset: usize,
+    /// Text of the scenario editor window.
+    pub toml_text: String,
+    /// Scenario editor window open?
+    pub show_toml: bool,
+}
+
+/// What the controls panel edits and reads: the flight and the view it edits, its own state,
+/// the atlas window's switch; the checks' cache it reads; and the [`Commands`] it asks the app
+/// for the rest (the status bar, the camera, exports, links).
+#[derive(Debug)]
+pub struct Controls<'a> {
+    /// The flight: buttons, sliders, presets, the comparison, the start and the path.
+    pub flight: &'a mut Flight,
+    /// The view section.
+    pub view: &'a mut ViewSettings,
+    /// The preset menu and the scenario editor.
+    pub own: &'a mut ControlsState,
+    /// The "Atlas" button opens and closes its window.
+    pub atlas_open: &'a mut bool,
+    /// The reproductions' verdicts (read).
+    pub checks: &'a ChecksCache,
+    /// What the panel asks of the app.
+    pub commands: &'a mut Commands,
+}
 
 /// Hover text of the paper's gain sliders on a flight under Lee's controller.
 const NOT_FOR_LEE: &str = "Lee's controller does not read the paper's [gains]: its gains are \
@@ -37,17 +70,17 @@ fn visible_row(ui: &mut egui::Ui, id: egui::Id, add: impl FnOnce(&mut egui::Ui))
 /// A slider for one named parameter: label, span, scale and hover text from the table. The
 /// paper's gains are disabled under Lee's controller (the core refuses them there). Laid out
 /// only when in view ([`visible_row`]).
-fn param_slider(app: &mut RotorApp, ui: &mut egui::Ui, p: &Param) {
+fn param_slider(ctl: &mut Controls<'_>, ui: &mut egui::Ui, p: &Param) {
     let id = ui.make_persistent_id(("param-row", p.name));
-    visible_row(ui, id, |ui| param_slider_row(app, ui, p));
+    visible_row(ui, id, |ui| param_slider_row(ctl, ui, p));
 }
 
-fn param_slider_row(app: &mut RotorApp, ui: &mut egui::Ui, p: &Param) {
-    let Some(mut value) = app.flight.param(p.name) else {
+fn param_slider_row(ctl: &mut Controls<'_>, ui: &mut egui::Ui, p: &Param) {
+    let Some(mut value) = ctl.flight.param(p.name) else {
         return;
     };
     let (lo, hi) = p.slider;
-    let enabled = !(app.flight.is_lee() && matches!(p.slot, Slot::Gain(_)));
+    let enabled = !(ctl.flight.is_lee() && matches!(p.slot, Slot::Gain(_)));
     let mut slider = egui::Slider::new(&mut value, lo..=hi)
         .logarithmic(p.logarithmic)
         .text(p.label);
@@ -64,19 +97,19 @@ fn param_slider_row(app: &mut RotorApp, ui: &mut egui::Ui, p: &Param) {
         })
         .on_disabled_hover_text(NOT_FOR_LEE);
     if response.changed() {
-        let set = app.flight.set_param(p.name, value);
-        app.report(set);
+        let set = ctl.flight.set_param(p.name, value);
+        ctl.commands.report(set);
     }
 }
 
 /// A collapsible group of sliders; `open` at first. (A slider costs its layout every frame,
 /// scrolled out of view or not: the sections that restart the flight start closed.)
-fn section(app: &mut RotorApp, ui: &mut egui::Ui, title: &str, group: Group, open: bool) {
+fn section(ctl: &mut Controls<'_>, ui: &mut egui::Ui, title: &str, group: Group, open: bool) {
     egui::CollapsingHeader::new(title)
         .default_open(open)
         .show(ui, |ui| {
             for p in params::in_group(group) {
-                param_slider(app, ui, p);
+                param_slider(ctl, ui, p);
             }
         });
 }
@@ -109,14 +142,14 @@ fn vec3_row(
     });
 }
 
-fn flight_buttons(app: &mut RotorApp, ui: &mut egui::Ui) {
+fn flight_buttons(ctl: &mut Controls<'_>, ui: &mut egui::Ui) {
     ui.horizontal(|ui| {
-        let running = app.flight.is_running();
+        let running = ctl.flight.is_running();
         if ui.button(if running { "Pause" } else { "Play" }).clicked() {
             if running {
-                app.flight.pause()
+                ctl.flight.pause()
             } else {
-                app.flight.play()
+                ctl.flight.play()
             }
         }
         if ui
@@ -124,41 +157,41 @@ fn flight_buttons(app: &mut RotorApp, ui: &mut egui::Ui) {
             .on_hover_text("One physics step of dt (pauses)")
             .clicked()
         {
-            app.flight.pause();
-            app.flight.step_n(1);
+            ctl.flight.pause();
+            ctl.flight.step_n(1);
         }
         if ui
             .button("Reset")
             .on_hover_text("Restart from the initial state")
             .clicked()
         {
-            app.flight.reset();
-            app.message = None;
+            ctl.flight.reset();
+            ctl.commands.push(Command::Message(None));
         }
         if ui
-            .selectable_label(app.atlas.open, "Atlas")
+            .selectable_label(*ctl.atlas_open, "Atlas")
             .on_hover_text(
                 "The convergence atlas: which starts converge, and how fast, over a grid of \
                  two start conditions or gains",
             )
             .clicked()
         {
-            app.atlas.open = !app.atlas.open;
+            *ctl.atlas_open = !*ctl.atlas_open;
         }
     });
     for p in params::in_group(Group::Clock) {
-        param_slider(app, ui, p);
+        param_slider(ctl, ui, p);
     }
 }
 
-fn start_editor(app: &mut RotorApp, ui: &mut egui::Ui) {
+fn start_editor(ctl: &mut Controls<'_>, ui: &mut egui::Ui) {
     egui::CollapsingHeader::new("Start (restarts the flight)")
         .default_open(true)
         .show(ui, |ui| {
             for p in params::in_group(Group::Start) {
-                param_slider(app, ui, p);
+                param_slider(ctl, ui, p);
             }
-            let initial = app.flight.scenario().initial;
+            let initial = ctl.flight.scenario().initial;
             let (mut position, mut velocity) = (initial.position, initial.velocity_body);
             let moved = vec3_edit(
                 ui,
@@ -175,19 +208,19 @@ fn start_editor(app: &mut RotorApp, ui: &mut egui::Ui) {
                 0.05,
             );
             if moved || sped {
-                let edited = app.flight.edit_start(|s| {
+                let edited = ctl.flight.edit_start(|s| {
                     s.initial.position = position;
                     s.initial.velocity_body = velocity;
                 });
-                app.report(edited);
+                ctl.commands.report(edited);
             }
         });
 }
 
-fn presets(app: &mut RotorApp, ui: &mut egui::Ui) {
-    let presets = crate::app::presets();
+fn presets(ctl: &mut Controls<'_>, ui: &mut egui::Ui) {
+    let presets = crate::view::presets();
     let current = presets
-        .get(app.preset)
+        .get(ctl.own.preset)
         .map_or_else(|| "—".to_owned(), |s| s.name.clone());
     let mut chosen = None;
     egui::ComboBox::from_label("preset")
@@ -196,7 +229,7 @@ fn presets(app: &mut RotorApp, ui: &mut egui::Ui) {
         .height(24.0 * (presets.len() as f32 + 1.0))
         .show_ui(ui, |ui| {
             for (i, s) in presets.iter().enumerate() {
-                if ui.selectable_label(i == app.preset, &s.name).clicked() {
+                if ui.selectable_label(i == ctl.own.preset, &s.name).clicked() {
                     chosen = Some(i);
                 }
             }
@@ -204,18 +237,18 @@ fn presets(app: &mut RotorApp, ui: &mut egui::Ui) {
     if let Some(i) = chosen
         && let Some(s) = presets.get(i)
     {
-        app.preset = i;
-        let loaded = app.flight.load(s.clone());
-        app.report(loaded);
-        app.frame_camera();
+        ctl.own.preset = i;
+        let loaded = ctl.flight.load(s.clone());
+        ctl.commands.report(loaded);
+        ctl.commands.push(Command::FrameCamera);
     }
     if ui
         .button("scenario TOML…")
         .on_hover_text("See, edit and load the scenario in the core's format")
         .clicked()
     {
-        app.toml_text = app.flight.scenario_toml();
-        app.show_toml = true;
+        ctl.own.toml_text = ctl.flight.scenario_toml();
+        ctl.own.show_toml = true;
     }
 }
 
@@ -224,13 +257,13 @@ fn compare_label(c: Option<Contender>) -> &'static str {
 }
 
 /// The comparison vehicle's controller, and the main vehicle's rotor limits.
-fn comparison(app: &mut RotorApp, ui: &mut egui::Ui) {
-    let current = app.flight.compare();
+fn comparison(ctl: &mut Controls<'_>, ui: &mut egui::Ui) {
+    let current = ctl.flight.compare();
     let mut chosen = None;
     egui::ComboBox::from_label("compare with")
         .selected_text(compare_label(current))
         .show_ui(ui, |ui| {
-            for c in app.flight.offered_comparisons() {
+            for c in ctl.flight.offered_comparisons() {
                 if ui
                     .selectable_label(c == current, compare_label(c))
                     .clicked()
@@ -246,15 +279,15 @@ fn comparison(app: &mut RotorApp, ui: &mut egui::Ui) {
              controller (its trail and plot lines in pink); both restart when chosen",
         );
     if let Some(c) = chosen {
-        app.flight.set_compare(c);
+        ctl.flight.set_compare(c);
     }
-    if let Some(reason) = app.flight.comparison().and_then(|c| c.reason()) {
+    if let Some(reason) = ctl.flight.comparison().and_then(|c| c.reason()) {
         ui.label(
             egui::RichText::new(format!("cannot fly: {reason}")).color(ui.visuals().warn_fg_color),
         );
     }
-    let [lo, hi] = app.flight.rotor_limits_when_on();
-    let mut on = app.flight.rotor_limits().is_some();
+    let [lo, hi] = ctl.flight.rotor_limits_when_on();
+    let mut on = ctl.flight.rotor_limits().is_some();
     if ui
         .checkbox(&mut on, "rotor limits")
         .on_hover_text(format!(
@@ -263,83 +296,83 @@ fn comparison(app: &mut RotorApp, ui: &mut egui::Ui) {
         ))
         .changed()
     {
-        let set = app.flight.set_rotor_limits(on);
-        app.report(set);
+        let set = ctl.flight.set_rotor_limits(on);
+        ctl.commands.report(set);
     }
 }
 
-fn view(app: &mut RotorApp, ui: &mut egui::Ui) {
+fn view(ctl: &mut Controls<'_>, ui: &mut egui::Ui) {
     egui::CollapsingHeader::new("View")
         .default_open(false)
         .show(ui, |ui| {
-            ui.checkbox(&mut app.view.follow, "follow the vehicle")
+            ui.checkbox(&mut ctl.view.follow, "follow the vehicle")
                 .on_hover_text("Keep the camera target on the quadrotor");
-            ui.add(egui::Slider::new(&mut app.view.model_scale, 1.0..=12.0).text("model scale"))
+            ui.add(egui::Slider::new(&mut ctl.view.model_scale, 1.0..=12.0).text("model scale"))
                 .on_hover_text(
                     "Enlarge the quadrotor so it stays visible next to a path tens of metres long",
                 );
-            ui.checkbox(&mut app.view.show_plots, "plots");
-            ui.checkbox(&mut app.view.inset, "close-up of the vehicle")
+            ui.checkbox(&mut ctl.view.show_plots, "plots");
+            ui.checkbox(&mut ctl.view.inset, "close-up of the vehicle")
                 .on_hover_text("An inset that follows the quadrotor at a few arm lengths, seen from the main camera's side");
-        let mut fly_on = app.flight.fly_on();
+        let mut fly_on = ctl.flight.fly_on();
         if ui
             .checkbox(&mut fly_on, "fly on past the scenario's duration")
             .on_hover_text("Off: stop (\"completed\") at the scenario's duration, as `rotorpath simulate` does")
             .changed()
         {
-            app.flight.set_fly_on(fly_on);
+            ctl.flight.set_fly_on(fly_on);
         }
             if ui.button("frame the path").clicked() {
-                app.frame_camera();
+                ctl.commands.push(Command::FrameCamera);
             }
         });
 }
 
 /// Draw the controls panel.
-pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
+pub fn show(ctl: &mut Controls<'_>, ui: &mut egui::Ui) {
     ui.add_space(4.0);
-    flight_buttons(app, ui);
-    crate::ui::share::show(app, ui);
+    flight_buttons(ctl, ui);
+    crate::ui::share::show(ui, ctl.commands);
     ui.separator();
-    presets(app, ui);
-    crate::ui::checks::show(app, ui);
-    crate::ui::why::show(app, ui);
-    crate::ui::path::show(app, ui);
+    presets(ctl, ui);
+    crate::ui::checks::show(ui, ctl.flight, ctl.checks);
+    crate::ui::why::show(ui, ctl.flight);
+    crate::ui::path::show(ui, ctl.flight, ctl.commands);
     ui.separator();
-    comparison(app, ui);
+    comparison(ctl, ui);
     ui.separator();
-    let gains = if app.flight.is_lee() {
+    let gains = if ctl.flight.is_lee() {
         "Mission gains (the paper's controller only)"
     } else {
         "Mission gains (live)"
     };
-    section(app, ui, gains, Group::Gains, true);
-    section(app, ui, "Timing law (live)", Group::DesiredSpeed, true);
-    section(app, ui, "Yaw (live)", Group::Yaw, true);
+    section(ctl, ui, gains, Group::Gains, true);
+    section(ctl, ui, "Timing law (live)", Group::DesiredSpeed, true);
+    section(ctl, ui, "Yaw (live)", Group::Yaw, true);
     section(
-        app,
+        ctl,
         ui,
         "Actuators and sensors (restart the flight)",
         Group::RealWorld,
         false,
     );
     ui.separator();
-    start_editor(app, ui);
+    start_editor(ctl, ui);
     ui.separator();
     section(
-        app,
+        ctl,
         ui,
         "Real world (restarts the flight)",
         Group::World,
         false,
     );
     ui.separator();
-    view(app, ui);
+    view(ctl, ui);
 }
 
 /// The scenario editor window.
-pub fn toml_window(app: &mut RotorApp, ctx: &egui::Context) {
-    let mut open = app.show_toml;
+pub fn toml_window(ctl: &mut Controls<'_>, ctx: &egui::Context) {
+    let mut open = ctl.own.show_toml;
     let mut load = false;
     egui::Window::new("Scenario (TOML)")
         .open(&mut open)
@@ -348,24 +381,24 @@ pub fn toml_window(app: &mut RotorApp, ctx: &egui::Context) {
             ui.horizontal(|ui| {
                 load = ui.button("load").clicked();
                 if ui.button("current").clicked() {
-                    app.toml_text = app.flight.scenario_toml();
+                    ctl.own.toml_text = ctl.flight.scenario_toml();
                 }
             });
             egui::ScrollArea::vertical()
                 .max_height(420.0)
                 .show(ui, |ui| {
                     ui.add(
-                        egui::TextEdit::multiline(&mut app.toml_text)
+                        egui::TextEdit::multiline(&mut ctl.own.toml_text)
                             .code_editor()
                             .desired_width(f32::INFINITY),
                     );
                 });
         });
-    app.show_toml = open;
+    ctl.own.show_toml = open;
     if load {
-        let loaded = app.flight.load_toml(&app.toml_text);
-        if app.report(loaded) {
-            app.frame_camera();
+        let loaded = ctl.flight.load_toml(&ctl.own.toml_text);
+        if ctl.commands.report(loaded) {
+            ctl.commands.push(Command::FrameCamera);
         }
     }
 }

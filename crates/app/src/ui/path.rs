@@ -2,7 +2,8 @@
 
 use rotorpath_core::PathSpec;
 
-use crate::app::RotorApp;
+use crate::command::{Command, Commands};
+use crate::flight::Flight;
 
 const KINDS: [&str; 5] = ["paper", "circle", "helix", "line", "lemniscate"];
 
@@ -58,8 +59,8 @@ fn scalar(ui: &mut egui::Ui, label: &str, hover: &str, v: &mut f64, min: f64) ->
 }
 
 /// Draw the path chooser and its parameters.
-pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
-    let mut path = app.flight.scenario().path.clone();
+pub fn show(ui: &mut egui::Ui, flight: &mut Flight, commands: &mut Commands) {
+    let mut path = flight.scenario().path.clone();
     let mut changed = false;
     egui::CollapsingHeader::new("Path p_d(γ)")
         .default_open(false)
@@ -122,9 +123,9 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
             }
         });
     if changed {
-        let edited = app.flight.edit_start(|s| s.path = path);
-        if app.report(edited) {
-            app.frame_camera();
+        let edited = flight.edit_start(|s| s.path = path);
+        if commands.report(edited) {
+            commands.push(Command::FrameCamera);
         }
     }
 }

@@ -10,10 +10,19 @@ use egui_plot::{
 };
 use rotorpath_core::Sample;
 
-use crate::app::RotorApp;
 use crate::flight::{Flight, true_e1};
 use crate::render::mesh::colors;
 use crate::telemetry::Telemetry;
+
+/// What the plots read: the flight, and whether the 3D view is there (the plots then paint
+/// their background through it, `fill.rs`).
+#[derive(Clone, Copy, Debug)]
+pub struct Plotted<'a> {
+    /// The flight plotted (and its comparison).
+    pub flight: &'a Flight,
+    /// The 3D view runs (wgpu).
+    pub has_scene: bool,
+}
 
 /// Component colours (x, y, z).
 const XYZ: [Color32; 3] = [
@@ -37,13 +46,13 @@ const MAX_POINTS: usize = 200;
 
 /// A line of what the controller computed (errors, thrust, torques, V4, …): samples where it
 /// could not be evaluated ([`Sample::controlled`] false) have no point.
-fn series(app: &RotorApp, f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
-    series_of(app.flight.telemetry(), f)
+fn series(src: &Plotted<'_>, f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
+    series_of(src.flight.telemetry(), f)
 }
 
 /// A line of the state (altitude, γ, γ̇): a point at every sample.
-fn state_series(app: &RotorApp, f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
-    points_of(app.flight.telemetry(), f, false)
+fn state_series(src: &Plotted<'_>, f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
+    points_of(src.flight.telemetry(), f, false)
 }
 
 fn series_of(telemetry: &Telemetry, f: impl Fn(&Sample) -> f64) -> PlotPoints<'static> {
@@ -69,8 +78,12 @@ fn points_of(
 }
 
 /// The comparison's line of `f`, named `what <contender>`, if a comparison flies.
-fn compare_line(app: &RotorApp, what: &str, f: impl Fn(&Sample) -> f64) -> Option<Line<'static>> {
-    let c = app.flight.comparison()?;
+fn compare_line(
+    src: &Plotted<'_>,
+    what: &str,
+    f: impl Fn(&Sample) -> f64,
+) -> Option<Line<'static>> {
+    let c = src.flight.comparison()?;
     let flight = c.flight()?;
     Some(
         Line::new(
@@ -112,8 +125,8 @@ pub fn e1_norm_series(flight: &Flight) -> Vec<(&'static str, PlotPoints<'static>
 
 /// The ‖e1‖ lines as drawn: the truth in white, what the controller saw dimmer and thinner
 /// behind it, the comparison's in its colour.
-fn e1_lines(app: &RotorApp) -> Vec<Line<'static>> {
-    let mut lines: Vec<Line<'static>> = e1_norm_series(&app.flight)
+fn e1_lines(src: &Plotted<'_>) -> Vec<Line<'static>> {
+    let mut lines: Vec<Line<'static>> = e1_norm_series(src.flight)
         .into_iter()
         .map(|(name, points)| {
             let line = Line::new(name, points);
@@ -126,7 +139,7 @@ fn e1_lines(app: &RotorApp) -> Vec<Line<'static>> {
         .collect();
     // Truth on top.
     lines.reverse();
-    lines.extend(compare_line(app, "|e1|", e1_norm));
+    lines.extend(compare_line(src, "|e1|", e1_norm));
     lines
 }
 
@@ -422,7 +435,7 @@ fn plot(id: &str, title: &str, width: f32, height: f32) -> Plot<'static> {
 }
 
 fn vector_plot(
-    app: &RotorApp,
+    src: &Plotted<'_>,
     ui: &mut egui::Ui,
     id: &str,
     title: &str,
@@ -434,50 +447,50 @@ fn vector_plot(
         .iter()
         .enumerate()
         .map(|(i, c)| {
-            Line::new(format!("{id}{c}"), series(app, move |s| get(s)[i]))
+            Line::new(format!("{id}{c}"), series(src, move |s| get(s)[i]))
                 .color(XYZ[i])
                 .width(1.5)
         })
         .chain(extra)
         .collect();
     let plot = plot(id, title, ui.available_width(), height);
-    show_plot(ui, id, plot, lines, app.scene.is_some());
+    show_plot(ui, id, plot, lines, src.has_scene);
 }
 
-fn thrust_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
-    let t = Line::new("T", series(app, |s| s.thrust))
+fn thrust_plot(src: &Plotted<'_>, ui: &mut egui::Ui, height: f32) {
+    let t = Line::new("T", series(src, |s| s.thrust))
         .color(T_COLOR)
         .width(2.0);
-    let td = Line::new("Td", series(app, |s| s.thrust_desired))
+    let td = Line::new("Td", series(src, |s| s.thrust_desired))
         .color(TD_COLOR)
         .style(LineStyle::dashed_loose());
     let n: Vec<Line<'static>> = (0..3)
         .map(|i| {
-            Line::new(format!("n{}", i + 1), series(app, move |s| s.torque[i]))
+            Line::new(format!("n{}", i + 1), series(src, move |s| s.torque[i]))
                 .color(XYZ[i])
                 .width(1.0)
         })
         .collect();
-    let compare = compare_line(app, "T", |s| s.thrust);
+    let compare = compare_line(src, "T", |s| s.thrust);
     let lines = [t, td].into_iter().chain(n).chain(compare).collect();
     let title = "Fig. 3: T, Td [N], n1–n3 [N m]";
     let plot = plot("thrust", title, ui.available_width(), height);
-    show_plot(ui, "thrust", plot, lines, app.scene.is_some());
+    show_plot(ui, "thrust", plot, lines, src.has_scene);
 }
 
-fn altitude_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
-    let main = Line::new("altitude", state_series(app, altitude))
+fn altitude_plot(src: &Plotted<'_>, ui: &mut egui::Ui, height: f32) {
+    let main = Line::new("altitude", state_series(src, altitude))
         .color(T_COLOR)
         .width(1.5);
-    let reference = Line::new("p_d altitude", series(app, |s| -s.reference.z))
+    let reference = Line::new("p_d altitude", series(src, |s| -s.reference.z))
         .color(TD_COLOR)
         .style(LineStyle::dashed_loose());
-    let compare = compare_line(app, "altitude", altitude);
+    let compare = compare_line(src, "altitude", altitude);
     // With [sensors]: the altitude the controller was reading (held, noisy), beside the truth.
-    let measured = app.flight.sim().sensors().is_some().then(|| {
+    let measured = src.flight.sim().sensors().is_some().then(|| {
         Line::new(
             "measured altitude",
-            state_series(app, |s| -s.measured_position.unwrap_or(s.position_world).z),
+            state_series(src, |s| -s.measured_position.unwrap_or(s.position_world).z),
         )
         .color(T_COLOR.gamma_multiply(0.5))
         .width(1.0)
@@ -488,18 +501,18 @@ fn altitude_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
         .chain(compare)
         .collect();
     let plot = plot("altitude", "altitude −z [m]", ui.available_width(), height);
-    show_plot(ui, "altitude", plot, lines, app.scene.is_some());
+    show_plot(ui, "altitude", plot, lines, src.has_scene);
 }
 
-fn gamma_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
-    let g = Line::new("γ", state_series(app, |s| s.gamma))
+fn gamma_plot(src: &Plotted<'_>, ui: &mut egui::Ui, height: f32) {
+    let g = Line::new("γ", state_series(src, |s| s.gamma))
         .color(T_COLOR)
         .width(1.5);
-    let gd = Line::new("dγ/dt", state_series(app, |s| s.gamma_dot))
+    let gd = Line::new("dγ/dt", state_series(src, |s| s.gamma_dot))
         .color(TD_COLOR)
         .width(1.5);
     let plot = plot("gamma", "Fig. 4: γ, dγ/dt", ui.available_width(), height);
-    show_plot(ui, "gamma", plot, vec![g, gd], app.scene.is_some());
+    show_plot(ui, "gamma", plot, vec![g, gd], src.has_scene);
 }
 
 /// Axis label for a log10 value: `1e-3` on whole decades, `2.5e-3` between them.
@@ -511,9 +524,9 @@ fn log_label(log10: f64) -> String {
     }
 }
 
-fn v4_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
+fn v4_plot(src: &Plotted<'_>, ui: &mut egui::Ui, height: f32) {
     // log10 on the data, powers of ten on the axis: egui_plot has no log scale.
-    let v4 = Line::new("V4", series(app, |s| s.v4.max(1e-30).log10()))
+    let v4 = Line::new("V4", series(src, |s| s.v4.max(1e-30).log10()))
         .color(V4_COLOR)
         .width(2.0);
     let plot = plot("v4", "V4, eq. (20), log axis", ui.available_width(), height)
@@ -531,10 +544,10 @@ fn v4_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
             };
             Some(format!("t = {:.2} s\nV4 = {:.3e}", p.x, 10f64.powf(p.y)))
         });
-    show_plot(ui, "v4", plot, vec![v4], app.scene.is_some());
+    show_plot(ui, "v4", plot, vec![v4], src.has_scene);
 }
 
-fn rotor_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
+fn rotor_plot(src: &Plotted<'_>, ui: &mut egui::Ui, height: f32) {
     // Not the front-rotor orange of the scene: the e2e test counts that colour as the quad.
     let colors = [
         Color32::from_rgb(255, 140, 100),
@@ -546,7 +559,7 @@ fn rotor_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
         .map(|i| {
             Line::new(
                 format!("F{}", i + 1),
-                series(app, move |s| s.rotor_forces[i]),
+                series(src, move |s| s.rotor_forces[i]),
             )
             .color(colors[i])
             .width(1.0)
@@ -554,16 +567,16 @@ fn rotor_plot(app: &RotorApp, ui: &mut egui::Ui, height: f32) {
         .collect();
     let title = "Rotor forces F1–F4 [N], eqs. (4)–(7)";
     let plot = plot("rotors", title, ui.available_width(), height);
-    show_plot(ui, "rotors", plot, lines, app.scene.is_some());
+    show_plot(ui, "rotors", plot, lines, src.has_scene);
 }
 
 /// The plots for a narrow screen: two columns of fixed height, in the caller's scroll area.
-pub fn show_narrow(app: &RotorApp, ui: &mut egui::Ui) {
+pub fn show_narrow(src: &Plotted<'_>, ui: &mut egui::Ui) {
     let height = 150.0;
-    let e1_lines = e1_lines(app);
+    let e1_lines = e1_lines(src);
     ui.columns(2, |cols| {
         vector_plot(
-            app,
+            src,
             &mut cols[0],
             "e1",
             "Fig. 2: e1 [m]",
@@ -571,41 +584,41 @@ pub fn show_narrow(app: &RotorApp, ui: &mut egui::Ui) {
             true_e1,
             e1_lines,
         );
-        vector_plot(app, &mut cols[1], "e2", "e2", height, |s| s.e2, Vec::new());
+        vector_plot(src, &mut cols[1], "e2", "e2", height, |s| s.e2, Vec::new());
     });
     ui.columns(2, |cols| {
-        vector_plot(app, &mut cols[0], "e3", "e3", height, |s| s.e3, Vec::new());
-        vector_plot(app, &mut cols[1], "e4", "e4", height, |s| s.e4, Vec::new());
+        vector_plot(src, &mut cols[0], "e3", "e3", height, |s| s.e3, Vec::new());
+        vector_plot(src, &mut cols[1], "e4", "e4", height, |s| s.e4, Vec::new());
     });
     ui.columns(2, |cols| {
-        thrust_plot(app, &mut cols[0], height);
-        altitude_plot(app, &mut cols[1], height);
+        thrust_plot(src, &mut cols[0], height);
+        altitude_plot(src, &mut cols[1], height);
     });
     ui.columns(2, |cols| {
-        gamma_plot(app, &mut cols[0], height);
-        v4_plot(app, &mut cols[1], height);
+        gamma_plot(src, &mut cols[0], height);
+        v4_plot(src, &mut cols[1], height);
     });
-    rotor_plot(app, ui, height);
+    rotor_plot(src, ui, height);
 }
 
 /// Draw the plots panel: errors e1–e4 on the top row (‖e1‖ with e1), thrust, altitude, γ, V4
 /// and rotors below.
-pub fn show(app: &RotorApp, ui: &mut egui::Ui) {
+pub fn show(src: &Plotted<'_>, ui: &mut egui::Ui) {
     let height = ((ui.available_height() - 12.0) * 0.5).max(60.0);
-    let e1_lines = e1_lines(app);
+    let e1_lines = e1_lines(src);
     ui.columns(4, |cols| {
         let e1_title = "Fig. 2: e1 [m]";
-        vector_plot(app, &mut cols[0], "e1", e1_title, height, true_e1, e1_lines);
-        vector_plot(app, &mut cols[1], "e2", "e2", height, |s| s.e2, Vec::new());
-        vector_plot(app, &mut cols[2], "e3", "e3", height, |s| s.e3, Vec::new());
-        vector_plot(app, &mut cols[3], "e4", "e4", height, |s| s.e4, Vec::new());
+        vector_plot(src, &mut cols[0], "e1", e1_title, height, true_e1, e1_lines);
+        vector_plot(src, &mut cols[1], "e2", "e2", height, |s| s.e2, Vec::new());
+        vector_plot(src, &mut cols[2], "e3", "e3", height, |s| s.e3, Vec::new());
+        vector_plot(src, &mut cols[3], "e4", "e4", height, |s| s.e4, Vec::new());
     });
     ui.columns(5, |cols| {
-        thrust_plot(app, &mut cols[0], height);
-        altitude_plot(app, &mut cols[1], height);
-        gamma_plot(app, &mut cols[2], height);
-        v4_plot(app, &mut cols[3], height);
-        rotor_plot(app, &mut cols[4], height);
+        thrust_plot(src, &mut cols[0], height);
+        altitude_plot(src, &mut cols[1], height);
+        gamma_plot(src, &mut cols[2], height);
+        v4_plot(src, &mut cols[3], height);
+        rotor_plot(src, &mut cols[4], height);
     });
 }
 

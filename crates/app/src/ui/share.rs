@@ -1,10 +1,11 @@
 //! The share and export row: copy link, and the flight (CSV), scenario (TOML) and plots (PNG)
 //! as downloads.
 
-use crate::app::{ExportKind, RotorApp};
+use crate::command::{Command, Commands};
+use crate::export::ExportKind;
 
-/// Draw the row.
-pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
+/// Draw the row; a click asks for the link or the export ([`Command`]).
+pub fn show(ui: &mut egui::Ui, commands: &mut Commands) {
     ui.horizontal_wrapped(|ui| {
         if ui
             .button("copy link")
@@ -14,7 +15,7 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
             )
             .clicked()
         {
-            crate::share::copy_link(app, ui.ctx());
+            commands.push(Command::CopyLink);
         }
         ui.label("export:");
         for (label, kind, hover) in [
@@ -33,7 +34,7 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
         ] {
             if ui.button(label).on_hover_text(hover).clicked() {
                 // The outcome (or why not) is in the status bar.
-                let _ = app.export(kind);
+                commands.push(Command::Export(kind));
             }
         }
     });

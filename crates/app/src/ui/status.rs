@@ -1,7 +1,8 @@
 //! The status bar: time, speed, frame rate, |e1|, stop reason, timing-law conditions.
 
 use super::{LazyHover as _, num};
-use crate::app::RotorApp;
+use crate::flight::Flight;
+use crate::view::FrameStats;
 
 /// The status bar's words for the wind's constant part `wind` (m/s, NED): its speed and the
 /// compass direction it blows toward; `None` without wind.
@@ -28,43 +29,43 @@ pub fn wind_label(wind: [f64; 3]) -> Option<String> {
 }
 
 /// Draw the status bar.
-pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
-    let state = app.flight.state();
+pub fn show(ui: &mut egui::Ui, flight: &Flight, stats: &FrameStats, message: Option<&str>) {
+    let state = flight.state();
     let s = &state.sample;
     ui.horizontal_wrapped(|ui| {
         ui.strong("rotorpath");
         ui.separator();
         ui.label(format!("t = {} s", num(s.t, 2)))
             .lazy_hover_text("Simulated time since the start of the flight");
-        ui.label(format!("×{} real time", num(app.stats.real_time_factor, 2)))
+        ui.label(format!("×{} real time", num(stats.real_time_factor, 2)))
             .lazy_hover_text("Simulated seconds per wall-clock second (the speed factor when it keeps up)");
-        ui.label(format!("{} fps", num(app.stats.fps, 0)));
-        ui.label(format!("{} ms/frame ({} sim)", num(app.stats.ui_ms, 2), num(app.stats.step_ms, 2)))
+        ui.label(format!("{} fps", num(stats.fps, 0)));
+        ui.label(format!("{} ms/frame ({} sim)", num(stats.ui_ms, 2), num(stats.step_ms, 2)))
             .lazy_hover_text("Time the app spends per frame stepping the simulation and laying out the UI and plots");
         ui.separator();
         ui.label(format!("|e1| = {} m", num(state.e1_norm, 4)))
             .lazy_hover_text("Position error e1 = p − p_d(γ), eq. (11)");
         ui.label(format!("T = {} N", num(s.thrust, 2))).lazy_hover_text("Applied thrust T, eq. (17)");
         ui.label(format!("dγ/dt = {}", num(s.gamma_dot, 3))).lazy_hover_text("Path parameter rate, timing law (28)/(29)");
-        let environment = app.flight.sim().environment().map(rotorpath_core::environment::Environment::spec);
+        let environment = flight.sim().environment().map(rotorpath_core::environment::Environment::spec);
         if let Some(text) = environment.and_then(|e| wind_label(e.wind)) {
             ui.label(text).lazy_hover_text("environment.wind, the constant part (the white arrow in the 3D view; turbulence and gusts come on top)");
         }
         ui.separator();
         let status = egui::RichText::new(&state.status);
-        if app.flight.is_stopped() {
-            let completed = matches!(app.flight.sim().stop_reason(), Some(rotorpath_core::StopReason::Completed));
+        if flight.is_stopped() {
+            let completed = matches!(flight.sim().stop_reason(), Some(rotorpath_core::StopReason::Completed));
             let color = if completed { ui.visuals().warn_fg_color } else { ui.visuals().error_fg_color };
             ui.label(status.color(color).strong());
         } else {
             ui.label(status);
         }
-        if let Some(tc) = app.flight.timing_conditions().filter(|tc| !tc.holds) {
+        if let Some(tc) = flight.timing_conditions().filter(|tc| !tc.holds) {
             let text = tc.message().unwrap_or_else(|| crate::flight::timing_warning(tc));
             ui.label(egui::RichText::new(format!("! {text}")).color(ui.visuals().warn_fg_color))
                 .lazy_hover_text("Conditions of the timing law: (28) needs ε < g·α, (29) needs kγ < g·α (Lemma 3)");
         }
-        if let Some(c) = app.flight.comparison() {
+        if let Some(c) = flight.comparison() {
             ui.separator();
             let text = match c.flight() {
                 Some(f) => {
@@ -82,7 +83,7 @@ pub fn show(app: &mut RotorApp, ui: &mut egui::Ui) {
             ui.label(text)
                 .lazy_hover_text("The comparison vehicle (translucent, pink trail): same start, same simulated time");
         }
-        if let Some(msg) = &app.message {
+        if let Some(msg) = message {
             ui.separator();
             ui.label(egui::RichText::new(msg).color(ui.visuals().error_fg_color));
         }

@@ -12,7 +12,7 @@ use rotorpath_core::control::{AnyController, ControlError, Gains, TimingState};
 use rotorpath_core::explain::{LeeWhy, PaperWhy};
 use rotorpath_core::{TimingConditions, TimingLaw};
 
-use crate::app::RotorApp;
+use crate::flight::Flight;
 
 /// What each equation number says, for its hover text.
 pub const EQUATIONS: [(&str, &str); 11] = [
@@ -372,12 +372,12 @@ fn lee(ui: &mut egui::Ui, w: &LeeWhy) {
 
 /// The collapsible "Why it converges" panel (closed by default; it reads the current sample
 /// only while open).
-pub fn show(app: &RotorApp, ui: &mut egui::Ui) {
+pub fn show(ui: &mut egui::Ui, flight: &Flight) {
     egui::CollapsingHeader::new("Why it converges (V4, (20))")
         .id_salt("why-it-converges")
         .default_open(false)
         .show(ui, |ui| {
-            let sim = app.flight.sim();
+            let sim = flight.sim();
             let sample = sim.sample();
             if !sample.controlled {
                 // Nothing to explain with: no number of the controller's is this state's.
@@ -394,7 +394,7 @@ pub fn show(app: &RotorApp, ui: &mut egui::Ui) {
                 AnyController::Paper(c) => {
                     let w = PaperWhy::of(&c.gains, &sample);
                     let now = c.timing_state(&sim.controller_input());
-                    paper(ui, &w, &c.gains, app.flight.timing_conditions(), now);
+                    paper(ui, &w, &c.gains, flight.timing_conditions(), now);
                 }
                 AnyController::Lee(_) => lee(ui, &LeeWhy::of(&sample)),
             }
