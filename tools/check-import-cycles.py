@@ -10,6 +10,8 @@ through `mod name;` declarations. It has an edge A -> B when code in A names an 
   literals removed first, so a doc link such as [`super::Controller`] is not an edge;
 - a bare path that starts with a child module of the current module (`run::simulate(…)` or
   `pub use merge::MergeArgs;` in `sweep/mod.rs`): that is the same dependency as `self::run::…`.
+- a bare path that starts with a name the current module imported (`use crate::ui;`, then
+  `ui::status::show(…)`): the path is read as the import's, `crate::ui::status::show`.
 
 A path is resolved to the file of the module it names: `a::b::C` is the file of the deepest
 module on the path (src/a/b.rs or src/a/b/mod.rs, else the nearest ancestor's file). When the
@@ -42,9 +44,8 @@ import re
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-# The crates under crates/ that are checked. The app (crates/app) still has a circle; it is
-# added here by issue 19 item 5, which removes it.
-CRATES = ["core", "cli", "py"]
+# The crates under crates/ that are checked.
+CRATES = ["core", "cli", "py", "app"]
 
 TOKEN = re.compile(r"\$?[A-Za-z_][A-Za-z0-9_]*|r#[A-Za-z_][A-Za-z0-9_]*|::|[{}();,*]|\S")
 
@@ -268,6 +269,10 @@ class Crate:
                 rest = rest[1:]
         elif first in self.children.get(here, ()):
             m, rest = here, segs
+        elif first in self.imports.get(here, {}) and (here, first) not in seen:
+            # A name this module imported (`use crate::ui;` then `ui::status::show`).
+            target = self.imports[here][first]
+            return self.resolve(here, target + segs[1:], seen + ((here, first),))
         else:
             return None
         while rest and m + (rest[0],) in self.modules:
