@@ -53,9 +53,9 @@ pub struct RotorApp {
     pub checks: crate::ui::checks::ChecksCache,
     /// What the panels asked for and [`Self::apply`] has not yet carried out.
     commands: Commands,
-    /// A `step(n)` in progress (the page flies it in chunks: `web.rs`).
+    /// A `step(n)` in progress (the page flies it in chunks: `web/mod.rs`).
     pub pending_steps: Option<StepGoal>,
-    /// When a long `step(n)` last asked for a frame (`web.rs`).
+    /// When a long `step(n)` last asked for a frame (`web/mod.rs`).
     pub last_step_frame: Option<Instant>,
     /// The last file exported (the page also hands it to the browser as a download).
     pub last_export: Option<Export>,

@@ -1,5 +1,5 @@
 //! The arguments of `window.rotorpath`'s `set`, `load_scenario` and `atlas`, read without
-//! JavaScript: [`Arg`] is a JS value as plain Rust data (`web.rs` converts a `JsValue` into
+//! JavaScript: [`Arg`] is a JS value as plain Rust data (`web/js.rs` converts a `JsValue` into
 //! one, [`Arg::MAX_DEPTH`] levels deep), and the functions here are everything those methods
 //! do with it before the app changes. So the parsing can be tested, and fuzzed, natively
 //! (`tests/fuzz.rs`); the page calls the same functions.
@@ -31,7 +31,7 @@ pub enum Arg {
 }
 
 impl Arg {
-    /// How deep `web.rs` converts nested arrays and objects (the options of `atlas` are two
+    /// How deep `web/js.rs` converts nested arrays and objects (the options of `atlas` are two
     /// levels: the object, and the array of controllers).
     pub const MAX_DEPTH: usize = 4;
 

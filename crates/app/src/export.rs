@@ -1,6 +1,6 @@
 //! Export: the flight as CSV (the bytes `rotorpath simulate` writes for the same scenario), the
 //! scenario as TOML, the plots as PNG. Pure functions of the flight or of a screenshot, so the
-//! native tests check the bytes; the page hands them to the browser as downloads (`web.rs`).
+//! native tests check the bytes; the page hands them to the browser as downloads (`page.rs`).
 
 use rotorpath_core::csv::{header, push_row};
 

@@ -1,4 +1,4 @@
-//! The page's JS glue that the panels and exports need, below them (and below `web.rs`, the
+//! The page's JS glue that the panels and exports need, below them (and below `web/`, the
 //! wasm entry, which the panels do not import): calling a function `web/loader.js` or
 //! `web/atlas.js` defines (`call_page`), a download, the page's address and its address bar.
 //! Natively: the address is `index.html#…` and the address bar is nothing.

@@ -1,7 +1,7 @@
 //! The named parameters: one table ([`PARAMS`]) of name, label, unit, accepted range, slider
 //! span, doc and the field it reads and writes. [`crate::Flight::param`] and
 //! [`crate::Flight::set_param`], the sliders (`ui/controls.rs`), the script handle's
-//! `set`/`get`/`params` (`web.rs`) and docs/script-api.md's table all read it; a URL fragment of
+//! `set`/`get`/`params` (`web/mod.rs`) and docs/script-api.md's table all read it; a URL fragment of
 //! `name=value` pairs would too ([`Param::write`] applies one to a scenario before a flight
 //! exists).
 //!

@@ -3,256 +3,30 @@
 //! back as one-line strings (or `null` for success). The named parameters of `set`, `get` and
 //! `params` are the table in [`crate::params::PARAMS`]; `set` also takes the switches `plots`,
 //! `follow`, `rotor_limits` (numbers) and `compare` (a controller's name).
+//!
+//! Here: the flight's methods (state, parameters, play, steps, links, exports, scenarios);
+//! `atlas.rs` the atlas's methods and the workers' class, `js.rs` the values' conversions,
+//! `handle.rs` the handle and how a method reaches the app. Panels never import this module:
+//! what they need of the page is `crate::page`.
 
-use eframe::wasm_bindgen::{self, JsCast, JsValue, prelude::wasm_bindgen};
-use rotorpath_core::atlas::{Atlas, Cell};
+mod atlas;
+mod handle;
+mod js;
+
+use eframe::wasm_bindgen::{self, JsValue, prelude::wasm_bindgen};
 
 use crate::app::{ExportKind, RotorApp, web_options};
-use crate::args::{self, Arg, SetCommand};
-use crate::atlas::AtlasRequest;
-use crate::flight::{COMPARE_NONE, FlightState, StepProgress};
-use crate::params::PARAMS;
+use crate::args::{self, SetCommand};
 use crate::export;
+use crate::flight::{COMPARE_NONE, StepProgress};
+use crate::params::PARAMS;
+
+pub use atlas::AtlasWorker;
+use atlas::atlas_progress;
+use handle::NOT_RUNNING;
+pub use handle::WebHandle;
+use js::{checks_object, compare_state, number, set_field, to_arg};
 use rotorpath_core::Scenario;
-
-/// The running app, owned by the page.
-#[wasm_bindgen]
-pub struct WebHandle {
-    runner: eframe::WebRunner,
-}
-
-impl std::fmt::Debug for WebHandle {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("WebHandle")
-            .field("has_panicked", &self.runner.has_panicked())
-            .finish_non_exhaustive()
-    }
-}
-
-fn set_field(obj: &js_sys::Object, key: &str, value: &JsValue) {
-    // Reflect::set only fails on frozen objects or proxies; this one is fresh.
-    let _ = js_sys::Reflect::set(obj, &JsValue::from_str(key), value);
-}
-
-fn number(x: f64) -> JsValue {
-    // Never NaN to a script: non-finite values read as null.
-    if x.is_finite() {
-        JsValue::from_f64(x)
-    } else {
-        JsValue::NULL
-    }
-}
-
-/// `{name, t, px, py, pz, vx, vy, vz, T, e1_norm, steps, status}` of the comparison vehicle
-/// (the numbers `null` when it cannot fly the scenario; `status` then says why).
-fn compare_state(name: &str, state: Option<FlightState>, status: &str) -> JsValue {
-    let obj = js_sys::Object::new();
-    set_field(&obj, "name", &JsValue::from_str(name));
-    let keys = [
-        "t", "px", "py", "pz", "vx", "vy", "vz", "T", "e1_norm", "steps",
-    ];
-    let values = state.map(|st| {
-        let (s, p, v) = (
-            &st.sample,
-            st.sample.position_world,
-            st.sample.velocity_world,
-        );
-        [
-            s.t,
-            p.x,
-            p.y,
-            p.z,
-            v.x,
-            v.y,
-            v.z,
-            // Not computed where the controller could not be evaluated: null.
-            if s.controlled { s.thrust } else { f64::NAN },
-            if s.controlled { st.e1_norm } else { f64::NAN },
-            st.steps as f64,
-        ]
-    });
-    for (i, k) in keys.into_iter().enumerate() {
-        set_field(&obj, k, &values.map_or(JsValue::NULL, |v| number(v[i])));
-    }
-    set_field(&obj, "status", &JsValue::from_str(status));
-    JsValue::from(obj)
-}
-
-/// The checks of the published run the scenario reproduces, as the panel shows them
-/// (`ui::checks`; the core's `reproduction`): `{title, checks:
-/// [{label, verdict: "pass" | "fail" | "pending", seen}]}`, or `null` when the flight is none
-/// of them.
-fn checks_object(app: &RotorApp) -> JsValue {
-    use rotorpath_core::reproduction::Verdict;
-    let Some(run) = app.flight.scenario().reproduces else {
-        return JsValue::NULL;
-    };
-    let list = js_sys::Array::new();
-    for check in app.checks.checks(run, app.flight.telemetry()) {
-        let item = js_sys::Object::new();
-        set_field(&item, "label", &JsValue::from_str(check.label));
-        let (verdict, seen) = match &check.verdict {
-            Verdict::Pending => ("pending", JsValue::NULL),
-            Verdict::Pass(seen) => ("pass", JsValue::from_str(seen)),
-            Verdict::Fail(seen) => ("fail", JsValue::from_str(seen)),
-        };
-        set_field(&item, "verdict", &JsValue::from_str(verdict));
-        set_field(&item, "seen", &seen);
-        list.push(&item);
-    }
-    let obj = js_sys::Object::new();
-    set_field(&obj, "title", &JsValue::from_str(run.title()));
-    set_field(&obj, "checks", &list);
-    JsValue::from(obj)
-}
-
-/// `v` as plain data for [`crate::args`]: arrays and plain objects [`Arg::MAX_DEPTH`] levels
-/// deep (deeper ones, and functions, symbols and BigInts, as [`Arg::Other`]).
-fn to_arg(v: &JsValue) -> Arg {
-    to_arg_at(v, 0)
-}
-
-fn to_arg_at(v: &JsValue, depth: usize) -> Arg {
-    if v.is_undefined() {
-        Arg::Undefined
-    } else if v.is_null() {
-        Arg::Null
-    } else if let Some(b) = v.as_bool() {
-        Arg::Bool(b)
-    } else if let Some(x) = v.as_f64() {
-        Arg::Number(x)
-    } else if let Some(s) = v.as_string() {
-        Arg::Text(s)
-    } else if depth >= Arg::MAX_DEPTH || v.is_function() || v.is_symbol() || v.is_bigint() {
-        Arg::Other(crate::page::one_line(v))
-    } else if js_sys::Array::is_array(v) {
-        Arg::Array(
-            js_sys::Array::from(v)
-                .iter()
-                .map(|x| to_arg_at(&x, depth + 1))
-                .collect(),
-        )
-    } else if v.is_object() {
-        let obj: &js_sys::Object = v.unchecked_ref();
-        Arg::Object(
-            js_sys::Object::keys(obj)
-                .iter()
-                .map(|k| {
-                    let value = js_sys::Reflect::get(v, &k).unwrap_or(JsValue::UNDEFINED);
-                    (
-                        k.as_string().unwrap_or_default(),
-                        to_arg_at(&value, depth + 1),
-                    )
-                })
-                .collect(),
-        )
-    } else {
-        Arg::Other(crate::page::one_line(v))
-    }
-}
-
-fn atlas_progress(app: &RotorApp) -> JsValue {
-    let Some(run) = app.atlas.run.as_ref() else {
-        return JsValue::NULL;
-    };
-    let obj = js_sys::Object::new();
-    set_field(&obj, "id", &JsValue::from_f64(f64::from(run.id)));
-    set_field(&obj, "done", &JsValue::from_f64(run.done() as f64));
-    set_field(&obj, "total", &JsValue::from_f64(run.len() as f64));
-    set_field(&obj, "running", &JsValue::from_bool(run.is_running()));
-    set_field(&obj, "complete", &JsValue::from_bool(run.is_complete()));
-    set_field(&obj, "elapsed_secs", &number(run.elapsed_secs()));
-    let error = run
-        .error
-        .as_deref()
-        .map_or(JsValue::NULL, JsValue::from_str);
-    set_field(&obj, "error", &error);
-    JsValue::from(obj)
-}
-
-/// A cell as the object `window.rotorpath.atlas` resolves with: the CSV's fields by their
-/// column names (the core's [`Cell::fields`], which [`Cell::row`] writes); empty fields (and
-/// non-finite numbers) are `null`.
-fn cell_object(cell: &Cell) -> JsValue {
-    use rotorpath_core::atlas::Field;
-    let obj = js_sys::Object::new();
-    for (name, field) in cell.fields() {
-        let value = match field {
-            Field::Text(t) => JsValue::from_str(t),
-            Field::Count(n) => number(n as f64),
-            Field::Number(x) => number(x),
-            Field::Empty => JsValue::NULL,
-        };
-        set_field(&obj, name, &value);
-    }
-    JsValue::from(obj)
-}
-
-/// The core's atlas in a Web Worker (`web/atlas-worker.js`): built once per run from the plan
-/// `atlas_begin` returned, then one cell per call. Never throws: a bad plan is [`Self::error`],
-/// a bad row index an error string.
-#[wasm_bindgen]
-#[derive(Debug)]
-pub struct AtlasWorker {
-    atlas: Result<Atlas, String>,
-}
-
-#[wasm_bindgen]
-impl AtlasWorker {
-    /// The atlas of `scenario` (TOML), axes `x`, `y` (`NAME:LO:HI:N`) and `controllers` (an
-    /// array of names), as [`WebHandle::atlas_begin`] planned it.
-    #[wasm_bindgen(constructor)]
-    #[must_use]
-    pub fn new(scenario: JsValue, x: JsValue, y: JsValue, controllers: JsValue) -> AtlasWorker {
-        let atlas = (|| {
-            let text = |v: JsValue, what: &str| {
-                v.as_string()
-                    .ok_or_else(|| format!("{what} must be a string"))
-            };
-            AtlasRequest {
-                scenario_toml: text(scenario, "scenario")?,
-                x: text(x, "x")?,
-                y: text(y, "y")?,
-                controllers: args::strings(&to_arg(&controllers), "controllers")?,
-            }
-            .plan()
-        })();
-        AtlasWorker { atlas }
-    }
-
-    /// Why the atlas cannot be built, or `null`.
-    #[must_use]
-    pub fn error(&self) -> Option<String> {
-        self.atlas.as_ref().err().map(|e| format!("atlas: {e}"))
-    }
-
-    /// Fly row `k` (file order: controller, ix, iy): `{k, line, row}` with `line` the CSV
-    /// line and `row` its fields as an object, or an error string.
-    #[must_use]
-    pub fn cell(&self, k: JsValue) -> JsValue {
-        let atlas = match &self.atlas {
-            Ok(a) => a,
-            Err(e) => return JsValue::from_str(&format!("atlas: {e}")),
-        };
-        let Some(k) = k
-            .as_f64()
-            .filter(|k| k.fract() == 0.0 && *k >= 0.0 && *k < atlas.len() as f64)
-        else {
-            return JsValue::from_str(&format!(
-                "atlas: row index must be a whole number below {} (got {k:?})",
-                atlas.len()
-            ));
-        };
-        let cell = atlas.cell(k as usize);
-        let obj = js_sys::Object::new();
-        set_field(&obj, "k", &JsValue::from_f64(k));
-        set_field(&obj, "line", &JsValue::from_str(&cell.row()));
-        set_field(&obj, "row", &cell_object(&cell));
-        JsValue::from(obj)
-    }
-}
-
-const NOT_RUNNING: &str = "rotorpath is not running (not started, destroyed, or panicked)";
 
 /// The most steps one blocking `step(n)` takes (see [`WebHandle::step_sync_max`]).
 const STEP_SYNC_MAX: u64 = 1000;
@@ -325,34 +99,6 @@ impl WebHandle {
     #[must_use]
     pub fn panic_callstack(&self) -> Option<String> {
         self.runner.panic_summary().map(|s| s.callstack())
-    }
-
-    /// As [`Self::with_app`], asking for a frame within a quarter second rather than now: the
-    /// atlas's rows arrive faster than the heat map needs repainting, and every frame painted
-    /// takes the CPU from the workers (and from the software renderer of a headless browser).
-    fn with_app_soon<R>(&self, f: impl FnOnce(&mut RotorApp) -> R) -> Option<R> {
-        let mut app = self.runner.app_mut::<RotorApp>()?;
-        let r = f(&mut app);
-        app.request_repaint_after(std::time::Duration::from_millis(250));
-        Some(r)
-    }
-
-    fn with_app<R>(&self, f: impl FnOnce(&mut RotorApp) -> R) -> Option<R> {
-        let mut app = self.runner.app_mut::<RotorApp>()?;
-        let r = f(&mut app);
-        app.request_repaint();
-        Some(r)
-    }
-
-    /// As [`Self::with_app`], asking for a new frame only when `f` says so (a chunk of a
-    /// long `step(n)` would otherwise make a frame after every chunk and halve its pace).
-    fn with_app_quiet<R>(&self, f: impl FnOnce(&mut RotorApp) -> (R, bool)) -> Option<R> {
-        let mut app = self.runner.app_mut::<RotorApp>()?;
-        let (r, repaint) = f(&mut app);
-        if repaint {
-            app.request_repaint();
-        }
-        Some(r)
     }
 
     /// `{t, px, py, pz, vx, vy, vz, gamma, gamma_dot, T, Td, e1_norm, e1_seen_norm, V4, status,
@@ -817,114 +563,5 @@ impl WebHandle {
     pub fn scenario_toml(&self) -> JsValue {
         self.with_app(|app| app.flight.scenario_toml())
             .map_or(JsValue::NULL, |s| JsValue::from_str(&s))
-    }
-
-    /// Plan an atlas (`window.rotorpath.atlas` calls this, then hands the rows to workers):
-    /// `options` is `{x, y, controllers?, scenario?}`. Returns `{id, rows, scenario, x, y,
-    /// controllers}` (what each worker builds its [`AtlasWorker`] from) and opens the atlas
-    /// window, or a one-line error naming the option.
-    #[must_use]
-    pub fn atlas_begin(&self, options: JsValue) -> JsValue {
-        let started = self.with_app(|app| {
-            let options = to_arg(&options);
-            let (request, workers) =
-                args::atlas_request(&options, || Some(app.flight.scenario_toml()), NOT_RUNNING)
-                    .and_then(|r| Ok((r, args::atlas_workers(&options)?)))
-                    .inspect_err(|e| app.atlas.message = Some(e.clone()))?;
-            let (id, rows) = app.atlas.begin(request.clone())?;
-            Ok::<_, String>((id, rows, request, workers))
-        });
-        match started {
-            Some(Ok((id, rows, request, workers))) => {
-                let obj = js_sys::Object::new();
-                set_field(&obj, "id", &JsValue::from_f64(f64::from(id)));
-                set_field(&obj, "rows", &JsValue::from_f64(rows as f64));
-                let workers = workers.map_or(JsValue::NULL, |n| JsValue::from_f64(f64::from(n)));
-                set_field(&obj, "workers", &workers);
-                set_field(&obj, "scenario", &JsValue::from_str(&request.scenario_toml));
-                set_field(&obj, "x", &JsValue::from_str(&request.x));
-                set_field(&obj, "y", &JsValue::from_str(&request.y));
-                let list: js_sys::Array = request
-                    .controllers
-                    .iter()
-                    .map(|c| JsValue::from_str(c))
-                    .collect();
-                set_field(&obj, "controllers", &list);
-                JsValue::from(obj)
-            }
-            Some(Err(e)) => JsValue::from_str(&format!("atlas: {e}")),
-            None => JsValue::from_str(NOT_RUNNING),
-        }
-    }
-
-    /// Row `k` of atlas run `id` (the CSV line a worker computed): `null`, or why it was
-    /// refused (a stale run, another cell's row, twice).
-    #[must_use]
-    pub fn atlas_receive(&self, id: JsValue, k: JsValue, line: JsValue) -> JsValue {
-        let (Some(id), Some(k), Some(line)) = (id.as_f64(), k.as_f64(), line.as_string()) else {
-            return JsValue::from_str("atlas_receive takes (id, k, line)");
-        };
-        match self.with_app_soon(|app| app.atlas.receive(id as u32, k as usize, &line)) {
-            Some(Ok(())) => JsValue::NULL,
-            Some(Err(e)) => JsValue::from_str(&e),
-            None => JsValue::from_str(NOT_RUNNING),
-        }
-    }
-
-    /// Atlas run `id` stopped short (a worker died, …): the window says `message`.
-    pub fn atlas_fail(&self, id: JsValue, message: JsValue) {
-        let message = message.as_string().unwrap_or_else(|| "stopped".into());
-        if let Some(id) = id.as_f64() {
-            self.with_app(|app| app.atlas.fail(id as u32, message));
-        }
-    }
-
-    /// The last atlas as the file `rotorpath atlas --out` writes (header lines included), or
-    /// `null` until all its rows are in.
-    #[must_use]
-    pub fn atlas_csv(&self) -> JsValue {
-        self.with_app(|app| app.atlas.run.as_ref().and_then(crate::atlas::AtlasRun::csv))
-            .flatten()
-            .map_or(JsValue::NULL, |s| JsValue::from_str(&s))
-    }
-
-    /// The last atlas's heat maps as PNG bytes (a `Uint8Array`), or `null` without an atlas.
-    #[must_use]
-    pub fn atlas_png(&self) -> JsValue {
-        self.with_app(|app| app.atlas.run.as_ref().and_then(crate::atlas::AtlasRun::png))
-            .flatten()
-            .map_or(JsValue::NULL, |b| {
-                js_sys::Uint8Array::from(b.as_slice()).into()
-            })
-    }
-
-    /// Fly cell `(controller index, ix, iy)` of the last atlas, as a click on it does: `null`
-    /// or why not.
-    #[must_use]
-    pub fn atlas_fly(&self, controller: JsValue, ix: JsValue, iy: JsValue) -> JsValue {
-        let idx = |v: &JsValue| {
-            v.as_f64()
-                .filter(|x| x.fract() == 0.0 && *x >= 0.0)
-                .map(|x| x as usize)
-        };
-        let (Some(c), Some(ix), Some(iy)) = (idx(&controller), idx(&ix), idx(&iy)) else {
-            return JsValue::from_str("atlas_fly takes (controller index, ix, iy), whole numbers");
-        };
-        match self.with_app(|app| {
-            let ok = app
-                .atlas
-                .run
-                .as_ref()
-                .and_then(|r| r.cell_scenario(c, ix, iy))
-                .is_some();
-            if ok {
-                app.fly_atlas_cell(c, ix, iy);
-            }
-            ok
-        }) {
-            Some(true) => JsValue::NULL,
-            Some(false) => JsValue::from_str("atlas_fly: no such cell in the last atlas"),
-            None => JsValue::from_str(NOT_RUNNING),
-        }
     }
 }
