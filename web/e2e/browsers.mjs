@@ -5,7 +5,7 @@ import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
 import { chromium, firefox } from "playwright-core";
-import { BACKEND_KINDS, CHROMIUM, FIREFOX, isFirefox, sleep } from "./common.mjs";
+import { BACKEND_KINDS, BASE_ARGS, CHROMIUM, FIREFOX, isFirefox, sleep } from "./common.mjs";
 
 // ---- Browsers: Chromium headless, Firefox under Xvfb over WebDriver BiDi ----
 

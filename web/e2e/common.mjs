@@ -31,7 +31,7 @@ export const CHROMIUM = process.env.CHROMIUM || "/usr/bin/chromium";
 export const FIREFOX = process.env.FIREFOX || "/usr/bin/firefox-esr";
 export const OUT = path.join(ROOT, "out");
 
-const BASE_ARGS = [
+export const BASE_ARGS = [
   "--no-sandbox",
   "--no-first-run",
   "--disable-background-networking",
