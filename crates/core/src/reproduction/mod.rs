@@ -1,7 +1,7 @@
 //! What "reproduces" a published run means, defined once: each [`Reproduction`]'s checks, as
 //! a function of a flight's samples, for the core's tests (`tests/it/paper_scenario.rs`,
 //! `tests/it/lee_scenarios.rs`) and the page's checks panel alike. A scenario says which run it
-//! reproduces with its `reproduces` key ([`key`]).
+//! reproduces with its `reproduces` key ([`Reproduction`], in `key.rs`).
 //!
 //! The checks judge the flight on its first [`RUN_END_SECS`] (the published runs' length),
 //! however long it flies on, and say *pending* about what the samples have not reached yet,
