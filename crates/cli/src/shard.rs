@@ -5,18 +5,10 @@
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
-/// `K/N` with `K < N`.
+/// `--shard K/N` with `K < N` ([`rotorpath_core::provenance::parse_shard`]).
 pub fn parse_shard(text: &str) -> Result<(usize, usize), String> {
-    let bad = || format!("--shard `{text}`: expected K/N with 0 ≤ K < N, e.g. 0/4");
-    let (k, n) = text.split_once('/').ok_or_else(bad)?;
-    let (k, n): (usize, usize) = (
-        k.trim().parse().map_err(|_| bad())?,
-        n.trim().parse().map_err(|_| bad())?,
-    );
-    if n == 0 || k >= n {
-        return Err(bad());
-    }
-    Ok((k, n))
+    rotorpath_core::provenance::parse_shard(text)
+        .ok_or_else(|| format!("--shard `{text}`: expected K/N with 0 ≤ K < N, e.g. 0/4"))
 }
 
 /// One shard file, proven whole by its trailer and split into its parts.

@@ -18,6 +18,14 @@
 //! (`build.rs`): the same on every machine and in wasm for the same code, different for any
 //! change to it.
 
+/// A shard's `K/N` (`"1/4"`, spaces around either number allowed): `Some((k, n))` with
+/// `0 ≤ k < n`, else `None` (each front end words the refusal for its own option).
+pub fn parse_shard(text: &str) -> Option<(usize, usize)> {
+    let (k, n) = text.split_once('/')?;
+    let (k, n): (usize, usize) = (k.trim().parse().ok()?, n.trim().parse().ok()?);
+    (k < n).then_some((k, n))
+}
+
 /// The program's version (the workspace's).
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 
@@ -138,6 +146,15 @@ pub fn check(text: &str) -> Result<Checked<'_>, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_shard_is_k_of_n_with_k_below_n() {
+        assert_eq!(parse_shard("1/4"), Some((1, 4)));
+        assert_eq!(parse_shard(" 0 / 1 "), Some((0, 1)));
+        for bad in ["4/4", "0/0", "1", "a/4", "1/b", "-1/4", "1/4/5", ""] {
+            assert_eq!(parse_shard(bad), None, "`{bad}` is no shard");
+        }
+    }
 
     fn file(rows: &[&str]) -> String {
         let mut t = format!("# rotorpath test v1\n{}c1,c2\n", build_line());

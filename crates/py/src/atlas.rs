@@ -146,10 +146,12 @@ impl AtlasResult {
 
     /// The rows as a pandas DataFrame (`ImportError` without pandas).
     fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let pandas = crate::guard::import_optional(py, "pandas", "AtlasResult.to_pandas()")?;
-        let kwargs = PyDict::new(py);
-        kwargs.set_item("columns", Self::column_names())?;
-        pandas.call_method("DataFrame", (self.columns(py)?,), Some(&kwargs))
+        crate::guard::data_frame(
+            py,
+            "AtlasResult.to_pandas()",
+            self.columns(py)?,
+            Self::column_names(),
+        )
     }
 
     fn __repr__(&self) -> String {
@@ -186,17 +188,11 @@ pub fn controllers_of(v: &Bound<'_, PyAny>) -> PyResult<Vec<Contender>> {
         .collect()
 }
 
+/// The `shard="K/N"` keyword ([`rotorpath_core::provenance::parse_shard`]).
 pub fn parse_shard(text: &str) -> PyResult<(usize, usize)> {
-    let bad = || PyValueError::new_err(format!("shard `{text}`: expected \"K/N\" with 0 ≤ K < N"));
-    let (k, n) = text.split_once('/').ok_or_else(bad)?;
-    let (k, n): (usize, usize) = (
-        k.trim().parse().map_err(|_| bad())?,
-        n.trim().parse().map_err(|_| bad())?,
-    );
-    if n == 0 || k >= n {
-        return Err(bad());
-    }
-    Ok((k, n))
+    rotorpath_core::provenance::parse_shard(text).ok_or_else(|| {
+        PyValueError::new_err(format!("shard `{text}`: expected \"K/N\" with 0 ≤ K < N"))
+    })
 }
 
 /// The convergence atlas over two axes, as `rotorpath atlas` computes it: `x` and `y` are

@@ -209,10 +209,7 @@ impl Flight {
     /// The columns as a pandas DataFrame (`ImportError` without pandas, which rotorpath does
     /// not need otherwise).
     fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let pandas = crate::guard::import_optional(py, "pandas", "Flight.to_pandas()")?;
-        let kwargs = PyDict::new(py);
-        kwargs.set_item("columns", self.columns())?;
-        pandas.call_method("DataFrame", (self.to_dict(py)?,), Some(&kwargs))
+        crate::guard::data_frame(py, "Flight.to_pandas()", self.to_dict(py)?, self.columns())
     }
 
     fn __repr__(&self) -> String {

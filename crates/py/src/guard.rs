@@ -1,11 +1,12 @@
 //! No Rust panic reaches Python: the core runs inside [`unwinding`], and a panic becomes a
-//! `RuntimeError` that names it (and asks for a bug report: a panic is always a bug here).
+//! `RuntimeError` that names it (and asks for a bug report: a panic is always a bug here); an
+//! optional dependency missing is an `ImportError` that says what needs it.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use pyo3::exceptions::{PyImportError, PyRuntimeError};
 use pyo3::prelude::*;
-use pyo3::types::PyModule;
+use pyo3::types::{PyDict, PyModule};
 
 /// `f()`, or a `RuntimeError` if it panicked.
 pub fn unwinding<T>(what: &str, f: impl FnOnce() -> T) -> Result<T, PyErr> {
@@ -32,4 +33,19 @@ pub fn import_optional<'py>(
             "{what} needs {name}, which is not installed (pip install {name}): {e}"
         ))
     })
+}
+
+/// A pandas `DataFrame` of `columns` (`{name: array or list}`) in the order of `names`, or an
+/// `ImportError` saying that `what` needs pandas.
+pub fn data_frame<'py>(
+    py: Python<'py>,
+    what: &str,
+    columns: Bound<'py, PyDict>,
+    names: Vec<impl AsRef<str>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let pandas = import_optional(py, "pandas", what)?;
+    let kwargs = PyDict::new(py);
+    let names: Vec<&str> = names.iter().map(AsRef::as_ref).collect();
+    kwargs.set_item("columns", names)?;
+    pandas.call_method("DataFrame", (columns,), Some(&kwargs))
 }

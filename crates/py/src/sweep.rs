@@ -144,10 +144,12 @@ impl SweepResult {
 
     /// The rows as a pandas DataFrame (`ImportError` without pandas).
     fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let pandas = crate::guard::import_optional(py, "pandas", "SweepResult.to_pandas()")?;
-        let kwargs = PyDict::new(py);
-        kwargs.set_item("columns", Self::column_names())?;
-        pandas.call_method("DataFrame", (self.columns(py)?,), Some(&kwargs))
+        crate::guard::data_frame(
+            py,
+            "SweepResult.to_pandas()",
+            self.columns(py)?,
+            Self::column_names(),
+        )
     }
 
     fn __repr__(&self) -> String {

@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import os
 import pathlib
+import threading
+import time
+from typing import Callable
 
 import pytest
 
@@ -44,3 +47,25 @@ def require_rotorpy() -> None:
         if os.environ.get("ROTORPATH_REQUIRE_ROTORPY") == "1":
             pytest.fail(message)
         pytest.skip(message)
+
+
+def assert_releases_the_gil(fly: Callable[[], object], what: str) -> None:
+    """While ``fly()`` runs in one thread, this one runs Python: with the GIL held it could not."""
+    started = threading.Event()
+
+    def run() -> None:
+        started.set()
+        fly()
+
+    worker = threading.Thread(target=run)
+    worker.start()
+    started.wait()
+    time.sleep(0.02)  # into the run
+    ticks = 0
+    deadline = time.perf_counter() + 0.2
+    while time.perf_counter() < deadline:
+        ticks += 1
+    alive = worker.is_alive()
+    worker.join()
+    assert alive, f"the {what} finished too early to tell (make it longer)"
+    assert ticks > 1000

@@ -4,14 +4,12 @@ from __future__ import annotations
 
 import re
 import subprocess
-import threading
-import time
 
 import numpy as np
 import pytest
 
 import rotorpath
-from conftest import REPO, SCENARIOS
+from conftest import REPO, SCENARIOS, assert_releases_the_gil
 
 
 def cli_csv(cli, path, *flags):
@@ -121,26 +119,8 @@ def test_simulate_wants_a_scenario():
 
 
 def test_simulate_releases_the_gil():
-    """While one thread simulates, another runs Python: with the GIL held it could not."""
     s = rotorpath.Scenario.shipped("paper")
-    started = threading.Event()
-
-    def fly():
-        started.set()
-        rotorpath.simulate(s, duration=120, method="rk4")
-
-    worker = threading.Thread(target=fly)
-    worker.start()
-    started.wait()
-    time.sleep(0.02)  # into the simulation
-    ticks = 0
-    deadline = time.perf_counter() + 0.2
-    while time.perf_counter() < deadline:
-        ticks += 1
-    alive = worker.is_alive()
-    worker.join()
-    assert alive, "the simulation finished too early to tell (make it longer)"
-    assert ticks > 1000
+    assert_releases_the_gil(lambda: rotorpath.simulate(s, duration=120, method="rk4"), "simulation")
 
 
 def test_a_value_not_computed_is_nan_and_an_empty_cell(cli):

@@ -3,14 +3,12 @@
 from __future__ import annotations
 
 import subprocess
-import threading
-import time
 
 import numpy as np
 import pytest
 
 import rotorpath
-from conftest import REPO
+from conftest import REPO, assert_releases_the_gil
 
 PAPER = REPO / "assets" / "scenarios" / "paper.toml"
 # A quarter near-antipodal (within 5°), so the cone's draw is in the comparison too.
@@ -110,26 +108,8 @@ def test_progress_is_reported_and_its_errors_stop_the_sweep():
 
 
 def test_the_sweep_releases_the_gil():
-    """While one thread sweeps, another runs Python: with the GIL held it could not."""
     s = rotorpath.Scenario.shipped("paper")
-    started = threading.Event()
-
-    def fly():
-        started.set()
-        rotorpath.sweep(s, progress=False, runs=40, threads=1)
-
-    worker = threading.Thread(target=fly)
-    worker.start()
-    started.wait()
-    time.sleep(0.02)
-    ticks = 0
-    deadline = time.perf_counter() + 0.2
-    while time.perf_counter() < deadline:
-        ticks += 1
-    alive = worker.is_alive()
-    worker.join()
-    assert alive, "the sweep finished too early to tell (make it longer)"
-    assert ticks > 1000
+    assert_releases_the_gil(lambda: rotorpath.sweep(s, progress=False, runs=40, threads=1), "sweep")
 
 
 @pytest.mark.parametrize(
