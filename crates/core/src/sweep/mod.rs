@@ -19,14 +19,12 @@ mod start;
 mod summary;
 
 pub use options::{OptionError, Options};
-pub use run::{Outcome, simulate};
+pub use run::{Flyer, Outcome, Refining, simulate};
 pub use start::{Start, draw, run_seed};
 pub use summary::summary;
 
-use crate::outcome::Ending;
 use crate::provenance;
 use crate::scenario::Scenario;
-use crate::sim::StopReason;
 
 /// The first line of a sweep file (v2: with the build line and the trailer of
 /// [`crate::provenance`]).
@@ -130,22 +128,27 @@ impl Sweep {
     /// simulated again from the same start with dt / 5, up to `refine` times; the start and
     /// outcome returned are the last attempt's, so a replay writes the dt that was used.
     pub fn run(&self, index: u64) -> Result<(Start, Outcome), String> {
+        let mut run = self.flyer(index)?;
+        while run.step(|dt_secs| self.start(index, dt_secs))?.is_none() {}
+        Ok((run.start().clone(), run.flyer().outcome()))
+    }
+
+    /// Run `index`'s start, drawn for the step `dt_secs` (the options' dt, or finer after a
+    /// refinement).
+    pub fn start(&self, index: u64, dt_secs: f64) -> Result<Start, String> {
+        draw(&self.base, &self.options, dt_secs, index)
+    }
+
+    /// Run `index` ready to fly a step at a time ([`Refining::step`], with
+    /// `|dt| self.start(index, dt)` to redraw): what [`Self::run`] does at once.
+    pub fn flyer(&self, index: u64) -> Result<Refining, String> {
         let o = &self.options;
-        let mut dt_secs = o.dt_secs;
-        let mut attempt = 0;
-        loop {
-            let start = draw(&self.base, o, dt_secs, index)?;
-            let outcome = simulate(&start, o.tolerance_m, o.hold_secs)?;
-            let integration_failed = matches!(
-                outcome.ending,
-                Ending::Stopped(StopReason::StepTooCoarse | StopReason::NonFinite)
-            );
-            if !integration_failed || attempt >= o.refine {
-                return Ok((start, outcome));
-            }
-            attempt += 1;
-            dt_secs /= 5.0;
-        }
+        Refining::new(
+            self.start(index, o.dt_secs)?,
+            o.tolerance_m,
+            o.hold_secs,
+            o.refine,
+        )
     }
 
     /// Run `index` on its own: its scenario as TOML, and the outcome of flying what that text
