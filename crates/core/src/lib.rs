@@ -75,6 +75,7 @@ pub mod compare;
 pub mod contender;
 pub mod control;
 pub mod csv;
+pub mod ensemble;
 pub mod environment;
 pub mod explain;
 pub mod expr;

@@ -250,7 +250,7 @@ mod tests {
             peak_tau_radps2: 11.0,
             peak_torque_nm: 12.0,
             thrust_went_negative: true,
-            ending: Ending::TimeLimit,
+            ending: crate::outcome::Ending::TimeLimit,
         };
         assert_eq!(
             row(&o).split(',').count(),
