@@ -11,6 +11,7 @@ pub mod app;
 pub mod args;
 pub mod atlas;
 pub mod command;
+pub mod ensemble;
 pub mod export;
 pub mod flight;
 pub mod page;

@@ -286,8 +286,14 @@ impl Ensemble {
     /// same options. Otherwise the same columns, after a `controller` column, under a header
     /// that says how the starts were made.
     pub fn file(&self, outcomes: &[Outcome]) -> String {
+        self.file_of_rows(outcomes.iter().map(sweep::row))
+    }
+
+    /// [`Self::file`] from the rows already written ([`sweep::row`], vehicle `k`'s at `k`):
+    /// what the page writes from the rows its workers sent.
+    pub fn file_of_rows<S: AsRef<str>>(&self, rows: impl IntoIterator<Item = S>) -> String {
         if self.mode == Mode::Sweep && self.compare.is_none() {
-            return self.sweep.file(None, outcomes);
+            return self.sweep.file_of_rows(None, rows);
         }
         let mut text = self.sweep.identity().replacen(sweep::MAGIC, MAGIC, 1);
         text.push_str(&format!("# mode: {}\n", self.describe_mode()));
@@ -303,13 +309,15 @@ impl Ensemble {
         text.push_str("controller,");
         text.push_str(sweep::HEADER);
         text.push('\n');
-        for (k, o) in outcomes.iter().enumerate() {
+        let mut n = 0;
+        for (k, r) in rows.into_iter().enumerate() {
             text.push_str(self.controller(k).as_str());
             text.push(',');
-            text.push_str(&sweep::row(o));
+            text.push_str(r.as_ref());
             text.push('\n');
+            n += 1;
         }
-        crate::provenance::seal(&mut text, outcomes.len());
+        crate::provenance::seal(&mut text, n);
         text
     }
 

@@ -210,17 +210,29 @@ impl Sweep {
     /// in the order given, and the trailer that proves them whole
     /// ([`crate::provenance::seal`]).
     pub fn file(&self, shard: Option<(usize, usize)>, outcomes: &[Outcome]) -> String {
+        self.file_of_rows(shard, outcomes.iter().map(row))
+    }
+
+    /// [`Self::file`] from the rows already written ([`row`]): what a front end that gathers
+    /// rows from elsewhere (the page's workers) writes.
+    pub fn file_of_rows<S: AsRef<str>>(
+        &self,
+        shard: Option<(usize, usize)>,
+        rows: impl IntoIterator<Item = S>,
+    ) -> String {
         let mut text = self.identity();
         if let Some((k, n)) = shard {
             text.push_str(&format!("# shard: {k}/{n}\n"));
         }
         text.push_str(HEADER);
         text.push('\n');
-        for o in outcomes {
-            text.push_str(&row(o));
+        let mut n = 0;
+        for r in rows {
+            text.push_str(r.as_ref());
             text.push('\n');
+            n += 1;
         }
-        provenance::seal(&mut text, outcomes.len());
+        provenance::seal(&mut text, n);
         text
     }
 }

@@ -1,0 +1,141 @@
+//! The native window's ensemble: one thread per worker (one per core but one, as the page's
+//! Web Workers), each flying its [`Part`] to the times the app asks, over channels. The app
+//! calls [`NativeRunner::pump`] every frame; the pacing is the app's ([`EnsembleRun::next`]),
+//! as in the page.
+
+use std::sync::mpsc::{Receiver, Sender, TryRecvError, channel};
+use std::thread::JoinHandle;
+
+use web_time::Instant;
+
+use super::worker::{Part, Tick};
+use super::{EnsembleState, Next, Plan};
+
+struct WorkerThread {
+    to: Sender<f64>,
+    from: Receiver<Result<(Tick, f64), String>>,
+    /// Asked to wait: ask the app again at this time.
+    wake: Option<Instant>,
+    /// All its vehicles have ended.
+    done: bool,
+    _thread: JoinHandle<()>,
+}
+
+/// The threads flying one run.
+pub struct NativeRunner {
+    id: u32,
+    threads: Vec<WorkerThread>,
+}
+
+impl std::fmt::Debug for NativeRunner {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("NativeRunner")
+            .field("id", &self.id)
+            .field("threads", &self.threads.len())
+            .finish()
+    }
+}
+
+/// One per core but one (at least one), as the page's default.
+fn default_workers() -> usize {
+    std::thread::available_parallelism()
+        .map_or(1, std::num::NonZeroUsize::get)
+        .saturating_sub(1)
+        .max(1)
+}
+
+impl NativeRunner {
+    /// Threads for `plan`: each builds its part and reports the start at once.
+    #[must_use]
+    pub fn start(plan: &Plan) -> NativeRunner {
+        let workers = plan
+            .workers
+            .map_or_else(default_workers, |w| w as usize)
+            .min(plan.vehicles.max(1));
+        let threads = (0..workers)
+            .map(|w| {
+                let (to, inbox) = channel::<f64>();
+                let (outbox, from) = channel();
+                let (toml, text) = (plan.scenario_toml.clone(), plan.settings_text.clone());
+                let thread = std::thread::spawn(move || {
+                    let mut part = match Part::new(&toml, &text, w, workers) {
+                        Ok(p) => p,
+                        Err(e) => {
+                            let _ = outbox.send(Err(e));
+                            return;
+                        }
+                    };
+                    let mut until = 0.0;
+                    loop {
+                        let t = Instant::now();
+                        let tick = part.advance(until);
+                        let busy_ms = t.elapsed().as_secs_f64() * 1e3;
+                        if outbox.send(Ok((tick, busy_ms))).is_err() {
+                            return;
+                        }
+                        match inbox.recv() {
+                            Ok(u) => until = u,
+                            Err(_) => return, // the run was dropped
+                        }
+                    }
+                });
+                WorkerThread {
+                    to,
+                    from,
+                    wake: None,
+                    done: false,
+                    _thread: thread,
+                }
+            })
+            .collect();
+        NativeRunner {
+            id: plan.id,
+            threads,
+        }
+    }
+
+    /// Hand what the threads sent to `state` and tell each what to do next. `false` once the
+    /// run is over (ended, replaced, or failed): drop the runner, which ends the threads.
+    pub fn pump(&mut self, state: &mut EnsembleState) -> bool {
+        let workers = self.threads.len();
+        let mut alive = false;
+        for (w, thread) in self.threads.iter_mut().enumerate() {
+            if thread.done {
+                continue;
+            }
+            let next = match thread.from.try_recv() {
+                Ok(Ok((tick, busy_ms))) => state.receive(self.id, w, workers, tick, busy_ms),
+                Ok(Err(e)) => {
+                    state.fail(self.id, format!("ensemble: {e}"));
+                    return false;
+                }
+                Err(TryRecvError::Empty) => match thread.wake {
+                    Some(at) if Instant::now() >= at => state.next(self.id, w),
+                    _ => {
+                        alive = true;
+                        continue;
+                    }
+                },
+                Err(TryRecvError::Disconnected) => {
+                    state.fail(self.id, "ensemble: a worker thread stopped".into());
+                    return false;
+                }
+            };
+            thread.wake = None;
+            match next {
+                Ok(Next::Advance(until)) => {
+                    alive = true;
+                    let _ = thread.to.send(until);
+                }
+                Ok(Next::Wait(ms)) => {
+                    alive = true;
+                    thread.wake =
+                        Some(Instant::now() + std::time::Duration::from_secs_f64(ms / 1e3));
+                }
+                Ok(Next::Done) => thread.done = true,
+                Err(_) => return false, // a stale run
+            }
+        }
+        alive
+    }
+}
