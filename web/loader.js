@@ -2,6 +2,7 @@
 // `window.rotorpath` for scripts and tests. Everything is served from this origin.
 import init, { WebHandle } from "./pkg/rotorpath_app.js";
 import { atlasRunner, download } from "./atlas.js";
+import { ensembleRunner } from "./ensemble.js";
 
 const loading = document.getElementById("loading");
 const errorBox = document.getElementById("error");
@@ -91,6 +92,7 @@ function stepper(handle) {
 function expose(handle, module) {
   const stepping = stepper(handle);
   const atlas = atlasRunner(handle, module);
+  const ensemble = ensembleRunner(handle, module);
   // The atlas window's buttons call these (crates/app/src/ui/atlas.rs).
   window.rotorpathAtlasStart = (options) => atlas(options).catch(() => {});
   window.rotorpathDownload = download;
@@ -99,6 +101,10 @@ function expose(handle, module) {
     atlas_csv: guard(handle, () => handle.atlas_csv(), null),
     atlas_png: guard(handle, () => handle.atlas_png(), null),
     atlas_fly: guard(handle, (c, ix, iy) => handle.atlas_fly(c, ix, iy)),
+    ensemble: (options) => ensemble(options),
+    ensemble_stop: () => ensemble.stop(),
+    ensemble_csv: guard(handle, () => handle.ensemble_csv(), null),
+    ensemble_fly: guard(handle, (k) => handle.ensemble_fly(k)),
     state: guard(handle, () => handle.state(), null),
     set: guard(handle, (name, value) => handle.set(name, value)),
     get: guard(handle, (name) => handle.get(name), null),

@@ -2,6 +2,7 @@
 //! and returns [`Command`]s for the rest, which [`RotorApp::apply`] carries out here, in one
 //! place; `link.rs` is what a share link does to the app, `exports.rs` the export action.
 
+mod ensemble;
 mod exports;
 mod link;
 
@@ -50,6 +51,13 @@ pub struct RotorApp {
     pub scene: Option<SceneState>,
     /// The convergence atlas: its window, form and current run.
     pub atlas: AtlasState,
+    /// The ensemble: its window, settings and current run.
+    pub ensemble: crate::ensemble::EnsembleState,
+    /// The ensemble window's plots.
+    ensemble_panel: ui::ensemble::EnsemblePanel,
+    /// The native window's ensemble threads.
+    #[cfg(not(target_arch = "wasm32"))]
+    ensemble_runner: Option<crate::ensemble::native::NativeRunner>,
     /// The shipped reproduction's verdicts, judged again only when the history changes.
     pub checks: crate::ui::checks::ChecksCache,
     /// What the panels asked for and [`Self::apply`] has not yet carried out.
@@ -137,6 +145,10 @@ impl RotorApp {
             scene,
             backend,
             atlas: AtlasState::default(),
+            ensemble: crate::ensemble::EnsembleState::default(),
+            ensemble_panel: ui::ensemble::EnsemblePanel::default(),
+            #[cfg(not(target_arch = "wasm32"))]
+            ensemble_runner: None,
             checks: crate::ui::checks::ChecksCache::default(),
             commands: Commands::default(),
             pending_steps: None,
@@ -418,6 +430,7 @@ impl RotorApp {
             view: &mut self.view,
             own: &mut self.controls,
             atlas_open: &mut self.atlas.open,
+            ensemble_open: &mut self.ensemble.open,
             checks: &self.checks,
             commands: &mut self.commands,
         }
@@ -454,6 +467,16 @@ impl RotorApp {
                 }
                 Command::FlyAtlasCell { controller, ix, iy } => {
                     self.fly_atlas_cell(controller, ix, iy);
+                }
+                Command::StartEnsemble => {
+                    let settings = self.ensemble.settings.clone();
+                    // A refusal is the window's message.
+                    let _ = self.ensemble.begin(settings, self.flight.scenario().clone());
+                }
+                Command::FlyEnsembleVehicle(k) => {
+                    if let Err(e) = self.fly_ensemble_vehicle(k) {
+                        self.message = Some(format!("ensemble: {e}"));
+                    }
                 }
             }
         }
@@ -616,6 +639,16 @@ impl eframe::App for RotorApp {
             ui::atlas::window(&mut self.atlas, &ui.ctx().clone(), &mut self.commands);
             self.apply();
         }
+        if self.ensemble.open {
+            ui::ensemble::window(
+                &mut self.ensemble,
+                &mut self.ensemble_panel,
+                &ui.ctx().clone(),
+                &mut self.commands,
+            );
+            self.apply();
+        }
+        self.ensemble_frame();
 
         if self.flight.is_running() && !self.flight.is_stopped() {
             ui.ctx().request_repaint();

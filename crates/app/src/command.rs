@@ -25,6 +25,10 @@ pub enum Command {
         /// Row.
         iy: usize,
     },
+    /// Fly vehicle `k` of the ensemble as the main flight.
+    FlyEnsembleVehicle(usize),
+    /// Start the ensemble of the window's settings around the flight's scenario.
+    StartEnsemble,
 }
 
 /// The commands of one frame, in the order asked.

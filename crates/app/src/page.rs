@@ -83,3 +83,18 @@ pub fn show_in_address_bar(fragment: &str) {
     #[cfg(not(target_arch = "wasm32"))]
     let _ = fragment;
 }
+
+/// Save a file: in the page a download ([`download_bytes`]), natively a file of that name in
+/// the working directory. The atlas's and the ensemble's exports.
+///
+/// # Errors
+/// The page refused, or the file cannot be written (one line).
+pub fn download(name: &str, mime: &str, bytes: &[u8]) -> Result<(), String> {
+    #[cfg(target_arch = "wasm32")]
+    return download_bytes(name, mime, bytes);
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let _ = mime;
+        std::fs::write(name, bytes).map_err(|e| format!("{name}: cannot write: {e}"))
+    }
+}

@@ -5,6 +5,7 @@
 //! ```text
 //! v1=<scenario>[&cam=<yaw>,<pitch>,<distance>,<tx>,<ty>,<tz>][&follow=0|1][&plots=0|1]
 //!    [&scale=<model scale>][&compare=<name>][&speed=<factor>][&flyon=0|1]
+//!    [&ens=<ensemble settings>[&ensfly=<vehicle>]]
 //! ```
 //!
 //! `<scenario>` is the scenario as flown — [`Flight::to_scenario`], the gains, timing and start
@@ -12,6 +13,8 @@
 //! DEFLATE (RFC 1951, miniz_oxide) and written in unpadded base64url (RFC 4648 §5). The view
 //! pairs are plain text: the camera in render space (radians, metres), the view switches, the
 //! comparison's name (`none`, `lee`, …) and the `speed` parameter of [`crate::params::PARAMS`].
+//! With an ensemble, `ens` is its settings' line ([`EnsembleSettings::to_text`]: `mode.sweep~n.256~…`)
+//! and the scenario its base; `ensfly` the vehicle flown as the main flight, if one was clicked.
 //! Numbers are Rust's shortest round-trip form, so a link restores the same bits.
 //!
 //! Opening a link is all or nothing: every part is checked (size, version, base64url, DEFLATE,
@@ -24,6 +27,7 @@ use rotorpath_core::Scenario;
 use rotorpath_core::contender::Contender;
 use rotorpath_core::reproduction::Reproduction;
 
+use crate::ensemble::EnsembleSettings;
 use crate::flight::{COMPARE_NONE, Flight};
 use crate::params;
 
@@ -72,6 +76,10 @@ pub struct LinkView {
     pub speed: Option<f64>,
     /// Fly on past the scenario's duration.
     pub fly_on: Option<bool>,
+    /// The ensemble flown around the scenario.
+    pub ensemble: Option<EnsembleSettings>,
+    /// The ensemble's vehicle flown as the main flight.
+    pub ensemble_vehicle: Option<usize>,
 }
 
 /// A parsed, checked link.
@@ -177,6 +185,12 @@ pub fn fragment(scenario_toml: &str, view: &LinkView) -> String {
     }
     if let Some(b) = view.fly_on {
         let _ = write!(out, "&flyon={}", flag(b));
+    }
+    if let Some(e) = &view.ensemble {
+        let _ = write!(out, "&ens={}", e.to_text());
+        if let Some(k) = view.ensemble_vehicle {
+            let _ = write!(out, "&ensfly={k}");
+        }
     }
     out
 }
@@ -352,13 +366,40 @@ pub fn parse(fragment: &str) -> Result<Link, LinkError> {
                         .map_err(|e| LinkError::new(format!("speed: {e}")))?,
                 );
             }
+            "ens" => {
+                let settings = EnsembleSettings::from_text(value)
+                    .map_err(|e| LinkError::new(format!("ens: {e}")))?;
+                // All or nothing: an ensemble the scenario cannot fly is refused here.
+                settings
+                    .ensemble(scenario.clone())
+                    .map_err(|e| LinkError::new(format!("ens: {e}")))?;
+                view.ensemble = Some(settings);
+            }
+            "ensfly" => {
+                view.ensemble_vehicle = Some(value.parse::<usize>().map_err(|_| {
+                    LinkError::new(format!(
+                        "ensfly: must be a vehicle number (got {:?})",
+                        shorten(value)
+                    ))
+                })?);
+            }
             _ => {
                 return Err(LinkError::new(format!(
-                    "unknown key {:?} (v1 has cam, follow, plots, scale, compare, speed, flyon)",
+                    "unknown key {:?} (v1 has cam, follow, plots, scale, compare, speed, flyon, ens, ensfly)",
                     shorten(key)
                 )));
             }
         }
+    }
+    if let (Some(k), Some(e)) = (view.ensemble_vehicle, &view.ensemble) {
+        let vehicles = e.ensemble(scenario.clone()).map_or(0, |e| e.len());
+        if k >= vehicles {
+            return Err(LinkError::new(format!(
+                "ensfly: no vehicle {k} (the ensemble has {vehicles})"
+            )));
+        }
+    } else if view.ensemble_vehicle.is_some() {
+        return Err(LinkError::new("ensfly: given without ens"));
     }
     Ok(Link { scenario, view })
 }
@@ -416,6 +457,8 @@ mod tests {
             compare: Some(Some(Contender::LeeNonnegative)),
             speed: Some(2.5),
             fly_on: Some(false),
+            ensemble: None,
+            ensemble_vehicle: None,
         };
         let text = scenario.to_toml_string().expect("serialises");
         let f = fragment(&text, &view);
@@ -518,5 +561,37 @@ mod tests {
         }
         // The good one parses.
         parse(&good).expect("the good link");
+    }
+
+    #[test]
+    fn a_link_carries_the_ensemble_and_refuses_one_the_scenario_cannot_fly() {
+        let toml = paper_toml();
+        let settings = crate::ensemble::EnsembleSettings {
+            mode: crate::ensemble::StartKind::Perturbed,
+            playback: 2.0,
+            ..crate::ensemble::EnsembleSettings::default()
+        };
+        let view = LinkView {
+            ensemble: Some(settings.clone()),
+            ensemble_vehicle: Some(7),
+            ..LinkView::default()
+        };
+        let link = parse(&fragment(&toml, &view)).expect("opens");
+        let mut want = settings;
+        // The line carries what the mode reads.
+        want.sweep.radius_m = link.view.ensemble.as_ref().expect("ens").sweep.radius_m;
+        assert_eq!(link.view.ensemble, Some(want));
+        assert_eq!(link.view.ensemble_vehicle, Some(7));
+
+        let base = fragment(&toml, &LinkView::default());
+        for (tail, want) in [
+            ("&ens=n.5000", "link: ens: n: must be a whole number within 1 … 1024 (got 5000)"),
+            ("&ens=mode.sweep~n.4~compare.paper", "link: ens: compare: the scenario already flies paper; pick another controller"),
+            ("&ens=n.4&ensfly=4", "link: ensfly: no vehicle 4 (the ensemble has 4)"),
+            ("&ensfly=1", "link: ensfly: given without ens"),
+        ] {
+            let err = parse(&format!("{base}{tail}")).expect_err(tail);
+            assert_eq!(err.to_string(), want, "{tail}");
+        }
     }
 }

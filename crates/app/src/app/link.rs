@@ -20,13 +20,22 @@ impl RotorApp {
             compare: Some(self.flight.compare()),
             speed: Some(self.flight.speed()),
             fly_on: Some(self.flight.fly_on()),
+            ensemble: self.ensemble.run.as_ref().map(|r| r.settings.clone()),
+            ensemble_vehicle: self.ensemble.flown_vehicle(self.flight.scenario()),
         }
     }
 
     /// The fragment (without `#`) that reproduces this flight and view.
     #[must_use]
     pub fn link_fragment(&self) -> String {
-        fragment(&self.flight.scenario_toml(), &self.link_view())
+        let view = self.link_view();
+        // Flying one of the ensemble's vehicles: the link carries the ensemble's scenario and
+        // the vehicle (`ensfly`), which opening it flies again.
+        let scenario = match (&view.ensemble_vehicle, &self.ensemble.run) {
+            (Some(_), Some(run)) => run.scenario_toml.clone(),
+            _ => self.flight.scenario_toml(),
+        };
+        fragment(&scenario, &view)
     }
 
     /// The "copy link" button: the link to the clipboard and the address bar, and a line in the
@@ -81,6 +90,16 @@ impl RotorApp {
         }
         if let Some(s) = v.model_scale {
             self.view.model_scale = s;
+        }
+        if let Some(settings) = v.ensemble {
+            // Checked by `parse` (the same scenario, the same settings).
+            let base = self.flight.scenario().clone();
+            if let Err(e) = self.ensemble.begin(settings, base) {
+                return Err(LinkError::new(format!("ens: {e}")));
+            }
+            if let Some(k) = v.ensemble_vehicle {
+                self.fly_ensemble_vehicle(k).map_err(LinkError::new)?;
+            }
         }
         Ok(())
     }

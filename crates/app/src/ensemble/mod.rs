@@ -396,6 +396,8 @@ impl EnsembleRun {
 pub struct EnsembleState {
     /// The panel is shown.
     pub open: bool,
+    /// The vehicles are drawn in the scene.
+    pub show: bool,
     /// What the next run flies.
     pub settings: EnsembleSettings,
     /// The current (or last) run.
@@ -408,6 +410,8 @@ pub struct EnsembleState {
     seen: Option<Scenario>,
     /// The scenario a click flew as the main flight (not a change to follow).
     flown_member: Option<Scenario>,
+    /// The vehicle it is.
+    flown_vehicle: Option<usize>,
     next_id: u32,
 }
 
@@ -415,12 +419,14 @@ impl Default for EnsembleState {
     fn default() -> Self {
         EnsembleState {
             open: false,
+            show: true,
             settings: EnsembleSettings::default(),
             run: None,
             message: None,
             pending: None,
             seen: None,
             flown_member: None,
+            flown_vehicle: None,
             next_id: 1,
         }
     }
@@ -464,6 +470,7 @@ impl EnsembleState {
         self.settings = settings.clone();
         self.seen = Some(base);
         self.flown_member = None;
+        self.flown_vehicle = None;
         self.run = Some(EnsembleRun::new(id, settings, ensemble, scenario_toml));
         self.pending = Some(plan.clone());
         Ok(plan)
@@ -522,8 +529,17 @@ impl EnsembleState {
 
     /// The main flight now flies `scenario` because a vehicle was clicked: not a change for
     /// the ensemble to follow.
-    pub fn flew_member(&mut self, scenario: Scenario) {
+    pub fn flew_member(&mut self, k: usize, scenario: Scenario) {
         self.flown_member = Some(scenario);
+        self.flown_vehicle = Some(k);
+    }
+
+    /// The vehicle flown as the main flight, while the main flight is still that vehicle's
+    /// scenario.
+    #[must_use]
+    pub fn flown_vehicle(&self, flight: &Scenario) -> Option<usize> {
+        self.flown_vehicle
+            .filter(|_| self.flown_member.as_ref() == Some(flight))
     }
 
     /// Called every frame with the flight's scenario. A change of what the sliders tune

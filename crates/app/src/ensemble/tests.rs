@@ -195,7 +195,8 @@ fn a_slider_change_restarts_from_the_same_starts_and_a_clicked_vehicle_does_not(
         .expect("run")
         .start_scenario(2)
         .expect("start");
-    state.flew_member(member.clone());
+    state.flew_member(2, member.clone());
+    assert_eq!(state.flown_vehicle(&member), Some(2));
     assert_eq!(state.follow(&member), None);
     assert_eq!(state.run.as_ref().map(|r| r.id), id, "not restarted");
 

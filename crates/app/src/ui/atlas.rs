@@ -77,17 +77,6 @@ fn start_in_page(x: String, y: String, controllers: Vec<String>, every_core: boo
     });
 }
 
-/// Hand a file to the page to download.
-#[cfg(target_arch = "wasm32")]
-fn download(name: &str, mime: &str, bytes: &[u8]) -> Result<(), String> {
-    crate::page::download_bytes(name, mime, bytes)
-}
-
-#[cfg(not(target_arch = "wasm32"))]
-fn download(name: &str, _mime: &str, bytes: &[u8]) -> Result<(), String> {
-    std::fs::write(name, bytes).map_err(|e| format!("{name}: cannot write: {e}"))
-}
-
 fn controls(st: &mut AtlasState, ui: &mut egui::Ui) {
     axis_form(ui, "x", &mut st.x);
     axis_form(ui, "y", &mut st.y);
@@ -126,7 +115,7 @@ fn controls(st: &mut AtlasState, ui: &mut egui::Ui) {
             .clicked()
             && let Some(csv) = st.run.as_ref().and_then(AtlasRun::csv)
         {
-            st.message = download("atlas.csv", "text/csv", csv.as_bytes()).err();
+            st.message = crate::page::download("atlas.csv", "text/csv", csv.as_bytes()).err();
         }
         if ui
             .add_enabled(st.run.is_some(), egui::Button::new("PNG"))
@@ -138,7 +127,7 @@ fn controls(st: &mut AtlasState, ui: &mut egui::Ui) {
         {
             let name = st.run.as_ref().map_or("atlas.png", AtlasRun::png_name);
             st.message = match st.run.as_ref().and_then(AtlasRun::png) {
-                Some(png) => download(name, "image/png", &png).err(),
+                Some(png) => crate::page::download(name, "image/png", &png).err(),
                 None => Some("the heat map cannot be drawn".into()),
             };
         }

@@ -34,6 +34,8 @@ pub struct Controls<'a> {
     pub own: &'a mut ControlsState,
     /// The "Atlas" button opens and closes its window.
     pub atlas_open: &'a mut bool,
+    /// The "Ensemble" button opens and closes its window.
+    pub ensemble_open: &'a mut bool,
     /// The reproductions' verdicts (read).
     pub checks: &'a ChecksCache,
     /// What the panel asks of the app.
@@ -177,6 +179,16 @@ fn flight_buttons(ctl: &mut Controls<'_>, ui: &mut egui::Ui) {
             .clicked()
         {
             *ctl.atlas_open = !*ctl.atlas_open;
+        }
+        if ui
+            .selectable_label(*ctl.ensemble_open, "Ensemble")
+            .on_hover_text(
+                "Hundreds of vehicles flown at once from the sweep's random starts, an atlas \
+                 grid, or perturbed vehicles; the sliders apply to every one",
+            )
+            .clicked()
+        {
+            *ctl.ensemble_open = !*ctl.ensemble_open;
         }
     });
     for p in params::in_group(Group::Clock) {

@@ -4,6 +4,7 @@
 pub mod atlas;
 pub mod checks;
 pub mod controls;
+pub mod ensemble;
 pub mod path;
 pub mod plots;
 pub mod share;

@@ -5,11 +5,12 @@
 //! `follow`, `rotor_limits` (numbers) and `compare` (a controller's name).
 //!
 //! Here: the flight's methods (state, parameters, play, steps, links, exports, scenarios);
-//! `atlas.rs` the atlas's methods and the workers' class, `js.rs` the values' conversions,
+//! `atlas.rs` the atlas's methods and the workers' class, `ensemble.rs` the ensemble's, `js.rs` the values' conversions,
 //! `handle.rs` the handle and how a method reaches the app. Panels never import this module:
 //! what they need of the page is `crate::page`.
 
 mod atlas;
+mod ensemble;
 mod handle;
 mod js;
 
@@ -22,6 +23,8 @@ use crate::flight::{COMPARE_NONE, StepProgress};
 use crate::params::PARAMS;
 
 pub use atlas::AtlasWorker;
+pub use ensemble::EnsembleWorker;
+use ensemble::ensemble_progress;
 use atlas::atlas_progress;
 use handle::NOT_RUNNING;
 pub use handle::WebHandle;
@@ -188,6 +191,7 @@ impl WebHandle {
             });
             set_field(&obj, "compare", &compare);
             set_field(&obj, "atlas", &atlas_progress(app));
+            set_field(&obj, "ensemble", &ensemble_progress(app));
             JsValue::from(obj)
         })
         .unwrap_or(JsValue::NULL)
