@@ -10,6 +10,9 @@
 //!   the scenario's ground (the same quad, filled in [`colors::GROUND`]);
 //! - the wind arrow is built when the wind changes ([`super::frame::WindArrow::mesh`]) and
 //!   placed each frame by a translation;
+//! - the ensemble's vehicles share one low-poly body ([`ensemble_body`]), uploaded once and
+//!   drawn by one instanced draw, each placed and coloured by its instance
+//!   (`super::ensemble::ensemble_instances`);
 //! - what is left per frame is a few hundred vertices ([`Geometry`]): the reference markers
 //!   and the thrust arrow.
 //!
@@ -75,6 +78,71 @@ impl Geometry {
                 normal: normal.into(),
                 color,
             });
+        }
+    }
+
+    /// The quadrilateral `p0 p1 p2 p3` (in order around it) as two triangles.
+    fn quad(&mut self, [p0, p1, p2, p3]: [Vec3; 4], normal: Vec3, color: Rgba) {
+        self.tri(p0, p1, p2, normal, color);
+        self.tri(p0, p2, p3, normal, color);
+    }
+
+    /// A box from `a` to `b`, `2 half_width` wide and `2 half_height` high along `up`
+    /// (which must not be parallel to `b - a`): six faces, 36 vertices.
+    pub fn slab(
+        &mut self,
+        (a, b): (Vec3, Vec3),
+        half_width: f32,
+        half_height: f32,
+        up: Vec3,
+        color: Rgba,
+    ) {
+        let d = (b - a).normalize_or_zero();
+        let side = d.cross(up).normalize_or_zero();
+        let up = side.cross(d);
+        if d == Vec3::ZERO || side == Vec3::ZERO {
+            return;
+        }
+        let (w, h) = (side * half_width, up * half_height);
+        let corner = |end: Vec3, sw: f32, sh: f32| end + w * sw + h * sh;
+        for sign in [1.0, -1.0] {
+            let top = [(1.0, sign), (-1.0, sign)];
+            let flank = [(sign, 1.0), (sign, -1.0)];
+            for (n, [(s0, h0), (s1, h1)]) in [(up * sign, top), (side * sign, flank)] {
+                self.quad(
+                    [
+                        corner(a, s0, h0),
+                        corner(b, s0, h0),
+                        corner(b, s1, h1),
+                        corner(a, s1, h1),
+                    ],
+                    n,
+                    color,
+                );
+            }
+        }
+        for (end, n) in [(a, -d), (b, d)] {
+            self.quad(
+                [
+                    corner(end, 1.0, 1.0),
+                    corner(end, -1.0, 1.0),
+                    corner(end, -1.0, -1.0),
+                    corner(end, 1.0, -1.0),
+                ],
+                n,
+                color,
+            );
+        }
+    }
+
+    /// The tetrahedron `corners`, each face lit by its outward normal: 12 vertices.
+    pub fn tetrahedron(&mut self, corners: [Vec3; 4], color: Rgba) {
+        let centroid = corners.iter().copied().sum::<Vec3>() * 0.25;
+        for skip in 0..4 {
+            let [a, b, c] = [1, 2, 3].map(|k| corners[(skip + k) % 4]);
+            let n = (b - a).cross(c - a).normalize_or_zero();
+            let outward = if n.dot(a - centroid) < 0.0 { -n } else { n };
+            self.tri(a, b, c, outward, color);
         }
     }
 
@@ -349,6 +417,33 @@ pub fn quadrotor_body(style: &QuadColors) -> Geometry {
     g
 }
 
+/// The ensemble's vehicle in its body frame (x forward, y right, z down), arm 1, in white
+/// (the ensemble shader multiplies by each instance's colour): an X of two thin boxes from
+/// rotor to rotor (the rotors at ±45° off the nose, as in [`quadrotor_with`]) and, on top, a
+/// wedge pointing forward past the front rotors so that the heading shows. 84 vertices: a
+/// thousand of them are drawn by software renderers too.
+#[must_use]
+pub fn ensemble_body() -> Geometry {
+    const WHITE: Rgba = [1.0; 4];
+    let mut g = Geometry::default();
+    let diag = std::f32::consts::FRAC_1_SQRT_2;
+    let up = -Vec3::Z;
+    for (x, y) in [(diag, diag), (diag, -diag)] {
+        let tip = Vec3::new(x, y, 0.0);
+        g.slab((-tip, tip), 0.06, 0.04, up, WHITE);
+    }
+    g.tetrahedron(
+        [
+            Vec3::new(0.15, -0.16, -0.04),
+            Vec3::new(0.15, 0.16, -0.04),
+            Vec3::new(0.15, 0.0, -0.18),
+            Vec3::new(0.95, 0.0, -0.06),
+        ],
+        WHITE,
+    );
+    g
+}
+
 /// The model matrix that puts [`quadrotor_body`] at `center` with attitude `world_from_body`
 /// (body axes in render space) and an arm of `arm` metres times `scale`. A non-finite pose
 /// gives a zero matrix, which draws nothing.
@@ -457,6 +552,71 @@ mod tests {
                 "{name}: placed at {c_placed} (spread {s_placed}), built at {c_built} (spread {s_built})"
             );
         }
+    }
+
+    #[test]
+    fn the_ensemble_body_is_small_white_opaque_and_shows_its_heading() {
+        let g = ensemble_body();
+        let n = g.triangles.len();
+        assert!(
+            n > 0 && n <= 100 && n.is_multiple_of(3),
+            "{n} vertices: a thousand bodies are drawn at once"
+        );
+        assert!(g.translucent.is_empty());
+        assert!(g.triangles.iter().all(|v| v.color == [1.0; 4]), "white");
+        assert!(
+            g.triangles
+                .iter()
+                .all(|v| (Vec3::from(v.normal).length() - 1.0).abs() < 1e-5),
+            "every face is lit"
+        );
+        let p: Vec<Vec3> = g.triangles.iter().map(|v| Vec3::from(v.position)).collect();
+        let max = p.iter().copied().fold(Vec3::MIN, Vec3::max);
+        let min = p.iter().copied().fold(Vec3::MAX, Vec3::min);
+        // The rotors at unit distance and ±45°: the arms reach ≈ 1/√2 along x and y.
+        let diag = std::f32::consts::FRAC_1_SQRT_2;
+        assert!(
+            (max.y - diag).abs() < 0.06 && (min.y + diag).abs() < 0.06,
+            "arms reach y {min} .. {max}"
+        );
+        assert!(
+            (min.x + diag).abs() < 0.06,
+            "the rear arms reach x = -1/√2: {min}"
+        );
+        assert!(
+            max.x > 0.9 && max.x > -min.x + 0.15,
+            "the nose must stick out forward (+x) past the rotors: x {min} .. {max}"
+        );
+        assert!(
+            min.z < -0.1 && max.z < 0.1,
+            "the nose sits on top (−z): {min} .. {max}"
+        );
+    }
+
+    #[test]
+    fn a_slab_spans_its_ends_and_is_closed() {
+        let mut g = Geometry::default();
+        let (a, b) = (Vec3::new(1.0, 2.0, 3.0), Vec3::new(4.0, 2.0, 3.0));
+        g.slab((a, b), 0.5, 0.25, Vec3::Y, colors::BODY);
+        assert_eq!(g.triangles.len(), 36);
+        let p: Vec<Vec3> = g.triangles.iter().map(|v| Vec3::from(v.position)).collect();
+        let max = p.iter().copied().fold(Vec3::MIN, Vec3::max);
+        let min = p.iter().copied().fold(Vec3::MAX, Vec3::min);
+        assert!(
+            min.abs_diff_eq(Vec3::new(1.0, 1.75, 2.5), 1e-6)
+                && max.abs_diff_eq(Vec3::new(4.0, 2.25, 3.5), 1e-6),
+            "box {min} .. {max}"
+        );
+        // Closed: the area-weighted normals cancel.
+        let flux: Vec3 = g
+            .triangles
+            .chunks(3)
+            .map(|t| {
+                let [p0, p1, p2] = [0, 1, 2].map(|k| Vec3::from(t[k].position));
+                Vec3::from(t[0].normal) * (p1 - p0).cross(p2 - p0).length() * 0.5
+            })
+            .sum();
+        assert!(flux.length() < 1e-5, "open box: net normal {flux}");
     }
 
     #[test]
