@@ -268,7 +268,7 @@ impl RotorApp {
             return;
         };
         let scale = self.view.model_scale;
-        let (upload, floor) = scene.frame(&self.flight, scale);
+        let (upload, floor) = scene.frame(&self.flight, scale, None);
         let ppp = ui.ctx().pixels_per_point();
         let center = if self.view.follow {
             pos

@@ -2,7 +2,8 @@
 //! ([`FrameUpload`]), the two views' uniforms, and the close-up inset's camera.
 //!
 //! Per frame this costs three model matrices, a few hundred marker vertices and the trails'
-//! new segments (a handful at 100 Hz telemetry); the path is sampled again only when the
+//! new segments (a handful at 100 Hz telemetry), plus, while an ensemble shows, its instances
+//! (80 bytes a vehicle, [`super::ensemble`]); the path is sampled again only when the
 //! reference nears the end of the sampled window or the path changes ([`PathCache`]).
 
 use std::sync::Arc;
@@ -11,6 +12,7 @@ use glam::{DVec3, Mat3, Vec3};
 use rotorpath_core::PathSpec;
 
 use super::camera::{OrbitCamera, render_from_ned};
+use super::ensemble::{EnsembleVehicle, ensemble_instances};
 use super::mesh::{self, Geometry, colors, quad_instance};
 use super::scene::{
     FrameUpload, INSTANCE_GHOST, INSTANCE_SLOTS, INSTANCE_VEHICLE, INSTANCE_WIND, SharedHeld, held,
@@ -304,8 +306,8 @@ pub fn uniforms(
     }
 }
 
-/// Body axes of a sample in render space.
-fn world_from_body(r: glam::DMat3) -> Mat3 {
+/// Body axes of a sample in render space (also the ensemble's, `super::ensemble`).
+pub(super) fn world_from_body(r: glam::DMat3) -> Mat3 {
     Mat3::from_cols(
         render_from_ned(r.x_axis),
         render_from_ned(r.y_axis),
@@ -385,7 +387,17 @@ impl SceneState {
     }
 
     /// The uploads of this frame and the floor under the scene.
-    pub fn frame(&mut self, flight: &Flight, model_scale: f32) -> (FrameUpload, Floor) {
+    ///
+    /// `ensemble`: the vehicles to draw besides `flight`'s (each with the arm of `flight`'s
+    /// vehicle × `model_scale`), sent every frame they are given (they move every frame);
+    /// `None` when no ensemble shows: the GPU's instances are emptied once, then nothing is
+    /// sent.
+    pub fn frame(
+        &mut self,
+        flight: &Flight,
+        model_scale: f32,
+        ensemble: Option<&[EnsembleVehicle]>,
+    ) -> (FrameUpload, Floor) {
         let gpu = held(&self.held);
         let sim = flight.sim();
         let s = sim.sample();
@@ -470,6 +482,10 @@ impl SceneState {
                 model_scale,
             );
         }
+        let ensemble = match ensemble {
+            Some(vehicles) => Some(Arc::new(ensemble_instances(vehicles, arm, model_scale))),
+            None => (gpu.ensemble_instances != 0).then(|| Arc::new(Vec::new())),
+        };
         let upload = FrameUpload {
             instances,
             ghost: second.is_some(),
@@ -477,6 +493,7 @@ impl SceneState {
             path,
             wind: wind_mesh,
             trails,
+            ensemble,
         };
         (upload, floor)
     }
@@ -624,7 +641,7 @@ mod tests {
         let with = flight("[environment]\nground_altitude = 6.0\n");
         let without = flight("");
         let mut scene = SceneState::new(SharedHeld::default());
-        let (_, floor) = scene.frame(&with, 4.0);
+        let (_, floor) = scene.frame(&with, 4.0, None);
         assert_eq!(
             floor,
             Floor {
@@ -649,7 +666,7 @@ mod tests {
         assert_eq!((u.grid[1], u.grid_extent[1]), (6.0, 1.0), "filled at y = 6");
 
         let mut scene = SceneState::new(SharedHeld::default());
-        let (_, floor) = scene.frame(&without, 4.0);
+        let (_, floor) = scene.frame(&without, 4.0, None);
         assert!(!floor.ground, "no ground, no plane");
         let lowest = without.sim().sample().position_world.z;
         assert!(
@@ -667,6 +684,43 @@ mod tests {
             BACKGROUND,
         );
         assert_eq!(u.grid_extent[1], 0.0, "lines only");
+    }
+
+    /// Given vehicles are sent every frame, as instances in order with the main vehicle's
+    /// arm; without them the GPU's instances are emptied once, then nothing is sent.
+    #[test]
+    fn the_ensemble_is_sent_each_frame_it_shows_and_emptied_once_when_it_goes() {
+        let f = flight("");
+        let held = SharedHeld::default();
+        let mut scene = SceneState::new(Arc::clone(&held));
+        let (upload, _) = scene.frame(&f, 4.0, None);
+        assert_eq!(upload.ensemble, None, "the GPU holds none at first");
+        let vehicles: Vec<EnsembleVehicle> = (0..3u8)
+            .map(|k| EnsembleVehicle {
+                position_ned: [f32::from(k), 0.0, -10.0],
+                world_from_body: [0.0, 0.0, 0.0, 1.0],
+                color: [1.0, f32::from(k) / 2.0, 0.0, 1.0],
+            })
+            .collect();
+        let arm = f.sim().vehicle().arm as f32;
+        for _ in 0..2 {
+            let (upload, _) = scene.frame(&f, 4.0, Some(&vehicles));
+            let sent = upload.ensemble.expect("sent every frame it shows");
+            assert_eq!(*sent, ensemble_instances(&vehicles, arm, 4.0));
+            held.lock().expect("lock").ensemble_instances = sent.len();
+        }
+        let (upload, _) = scene.frame(&f, 4.0, None);
+        let emptied = upload.ensemble.expect("the ensemble went: empty the GPU's");
+        assert!(emptied.is_empty());
+        held.lock().expect("lock").ensemble_instances = 0;
+        let (upload, _) = scene.frame(&f, 4.0, None);
+        assert_eq!(upload.ensemble, None, "emptied once only");
+        let (upload, _) = scene.frame(&f, 4.0, Some(&[]));
+        assert_eq!(
+            upload.ensemble.as_deref(),
+            Some(&Vec::new()),
+            "an empty ensemble"
+        );
     }
 
     #[test]
@@ -712,7 +766,7 @@ mod tests {
         let f = flight("[environment]\nwind = [3.0, -2.0, 0.0]\ndrag = 0.4\n");
         let held = SharedHeld::default();
         let mut scene = SceneState::new(Arc::clone(&held));
-        let (upload, _) = scene.frame(&f, 4.0);
+        let (upload, _) = scene.frame(&f, 4.0, None);
         let (arrow, version) = scene.wind();
         let arrow = arrow.expect("an arrow with wind");
         let (sent, mesh) = upload.wind.expect("the first frame sends the mesh");
@@ -726,14 +780,14 @@ mod tests {
             "model matrix {m:?} should translate to the tail {tail:?}"
         );
         held.lock().expect("lock").wind_version = sent;
-        let (again, _) = scene.frame(&f, 4.0);
+        let (again, _) = scene.frame(&f, 4.0, None);
         assert!(again.wind.is_none(), "the GPU holds it: nothing sent");
-        let (bigger, _) = scene.frame(&f, 6.0);
+        let (bigger, _) = scene.frame(&f, 6.0, None);
         let (v2, _) = bigger.wind.expect("a new model scale rebuilds it");
         assert_eq!(v2, version + 1);
 
         let calm = flight("");
-        let (upload, _) = scene.frame(&calm, 6.0);
+        let (upload, _) = scene.frame(&calm, 6.0, None);
         let (_, empty) = upload.wind.expect("no wind: the arrow goes");
         assert!(empty.is_empty() && scene.wind().0.is_none());
     }

@@ -10,6 +10,9 @@ use eframe::egui_wgpu::wgpu;
 /// binding) followed by the pipeline's own file.
 pub const MESH_WGSL: &str = concat!(include_str!("uniforms.wgsl"), include_str!("mesh.wgsl"));
 /// See [`MESH_WGSL`].
+pub const ENSEMBLE_WGSL: &str =
+    concat!(include_str!("uniforms.wgsl"), include_str!("ensemble.wgsl"));
+/// See [`MESH_WGSL`].
 pub const RIBBON_WGSL: &str = concat!(include_str!("uniforms.wgsl"), include_str!("ribbon.wgsl"));
 /// See [`MESH_WGSL`].
 pub const GRID_WGSL: &str = concat!(include_str!("uniforms.wgsl"), include_str!("grid.wgsl"));
@@ -160,6 +163,7 @@ mod tests {
         use wgpu::naga;
         for (name, source) in [
             ("mesh", MESH_WGSL),
+            ("ensemble", ENSEMBLE_WGSL),
             ("ribbon", RIBBON_WGSL),
             ("grid", GRID_WGSL),
             ("backdrop", BACKDROP_WGSL),

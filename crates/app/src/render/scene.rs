@@ -13,6 +13,8 @@
 //! | the path's segments | when the path or its window moves ([`FrameUpload::path`]) |
 //! | the trails' segments, two rings | the new segments only ([`TrailUpdate`]) |
 //! | markers and the thrust arrow | each frame, a few hundred vertices |
+//! | the ensemble's body, body frame | once, at [`SceneResources::install`] |
+//! | the ensemble's instances (model matrix and colour each) | each frame the ensemble shows ([`FrameUpload::ensemble`]); emptied once when it goes |
 //! | the wind arrow | when the wind or the model scale changes ([`FrameUpload::wind`]); placed by its model matrix |
 //! | the grid, and the scenario's ground plane | never: procedural (`grid.wgsl`, filled when the scenario has a ground) |
 //!
@@ -26,8 +28,10 @@ use eframe::egui_wgpu::{self, wgpu};
 use glam::Vec3;
 
 use super::gpu::{self, PipelineSpec, UniformSlot, log_once, pipeline, shader, uniform_layout};
-use super::mesh::{Geometry, QuadColors, colors, quadrotor_body};
-use super::uniforms::{CORNERS, Instance, MeshVertex, Segment, Uniforms, corners};
+use super::mesh::{Geometry, QuadColors, colors, ensemble_body, quadrotor_body};
+use super::uniforms::{
+    CORNERS, EnsembleInstance, Instance, MeshVertex, Segment, Uniforms, corners,
+};
 use crate::telemetry::Telemetry;
 
 /// The depth format eframe creates for `depth_buffer: 24` (see `egui_wgpu::depth_format_from_bits`).
@@ -48,6 +52,13 @@ pub const INSTANCE_VEHICLE: usize = 1;
 pub const INSTANCE_GHOST: usize = 2;
 /// Slot of the wind arrow (a translation to its tail).
 pub const INSTANCE_WIND: usize = 3;
+/// Ensemble instances the GPU has room for at first; the buffer grows by powers of two.
+pub const ENSEMBLE_INITIAL_CAPACITY: usize = 256;
+/// The vertex attributes of an [`EnsembleInstance`] (`ensemble.wgsl`'s `InstanceIn`, buffer
+/// 1, one per instance): the model matrix's four columns, then the colour.
+pub const ENSEMBLE_INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
+    3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4
+];
 
 /// What one trail ring holds on the GPU.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -69,6 +80,8 @@ pub struct GpuHeld {
     pub wind_version: u64,
     /// The two trails: the main vehicle's and the comparison's.
     pub trails: [RingHeld; 2],
+    /// Ensemble instances on the GPU (drawn every frame; 0: none).
+    pub ensemble_instances: usize,
 }
 
 /// [`GpuHeld`] shared between the app and the render resources.
@@ -164,6 +177,9 @@ pub struct FrameUpload {
     pub wind: Option<(u64, Arc<Vec<MeshVertex>>)>,
     /// The trails' new segments (main, comparison).
     pub trails: [Option<TrailUpdate>; 2],
+    /// The ensemble's instances, replacing what the GPU holds (`Some(empty)`: draw none);
+    /// `None` keeps what it holds.
+    pub ensemble: Option<Arc<Vec<EnsembleInstance>>>,
 }
 
 /// A vertex buffer that grows (by powers of two) when a frame needs more room.
@@ -310,6 +326,7 @@ impl StaticMesh {
 #[derive(Debug)]
 pub struct SceneResources {
     mesh_pipeline: wgpu::RenderPipeline,
+    ensemble_pipeline: wgpu::RenderPipeline,
     ribbon_pipeline: wgpu::RenderPipeline,
     grid_pipeline: wgpu::RenderPipeline,
     backdrop_pipeline: wgpu::RenderPipeline,
@@ -319,6 +336,9 @@ pub struct SceneResources {
     quad: StaticMesh,
     ghost_quad: StaticMesh,
     ghost: bool,
+    ensemble_body: StaticMesh,
+    /// [`EnsembleInstance`]s; `count` of them drawn.
+    ensemble: DynamicBuffer,
     opaque: DynamicBuffer,
     translucent: DynamicBuffer,
     path: DynamicBuffer,
@@ -362,6 +382,7 @@ impl SceneResources {
             immediate_size: 0,
         });
         let mesh_shader = shader(device, "rotorpath mesh.wgsl", gpu::MESH_WGSL);
+        let ensemble_shader = shader(device, "rotorpath ensemble.wgsl", gpu::ENSEMBLE_WGSL);
         let ribbon_shader = shader(device, "rotorpath ribbon.wgsl", gpu::RIBBON_WGSL);
         let grid_shader = shader(device, "rotorpath grid.wgsl", gpu::GRID_WGSL);
         let backdrop_shader = shader(device, "rotorpath backdrop.wgsl", gpu::BACKDROP_WGSL);
@@ -398,6 +419,14 @@ impl SceneResources {
                 attributes: &instance_attributes,
             }),
         ];
+        let ensemble_buffers = [
+            mesh_buffers[0].clone(),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: size_of::<EnsembleInstance>() as u64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &ENSEMBLE_INSTANCE_ATTRIBUTES,
+            }),
+        ];
         let segment_buffers = [Some(wgpu::VertexBufferLayout {
             array_stride: size_of::<Segment>() as u64,
             step_mode: wgpu::VertexStepMode::Vertex,
@@ -422,6 +451,12 @@ impl SceneResources {
             &mesh_buffers,
             depth_test,
         );
+        let ensemble_pipeline = make(
+            "rotorpath ensemble pipeline",
+            &ensemble_shader,
+            &ensemble_buffers,
+            depth_test,
+        );
         let ribbon_pipeline = make(
             "rotorpath ribbon pipeline",
             &ribbon_shader,
@@ -437,10 +472,12 @@ impl SceneResources {
         );
         let quad = quadrotor_body(&QuadColors::MAIN);
         let ghost = quadrotor_body(&QuadColors::ghost(colors::COMPARE));
+        let ensemble = ensemble_body();
         let instance_bytes = (INSTANCE_SLOTS * size_of::<Instance>()) as u64;
         let held = SharedHeld::default();
         let resources = Self {
             mesh_pipeline,
+            ensemble_pipeline,
             ribbon_pipeline,
             grid_pipeline,
             backdrop_pipeline,
@@ -449,6 +486,17 @@ impl SceneResources {
             quad: StaticMesh::new(device, queue, "rotorpath quadrotor", &quad.triangles),
             ghost_quad: StaticMesh::new(device, queue, "rotorpath ghost", &ghost.translucent),
             ghost: false,
+            ensemble_body: StaticMesh::new(
+                device,
+                queue,
+                "rotorpath ensemble body",
+                &ensemble.triangles,
+            ),
+            ensemble: DynamicBuffer::new(
+                device,
+                "rotorpath ensemble instances",
+                (ENSEMBLE_INITIAL_CAPACITY * size_of::<EnsembleInstance>()) as u64,
+            ),
             opaque: DynamicBuffer::new(device, "rotorpath markers", 1 << 14),
             translucent: DynamicBuffer::new(device, "rotorpath translucent markers", 1 << 12),
             path: DynamicBuffer::new(device, "rotorpath path", 1 << 16),
@@ -492,6 +540,15 @@ impl SceneResources {
                 segments.len() * CORNERS,
             );
             held.path_version = *version;
+        }
+        if let Some(instances) = &frame.ensemble {
+            self.ensemble.upload(
+                device,
+                queue,
+                bytemuck::cast_slice(instances),
+                instances.len(),
+            );
+            held.ensemble_instances = instances.len();
         }
         if let Some((version, vertices)) = &frame.wind {
             self.wind.upload(
@@ -603,33 +660,69 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
             }
         }
 
-        // Opaque meshes, then the translucent ones over them (mesh.rs). The model matrix of a
-        // batch is its slot of the instance buffer, bound at that offset (WebGL2 has no base
-        // instance).
+        // Opaque meshes, the ensemble, then the translucent ones over them (mesh.rs).
         render_pass.set_pipeline(&res.mesh_pipeline);
-        let slot = |i: usize| res.instances.slice((i * size_of::<Instance>()) as u64..);
-        let batches = [
-            (&res.opaque.buffer, res.opaque.count, INSTANCE_IDENTITY),
-            (&res.quad.buffer, res.quad.count, INSTANCE_VEHICLE),
-            (&res.wind.buffer, res.wind.count, INSTANCE_WIND),
-            (
-                &res.translucent.buffer,
-                res.translucent.count,
-                INSTANCE_IDENTITY,
-            ),
-            (
-                &res.ghost_quad.buffer,
-                if res.ghost { res.ghost_quad.count } else { 0 },
-                INSTANCE_GHOST,
-            ),
-        ];
-        for (buffer, count, instance) in batches {
+        res.draw_meshes(
+            render_pass,
+            &[
+                (&res.opaque.buffer, res.opaque.count, INSTANCE_IDENTITY),
+                (&res.quad.buffer, res.quad.count, INSTANCE_VEHICLE),
+                (&res.wind.buffer, res.wind.count, INSTANCE_WIND),
+            ],
+        );
+        if res.draw_ensemble(render_pass) {
+            render_pass.set_pipeline(&res.mesh_pipeline);
+        }
+        res.draw_meshes(
+            render_pass,
+            &[
+                (
+                    &res.translucent.buffer,
+                    res.translucent.count,
+                    INSTANCE_IDENTITY,
+                ),
+                (
+                    &res.ghost_quad.buffer,
+                    if res.ghost { res.ghost_quad.count } else { 0 },
+                    INSTANCE_GHOST,
+                ),
+            ],
+        );
+    }
+}
+
+impl SceneResources {
+    /// Draw each `(vertices, count, model-matrix slot)` batch with the mesh pipeline (set by
+    /// the caller). A batch's model matrix is its slot of the instance buffer, bound at that
+    /// offset (WebGL2 has no base instance).
+    fn draw_meshes(
+        &self,
+        render_pass: &mut wgpu::RenderPass<'static>,
+        batches: &[(&wgpu::Buffer, u32, usize)],
+    ) {
+        for &(buffer, count, slot) in batches {
             if count > 0 {
+                let matrix = (slot * size_of::<Instance>()) as u64;
                 render_pass.set_vertex_buffer(0, buffer.slice(..));
-                render_pass.set_vertex_buffer(1, slot(instance));
+                render_pass.set_vertex_buffer(1, self.instances.slice(matrix..));
                 render_pass.draw(0..count, 0..1);
             }
         }
+    }
+
+    /// Every ensemble instance in one instanced draw of the ensemble body, with the ensemble
+    /// pipeline (the instance buffer bound at offset 0: WebGL2 has no base instance). `true`
+    /// when it drew, and so changed the pipeline.
+    fn draw_ensemble(&self, render_pass: &mut wgpu::RenderPass<'static>) -> bool {
+        let (vertices, instances) = (self.ensemble_body.count, self.ensemble.count);
+        if vertices == 0 || instances == 0 {
+            return false;
+        }
+        render_pass.set_pipeline(&self.ensemble_pipeline);
+        render_pass.set_vertex_buffer(0, self.ensemble_body.buffer.slice(..));
+        render_pass.set_vertex_buffer(1, self.ensemble.buffer.slice(..));
+        render_pass.draw(0..vertices, 0..instances);
+        true
     }
 }
 

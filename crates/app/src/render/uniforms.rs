@@ -1,6 +1,7 @@
 //! GPU-side data layouts: the `#[repr(C)]` mirrors of the WGSL structs. `Uniforms` is
 //! `uniforms.wgsl`'s, which every scene shader includes (a test compares the two layouts);
-//! keep the vertex structs in sync, field by field, with `mesh.wgsl`'s and `ribbon.wgsl`'s.
+//! keep the vertex structs in sync, field by field, with `mesh.wgsl`'s and `ribbon.wgsl`'s;
+//! `EnsembleInstance` is `ensemble.wgsl`'s `InstanceIn` (a test compares those too).
 
 /// `struct Uniforms` of `uniforms.wgsl`, in front of every scene shader: one per view (the
 /// main view and the close-up inset).
@@ -60,6 +61,19 @@ impl Instance {
     };
 }
 
+/// One vehicle of the ensemble (`ensemble.wgsl`, `InstanceIn`): the model matrix that places
+/// `mesh::ensemble_body` (render space from the body frame, like [`Instance`]) and the
+/// vehicle's fill colour. All of them are drawn by one instanced draw.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct EnsembleInstance {
+    /// Column major; a zero matrix draws nothing.
+    pub world_from_model: [[f32; 4]; 4],
+    /// RGBA in the target's (gamma) space; opaque (the ensemble is drawn with the opaque
+    /// batches).
+    pub color: [f32; 4],
+}
+
 /// One segment of a ribbon (`ribbon.wgsl`, `SegmentIn`): two triangles of `width_px` pixels
 /// that face the eye, extruded in the vertex shader. On the GPU each segment is stored
 /// [`CORNERS`] times, once per vertex of its triangles, and drawn without instancing:
@@ -97,6 +111,7 @@ pub fn corners(segments: &[Segment]) -> Vec<Segment> {
 const _: () = assert!(size_of::<MeshVertex>() == 40);
 const _: () = assert!(size_of::<Instance>() == 64);
 const _: () = assert!(size_of::<Segment>() == 48);
+const _: () = assert!(size_of::<EnsembleInstance>() == 80);
 
 #[cfg(test)]
 mod tests {
@@ -104,36 +119,45 @@ mod tests {
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
+    /// The members of `struct name` in the WGSL `source` as naga (wgpu's WGSL front end)
+    /// lays them out: (name, offset, size) each, and the struct's size.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn wgsl_layout(source: &str, name: &str) -> (Vec<(String, usize, usize)>, usize) {
+        use eframe::egui_wgpu::wgpu::naga;
+        let module = naga::front::wgsl::parse_str(source)
+            .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(source)));
+        let (members, span) = module
+            .types
+            .iter()
+            .find_map(|(_, ty)| match (&ty.name, &ty.inner) {
+                (Some(n), naga::TypeInner::Struct { members, span }) if n == name => {
+                    Some((members, *span))
+                }
+                _ => None,
+            })
+            .unwrap_or_else(|| panic!("no struct {name}"));
+        let mut layouter = naga::proc::Layouter::default();
+        layouter.update(module.to_ctx()).expect("laid out");
+        let wgsl = members
+            .iter()
+            .map(|m| {
+                let member = m.name.clone().unwrap_or_default();
+                (member, m.offset as usize, layouter[m.ty].size as usize)
+            })
+            .collect();
+        (wgsl, span as usize)
+    }
+
     /// `uniforms.wgsl`'s `struct Uniforms`, as naga (wgpu's WGSL front end) lays it out,
     /// member by member: its names, order, offsets and sizes, and its size, are this
     /// `Uniforms`'s.
     #[cfg(not(target_arch = "wasm32"))]
     #[test]
     fn the_wgsl_uniform_block_is_laid_out_as_the_rust_struct() {
-        use eframe::egui_wgpu::wgpu::naga;
         use std::mem::offset_of;
-        let source = include_str!("uniforms.wgsl");
-        let module = naga::front::wgsl::parse_str(source)
-            .unwrap_or_else(|e| panic!("uniforms.wgsl: {}", e.emit_to_string(source)));
-        let (members, span) = module
-            .types
-            .iter()
-            .find_map(|(_, ty)| match (&ty.name, &ty.inner) {
-                (Some(name), naga::TypeInner::Struct { members, span }) if name == "Uniforms" => {
-                    Some((members, *span))
-                }
-                _ => None,
-            })
-            .expect("struct Uniforms in uniforms.wgsl");
-        let mut layouter = naga::proc::Layouter::default();
-        layouter.update(module.to_ctx()).expect("laid out");
-        let wgsl: Vec<(&str, usize, usize)> = members
-            .iter()
-            .map(|m| {
-                let name = m.name.as_deref().unwrap_or("?");
-                (name, m.offset as usize, layouter[m.ty].size as usize)
-            })
-            .collect();
+        let (wgsl, span) = wgsl_layout(include_str!("uniforms.wgsl"), "Uniforms");
+        let wgsl: Vec<(&str, usize, usize)> =
+            wgsl.iter().map(|(n, o, s)| (n.as_str(), *o, *s)).collect();
         let u = <Uniforms as bytemuck::Zeroable>::zeroed();
         let rust = [
             (
@@ -163,11 +187,53 @@ mod tests {
             wgsl, rust,
             "members (name, offset, size): WGSL vs uniforms.rs"
         );
+        assert_eq!(span, size_of::<Uniforms>(), "size: WGSL vs uniforms.rs");
+    }
+
+    /// `ensemble.wgsl`'s `struct InstanceIn` is `EnsembleInstance`: the matrix's four
+    /// columns, then the colour, at the offsets and with the locations (3–7) that `scene.rs`
+    /// gives buffer 1's attributes.
+    #[cfg(not(target_arch = "wasm32"))]
+    #[test]
+    fn the_wgsl_ensemble_instance_is_laid_out_as_the_rust_struct() {
+        use super::super::scene::ENSEMBLE_INSTANCE_ATTRIBUTES;
+        use std::mem::offset_of;
+        let source = super::super::gpu::ENSEMBLE_WGSL;
+        let (wgsl, span) = wgsl_layout(source, "InstanceIn");
+        let matrix = offset_of!(EnsembleInstance, world_from_model);
+        let column = size_of::<[f32; 4]>();
+        let rust: Vec<(String, usize, usize)> = (0..4)
+            .map(|k| (format!("c{k}"), matrix + k * column, column))
+            .chain([(
+                "color".to_owned(),
+                offset_of!(EnsembleInstance, color),
+                column,
+            )])
+            .collect();
         assert_eq!(
-            span as usize,
-            size_of::<Uniforms>(),
+            wgsl, rust,
+            "members (name, offset, size): WGSL vs uniforms.rs"
+        );
+        assert_eq!(
+            span,
+            size_of::<EnsembleInstance>(),
             "size: WGSL vs uniforms.rs"
         );
+        let attributes: Vec<(u32, usize)> = ENSEMBLE_INSTANCE_ATTRIBUTES
+            .iter()
+            .map(|a| (a.shader_location, a.offset as usize))
+            .collect();
+        let expected: Vec<(u32, usize)> = (3..).zip(rust.iter().map(|m| m.1)).collect();
+        assert_eq!(
+            attributes, expected,
+            "scene.rs's attributes (location, offset)"
+        );
+        for (location, (member, _, _)) in (3..).zip(&wgsl) {
+            assert!(
+                source.contains(&format!("@location({location}) {member}: vec4<f32>")),
+                "ensemble.wgsl: {member} must be at @location({location})"
+            );
+        }
     }
 
     #[test]

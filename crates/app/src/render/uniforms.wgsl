@@ -1,7 +1,7 @@
 // The scene's uniform block, one per view (the main view and the close-up inset), written once:
-// `gpu.rs` puts this file in front of mesh.wgsl, ribbon.wgsl, grid.wgsl and backdrop.wgsl
-// (`gpu::MESH_WGSL`, …). Its layout is uniforms.rs's `Uniforms`, member by member: a test
-// there compares the two (names, order, offsets, size).
+// `gpu.rs` puts this file in front of mesh.wgsl, ensemble.wgsl, ribbon.wgsl, grid.wgsl and
+// backdrop.wgsl (`gpu::MESH_WGSL`, …). Its layout is uniforms.rs's `Uniforms`, member by
+// member: a test there compares the two (names, order, offsets, size).
 
 struct Uniforms {
     clip_from_world: mat4x4<f32>,
