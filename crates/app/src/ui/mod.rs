@@ -4,6 +4,7 @@
 pub mod atlas;
 pub mod checks;
 pub mod controls;
+pub mod ensemble_plots;
 pub mod path;
 pub mod plots;
 pub mod share;

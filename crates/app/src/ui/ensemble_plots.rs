@@ -1,0 +1,922 @@
+//! Plots of an ensemble (N runs of one scenario from different starts, in lock-step time):
+//! every run's ‖e1‖ in one raster ([`E1Raster`]), and the convergence times as a histogram
+//! that fills in as runs converge ([`histogram`]).
+//!
+//! 1,024 polylines of hundreds of points each are too many for egui every frame, so the runs'
+//! ‖e1‖ are rasterised on the CPU, a segment per run per tick, into an image uploaded only
+//! where it changed; only the median and the worst run are ordinary plot lines.
+
+use egui::{Color32, Mesh, Rect, Shape, TextureHandle, TextureOptions, Ui, pos2};
+use egui_plot::{Bar, BarChart, Corner, Legend, Line, Plot, PlotPoint, PlotPoints};
+
+/// The median run's line over the raster.
+pub const MEDIAN_COLOR: Color32 = Color32::from_rgb(235, 235, 235);
+/// The worst run's line over the raster (the plots' Td amber: not the scene's rotor orange
+/// or path yellow, which the end-to-end test counts).
+pub const WORST_COLOR: Color32 = Color32::from_rgb(255, 170, 0);
+/// The histogram's bars.
+const BAR_COLOR: Color32 = Color32::from_rgb(90, 150, 255);
+
+/// Side of the square tiles (pixels) the raster is painted by: only tiles something was drawn
+/// into are painted, since a textured rectangle costs every pixel it covers in egui's shader
+/// (a software renderer's frame, `render/fill.rs`), empty or not.
+const TILE: usize = 16;
+
+/// Every run's ‖e1‖ over time in one plot: x the time (s, linear, [0, t_max]), y ‖e1‖ (m,
+/// log10, [e1_min, e1_max]); the runs as an additively blended raster, the median and the
+/// worst run as lines over it.
+pub struct E1Raster {
+    t_max_secs: f64,
+    /// log10 of the y range's ends (m).
+    log_min: f64,
+    log_max: f64,
+    width: usize,
+    height: usize,
+    /// Premultiplied colours, summed (saturating) over the segments drawn; transparent where
+    /// none was.
+    pixels: Vec<Color32>,
+    /// Whether anything was drawn into each [`TILE`]-square tile, row by row.
+    tiles: Vec<bool>,
+    tiles_x: usize,
+    /// Pixels changed since the last upload: x0, y0, x1, y1 (ends exclusive).
+    dirty: Option<[usize; 4]>,
+    texture: Option<TextureHandle>,
+    /// The overlays as plotted: (t s, log10 ‖e1‖ m).
+    median: Vec<[f64; 2]>,
+    worst: Vec<[f64; 2]>,
+    gpu_fill: bool,
+}
+
+impl std::fmt::Debug for E1Raster {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("E1Raster")
+            .field("t_max_secs", &self.t_max_secs)
+            .field("log10_e1_range_m", &(self.log_min..=self.log_max))
+            .field("size", &[self.width, self.height])
+            .field("dirty", &self.dirty)
+            .field("uploaded", &self.texture.is_some())
+            .finish_non_exhaustive()
+    }
+}
+
+/// `v` as a log10 of ‖e1‖ (m): `None` for a non-finite or non-positive value.
+fn log10_of(e1_m: f64) -> Option<f64> {
+    (e1_m.is_finite() && e1_m > 0.0).then(|| e1_m.log10())
+}
+
+/// The overlay points drawable on the log axis: (t, log10 ‖e1‖), finite and positive only.
+fn to_log(points: &[[f64; 2]]) -> Vec<[f64; 2]> {
+    points
+        .iter()
+        .filter(|p| p[0].is_finite())
+        .filter_map(|p| log10_of(p[1]).map(|y| [p[0], y]))
+        .collect()
+}
+
+impl E1Raster {
+    /// An empty plot of runs up to `t_max_secs` (x, linear) and ‖e1‖ in [e1_min_m, e1_max_m]
+    /// (y, log10), `width` × `height` pixels (best about the plot's size in physical pixels:
+    /// the image is stretched to the plot's frame).
+    ///
+    /// # Panics
+    /// If `t_max_secs` is not finite and positive, the range not 0 < `e1_min_m` < `e1_max_m`
+    /// (finite), or a size zero.
+    #[must_use]
+    pub fn new(t_max_secs: f64, e1_min_m: f64, e1_max_m: f64, width: usize, height: usize) -> Self {
+        assert!(
+            t_max_secs.is_finite() && t_max_secs > 0.0,
+            "t_max {t_max_secs} s"
+        );
+        assert!(
+            e1_min_m > 0.0 && e1_max_m.is_finite() && e1_min_m < e1_max_m,
+            "‖e1‖ range [{e1_min_m}, {e1_max_m}] m"
+        );
+        assert!(width > 0 && height > 0, "{width} × {height} pixels");
+        let tiles_x = width.div_ceil(TILE);
+        Self {
+            t_max_secs,
+            log_min: e1_min_m.log10(),
+            log_max: e1_max_m.log10(),
+            width,
+            height,
+            pixels: vec![Color32::TRANSPARENT; width * height],
+            tiles: vec![false; tiles_x * height.div_ceil(TILE)],
+            tiles_x,
+            dirty: None,
+            texture: None,
+            median: Vec::new(),
+            worst: Vec::new(),
+            gpu_fill: false,
+        }
+    }
+
+    /// Paint the plot's background by the page's fill pipeline (`render/fill.rs`) instead of
+    /// egui's shader: only where the 3D view runs (the pipeline is the scene's), as
+    /// [`super::plots::Plotted::has_scene`] says for the other plots.
+    pub fn set_gpu_fill(&mut self, on: bool) {
+        self.gpu_fill = on;
+    }
+
+    /// Forget every run (a restart): the image and the overlays.
+    pub fn clear(&mut self) {
+        self.pixels.fill(Color32::TRANSPARENT);
+        self.tiles.fill(false);
+        self.dirty = Some([0, 0, self.width, self.height]);
+        self.median.clear();
+        self.worst.clear();
+    }
+
+    /// The image's pixel at column `x`, row `y` (row 0 the top, e1_max): premultiplied RGBA.
+    ///
+    /// # Panics
+    /// Outside the image.
+    #[must_use]
+    pub fn pixel(&self, x: usize, y: usize) -> [u8; 4] {
+        assert!(x < self.width && y < self.height, "pixel ({x}, {y})");
+        self.pixels[y * self.width + x].to_array()
+    }
+
+    /// Where (t, ‖e1‖) is in the image, in pixels (continuous: pixel (x, y) spans [x, x + 1) ×
+    /// [y, y + 1)), before any clamping; `None` for a non-finite time or an ‖e1‖ that is not
+    /// finite and positive.
+    fn to_image(&self, t_secs: f64, e1_m: f64) -> Option<(f64, f64)> {
+        let log = log10_of(e1_m)?;
+        if !t_secs.is_finite() {
+            return None;
+        }
+        let u = t_secs / self.t_max_secs * self.width as f64;
+        let v = (self.log_max - log) / (self.log_max - self.log_min) * self.height as f64;
+        Some((u, v))
+    }
+
+    /// Run `run` went from (t0, e0) to (t1, e1): one thin anti-aliased line segment (Wu's:
+    /// each step along the longer axis split between the two nearest pixels), added to what
+    /// is there so that dense bundles show brighter; `color` the run's colour (its state), its
+    /// alpha the brightness one line adds (premultiplied, as egui's colours are: e.g.
+    /// `color.gamma_multiply(0.3)`; sums saturate at 255 a channel).
+    ///
+    /// Non-finite times, and ‖e1‖ that are non-finite or non-positive, skip the segment;
+    /// ‖e1‖ outside [e1_min, e1_max] are clamped into it (the line runs along the edge); the
+    /// part of a segment outside [0, t_max] is cut off. A segment is drawn from its start up
+    /// to, not including, its end's pixel: consecutive segments of a run share no pixel.
+    /// Cheap: called ~1,024 times per simulation tick.
+    pub fn segment(
+        &mut self,
+        t0_secs: f64,
+        e1_0_m: f64,
+        t1_secs: f64,
+        e1_1_m: f64,
+        color: Color32,
+    ) {
+        let (Some((u0, v0)), Some((u1, v1))) = (
+            self.to_image(t0_secs, e1_0_m),
+            self.to_image(t1_secs, e1_1_m),
+        ) else {
+            return;
+        };
+        let (w, h) = (self.width as f64, self.height as f64);
+        // ‖e1‖ clamped into the range (the image's rows).
+        let (v0, v1) = (v0.clamp(0.0, h), v1.clamp(0.0, h));
+        // Time clipped to [0, t_max] (the image's columns).
+        let Some((u0, v0, u1, v1)) = clip_x(u0, v0, u1, v1, w) else {
+            return;
+        };
+        // Pixel-centre coordinates, inside the image.
+        let (x0, y0) = (
+            (u0 - 0.5).clamp(0.0, w - 1.0),
+            (v0 - 0.5).clamp(0.0, h - 1.0),
+        );
+        let (x1, y1) = (
+            (u1 - 0.5).clamp(0.0, w - 1.0),
+            (v1 - 0.5).clamp(0.0, h - 1.0),
+        );
+        self.wu_line(x0, y0, x1, y1, color);
+    }
+
+    /// Wu's line from (x0, y0) to (x1, y1) (pixel centres, inside the image), without its last
+    /// step.
+    fn wu_line(&mut self, x0: f64, y0: f64, x1: f64, y1: f64, color: Color32) {
+        let steep = (y1 - y0).abs() > (x1 - x0).abs();
+        // Along the major axis a, the minor one b.
+        let (a0, b0, a1, b1) = if steep {
+            (y0, x0, y1, x1)
+        } else {
+            (x0, y0, x1, y1)
+        };
+        let (first, last) = (a0.round() as i64, a1.round() as i64);
+        if first == last {
+            return;
+        }
+        let slope = (b1 - b0) / (a1 - a0);
+        let step = if last > first { 1 } else { -1 };
+        let b_max = if steep { self.width } else { self.height } as f64 - 1.0;
+        let [r, g, b, a] = color.to_array().map(u32::from);
+        let (mut lo, mut hi) = ([usize::MAX; 2], [0usize; 2]);
+        let mut i = first;
+        while i != last {
+            let minor = (b0 + slope * (i as f64 - a0)).clamp(0.0, b_max);
+            let floor = minor.floor();
+            // Coverage of the upper pixel, in 1/256ths.
+            let frac = ((minor - floor) * 256.0) as u32;
+            let (major, minor) = (i as usize, floor as usize);
+            for (m, cover) in [(minor, 256 - frac), (minor + 1, frac)] {
+                if cover == 0 {
+                    continue;
+                }
+                let (x, y) = if steep { (m, major) } else { (major, m) };
+                if x >= self.width || y >= self.height {
+                    continue;
+                }
+                let add = |c: u32| ((c * cover) >> 8) as u8;
+                let p = &mut self.pixels[y * self.width + x];
+                *p = Color32::from_rgba_premultiplied(
+                    p.r().saturating_add(add(r)),
+                    p.g().saturating_add(add(g)),
+                    p.b().saturating_add(add(b)),
+                    p.a().saturating_add(add(a)),
+                );
+                self.tiles[(y / TILE) * self.tiles_x + x / TILE] = true;
+                lo = [lo[0].min(x), lo[1].min(y)];
+                hi = [hi[0].max(x), hi[1].max(y)];
+            }
+            i += step;
+        }
+        if lo[0] <= hi[0] {
+            let d = self
+                .dirty
+                .get_or_insert([lo[0], lo[1], hi[0] + 1, hi[1] + 1]);
+            *d = [
+                d[0].min(lo[0]),
+                d[1].min(lo[1]),
+                d[2].max(hi[0] + 1),
+                d[3].max(hi[1] + 1),
+            ];
+        }
+    }
+
+    /// Overlays: the median and the worst run's ‖e1‖ as polylines of (t s, ‖e1‖ m) points
+    /// (e.g. from [`median_and_worst`]), drawn thicker over the runs in [`MEDIAN_COLOR`] and
+    /// [`WORST_COLOR`], with a legend. Points with a non-finite time or an ‖e1‖ that is not
+    /// finite and positive are left out.
+    pub fn set_overlays(&mut self, median: Vec<[f64; 2]>, worst: Vec<[f64; 2]>) {
+        self.median = to_log(&median);
+        self.worst = to_log(&worst);
+    }
+
+    /// Bring the texture up to date: the whole image the first time, then only the rectangle
+    /// of pixels changed since the last upload.
+    fn upload(&mut self, ctx: &egui::Context) {
+        let options = TextureOptions::LINEAR;
+        let Some(texture) = &mut self.texture else {
+            let image = egui::ColorImage::new([self.width, self.height], self.pixels.clone());
+            self.texture = Some(ctx.load_texture("ensemble-e1-raster", image, options));
+            self.dirty = None;
+            return;
+        };
+        let Some([x0, y0, x1, y1]) = self.dirty.take() else {
+            return;
+        };
+        let mut region = Vec::with_capacity((x1 - x0) * (y1 - y0));
+        for y in y0..y1 {
+            region.extend_from_slice(&self.pixels[y * self.width + x0..y * self.width + x1]);
+        }
+        let image = egui::ColorImage::new([x1 - x0, y1 - y0], region);
+        texture.set_partial([x0, y0], image, options);
+    }
+
+    /// The raster as drawn into `rect` (the screen rectangle of [0, t_max] × the ‖e1‖ range):
+    /// one textured rectangle per horizontal run of tiles something was drawn into.
+    fn mesh(&self, texture: egui::TextureId, rect: Rect) -> Mesh {
+        let mut mesh = Mesh::with_texture(texture);
+        let (w, h) = (self.width as f32, self.height as f32);
+        let at = |x: usize, y: usize| {
+            let (fx, fy) = (
+                (x.min(self.width)) as f32 / w,
+                (y.min(self.height)) as f32 / h,
+            );
+            (
+                pos2(fx, fy),
+                pos2(
+                    rect.left() + fx * rect.width(),
+                    rect.top() + fy * rect.height(),
+                ),
+            )
+        };
+        for (row, tiles) in self.tiles.chunks(self.tiles_x).enumerate() {
+            let mut x = 0;
+            while x < tiles.len() {
+                if !tiles[x] {
+                    x += 1;
+                    continue;
+                }
+                let start = x;
+                while x < tiles.len() && tiles[x] {
+                    x += 1;
+                }
+                let (uv0, p0) = at(start * TILE, row * TILE);
+                let (uv1, p1) = at(x * TILE, (row + 1) * TILE);
+                mesh.add_rect_with_uv(
+                    Rect::from_min_max(p0, p1),
+                    Rect::from_min_max(uv0, uv1),
+                    Color32::WHITE,
+                );
+            }
+        }
+        mesh
+    }
+
+    /// Paint into `ui` at `size` (points): axes with tick labels in s and, on the log scale,
+    /// in m at each decade; the image; the overlays with their legend. Uploads the texture
+    /// only if segments were added (or [`Self::clear`] called) since the last paint, and then
+    /// only the rectangle they changed. Its egui id is "ensemble-e1" within `ui`'s.
+    pub fn show(&mut self, ui: &mut Ui, size: egui::Vec2) -> egui::Response {
+        self.upload(ui.ctx());
+        // Under the plot's grid and lines: its background, then the raster.
+        let background = ui.painter().add(Shape::Noop);
+        let raster = ui.painter().add(Shape::Noop);
+        let (t_max, log_min, log_max) = (self.t_max_secs, self.log_min, self.log_max);
+        let few_decades = log_max - log_min < 1.5;
+        let plot = Plot::new("ensemble-e1")
+            .width(size.x)
+            .height(size.y)
+            .show_background(false)
+            .allow_drag(false)
+            .allow_zoom(false)
+            .allow_scroll(false)
+            .allow_boxed_zoom(false)
+            .allow_double_click_reset(false)
+            .x_axis_label("‖e1‖ of every run, log axis [m] · t [s]")
+            .y_axis_formatter(move |mark, _| {
+                let decade = (mark.value - mark.value.round()).abs() < 1e-9;
+                if decade {
+                    decade_label(mark.value.round() as i32)
+                } else if few_decades {
+                    format!("{:.2}", 10f64.powf(mark.value))
+                } else {
+                    String::new()
+                }
+            })
+            .label_formatter(|hover| {
+                let p = match hover {
+                    egui_plot::HoverPosition::NearDataPoint { position, .. }
+                    | egui_plot::HoverPosition::Elsewhere { position } => position,
+                };
+                Some(format!(
+                    "t = {:.2} s\n‖e1‖ = {:.3e} m",
+                    p.x,
+                    10f64.powf(p.y)
+                ))
+            })
+            .legend(Legend::default().position(Corner::RightTop));
+        let (median, worst) = (self.median.clone(), self.worst.clone());
+        let shown = plot.show(ui, move |p| {
+            p.set_plot_bounds_x(0.0..=t_max);
+            p.set_plot_bounds_y(log_min..=log_max);
+            if !median.is_empty() {
+                p.line(
+                    Line::new("median", PlotPoints::from(median))
+                        .color(MEDIAN_COLOR)
+                        .width(2.0),
+                );
+            }
+            if !worst.is_empty() {
+                p.line(
+                    Line::new("worst run", PlotPoints::from(worst))
+                        .color(WORST_COLOR)
+                        .width(2.0),
+                );
+            }
+        });
+        let frame = *shown.transform.frame();
+        paint_background(ui, background, frame, self.gpu_fill);
+        if let Some(texture) = &self.texture {
+            let rect = shown.transform.rect_from_values(
+                &PlotPoint::new(0.0, log_max),
+                &PlotPoint::new(t_max, log_min),
+            );
+            let mesh = self.mesh(texture.id(), rect);
+            ui.painter().with_clip_rect(frame).set(raster, mesh);
+        }
+        shown.response
+    }
+}
+
+/// Cut the segment (u0, v0)–(u1, v1) to u in [0, `w`]; `None` if none of it is there.
+fn clip_x(u0: f64, v0: f64, u1: f64, v1: f64, w: f64) -> Option<(f64, f64, f64, f64)> {
+    if (u0 < 0.0 && u1 < 0.0) || (u0 > w && u1 > w) {
+        return None;
+    }
+    let at = |u: f64| {
+        if u1 == u0 {
+            v0
+        } else {
+            v0 + (v1 - v0) * (u - u0) / (u1 - u0)
+        }
+    };
+    let clip = |u: f64, v: f64| {
+        if u < 0.0 {
+            (0.0, at(0.0))
+        } else if u > w {
+            (w, at(w))
+        } else {
+            (u, v)
+        }
+    };
+    let ((u0c, v0c), (u1c, v1c)) = (clip(u0, v0), clip(u1, v1));
+    Some((u0c, v0c, u1c, v1c))
+}
+
+/// A decade's tick label, in m: plain decimals from 0.001 to 10,000 (`0.01`, `1`, `100`),
+/// `1e-5` beyond.
+fn decade_label(exponent: i32) -> String {
+    if (-3..=4).contains(&exponent) {
+        format!("{}", 10f64.powi(exponent))
+    } else {
+        format!("1e{exponent}")
+    }
+}
+
+/// egui's plot background (its frame's fill and outline) in the `slot` reserved under a
+/// plot; the fill by the page's pipeline with `gpu_fill` (as the other plots paint theirs).
+fn paint_background(ui: &Ui, slot: egui::layers::ShapeIdx, frame: Rect, gpu_fill: bool) {
+    let visuals = ui.visuals();
+    let (fill, stroke) = (
+        visuals.extreme_bg_color,
+        visuals.widgets.noninteractive.bg_stroke,
+    );
+    let outline = egui::epaint::RectShape::new(
+        frame,
+        2,
+        Color32::TRANSPARENT,
+        stroke,
+        egui::StrokeKind::Inside,
+    );
+    let shape = if gpu_fill {
+        let inner = frame.shrink(stroke.width.max(1.0));
+        Shape::Vec(vec![
+            crate::render::fill::fill(inner, crate::render::fill::FillSlot::PlotBackground, fill),
+            outline.into(),
+        ])
+    } else {
+        egui::epaint::RectShape::new(frame, 2, fill, stroke, egui::StrokeKind::Inside).into()
+    };
+    ui.painter().with_clip_rect(frame).set(slot, shape);
+}
+
+/// The median and the worst run of `histories`, each run's (t s, ‖e1‖ m) samples at common
+/// times (the same t at the same index in every run; a run that has ended is shorter).
+///
+/// - The median: at each index, the median ‖e1‖ of the runs that have a sample there (the
+///   mean of the two middle ones for an even count), at that index's t (the first such run's);
+///   NaN samples are left out, an index with none has no point.
+/// - The worst run: the whole history of the run with the largest ‖e1‖ at its last sample
+///   (whenever that is: a run that ended early competes with its final value); NaN counts as
+///   +∞ (its error is undefined: it failed), ties go to the first run. Empty when every
+///   history is.
+///
+/// O(runs × samples) per call (a selection, no sort).
+#[must_use]
+pub fn median_and_worst(histories: &[&[[f64; 2]]]) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    let len = histories.iter().map(|h| h.len()).max().unwrap_or(0);
+    let mut median = Vec::with_capacity(len);
+    let mut column = Vec::with_capacity(histories.len());
+    for i in 0..len {
+        column.clear();
+        let mut t = None;
+        for h in histories {
+            if let Some(&[ti, e]) = h.get(i) {
+                t.get_or_insert(ti);
+                if !e.is_nan() {
+                    column.push(e);
+                }
+            }
+        }
+        let (Some(t), false) = (t, column.is_empty()) else {
+            continue;
+        };
+        let (n, mid) = (column.len(), column.len() / 2);
+        let (below, &mut upper, _) = column.select_nth_unstable_by(mid, f64::total_cmp);
+        let value = if n % 2 == 1 {
+            upper
+        } else {
+            // The largest of the lower half is the other middle one.
+            let lower = below.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            0.5 * (lower + upper)
+        };
+        median.push([t, value]);
+    }
+    let last = |h: &[[f64; 2]]| {
+        let e = h[h.len() - 1][1];
+        if e.is_nan() { f64::INFINITY } else { e }
+    };
+    let mut worst: Option<&[[f64; 2]]> = None;
+    for h in histories.iter().filter(|h| !h.is_empty()) {
+        if worst.is_none_or(|w| last(h) > last(w)) {
+            worst = Some(h);
+        }
+    }
+    (median, worst.map(<[_]>::to_vec).unwrap_or_default())
+}
+
+/// The counts per bin of `values_secs` on [0, `t_max_secs`] in `bins` equal bins (what
+/// [`histogram`] draws): bin k holds [k·w, (k + 1)·w) with w = t_max / bins, the last one
+/// its right end t_max too. Values below 0 go to the first bin, above t_max to the last;
+/// non-finite ones are ignored. No bins for `bins` 0; with a `t_max_secs` not finite and
+/// positive, every (finite) value is in the first bin.
+#[must_use]
+pub fn bin_counts(values_secs: &[f64], t_max_secs: f64, bins: usize) -> Vec<usize> {
+    let mut counts = vec![0; bins];
+    if bins == 0 {
+        return counts;
+    }
+    let scale = if t_max_secs.is_finite() && t_max_secs > 0.0 {
+        bins as f64 / t_max_secs
+    } else {
+        0.0
+    };
+    for v in values_secs.iter().filter(|v| v.is_finite()) {
+        // `as` saturates: negative values to 0.
+        let k = ((v * scale).floor() as usize).min(bins - 1);
+        counts[k] += 1;
+    }
+    counts
+}
+
+/// Histogram of `convergence_secs` (one per run that has converged, s) on [0, `t_max_secs`]
+/// in `bins` bins ([`bin_counts`]: outside values in the end bins, non-finite ones ignored);
+/// its title says "n of `total` converged" (n the values counted), and an empty list draws
+/// the empty axes with a note. `id` is the plot's egui id within `ui`'s; `size` in points.
+pub fn histogram(
+    ui: &mut Ui,
+    id: &str,
+    convergence_secs: &[f64],
+    total: usize,
+    t_max_secs: f64,
+    bins: usize,
+    size: egui::Vec2,
+) -> egui::Response {
+    let counts = bin_counts(convergence_secs, t_max_secs, bins);
+    let converged: usize = counts.iter().sum();
+    let t_max = if t_max_secs.is_finite() && t_max_secs > 0.0 {
+        t_max_secs
+    } else {
+        1.0
+    };
+    let width = t_max / bins.max(1) as f64;
+    let highest = counts.iter().copied().max().unwrap_or(0);
+    let bars: Vec<Bar> = counts
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| **n > 0)
+        .map(|(k, &n)| {
+            Bar::new((k as f64 + 0.5) * width, n as f64)
+                .width(width)
+                .fill(BAR_COLOR.gamma_multiply(0.7))
+                .stroke(egui::Stroke::new(1.0, BAR_COLOR))
+        })
+        .collect();
+    let plot = Plot::new(id.to_owned())
+        .width(size.x)
+        .height(size.y)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .allow_boxed_zoom(false)
+        .allow_double_click_reset(false)
+        .x_axis_label(format!(
+            "{converged} of {total} converged · convergence time [s]"
+        ))
+        .y_axis_label("runs");
+    let y_max = (highest.max(1) as f64) * 1.1;
+    let shown = plot.show(ui, move |p| {
+        p.set_plot_bounds_x(0.0..=t_max);
+        p.set_plot_bounds_y(0.0..=y_max);
+        if !bars.is_empty() {
+            p.bar_chart(BarChart::new("converged", bars).color(BAR_COLOR));
+        }
+    });
+    if converged == 0 {
+        let frame = *shown.transform.frame();
+        ui.painter().with_clip_rect(frame).text(
+            frame.center(),
+            egui::Align2::CENTER_CENTER,
+            "no run has converged yet",
+            egui::TextStyle::Body.resolve(ui.style()),
+            ui.visuals().weak_text_color(),
+        );
+    }
+    shown.response
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    use super::{E1Raster, bin_counts, median_and_worst};
+    use egui::Color32;
+
+    #[test]
+    fn bins_hold_their_left_end_and_the_last_its_right_end_too() {
+        // Width 2.5 s: [0, 2.5), [2.5, 5), [5, 7.5), [7.5, 10].
+        assert_eq!(
+            bin_counts(&[0.0, 2.4999, 2.5, 5.0, 7.49, 7.5, 10.0], 10.0, 4),
+            [2, 1, 2, 2]
+        );
+    }
+
+    #[test]
+    fn values_outside_go_to_the_end_bins_and_non_finite_ones_nowhere() {
+        assert_eq!(
+            bin_counts(
+                &[
+                    -3.0,
+                    -0.0,
+                    10.5,
+                    1e300,
+                    f64::NAN,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY
+                ],
+                10.0,
+                4
+            ),
+            [2, 0, 0, 2]
+        );
+        assert_eq!(bin_counts(&[], 10.0, 3), [0, 0, 0]);
+        assert!(bin_counts(&[1.0], 10.0, 0).is_empty());
+        assert_eq!(bin_counts(&[1.0, 50.0], 10.0, 1), [2]);
+        assert_eq!(bin_counts(&[1.0, 5.0], 0.0, 2), [2, 0], "no range");
+    }
+
+    #[test]
+    fn the_median_is_over_the_runs_present_and_the_worst_the_largest_last_value() {
+        let a: &[[f64; 2]] = &[[0.0, 1.0], [0.1, 2.0], [0.2, 3.0], [0.3, 0.5]];
+        let b: &[[f64; 2]] = &[[0.0, 5.0], [0.1, 4.0]];
+        let c: &[[f64; 2]] = &[[0.0, 3.0], [0.1, 6.0], [0.2, 1.0]];
+        let (median, worst) = median_and_worst(&[a, b, c]);
+        assert_eq!(
+            median,
+            [[0.0, 3.0], [0.1, 4.0], [0.2, 2.0], [0.3, 0.5]],
+            "3 runs, 3, 2 (mean of the middle two), 1"
+        );
+        // Last values: a 0.5 at 0.3 s, b 4.0 at 0.1 s (ended), c 1.0 at 0.2 s.
+        assert_eq!(worst, b);
+        let (median, worst) = median_and_worst(&[]);
+        assert!(median.is_empty() && worst.is_empty());
+        let empty: &[[f64; 2]] = &[];
+        assert_eq!(median_and_worst(&[empty, c]).1, c);
+    }
+
+    #[test]
+    fn a_nan_is_no_median_sample_but_the_worst_end() {
+        let a: &[[f64; 2]] = &[[0.0, 1.0], [0.1, f64::NAN]];
+        let b: &[[f64; 2]] = &[[0.0, 3.0], [0.1, 1e9]];
+        let (median, worst) = median_and_worst(&[b, a]);
+        assert_eq!(median, [[0.0, 2.0], [0.1, 1e9]]);
+        assert_eq!(worst.len(), 2);
+        assert!(worst[1][1].is_nan(), "the NaN run is the worst: {worst:?}");
+    }
+
+    /// 100 × 40 pixels over 10 s and ‖e1‖ in [1e-3, 10] m: 10 px a second, 10 rows a decade.
+    fn raster() -> E1Raster {
+        E1Raster::new(10.0, 1e-3, 10.0, 100, 40)
+    }
+
+    fn lit(r: &E1Raster) -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
+        for y in 0..r.height {
+            for x in 0..r.width {
+                if r.pixel(x, y)[3] > 0 {
+                    out.push((x, y));
+                }
+            }
+        }
+        out
+    }
+
+    fn rows_of(r: &E1Raster) -> Vec<usize> {
+        let mut rows: Vec<usize> = lit(r).into_iter().map(|p| p.1).collect();
+        rows.dedup();
+        rows.sort_unstable();
+        rows.dedup();
+        rows
+    }
+
+    #[test]
+    fn a_segment_lands_on_the_row_and_columns_the_log_scale_says() {
+        let mut r = raster();
+        // ‖e1‖ = 1 m is 1 decade under the top (10 m): row 10's centre is 10.5 rows down, so
+        // aim there: 10^(1 − 10.5/10) m.
+        let e = 10f64.powf(1.0 - 10.5 / 10.0);
+        r.segment(2.05, e, 4.05, e, Color32::WHITE);
+        let px = lit(&r);
+        assert_eq!(px.len(), 20, "{px:?}");
+        assert!(px.iter().all(|&(_, y)| y == 10), "{px:?}");
+        let cols: Vec<usize> = px.iter().map(|p| p.0).collect();
+        assert_eq!(cols, (20..40).collect::<Vec<_>>(), "t 2–4 s: columns 20–39");
+        assert_eq!(r.pixel(25, 10), [255; 4], "full cover, white");
+
+        // At exactly 1 m (the boundary of rows 9 and 10) the line is split between them.
+        let mut r = raster();
+        r.segment(2.05, 1.0, 4.05, 1.0, Color32::WHITE);
+        assert_eq!(rows_of(&r), [9, 10]);
+        let (a, b) = (r.pixel(30, 9)[3], r.pixel(30, 10)[3]);
+        assert!(a.abs_diff(b) <= 2 && a > 120, "split {a} / {b}");
+    }
+
+    #[test]
+    fn overlapping_segments_add_up_and_saturate() {
+        let mut r = raster();
+        let e = 10f64.powf(1.0 - 20.5 / 10.0);
+        let dim = Color32::from_rgba_premultiplied(40, 20, 0, 50);
+        r.segment(1.05, e, 3.05, e, dim);
+        r.segment(1.05, e, 3.05, e, dim);
+        assert_eq!(r.pixel(15, 20), [80, 40, 0, 100]);
+        for _ in 0..10 {
+            r.segment(1.05, e, 3.05, e, dim);
+        }
+        assert_eq!(r.pixel(15, 20), [255, 240, 0, 255]);
+    }
+
+    #[test]
+    fn a_steep_segment_lights_one_pixel_a_row() {
+        let mut r = raster();
+        // From 10 m (top) to 1e-3 m (bottom) within a column.
+        r.segment(5.05, 10.0, 5.05, 1e-3, Color32::WHITE);
+        let px = lit(&r);
+        assert_eq!(rows_of(&r), (0..39).collect::<Vec<_>>(), "{px:?}");
+        assert!(px.iter().all(|&(x, _)| x == 50), "{px:?}");
+    }
+
+    #[test]
+    fn values_outside_the_range_are_clamped_and_invalid_ones_skipped() {
+        let mut r = raster();
+        r.segment(1.05, 1e6, 2.05, 1e3, Color32::WHITE);
+        assert_eq!(rows_of(&r), [0], "above e1_max: the top row");
+        let mut r = raster();
+        r.segment(1.05, 1e-9, 2.05, 1e-5, Color32::WHITE);
+        assert_eq!(rows_of(&r), [39], "below e1_min: the bottom row");
+        let mut r = raster();
+        for (t0, e0, t1, e1) in [
+            (1.0, f64::NAN, 2.0, 1.0),
+            (1.0, 1.0, 2.0, f64::NAN),
+            (1.0, 0.0, 2.0, 1.0),
+            (1.0, 1.0, 2.0, -1.0),
+            (1.0, f64::INFINITY, 2.0, 1.0),
+            (f64::NAN, 1.0, 2.0, 1.0),
+            (1.0, 1.0, f64::INFINITY, 1.0),
+            (-5.0, 1.0, -1.0, 1.0),
+            (11.0, 1.0, 12.0, 1.0),
+        ] {
+            r.segment(t0, e0, t1, e1, Color32::WHITE);
+        }
+        assert!(lit(&r).is_empty(), "{:?}", lit(&r));
+        assert_eq!(r.dirty, None, "nothing to upload");
+        // Half out in time: cut at t_max.
+        r.segment(9.05, 1.0, 12.05, 1.0, Color32::WHITE);
+        let cols: Vec<usize> = lit(&r).iter().map(|p| p.0).collect();
+        assert_eq!(cols.iter().min(), Some(&90));
+        assert_eq!(
+            cols.iter().max(),
+            Some(&98),
+            "up to, not including, the end"
+        );
+    }
+
+    #[test]
+    fn clear_empties_the_image_and_the_overlays() {
+        let mut r = raster();
+        r.segment(1.05, 1.0, 8.05, 0.01, Color32::WHITE);
+        r.set_overlays(vec![[0.0, 1.0], [1.0, 0.5]], vec![[0.0, 2.0]]);
+        assert!(!lit(&r).is_empty());
+        r.clear();
+        assert!(lit(&r).is_empty());
+        assert!(r.tiles.iter().all(|t| !t));
+        assert!(r.median.is_empty() && r.worst.is_empty());
+        assert_eq!(r.dirty, Some([0, 0, 100, 40]), "the whole image to upload");
+    }
+
+    #[test]
+    fn only_the_changed_rectangle_is_marked_and_only_drawn_tiles_are_painted() {
+        let mut r = raster();
+        let e = 10f64.powf(1.0 - 10.5 / 10.0);
+        r.segment(2.05, e, 4.05, e, Color32::WHITE);
+        assert_eq!(r.dirty, Some([20, 10, 40, 11]));
+        // Tiles 16 px: columns 20–39 are tiles 1 and 2 of tile row 0.
+        let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(100.0, 40.0));
+        let mesh = r.mesh(egui::TextureId::default(), rect);
+        assert_eq!(mesh.vertices.len(), 4, "one rectangle");
+        let xs: Vec<f32> = mesh.vertices.iter().map(|v| v.pos.x).collect();
+        assert_eq!(xs.iter().copied().fold(f32::INFINITY, f32::min), 16.0);
+        assert_eq!(xs.iter().copied().fold(0.0, f32::max), 48.0);
+    }
+
+    #[test]
+    fn overlays_keep_only_what_a_log_axis_can_show() {
+        let mut r = raster();
+        r.set_overlays(
+            vec![
+                [0.0, 1.0],
+                [1.0, 0.0],
+                [2.0, f64::NAN],
+                [f64::NAN, 1.0],
+                [3.0, 100.0],
+            ],
+            vec![[0.0, -1.0]],
+        );
+        assert_eq!(r.median, [[0.0, 0.0], [3.0, 2.0]]);
+        assert!(r.worst.is_empty());
+    }
+
+    /// Both widgets run in a headless egui context, empty and full, twice (the second frame
+    /// uploads only what changed).
+    #[test]
+    fn the_widgets_draw_headless_empty_and_full() {
+        let ctx = egui::Context::default();
+        let mut r = E1Raster::new(20.0, 1e-4, 10.0, 300, 150);
+        // The positions of the raster's texture updates in a frame (None: the whole image).
+        let frame = |r: &mut E1Raster, values: &[f64]| -> Vec<Option<[usize; 2]>> {
+            let input = egui::RawInput {
+                screen_rect: Some(egui::Rect::from_min_size(
+                    egui::Pos2::ZERO,
+                    egui::vec2(800.0, 600.0),
+                )),
+                ..Default::default()
+            };
+            let mut out = ctx.run_ui(input, |ui| {
+                r.show(ui, egui::vec2(400.0, 200.0));
+                super::histogram(ui, "h", values, 64, 20.0, 20, egui::vec2(400.0, 150.0));
+            });
+            assert!(!out.shapes.is_empty());
+            let id = r.texture.as_ref().expect("uploaded").id();
+            let ours = out
+                .textures_delta
+                .set
+                .get(&id)
+                .map(|deltas| deltas.iter().map(|d| d.pos).collect())
+                .unwrap_or_default();
+            // (A delta must be cleared, egui's check that it reached a renderer.)
+            out.textures_delta.clear();
+            ours
+        };
+        let first = frame(&mut r, &[]);
+        assert_eq!(first, [None], "the whole image the first time");
+        for run in 0..64 {
+            let e0 = 10f64.powf(-f64::from(run) / 16.0);
+            r.segment(1.0, e0, 1.1, e0 * 0.9, Color32::from_rgb(90, 205, 90));
+        }
+        let histories: Vec<Vec<[f64; 2]>> = (0..64)
+            .map(|k| {
+                (0..10)
+                    .map(|i| [f64::from(i), f64::from(k + 1) * 0.01])
+                    .collect()
+            })
+            .collect();
+        let refs: Vec<&[[f64; 2]]> = histories.iter().map(Vec::as_slice).collect();
+        let (median, worst) = median_and_worst(&refs);
+        r.set_overlays(median, worst);
+        let values: Vec<f64> = (0..64).map(|k| f64::from(k) * 0.3).collect();
+        let second = frame(&mut r, &values);
+        // From the first segment's start: t 1 s is column 15 of 300 over 20 s, ‖e1‖ 1 m the
+        // rows 29 and 30 (1 decade down of 5 in 150 rows).
+        assert_eq!(second, [Some([15, 29])], "one partial upload");
+        let third = frame(&mut r, &values);
+        assert!(third.is_empty(), "nothing new, nothing uploaded");
+    }
+
+    /// The cost of [`E1Raster::segment`]: 1,024 runs × 600 ticks over a 600 × 300 image
+    /// (`cargo test -p rotorpath-app --release --lib segment_cost -- --ignored --nocapture`).
+    #[cfg(not(target_arch = "wasm32"))]
+    #[test]
+    #[ignore = "a measurement, not a check"]
+    fn segment_cost() {
+        let (runs, ticks, t_max) = (1024, 600, 20.0);
+        let mut r = E1Raster::new(t_max, 1e-4, 10.0, 600, 300);
+        let dt = t_max / f64::from(ticks);
+        // Each run decays from its own start, wobbling.
+        let e1 = |run: u32, tick: u32| {
+            let t = f64::from(tick) * dt;
+            let e0 = 0.1 + 4.0 * f64::from(run) / f64::from(runs);
+            e0 * (-t * (0.2 + 0.01 * f64::from(run % 37))).exp() * (1.2 + (t * 3.0).sin())
+        };
+        let color = Color32::from_rgb(90, 205, 90).gamma_multiply(0.1);
+        let start = std::time::Instant::now();
+        for tick in 1..=ticks {
+            for run in 0..runs {
+                let (t0, t1) = (f64::from(tick - 1) * dt, f64::from(tick) * dt);
+                r.segment(t0, e1(run, tick - 1), t1, e1(run, tick), color);
+            }
+        }
+        let elapsed = start.elapsed();
+        let n = f64::from(runs * ticks);
+        println!(
+            "{} segments in {:.1} ms: {:.0} ns a segment, {:.3} ms a tick of {runs} runs",
+            runs * ticks,
+            elapsed.as_secs_f64() * 1e3,
+            elapsed.as_secs_f64() * 1e9 / n,
+            elapsed.as_secs_f64() * 1e3 / f64::from(ticks)
+        );
+        assert!(!lit(&r).is_empty());
+    }
+}
