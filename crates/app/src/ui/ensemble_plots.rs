@@ -886,7 +886,8 @@ mod tests {
     }
 
     /// The cost of [`E1Raster::segment`]: 1,024 runs × 600 ticks over a 600 × 300 image
-    /// (`cargo test -p rotorpath-app --release --lib segment_cost -- --ignored --nocapture`).
+    /// (`cargo test -p rotorpath-app --lib segment_cost -- --ignored --nocapture`, with
+    /// `--config 'profile.dev.package.rotorpath-app.opt-level=3'` for an optimised number).
     #[cfg(not(target_arch = "wasm32"))]
     #[test]
     #[ignore = "a measurement, not a check"]
@@ -901,11 +902,16 @@ mod tests {
             e0 * (-t * (0.2 + 0.01 * f64::from(run % 37))).exp() * (1.2 + (t * 3.0).sin())
         };
         let color = Color32::from_rgb(90, 205, 90).gamma_multiply(0.1);
+        // The data first: only the segments are timed.
+        let e: Vec<Vec<f64>> = (0..=ticks)
+            .map(|tick| (0..runs).map(|run| e1(run, tick)).collect())
+            .collect();
         let start = std::time::Instant::now();
         for tick in 1..=ticks {
-            for run in 0..runs {
-                let (t0, t1) = (f64::from(tick - 1) * dt, f64::from(tick) * dt);
-                r.segment(t0, e1(run, tick - 1), t1, e1(run, tick), color);
+            let (t0, t1) = (f64::from(tick - 1) * dt, f64::from(tick) * dt);
+            let (before, now) = (&e[tick as usize - 1], &e[tick as usize]);
+            for run in 0..runs as usize {
+                r.segment(t0, before[run], t1, now[run], color);
             }
         }
         let elapsed = start.elapsed();
