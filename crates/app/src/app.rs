@@ -269,6 +269,7 @@ impl RotorApp {
         if self.view.follow {
             self.camera.target = pos;
         }
+        let vehicles = self.ensemble_vehicles();
         let Some(scene) = self.scene.as_mut() else {
             ui.painter().text(
                 rect.center(),
@@ -280,7 +281,7 @@ impl RotorApp {
             return;
         };
         let scale = self.view.model_scale;
-        let (upload, floor) = scene.frame(&self.flight, scale, None);
+        let (upload, floor) = scene.frame(&self.flight, scale, vehicles.as_deref());
         let ppp = ui.ctx().pixels_per_point();
         let center = if self.view.follow {
             pos
@@ -310,6 +311,9 @@ impl RotorApp {
         );
         if self.view.inset {
             self.inset(ui, rect, pos, &grid);
+        }
+        if let Some(vehicles) = &vehicles {
+            self.ensemble_pointer(vehicles, rect, &response);
         }
     }
 

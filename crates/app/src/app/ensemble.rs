@@ -3,7 +3,14 @@
 //! the main flight.
 
 use super::RotorApp;
-use crate::render::frame::EnsembleVehicle;
+use crate::command::Command;
+use crate::render::camera::render_from_ned;
+use crate::render::ensemble::pick;
+use crate::ui::num;
+
+/// How near the pointer must come to a vehicle's centre on screen to pick it, points.
+const PICK_RADIUS_PX: f32 = 10.0;
+use crate::render::ensemble::EnsembleVehicle;
 use crate::ui::ensemble::standing_color;
 
 impl RotorApp {
@@ -29,8 +36,8 @@ impl RotorApp {
         }
     }
 
-    /// The vehicles to draw: every vehicle heard from, coloured by its standing (`None`
-    /// without an ensemble shown).
+    /// The vehicles to draw, vehicle `k` at `k` (one not heard from yet has NaN: drawn as
+    /// nothing), coloured by its standing (`None` without an ensemble shown).
     #[must_use]
     pub(super) fn ensemble_vehicles(&self) -> Option<Vec<EnsembleVehicle>> {
         let run = self.ensemble.run.as_ref().filter(|_| self.ensemble.show)?;
@@ -39,7 +46,6 @@ impl RotorApp {
             run.vehicles
                 .iter()
                 .enumerate()
-                .filter(|(_, v)| v.pose[0].is_finite())
                 .map(|(k, v)| EnsembleVehicle {
                     position_ned: [v.pose[0], v.pose[1], v.pose[2]],
                     world_from_body: [v.pose[3], v.pose[4], v.pose[5], v.pose[6]],
@@ -47,6 +53,51 @@ impl RotorApp {
                 })
                 .collect(),
         )
+    }
+
+    /// The scene's pointer over the ensemble: the vehicle under it says how it fares, and a
+    /// click flies it as the main flight.
+    pub(super) fn ensemble_pointer(
+        &mut self,
+        vehicles: &[EnsembleVehicle],
+        rect: egui::Rect,
+        response: &egui::Response,
+    ) {
+        let Some(pointer) = response.hover_pos() else {
+            return;
+        };
+        let clip = self.camera.clip_from_world(rect.width() / rect.height());
+        let points = vehicles.iter().map(|v| {
+            let [x, y, z] = v.position_ned.map(f64::from);
+            render_from_ned(glam::DVec3::new(x, y, z))
+                * if v.position_ned[0].is_finite() { 1.0 } else { f32::NAN }
+        });
+        let Some(k) = pick(clip, rect, points, pointer, PICK_RADIUS_PX) else {
+            return;
+        };
+        if let Some(text) = self.ensemble_vehicle_text(k) {
+            response.show_tooltip_text(text);
+        }
+        if response.clicked() {
+            self.commands.push(Command::FlyEnsembleVehicle(k));
+        }
+    }
+
+    /// How vehicle `k` fares, one line (its hover text).
+    #[must_use]
+    pub fn ensemble_vehicle_text(&self, k: usize) -> Option<String> {
+        let run = self.ensemble.run.as_ref()?;
+        let v = run.vehicles.get(k)?;
+        let who = format!("vehicle {k} ({})", run.ensemble.controller(k).as_str());
+        let e1 = num(f64::from(v.pose[7]), 3);
+        Some(match &v.end {
+            None => format!("{who}: flying, ‖e1‖ = {e1} m — click to fly it"),
+            Some(end) => match (&end.row, end.convergence_secs) {
+                (Err(e), _) => format!("{who}: could not fly: {e}"),
+                (Ok(_), Some(t)) => format!("{who}: converged at {} s — click to fly it", num(t, 2)),
+                (Ok(_), None) => format!("{who}: {} (‖e1‖ = {e1} m) — click to fly it", end.stop.replace('_', " ")),
+            },
+        })
     }
 
     /// Fly vehicle `k` of the ensemble as the main flight (its plots, checks and why-panel);
