@@ -475,7 +475,9 @@ impl RotorApp {
                 Command::StartEnsemble => {
                     let settings = self.ensemble.settings.clone();
                     // A refusal is the window's message.
-                    let _ = self.ensemble.begin(settings, self.flight.scenario().clone());
+                    let _ = self
+                        .ensemble
+                        .begin(settings, self.flight.scenario().clone());
                 }
                 Command::FlyEnsembleVehicle(k) => {
                     if let Err(e) = self.fly_ensemble_vehicle(k) {

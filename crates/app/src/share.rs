@@ -585,9 +585,18 @@ mod tests {
 
         let base = fragment(&toml, &LinkView::default());
         for (tail, want) in [
-            ("&ens=n.5000", "link: ens: n: must be a whole number within 1 … 1024 (got 5000)"),
-            ("&ens=mode.sweep~n.4~compare.paper", "link: ens: compare: the scenario already flies paper; pick another controller"),
-            ("&ens=n.4&ensfly=4", "link: ensfly: no vehicle 4 (the ensemble has 4)"),
+            (
+                "&ens=n.5000",
+                "link: ens: n: must be a whole number within 1 … 1024 (got 5000)",
+            ),
+            (
+                "&ens=mode.sweep~n.4~compare.paper",
+                "link: ens: compare: the scenario already flies paper; pick another controller",
+            ),
+            (
+                "&ens=n.4&ensfly=4",
+                "link: ensfly: no vehicle 4 (the ensemble has 4)",
+            ),
             ("&ensfly=1", "link: ensfly: given without ens"),
         ] {
             let err = parse(&format!("{base}{tail}")).expect_err(tail);

@@ -70,7 +70,11 @@ impl RotorApp {
         let points = vehicles.iter().map(|v| {
             let [x, y, z] = v.position_ned.map(f64::from);
             render_from_ned(glam::DVec3::new(x, y, z))
-                * if v.position_ned[0].is_finite() { 1.0 } else { f32::NAN }
+                * if v.position_ned[0].is_finite() {
+                    1.0
+                } else {
+                    f32::NAN
+                }
         });
         let Some(k) = pick(clip, rect, points, pointer, PICK_RADIUS_PX) else {
             return;
@@ -94,8 +98,13 @@ impl RotorApp {
             None => format!("{who}: flying, ‖e1‖ = {e1} m — click to fly it"),
             Some(end) => match (&end.row, end.convergence_secs) {
                 (Err(e), _) => format!("{who}: could not fly: {e}"),
-                (Ok(_), Some(t)) => format!("{who}: converged at {} s — click to fly it", num(t, 2)),
-                (Ok(_), None) => format!("{who}: {} (‖e1‖ = {e1} m) — click to fly it", end.stop.replace('_', " ")),
+                (Ok(_), Some(t)) => {
+                    format!("{who}: converged at {} s — click to fly it", num(t, 2))
+                }
+                (Ok(_), None) => format!(
+                    "{who}: {} (‖e1‖ = {e1} m) — click to fly it",
+                    end.stop.replace('_', " ")
+                ),
             },
         })
     }
@@ -114,8 +123,13 @@ impl RotorApp {
             ));
         }
         let scenario = run.start_scenario(k)?;
-        let what = format!("ensemble vehicle {k} ({})", run.ensemble.controller(k).as_str());
-        self.flight.load(scenario).map_err(|e| format!("{what}: {e}"))?;
+        let what = format!(
+            "ensemble vehicle {k} ({})",
+            run.ensemble.controller(k).as_str()
+        );
+        self.flight
+            .load(scenario)
+            .map_err(|e| format!("{what}: {e}"))?;
         self.ensemble.flew_member(k, self.flight.scenario().clone());
         self.frame_camera();
         self.flight.play();

@@ -150,11 +150,27 @@ fn settings(st: &mut EnsembleState, ui: &mut Ui) {
         StartKind::Sweep => {
             ui.horizontal(|ui| {
                 ui.label("within");
-                ui.add(egui::DragValue::new(&mut o.radius_m).range(0.0..=1000.0).suffix(" m"));
-                ui.add(egui::DragValue::new(&mut o.speed_mps).range(0.0..=100.0).suffix(" m/s"));
-                ui.add(egui::DragValue::new(&mut o.rate_radps).range(0.0..=50.0).suffix(" rad/s"));
+                ui.add(
+                    egui::DragValue::new(&mut o.radius_m)
+                        .range(0.0..=1000.0)
+                        .suffix(" m"),
+                );
+                ui.add(
+                    egui::DragValue::new(&mut o.speed_mps)
+                        .range(0.0..=100.0)
+                        .suffix(" m/s"),
+                );
+                ui.add(
+                    egui::DragValue::new(&mut o.rate_radps)
+                        .range(0.0..=50.0)
+                        .suffix(" rad/s"),
+                );
                 ui.label("antipodal");
-                ui.add(egui::DragValue::new(&mut o.antipodal_fraction).range(0.0..=1.0).speed(0.01));
+                ui.add(
+                    egui::DragValue::new(&mut o.antipodal_fraction)
+                        .range(0.0..=1.0)
+                        .speed(0.01),
+                );
             });
         }
         StartKind::Grid => {
@@ -165,15 +181,25 @@ fn settings(st: &mut EnsembleState, ui: &mut Ui) {
                 ui.add(egui::TextEdit::singleline(&mut s.y).desired_width(140.0));
             })
             .response
-            .on_hover_text("NAME:LO:HI:N, as the atlas's axes (tilt, azimuth, distance, speed, rate, k1 …)");
+            .on_hover_text(
+                "NAME:LO:HI:N, as the atlas's axes (tilt, azimuth, distance, speed, rate, k1 …)",
+            );
         }
         StartKind::Perturbed => {
             let p = &mut s.perturbation;
             ui.horizontal(|ui| {
                 ui.label("± mass");
-                ui.add(egui::DragValue::new(&mut p.mass_fraction).range(0.0..=MAX_FRACTION).speed(0.01));
+                ui.add(
+                    egui::DragValue::new(&mut p.mass_fraction)
+                        .range(0.0..=MAX_FRACTION)
+                        .speed(0.01),
+                );
                 ui.label("± inertia");
-                ui.add(egui::DragValue::new(&mut p.inertia_fraction).range(0.0..=MAX_FRACTION).speed(0.01));
+                ui.add(
+                    egui::DragValue::new(&mut p.inertia_fraction)
+                        .range(0.0..=MAX_FRACTION)
+                        .speed(0.01),
+                );
             });
             ui.horizontal(|ui| {
                 ui.label("rotor lag ≤");
@@ -184,15 +210,28 @@ fn settings(st: &mut EnsembleState, ui: &mut Ui) {
                         .suffix(" s"),
                 );
                 ui.label("± sensor noise");
-                ui.add(egui::DragValue::new(&mut p.noise_fraction).range(0.0..=MAX_FRACTION).speed(0.01));
+                ui.add(
+                    egui::DragValue::new(&mut p.noise_fraction)
+                        .range(0.0..=MAX_FRACTION)
+                        .speed(0.01),
+                );
             });
         }
     }
     ui.horizontal(|ui| {
         ui.label("time limit");
-        ui.add(egui::DragValue::new(&mut s.sweep.time_limit_secs).range(2.0..=600.0).suffix(" s"));
+        ui.add(
+            egui::DragValue::new(&mut s.sweep.time_limit_secs)
+                .range(2.0..=600.0)
+                .suffix(" s"),
+        );
         ui.label("playback");
-        ui.add(egui::DragValue::new(&mut s.playback).range(0.05..=MAX_PLAYBACK).speed(0.05).suffix("×"));
+        ui.add(
+            egui::DragValue::new(&mut s.playback)
+                .range(0.05..=MAX_PLAYBACK)
+                .speed(0.05)
+                .suffix("×"),
+        );
         egui::ComboBox::from_label("beside")
             .selected_text(s.compare.map_or("none", |c| c.as_str()))
             .show_ui(ui, |ui| {
@@ -216,15 +255,16 @@ fn plots(run: &mut EnsembleRun, panel: &mut EnsemblePanel, ui: &mut Ui) {
     };
     let n = run.ensemble.n();
     for seg in run.new_segments.drain(..) {
-        let color = standing_color32(run.vehicles[seg.k].standing(), seg.k >= n)
-            .gamma_multiply(0.35);
+        let color =
+            standing_color32(run.vehicles[seg.k].standing(), seg.k >= n).gamma_multiply(0.35);
         raster.segment(seg.from[0], seg.from[1], seg.to[0], seg.to[1], color);
     }
     let due = panel
         .overlays_at
         .is_none_or(|at| at.elapsed().as_secs_f64() >= OVERLAY_EVERY_SECS);
     if due {
-        let histories: Vec<&[[f64; 2]]> = run.vehicles.iter().map(|v| v.history.as_slice()).collect();
+        let histories: Vec<&[[f64; 2]]> =
+            run.vehicles.iter().map(|v| v.history.as_slice()).collect();
         let (median, worst) = median_and_worst(&histories);
         raster.set_overlays(median, worst);
         panel.overlays_at = Some(Instant::now());
@@ -233,5 +273,13 @@ fn plots(run: &mut EnsembleRun, panel: &mut EnsemblePanel, ui: &mut Ui) {
     ui.label("‖e1‖ of every run, m (median and worst highlighted)");
     raster.show(ui, egui::vec2(width, 180.0));
     let times = run.convergence_secs();
-    histogram(ui, "ensemble convergence", &times, run.vehicles.len(), t_max, 30, egui::vec2(width, 120.0));
+    histogram(
+        ui,
+        "ensemble convergence",
+        &times,
+        run.vehicles.len(),
+        t_max,
+        30,
+        egui::vec2(width, 120.0),
+    );
 }

@@ -35,7 +35,10 @@ pub(super) fn ensemble_progress(app: &RotorApp) -> JsValue {
         ("failed", tally.failed as f64),
         ("playback", run.settings.playback),
         // Workers' busy time per simulated vehicle-second (what a vehicle costs), µs.
-        ("cost_us_per_vehicle_sec", 1e3 * run.busy_ms / run.vehicle_secs),
+        (
+            "cost_us_per_vehicle_sec",
+            1e3 * run.busy_ms / run.vehicle_secs,
+        ),
         ("vehicle_secs", run.vehicle_secs),
         ("busy_ms", run.busy_ms),
     ] {
@@ -54,7 +57,11 @@ pub(super) fn ensemble_progress(app: &RotorApp) -> JsValue {
         .as_deref()
         .map_or(JsValue::NULL, JsValue::from_str);
     set_field(&obj, "error", &error);
-    set_field(&obj, "settings", &JsValue::from_str(&run.settings.to_text()));
+    set_field(
+        &obj,
+        "settings",
+        &JsValue::from_str(&run.settings.to_text()),
+    );
     let times: js_sys::Array = run.convergence_secs().into_iter().map(number).collect();
     set_field(&obj, "convergence_secs", &times);
     let runs = js_sys::Array::new();
@@ -68,8 +75,16 @@ pub(super) fn ensemble_progress(app: &RotorApp) -> JsValue {
             &JsValue::from_str(run.ensemble.controller(k).as_str()),
         );
         set_field(&r, "stop", &JsValue::from_str(&end.stop));
-        set_field(&r, "convergence_secs", &end.convergence_secs.map_or(JsValue::NULL, number));
-        let error = end.row.as_ref().err().map_or(JsValue::NULL, |e| JsValue::from_str(e));
+        set_field(
+            &r,
+            "convergence_secs",
+            &end.convergence_secs.map_or(JsValue::NULL, number),
+        );
+        let error = end
+            .row
+            .as_ref()
+            .err()
+            .map_or(JsValue::NULL, |e| JsValue::from_str(e));
         set_field(&r, "error", &error);
         runs.push(&r);
     }
@@ -109,13 +124,18 @@ fn ended_object(e: &Ended) -> JsValue {
         Err(msg) => set_field(&obj, "error", &JsValue::from_str(msg)),
     }
     set_field(&obj, "stop", &JsValue::from_str(&e.stop));
-    set_field(&obj, "convergence_secs", &e.convergence_secs.map_or(JsValue::NULL, number));
+    set_field(
+        &obj,
+        "convergence_secs",
+        &e.convergence_secs.map_or(JsValue::NULL, number),
+    );
     JsValue::from(obj)
 }
 
 /// An end back from its JS object (what [`ended_object`] wrote, relayed by the page).
 fn ended_from(v: &JsValue) -> Result<Ended, String> {
-    let get = |k: &str| js_sys::Reflect::get(v, &JsValue::from_str(k)).unwrap_or(JsValue::UNDEFINED);
+    let get =
+        |k: &str| js_sys::Reflect::get(v, &JsValue::from_str(k)).unwrap_or(JsValue::UNDEFINED);
     let k = get("k")
         .as_f64()
         .filter(|k| k.fract() == 0.0 && *k >= 0.0)
@@ -147,16 +167,24 @@ impl EnsembleWorker {
     /// Worker `w` of `workers` of the plan's `scenario` (TOML) and `settings` (its line).
     #[wasm_bindgen(constructor)]
     #[must_use]
-    pub fn new(scenario: JsValue, settings: JsValue, w: JsValue, workers: JsValue) -> EnsembleWorker {
+    pub fn new(
+        scenario: JsValue,
+        settings: JsValue,
+        w: JsValue,
+        workers: JsValue,
+    ) -> EnsembleWorker {
         let part = (|| {
             let whole = |v: &JsValue| {
                 v.as_f64()
                     .filter(|x| x.fract() == 0.0 && *x >= 0.0)
                     .map(|x| x as usize)
             };
-            let (Some(scenario), Some(settings), Some(w), Some(workers)) =
-                (scenario.as_string(), settings.as_string(), whole(&w), whole(&workers))
-            else {
+            let (Some(scenario), Some(settings), Some(w), Some(workers)) = (
+                scenario.as_string(),
+                settings.as_string(),
+                whole(&w),
+                whole(&workers),
+            ) else {
                 return Err("takes (scenario, settings, w, workers)".to_owned());
             };
             Part::new(&scenario, &settings, w, workers)
@@ -184,7 +212,11 @@ impl EnsembleWorker {
         let tick = part.advance(until);
         let obj = js_sys::Object::new();
         set_field(&obj, "time_secs", &JsValue::from_f64(tick.time_secs));
-        set_field(&obj, "poses", &js_sys::Float32Array::from(tick.poses.as_slice()).into());
+        set_field(
+            &obj,
+            "poses",
+            &js_sys::Float32Array::from(tick.poses.as_slice()).into(),
+        );
         let ended: js_sys::Array = tick.ended.iter().map(ended_object).collect();
         set_field(&obj, "ended", &ended);
         set_field(&obj, "flown_secs", &JsValue::from_f64(tick.flown_secs));
@@ -240,8 +272,7 @@ impl WebHandle {
         tick: JsValue,
         busy_ms: JsValue,
     ) -> JsValue {
-        let (Some(id), Some(w), Some(workers)) = (id.as_f64(), w.as_f64(), workers.as_f64())
-        else {
+        let (Some(id), Some(w), Some(workers)) = (id.as_f64(), w.as_f64(), workers.as_f64()) else {
             return JsValue::from_str("ensemble_receive takes (id, w, workers, tick, busy_ms)");
         };
         let get = |k: &str| {
@@ -306,9 +337,14 @@ impl WebHandle {
     /// comparison), or `null`.
     #[must_use]
     pub fn ensemble_csv(&self) -> JsValue {
-        self.with_app(|app| app.ensemble.run.as_ref().and_then(crate::ensemble::EnsembleRun::csv))
-            .flatten()
-            .map_or(JsValue::NULL, |s| JsValue::from_str(&s))
+        self.with_app(|app| {
+            app.ensemble
+                .run
+                .as_ref()
+                .and_then(crate::ensemble::EnsembleRun::csv)
+        })
+        .flatten()
+        .map_or(JsValue::NULL, |s| JsValue::from_str(&s))
     }
 
     /// Fly vehicle `k` as the main flight, as a click on it does: `null` or why not.

@@ -23,9 +23,9 @@ use crate::flight::{COMPARE_NONE, StepProgress};
 use crate::params::PARAMS;
 
 pub use atlas::AtlasWorker;
+use atlas::atlas_progress;
 pub use ensemble::EnsembleWorker;
 use ensemble::ensemble_progress;
-use atlas::atlas_progress;
 use handle::NOT_RUNNING;
 pub use handle::WebHandle;
 use js::{checks_object, compare_state, number, set_field, to_arg};
