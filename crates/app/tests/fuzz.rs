@@ -761,3 +761,62 @@ fn regression_lemniscate_huge_l2_loads_at_once_and_flies_in_budgeted_chunks() {
         }
     }
 }
+
+/// `window.rotorpath.ensemble(options)` and the links' `ens=`: random options (known keys with
+/// plausible and wild values, unknown keys, non-objects) are refused with one line or make an
+/// ensemble whose line reads back to the same settings and whose first vehicle can start.
+#[test]
+fn ensemble_options() {
+    use rotorpath_app::ensemble::EnsembleSettings;
+    use rotorpath_app::ensemble::settings::KEYS;
+    let number = prop_oneof![
+        4 => (0.0f64..2.0).prop_map(Arg::Number),
+        2 => (0u32..2000).prop_map(|n| Arg::Number(f64::from(n))),
+        1 => prop::sample::select(&[-1.0, f64::NAN, f64::INFINITY, 1e300, 0.5][..]).prop_map(Arg::Number),
+    ];
+    let value = prop_oneof![
+        5 => number,
+        2 => prop::sample::select(&["sweep", "grid", "perturbed", "lee", "none", "tilt:0:180:4", "distance:1:10:3", "k1:0:3:2", "swarm"][..])
+            .prop_map(|s| Arg::Text(s.to_owned())),
+        1 => arb_js_scalar(),
+    ];
+    let key = prop_oneof![
+        9 => prop::sample::select(&KEYS[..24]).prop_map(str::to_owned),
+        1 => "[a-z_]{1,10}",
+    ];
+    let options = prop_oneof![
+        8 => prop::collection::vec((key, value), 0..8).prop_map(Arg::Object),
+        1 => arb_js(),
+    ];
+    fuzz("ensemble", options, |options| {
+        match EnsembleSettings::from_arg(options)
+            .and_then(|s| Ok((s.ensemble(Scenario::paper())?, s)))
+        {
+            Ok((ensemble, settings)) => {
+                let back = EnsembleSettings::from_text(&settings.to_text())?;
+                if back.to_text() != settings.to_text() {
+                    return Err(format!(
+                        "{} read back as {}",
+                        settings.to_text(),
+                        back.to_text()
+                    ));
+                }
+                if ensemble.is_empty() || ensemble.n() > rotorpath_core::ensemble::MAX_VEHICLES {
+                    return Err(format!("{} vehicles", ensemble.len()));
+                }
+                // A vehicle's start may be refused (a drawn start the scenario rejects), with
+                // one line; it never panics.
+                if let Err(e) = ensemble.member(0) {
+                    one_line(&e, 40_000)?;
+                }
+                Ok(true)
+            }
+            Err(e) => {
+                if std::env::var_os("ROTORPATH_FUZZ_SHOW").is_some() {
+                    eprintln!("ensemble refused: {e}");
+                }
+                one_line(&e, 40_000).map(|()| false)
+            }
+        }
+    });
+}
