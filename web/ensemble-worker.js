@@ -1,17 +1,24 @@
 // One ensemble worker: the page's own wasm (the WebAssembly.Module the page compiled, posted
-// here), flying its share of the vehicles (vehicles w, w + W, …) a batch at a time, to the
-// time the app asks for (web/ensemble.js relays).
+// here), flying its share of the vehicles (vehicles w, w + W, …) toward the horizon the app
+// last gave (web/ensemble.js relays), `chunk` simulated seconds at a time, a tick after each —
+// without waiting for the answer, which only moves the horizon on (the page's main thread may
+// be busy painting for a fifth of a second).
 //
 // Messages in:  {kind: "init", module}                          instantiate the module
-//               {kind: "job", id, scenario, settings, w, workers}  build this run's share; reply with t = 0
-//               {kind: "advance", id, until}                    fly on to `until` s
+//               {kind: "job", id, scenario, settings, w, workers}  build this run's share; tick at t = 0
+//               {kind: "advance", id, until, chunk}             the horizon, s, and the step between ticks
 //               {kind: "drop"}                                  forget the run
 // Messages out: {kind: "ready"} | {kind: "tick", id, w, tick, busy_ms}
 //               | {kind: "error", id, message, fatal} (fatal: this worker is gone)
 import init, { EnsembleWorker } from "./pkg/rotorpath_app.js";
 
 let ready = null;
-let job = null; // {id, w, part}
+let job = null; // {id, w, part, t, until, chunk, flying}
+
+// The next chunk runs as a new task (after pending messages: a new horizon, a new job),
+// without setTimeout's 4 ms clamp.
+const channel = new MessageChannel();
+channel.port1.onmessage = () => step();
 
 function fail(id, message, fatal = false) {
   self.postMessage({ kind: "error", id, message: String(message).split("\n")[0], fatal });
@@ -23,9 +30,29 @@ function fly(until) {
   const busy_ms = performance.now() - t0;
   if (typeof tick === "string") {
     fail(job.id, tick);
+    job.until = -1;
     return;
   }
+  job.t = Math.max(job.t, tick.time_secs);
   self.postMessage({ kind: "tick", id: job.id, w: job.w, tick, busy_ms }, [tick.poses.buffer]);
+}
+
+// One chunk toward the horizon, then the next as a new task while there is more to fly.
+function step() {
+  if (!job) return;
+  job.flying = false;
+  if (job.t >= job.until) return;
+  try {
+    fly(Math.min(job.until, job.t + job.chunk));
+  } catch (e) {
+    fail(job.id, "an ensemble worker died: " + e, true);
+    self.close();
+    return;
+  }
+  if (job.t < job.until) {
+    job.flying = true;
+    channel.port2.postMessage(null);
+  }
 }
 
 self.onmessage = async (event) => {
@@ -48,12 +75,15 @@ self.onmessage = async (event) => {
   try {
     if (m.kind === "job") {
       if (job) job.part.free();
-      job = { id: m.id, w: m.w, part: new EnsembleWorker(m.scenario, m.settings, m.w, m.workers) };
+      job = { id: m.id, w: m.w, part: new EnsembleWorker(m.scenario, m.settings, m.w, m.workers), t: 0, until: 0, chunk: 0, flying: false };
       const error = job.part.error();
       if (error) fail(m.id, error);
       else fly(0);
     } else if (m.kind === "advance") {
-      if (job && job.id === m.id) fly(m.until);
+      if (!job || job.id !== m.id) return;
+      job.until = m.until;
+      job.chunk = m.chunk;
+      if (!job.flying) step();
     } else if (m.kind === "drop") {
       if (job) job.part.free();
       job = null;

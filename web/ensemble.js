@@ -3,8 +3,8 @@
 // make one too), which this runner picks up (handle.ensemble_take_plan) and hands to Web
 // Workers — one per core but one by default, as the atlas's, or `options.workers` — each
 // flying its share of the vehicles with the core's wasm (web/ensemble-worker.js). Every tick a
-// worker sends goes to the app (handle.ensemble_receive), which draws it and answers how far
-// that worker flies next: the pacing is the app's. The Promise resolves with
+// worker sends goes to the app (handle.ensemble_receive), which draws it and answers with the
+// worker's new horizon (it flies on meanwhile): the pacing is the app's. The Promise resolves with
 // `state().ensemble` once every run has ended, or rejects with a one-line Error (bad options,
 // a worker died, superseded by a new run, stopped).
 
@@ -87,7 +87,7 @@ export function ensembleRunner(handle, module) {
       return;
     }
     if (next.advance !== undefined) {
-      r.slots[w].w.postMessage({ kind: "advance", id: r.id, until: next.advance });
+      r.slots[w].w.postMessage({ kind: "advance", id: r.id, until: next.advance, chunk: next.chunk });
     } else if (next.wait !== undefined) {
       setTimeout(() => {
         if (run !== r) return;

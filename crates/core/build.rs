@@ -8,6 +8,16 @@ include!("build/source_digest.rs");
 fn main() {
     println!("cargo:rerun-if-changed=src");
     println!("cargo:rerun-if-changed=build/source_digest.rs");
-    let h = source_digest(Path::new(env!("CARGO_MANIFEST_DIR")));
+    // The directory cargo runs this script for, read when it runs: `env!` would bake in where
+    // the script was compiled, and a target directory shared by two checkouts reuses it (then
+    // reading a checkout that may be gone: the digest of no files).
+    let root = std::env::var_os("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR");
+    let root = Path::new(&root);
+    assert!(
+        root.join("src").is_dir(),
+        "{}: no src/ to digest",
+        root.display()
+    );
+    let h = source_digest(root);
     println!("cargo:rustc-env=ROTORPATH_CORE_SOURCE={h:016x}");
 }

@@ -21,13 +21,19 @@ use web_time::Instant;
 pub use settings::{EnsembleSettings, StartKind};
 pub use worker::{Ended, POSE_FLOATS, Tick};
 
-/// Simulated time a worker flies in one batch at most, s: short enough that the page hears
-/// from it a few times a second even with 1,024 vehicles on one worker.
-pub const MAX_BATCH_SECS: f64 = 0.05;
+/// Wall-clock time a worker flies between ticks (times the playback: simulated s per tick):
+/// about 30 ticks a second, so the vehicles move smoothly.
+pub const TICK_WALL_SECS: f64 = 1.0 / 30.0;
 
-/// A worker that is this far behind the wall clock (simulated s) lets the clock go: the
-/// ensemble then runs slower than asked rather than catching up in a burst.
-pub const MAX_LAG_SECS: f64 = 0.5;
+/// How far ahead of the wall clock a worker may fly (times the playback), s: its horizon. The
+/// app answers each tick with a new horizon, so a worker never waits for the page's main
+/// thread while that is busy painting (a software-rendered frame takes 0.2 s here).
+pub const HORIZON_WALL_SECS: f64 = 0.4;
+
+/// A worker this far behind the wall clock (times the playback), s, lets the clock go: the
+/// ensemble then runs slower than asked rather than catching up in a burst. The workers also
+/// keep within this of the slowest one.
+pub const MAX_LAG_WALL_SECS: f64 = 0.5;
 
 /// The histories' spacing, simulated s.
 pub const HISTORY_SECS: f64 = 0.1;
@@ -70,6 +76,8 @@ pub struct VehicleView {
     pub end: Option<Ended>,
     /// `(t, ‖e1‖)` every [`HISTORY_SECS`] of its run.
     pub history: Vec<[f64; 2]>,
+    /// `(t, ‖e1‖)` of the last tick.
+    pub last: Option<[f64; 2]>,
 }
 
 impl VehicleView {
@@ -101,8 +109,14 @@ pub struct Tally {
 /// What a worker should do next.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Next {
-    /// Fly on to this simulated time, s.
-    Advance(f64),
+    /// Fly on toward `until_secs` (the horizon), sending a tick every `chunk_secs` of
+    /// simulated time without waiting for an answer.
+    Advance {
+        /// The horizon, simulated s.
+        until_secs: f64,
+        /// Simulated time between ticks, s.
+        chunk_secs: f64,
+    },
     /// Ahead of the clock: ask again after this many milliseconds.
     Wait(f64),
     /// Every vehicle of this worker has ended.
@@ -164,6 +178,7 @@ impl EnsembleRun {
                     pose: [f32::NAN; POSE_FLOATS],
                     end: None,
                     history: Vec::new(),
+                    last: None,
                 };
                 n
             ],
@@ -308,26 +323,27 @@ impl EnsembleRun {
             let v = &mut self.vehicles[k];
             let (t, e1) = (f64::from(pose[8]), f64::from(pose[7]));
             if t.is_finite() && e1.is_finite() {
-                let last = v.history.last().copied();
+                let from = v.last.unwrap_or([t, e1]);
+                // Every slot of the history the tick passed, between the last tick and this
+                // one (linear in between: ticks come every 1/30 s of wall time).
                 let slot = (t / HISTORY_SECS).floor() as usize;
-                if v.history.len() <= slot {
-                    v.history.push([slot as f64 * HISTORY_SECS, e1]);
+                while v.history.len() <= slot {
+                    let ts = v.history.len() as f64 * HISTORY_SECS;
+                    let u = if t > from[0] {
+                        ((ts - from[0]) / (t - from[0])).clamp(0.0, 1.0)
+                    } else {
+                        1.0
+                    };
+                    v.history.push([ts, from[1] + u * (e1 - from[1])]);
                     self.version += 1;
                 }
-                if let Some(from) = last
-                    && t > from[0]
-                {
+                if t > from[0] || v.last.is_none() {
                     self.new_segments.push(E1Segment {
                         k,
                         from,
                         to: [t, e1],
                     });
-                } else if last.is_none() {
-                    self.new_segments.push(E1Segment {
-                        k,
-                        from: [t, e1],
-                        to: [t, e1],
-                    });
+                    v.last = Some([t, e1]);
                 }
             }
             v.pose = pose;
@@ -353,31 +369,33 @@ impl EnsembleRun {
     }
 
     /// What worker `w` should do next, paced by the wall clock `now` at the settings'
-    /// playback: fly on to a time no more than [`MAX_BATCH_SECS`] past where it is (and no
-    /// more than [`MAX_LAG_SECS`] past the slowest worker), wait while it is ahead of the
-    /// clock, or nothing once its vehicles have all ended. A worker this run has not heard
-    /// from flies from 0.
+    /// playback: fly on toward a horizon [`HORIZON_WALL_SECS`] ahead of the clock (and no
+    /// more than [`MAX_LAG_WALL_SECS`] past the slowest worker), wait while it has reached
+    /// it, or nothing once its vehicles have all ended. A worker this run has not heard from
+    /// flies from 0.
     pub fn next(&mut self, w: usize, now: Instant) -> Next {
         let (reached, done) = self.workers.get(w).copied().unwrap_or((0.0, false));
         if done || self.error.is_some() {
             return Next::Done;
         }
-        let start = *self.clock_start.get_or_insert(now);
         let playback = self.settings.playback;
+        let lag = MAX_LAG_WALL_SECS * playback;
+        let start = *self.clock_start.get_or_insert(now);
         let mut paced = now.duration_since(start).as_secs_f64() * playback;
-        if paced - reached > MAX_LAG_SECS {
+        if paced - reached > lag {
             // Behind: let the clock go, so that the run slows down instead of bursting.
-            let behind = (paced - reached - MAX_LAG_SECS) / playback;
+            let behind = (paced - reached - lag) / playback;
             self.clock_start = Some(start + std::time::Duration::from_secs_f64(behind));
-            paced = reached + MAX_LAG_SECS;
+            paced = reached + lag;
         }
-        let until = paced
-            .min(reached + MAX_BATCH_SECS)
-            .min(self.time_secs() + MAX_LAG_SECS);
+        let until = (paced + HORIZON_WALL_SECS * playback).min(self.time_secs() + lag);
         if until > reached + 1e-9 {
-            Next::Advance(until)
+            Next::Advance {
+                until_secs: until,
+                chunk_secs: TICK_WALL_SECS * playback,
+            }
         } else {
-            let ahead_secs = (reached - paced).max(0.0) / playback;
+            let ahead_secs = (reached - paced).max(0.0) / playback - HORIZON_WALL_SECS;
             Next::Wait((ahead_secs * 1e3).clamp(4.0, 50.0))
         }
     }

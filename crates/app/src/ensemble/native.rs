@@ -12,7 +12,7 @@ use super::worker::{Part, Tick};
 use super::{EnsembleState, Next, Plan};
 
 struct WorkerThread {
-    to: Sender<f64>,
+    to: Sender<(f64, f64)>,
     from: Receiver<Result<(Tick, f64), String>>,
     /// Asked to wait: ask the app again at this time.
     wake: Option<Instant>,
@@ -54,7 +54,7 @@ impl NativeRunner {
             .min(plan.vehicles.max(1));
         let threads = (0..workers)
             .map(|w| {
-                let (to, inbox) = channel::<f64>();
+                let (to, inbox) = channel::<(f64, f64)>();
                 let (outbox, from) = channel();
                 let (toml, text) = (plan.scenario_toml.clone(), plan.settings_text.clone());
                 let thread = std::thread::spawn(move || {
@@ -65,18 +65,39 @@ impl NativeRunner {
                             return;
                         }
                     };
-                    let mut until = 0.0;
+                    // Fly toward the horizon a chunk at a time, sending a tick after each,
+                    // taking a new horizon whenever one has come; block only with nothing to
+                    // fly.
+                    let (mut t, mut until, mut chunk) = (0.0, 0.0, 0.0);
+                    let mut target = 0.0;
                     loop {
-                        let t = Instant::now();
-                        let tick = part.advance(until);
-                        let busy_ms = t.elapsed().as_secs_f64() * 1e3;
+                        let started = Instant::now();
+                        let tick = part.advance(target);
+                        let busy_ms = started.elapsed().as_secs_f64() * 1e3;
+                        t = f64::max(t, tick.time_secs);
                         if outbox.send(Ok((tick, busy_ms))).is_err() {
                             return;
                         }
-                        match inbox.recv() {
-                            Ok(u) => until = u,
-                            Err(_) => return, // the run was dropped
+                        loop {
+                            let message = if t < until {
+                                match inbox.try_recv() {
+                                    Ok(m) => Some(m),
+                                    Err(TryRecvError::Empty) => None,
+                                    Err(TryRecvError::Disconnected) => return,
+                                }
+                            } else {
+                                // Nothing to fly: wait for a horizon (or the run's end).
+                                match inbox.recv() {
+                                    Ok(m) => Some(m),
+                                    Err(_) => return,
+                                }
+                            };
+                            match message {
+                                Some((u, c)) => (until, chunk) = (u, c),
+                                None => break,
+                            }
                         }
+                        target = (t + chunk).min(until);
                     }
                 });
                 WorkerThread {
@@ -123,9 +144,12 @@ impl NativeRunner {
             };
             thread.wake = None;
             match next {
-                Ok(Next::Advance(until)) => {
+                Ok(Next::Advance {
+                    until_secs,
+                    chunk_secs,
+                }) => {
                     alive = true;
-                    let _ = thread.to.send(until);
+                    let _ = thread.to.send((until_secs, chunk_secs));
                 }
                 Ok(Next::Wait(ms)) => {
                     alive = true;

@@ -37,7 +37,7 @@ fn fly(state: &mut EnsembleState, workers: usize) {
                 .receive(w, workers, tick, 0.0, now)
                 .expect("a fitting tick")
             {
-                Next::Advance(u) => until[w] = u,
+                Next::Advance { until_secs, .. } => until[w] = until_secs,
                 Next::Done => {}
                 Next::Wait(ms) => assert_eq!(round, 0, "worker {w} asked to wait {ms} ms, late"),
             }
@@ -80,7 +80,7 @@ fn the_file_is_the_sweeps_once_every_run_is_in_and_none_before() {
 }
 
 #[test]
-fn the_pacing_keeps_to_the_wall_clock_and_slows_down_rather_than_burst() {
+fn the_pacing_keeps_a_horizon_ahead_of_the_wall_clock_and_slows_down_rather_than_burst() {
     let mut state = EnsembleState::default();
     state.begin(small(2), Scenario::paper()).expect("begins");
     let run = state.run.as_mut().expect("a run");
@@ -91,31 +91,39 @@ fn the_pacing_keeps_to_the_wall_clock_and_slows_down_rather_than_burst() {
         poses: vec![0.0; 2 * POSE_FLOATS],
         ..Tick::default()
     };
-    // The clock starts at the first answer: nothing to fly yet.
-    assert!(matches!(
-        run.receive(0, 1, tick(0.0), 0.0, at(0.0)),
-        Ok(Next::Wait(_))
-    ));
-    // 20 ms later: 20 ms to fly.
-    match run.receive(0, 1, tick(0.0), 0.0, at(0.02)) {
-        Ok(Next::Advance(u)) => assert!((u - 0.02).abs() < 1e-9, "{u}"),
-        other => panic!("{other:?}"),
-    }
-    // A second later: one batch, not the whole second.
-    match run.receive(0, 1, tick(0.02), 0.0, at(1.0)) {
-        Ok(Next::Advance(u)) => assert!((u - 0.07).abs() < 1e-9, "{u}"),
-        other => panic!("{other:?}"),
-    }
-    // Far behind, the clock is let go: at most MAX_LAG_SECS ahead of where the worker is.
-    run.receive(0, 1, tick(0.07), 0.0, at(10.0)).expect("fits");
-    match run.next(0, at(10.0)) {
-        Next::Advance(u) => assert!((u - 0.12).abs() < 1e-9, "{u}"),
-        other => panic!("{other:?}"),
-    }
-    match run.next(0, at(10.2)) {
-        Next::Advance(u) => assert!((u - 0.12).abs() < 1e-9, "one batch past 0.07: {u}"),
-        other => panic!("{other:?}"),
-    }
+    let horizon = |next: Result<Next, String>| match next {
+        Ok(Next::Advance {
+            until_secs,
+            chunk_secs,
+        }) => {
+            assert!(
+                (chunk_secs - TICK_WALL_SECS).abs() < 1e-12,
+                "chunk {chunk_secs}"
+            );
+            until_secs
+        }
+        other => panic!("expected a horizon, got {other:?}"),
+    };
+    // The clock starts at the first tick: the horizon is HORIZON_WALL_SECS ahead.
+    let u = horizon(run.receive(0, 1, tick(0.0), 0.0, at(0.0)));
+    assert!((u - HORIZON_WALL_SECS).abs() < 1e-9, "{u}");
+    // 0.2 s later, the horizon has moved 0.2 s on.
+    let u = horizon(run.receive(0, 1, tick(0.1), 0.0, at(0.2)));
+    assert!((u - 0.2 - HORIZON_WALL_SECS).abs() < 1e-9, "{u}");
+    // At the horizon before the clock: wait.
+    assert!(
+        matches!(
+            run.receive(0, 1, tick(0.6), 0.0, at(0.2)),
+            Ok(Next::Wait(_))
+        ),
+        "a worker at its horizon waits"
+    );
+    // Far behind (9.9 s late), the clock is let go: the horizon is MAX_LAG_WALL_SECS past
+    // where the worker is, not 9.9 s on — and stays so while it catches up.
+    let u = horizon(run.receive(0, 1, tick(0.07), 0.0, at(10.0)));
+    assert!((u - 0.07 - MAX_LAG_WALL_SECS).abs() < 1e-9, "{u}");
+    let u = horizon(Ok(run.next(0, at(10.2))));
+    assert!((u - 0.07 - MAX_LAG_WALL_SECS).abs() < 1e-9, "no burst: {u}");
 }
 
 #[test]

@@ -108,7 +108,13 @@ fn plan_object(plan: &Plan) -> JsValue {
 fn next_object(next: Result<Next, String>) -> JsValue {
     let obj = js_sys::Object::new();
     match next {
-        Ok(Next::Advance(t)) => set_field(&obj, "advance", &JsValue::from_f64(t)),
+        Ok(Next::Advance {
+            until_secs,
+            chunk_secs,
+        }) => {
+            set_field(&obj, "advance", &JsValue::from_f64(until_secs));
+            set_field(&obj, "chunk", &JsValue::from_f64(chunk_secs));
+        }
         Ok(Next::Wait(ms)) => set_field(&obj, "wait", &JsValue::from_f64(ms)),
         Ok(Next::Done) => set_field(&obj, "done", &JsValue::TRUE),
         Err(e) => return JsValue::from_str(&e),
@@ -262,7 +268,8 @@ impl WebHandle {
 
     /// Worker `w` of `workers` of run `id` sent `tick` (what [`EnsembleWorker::advance`]
     /// returned) after `busy_ms`: `{advance: t}`, `{wait: ms}`, `{done: true}`, or why it was
-    /// refused (a stale run: drop the worker's run).
+    /// refused (a stale run: drop the worker's run). `advance` is the horizon: the worker
+    /// flies toward it `chunk` s at a time, a tick after each, while this is asked again.
     #[must_use]
     pub fn ensemble_receive(
         &self,
