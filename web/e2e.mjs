@@ -9,7 +9,9 @@
 // leaves the origin; the convergence atlas computed in the page's Web Workers equals the CLI's
 // `rotorpath atlas` file byte for byte, fills in progressively, keeps frames coming (p95 of
 // requestAnimationFrame intervals during the run), flies a cell, exports a PNG, and rejects
-// bad options with one line; the drawing section (below): the path's segments stay on the GPU while the
+// bad options with one line; the ensemble (web/e2e/ensemble.mjs) flown in the page's workers
+// equals `rotorpath sweep`'s file byte for byte, draws its vehicles, flies one as the main flight,
+// rides in a link, restarts on a slider, and refuses bad options; the drawing section (below): the path's segments stay on the GPU while the
 // flight goes on and the trail ring holds every sample, the vehicle is readable at 1280×800
 // and its thrust arrow red while T < 0 and green after, space/r/s drive the flight from the
 // keyboard, and at a 390×844 phone viewport the page shows the scene, a finger drag turns the
@@ -28,7 +30,7 @@
 //
 // The checks live in web/e2e/, a module per subject: common.mjs (settings, check counters,
 // the server, CSV and pixel helpers), browsers.mjs (launching, Firefox's BiDi gaps, touch),
-// drawing.mjs, atlas.mjs, share.mjs; this file runs each backend through them.
+// drawing.mjs, atlas.mjs, ensemble.mjs, share.mjs; this file runs each backend through them.
 import fs from "node:fs";
 import path from "node:path";
 import { firefox } from "playwright-core";
@@ -36,6 +38,7 @@ import { atlasChecks, atlasKillChecks } from "./e2e/atlas.mjs";
 import { launch, startXvfb } from "./e2e/browsers.mjs";
 import { BACKENDS, BACKEND_KINDS, CSV, ORIGIN, OUT, ROOT, TRIM, TRIM_REASON, check, failed, isFirefox, measureFrames, passed, pixelCounts, readCsv, skip, skipped, sleep, startServer } from "./e2e/common.mjs";
 import { drawingChecks } from "./e2e/drawing.mjs";
+import { ensembleChecks } from "./e2e/ensemble.mjs";
 import { replayChecks, shareExportChecks } from "./e2e/share.mjs";
 
 async function runBackend(backend, display) {
@@ -285,6 +288,8 @@ async function runBackend(backend, display) {
     lap("drawing, keyboard, phone and touch");
     await atlasChecks(page, backend, results);
     lap("atlas");
+    await ensembleChecks(page, backend, results);
+    lap("ensemble");
     await shareExportChecks(context, page, backend, results);
     lap("share, export, step(n), panic, dist");
     await replayChecks(context, page, backend, results);

@@ -54,7 +54,11 @@ echo "test.sh: native atlas of the paper scenario (4 × 4, paper and lee)" >&2
 cargo run --quiet -p rotorpath -- atlas assets/scenarios/paper.toml \
   --x tilt:0:180:4 --y azimuth:0:360:4 --controller paper,lee --quiet --out "$ROOT/out/atlas-native.csv"
 
+echo "test.sh: native sweep of the paper scenario (48 runs, seed 3: the ensemble check's)" >&2
+cargo run --quiet -p rotorpath -- sweep assets/scenarios/paper.toml --runs 48 --seed 3 --time-limit 20 \
+  --quiet --out "$ROOT/out/ensemble-native.csv"
+
 "$ROOT/web/build.sh"
 ROTORPATH_NATIVE_CSV="$ROOT/out/paper-native.csv" ROTORPATH_NATIVE_ATLAS_CSV="$ROOT/out/atlas-native.csv" \
-  ROTORPATH_NATIVE_REPLAY_DIR="$ROOT/out/replay" \
+  ROTORPATH_NATIVE_REPLAY_DIR="$ROOT/out/replay" ROTORPATH_NATIVE_ENSEMBLE_CSV="$ROOT/out/ensemble-native.csv" \
   node "$ROOT/web/e2e.mjs"

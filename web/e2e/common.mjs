@@ -24,6 +24,10 @@ export const REPLAYS = [
   { name: "lee-case1", file: "assets/scenarios/lee-case1.toml", secs: 3 },
   { name: "turbulence-noise", file: "tests/scenarios/turbulence-noise.toml", secs: 3 },
 ];
+// The ensemble check's sweep; web/test.sh writes ENSEMBLE_CSV with `rotorpath sweep
+// assets/scenarios/paper.toml --runs 48 --seed 3 --time-limit 20`.
+export const ENSEMBLE = { n: 48, seed: 3, time_limit: 20 };
+export const ENSEMBLE_CSV = process.env.ROTORPATH_NATIVE_ENSEMBLE_CSV || path.join(ROOT, "out", "ensemble-native.csv");
 // The grid of the atlas check; web/test.sh writes ATLAS_CSV with the same one.
 export const ATLAS_GRID = { x: "tilt:0:180:4", y: "azimuth:0:360:4", controllers: ["paper", "lee"] };
 export const BACKENDS = (process.env.ROTORPATH_E2E_BACKENDS || "webgl2,webgpu,firefox-webgl2").split(",").filter(Boolean);

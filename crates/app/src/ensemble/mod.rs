@@ -357,6 +357,7 @@ impl EnsembleRun {
             }
             let k = end.k;
             self.vehicles[k].end = Some(end);
+            self.version += 1;
         }
         let done = ks.iter().all(|&k| self.vehicles[k].end.is_some());
         self.workers[w] = (tick.time_secs, done);

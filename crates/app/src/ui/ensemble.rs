@@ -23,7 +23,8 @@ const OVERLAY_EVERY_SECS: f64 = 0.5;
 #[derive(Debug, Default)]
 pub struct EnsemblePanel {
     raster: Option<(u32, E1Raster)>,
-    overlays_at: Option<Instant>,
+    /// When the overlays were last worked out, and from which version of the histories.
+    overlays_at: Option<(Instant, u64)>,
 }
 
 /// A vehicle's colour in the scene by how its run stands (the comparison's in its own
@@ -259,15 +260,45 @@ fn plots(run: &mut EnsembleRun, panel: &mut EnsemblePanel, ui: &mut Ui) {
             standing_color32(run.vehicles[seg.k].standing(), seg.k >= n).gamma_multiply(0.35);
         raster.segment(seg.from[0], seg.from[1], seg.to[0], seg.to[1], color);
     }
-    let due = panel
-        .overlays_at
-        .is_none_or(|at| at.elapsed().as_secs_f64() >= OVERLAY_EVERY_SECS);
+    // Worked out again when the histories changed, at most every OVERLAY_EVERY_SECS — and
+    // once more after the last change, so that a finished run's lines are its last.
+    let stale = panel.overlays_at.is_none_or(|(_, v)| v != run.version);
+    let due = stale
+        && panel
+            .overlays_at
+            .is_none_or(|(at, _)| at.elapsed().as_secs_f64() >= OVERLAY_EVERY_SECS);
+    if stale && !due {
+        ui.ctx()
+            .request_repaint_after(std::time::Duration::from_secs_f64(OVERLAY_EVERY_SECS));
+    }
     if due {
-        let histories: Vec<&[[f64; 2]]> =
-            run.vehicles.iter().map(|v| v.history.as_slice()).collect();
+        // A run that has ended holds its last ‖e1‖ from then on (a converged one stays below
+        // the tolerance): the median is over every run at every time, not over those left.
+        let longest = run
+            .vehicles
+            .iter()
+            .map(|v| v.history.len())
+            .max()
+            .unwrap_or(0);
+        let padded: Vec<Vec<[f64; 2]>> = run
+            .vehicles
+            .iter()
+            .map(|v| {
+                let mut h = v.history.clone();
+                if v.end.is_some()
+                    && let Some(&[_, e1]) = h.last()
+                {
+                    while h.len() < longest {
+                        h.push([h.len() as f64 * crate::ensemble::HISTORY_SECS, e1]);
+                    }
+                }
+                h
+            })
+            .collect();
+        let histories: Vec<&[[f64; 2]]> = padded.iter().map(Vec::as_slice).collect();
         let (median, worst) = median_and_worst(&histories);
         raster.set_overlays(median, worst);
-        panel.overlays_at = Some(Instant::now());
+        panel.overlays_at = Some((Instant::now(), run.version));
     }
     let width = ui.available_width().max(200.0);
     ui.label("‖e1‖ of every run, m (median and worst highlighted)");
