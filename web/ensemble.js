@@ -15,8 +15,11 @@ export function ensembleRunner(handle, module) {
   const cores = Math.max(1, Math.floor(Number(navigator.hardwareConcurrency)) || 1);
   const defaultSize = Math.max(1, cores - 1);
   const pool = [];
-  let run = null; // {id, size, done: Set, waiters: [{resolve, reject}]}
+  let run = null; // {id, size, slots, done: Set}
   let waiters = [];
+  // The main thread's share of the simulation: how long handing each tick to the app took (the
+  // frame gaps the ensemble itself can cause), for the current or last run.
+  let stats = { ticks: 0, main_ms: 0, max_tick_ms: 0 };
 
   function spawn() {
     const w = new Worker(new URL("./ensemble-worker.js", import.meta.url), { type: "module" });
@@ -69,6 +72,7 @@ export function ensembleRunner(handle, module) {
     while (pool.length < size) pool.push(spawn());
     const slots = pool.slice(0, size);
     run = { id: plan.id, size, slots, done: new Set() };
+    stats = { ticks: 0, main_ms: 0, max_tick_ms: 0 };
     slots.forEach((slot, w) =>
       slot.w.postMessage({ kind: "job", id: plan.id, scenario: plan.scenario, settings: plan.settings, w, workers: size }),
     );
@@ -124,11 +128,16 @@ export function ensembleRunner(handle, module) {
     }
     if (m.kind !== "tick" || !r || m.id !== r.id) return; // a tick of a replaced run
     let next;
+    const t0 = performance.now();
     try {
       next = handle.ensemble_receive(r.id, m.w, r.size, m.tick, m.busy_ms);
     } catch (e) {
       next = "rotorpath error: " + e;
     }
+    const ms = performance.now() - t0;
+    stats.ticks++;
+    stats.main_ms += ms;
+    stats.max_tick_ms = Math.max(stats.max_tick_ms, ms);
     answer(r, m.w, next);
   }
 
@@ -178,5 +187,7 @@ export function ensembleRunner(handle, module) {
     }
     return null;
   };
+  // {ticks, main_ms, max_tick_ms} of the current (or last) run.
+  ensemble.stats = () => ({ ...stats });
   return ensemble;
 }

@@ -103,6 +103,7 @@ function expose(handle, module) {
     atlas_fly: guard(handle, (c, ix, iy) => handle.atlas_fly(c, ix, iy)),
     ensemble: (options) => ensemble(options),
     ensemble_stop: () => ensemble.stop(),
+    ensemble_stats: () => ensemble.stats(),
     ensemble_csv: guard(handle, () => handle.ensemble_csv(), null),
     ensemble_fly: guard(handle, (k) => handle.ensemble_fly(k)),
     state: guard(handle, () => handle.state(), null),

@@ -633,12 +633,13 @@ impl eframe::App for RotorApp {
             .show(ui, |ui| {
                 ui::status::show(ui, &self.flight, &self.stats, self.message.as_deref());
             });
-        self.stats.sections_ms = [ms_since(t), 0.0, 0.0, 0.0];
+        self.stats.sections_ms = [ms_since(t), 0.0, 0.0, 0.0, 0.0];
         if ui.available_width() < NARROW_WIDTH {
             self.narrow_layout(ui);
         } else {
             self.wide_layout(ui);
         }
+        let t = Instant::now();
         ui::controls::toml_window(&mut self.controls_of(), ui.ctx());
         self.apply();
         if self.atlas.open {
@@ -655,6 +656,7 @@ impl eframe::App for RotorApp {
             self.apply();
         }
         self.ensemble_frame();
+        self.stats.sections_ms[4] = ms_since(t);
 
         if self.flight.is_running() && !self.flight.is_stopped() {
             ui.ctx().request_repaint();

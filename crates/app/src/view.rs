@@ -44,9 +44,10 @@ pub struct FrameStats {
     pub last_step_ms: f64,
     /// Simulated seconds per wall-clock second, smoothed.
     pub real_time_factor: f64,
-    /// The last frame's milliseconds in the status bar, the controls, the plots and the 3D
-    /// view's CPU side (wide layout; the narrow one fills only the pane it shows).
-    pub sections_ms: [f64; 4],
+    /// The last frame's milliseconds in the status bar, the controls, the plots, the 3D
+    /// view's CPU side (wide layout; the narrow one fills only the pane it shows), and the
+    /// windows (the scenario editor, the atlas, the ensemble, with the ensemble's frame work).
+    pub sections_ms: [f64; 5],
 }
 
 impl FrameStats {

@@ -569,8 +569,12 @@ impl EnsembleState {
     /// restarted (or could not).
     pub fn follow(&mut self, flight: &Scenario) -> Option<String> {
         let run = self.run.as_ref()?;
+        // Every frame: compared first, cloned only when it changed.
+        if self.seen.as_ref()? == flight {
+            return None;
+        }
         let previous = self.seen.replace(flight.clone())?;
-        if previous == *flight || self.flown_member.as_ref() == Some(flight) {
+        if self.flown_member.as_ref() == Some(flight) {
             return None;
         }
         let base = if tuned(&previous) != tuned(flight) {

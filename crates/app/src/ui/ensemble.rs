@@ -79,7 +79,12 @@ pub fn window(
         .default_width(460.0)
         .resizable(true)
         .show(ctx, |ui| {
-            settings(st, ui);
+            // Folded by default while a run flies (its widgets cost the page's frames more
+            // than the plots): a click unfolds them.
+            egui::CollapsingHeader::new("settings")
+                .id_salt("ensemble settings")
+                .default_open(st.run.is_none())
+                .show(ui, |ui| settings(st, ui));
             ui.horizontal(|ui| {
                 if ui
                     .button("Start")
@@ -306,7 +311,6 @@ fn plots(run: &mut EnsembleRun, panel: &mut EnsemblePanel, ui: &mut Ui) {
     let times = run.convergence_secs();
     histogram(
         ui,
-        "ensemble convergence",
         &times,
         run.vehicles.len(),
         t_max,

@@ -7,7 +7,6 @@
 //! where it changed; only the median and the worst run are ordinary plot lines.
 
 use egui::{Color32, Mesh, Rect, Shape, TextureHandle, TextureOptions, Ui, pos2};
-use egui_plot::{Bar, BarChart, Corner, Legend, Line, Plot, PlotPoint, PlotPoints};
 
 /// The median run's line over the raster.
 pub const MEDIAN_COLOR: Color32 = Color32::from_rgb(235, 235, 235);
@@ -326,79 +325,139 @@ impl E1Raster {
     }
 
     /// Paint into `ui` at `size` (points): axes with tick labels in s and, on the log scale,
-    /// in m at each decade; the image; the overlays with their legend. Uploads the texture
-    /// only if segments were added (or [`Self::clear`] called) since the last paint, and then
-    /// only the rectangle they changed. Its egui id is "ensemble-e1" within `ui`'s.
+    /// in m at each decade; the image; the overlays with their legend; the time and ‖e1‖
+    /// under the pointer. Uploads the texture only if segments were added (or
+    /// [`Self::clear`] called) since the last paint, and then only the rectangle they changed.
+    /// Painted directly, not through a plot widget: its layout cost the page's frames more
+    /// than the raster.
     pub fn show(&mut self, ui: &mut Ui, size: egui::Vec2) -> egui::Response {
         self.upload(ui.ctx());
-        // Under the plot's grid and lines: its background, then the raster.
-        let background = ui.painter().add(Shape::Noop);
-        let raster = ui.painter().add(Shape::Noop);
         let (t_max, log_min, log_max) = (self.t_max_secs, self.log_min, self.log_max);
-        let few_decades = log_max - log_min < 1.5;
-        let plot = Plot::new("ensemble-e1")
-            .width(size.x)
-            .height(size.y)
-            .show_background(false)
-            .allow_drag(false)
-            .allow_zoom(false)
-            .allow_scroll(false)
-            .allow_boxed_zoom(false)
-            .allow_double_click_reset(false)
-            .x_axis_label("‖e1‖ of every run, log axis [m] · t [s]")
-            .y_axis_formatter(move |mark, _| {
-                let decade = (mark.value - mark.value.round()).abs() < 1e-9;
-                if decade {
-                    decade_label(mark.value.round() as i32)
-                } else if few_decades {
-                    format!("{:.2}", 10f64.powf(mark.value))
-                } else {
-                    String::new()
-                }
-            })
-            .label_formatter(|hover| {
-                let p = match hover {
-                    egui_plot::HoverPosition::NearDataPoint { position, .. }
-                    | egui_plot::HoverPosition::Elsewhere { position } => position,
-                };
-                Some(format!(
-                    "t = {:.2} s\n‖e1‖ = {:.3e} m",
-                    p.x,
-                    10f64.powf(p.y)
-                ))
-            })
-            .legend(Legend::default().position(Corner::RightTop));
-        let (median, worst) = (self.median.clone(), self.worst.clone());
-        let shown = plot.show(ui, move |p| {
-            p.set_plot_bounds_x(0.0..=t_max);
-            p.set_plot_bounds_y(log_min..=log_max);
-            if !median.is_empty() {
-                p.line(
-                    Line::new("median", PlotPoints::from(median))
-                        .color(MEDIAN_COLOR)
-                        .width(2.0),
-                );
-            }
-            if !worst.is_empty() {
-                p.line(
-                    Line::new("worst run", PlotPoints::from(worst))
-                        .color(WORST_COLOR)
-                        .width(2.0),
-                );
-            }
-        });
-        let frame = *shown.transform.frame();
+        let (rect, response) = ui.allocate_exact_size(size, egui::Sense::hover());
+        let font = egui::TextStyle::Small.resolve(ui.style());
+        let row = ui.fonts_mut(|f| f.row_height(&font));
+        let frame = Rect::from_min_max(
+            rect.min + egui::vec2(38.0, 2.0),
+            rect.max - egui::vec2(4.0, 2.0 * row + 6.0),
+        );
+        let x_of = |t: f64| frame.left() + (t / t_max) as f32 * frame.width();
+        let y_of = |log_e1: f64| {
+            frame.bottom() - ((log_e1 - log_min) / (log_max - log_min)) as f32 * frame.height()
+        };
+        let background = ui.painter().add(Shape::Noop);
         paint_background(ui, background, frame, self.gpu_fill);
+        let painter = ui.painter_at(rect);
         if let Some(texture) = &self.texture {
-            let rect = shown.transform.rect_from_values(
-                &PlotPoint::new(0.0, log_max),
-                &PlotPoint::new(t_max, log_min),
-            );
-            let mesh = self.mesh(texture.id(), rect);
-            ui.painter().with_clip_rect(frame).set(raster, mesh);
+            painter
+                .with_clip_rect(frame)
+                .add(self.mesh(texture.id(), frame));
         }
-        shown.response
+        let visuals = ui.visuals();
+        let (weak, grid) = (
+            visuals.weak_text_color(),
+            visuals
+                .widgets
+                .noninteractive
+                .bg_stroke
+                .color
+                .gamma_multiply(0.6),
+        );
+        let few_decades = log_max - log_min < 1.5;
+        let mut decade = log_min.ceil() as i32;
+        while f64::from(decade) <= log_max + 1e-9 {
+            let y = y_of(f64::from(decade));
+            painter.hline(frame.x_range(), y, egui::Stroke::new(1.0, grid));
+            painter.text(
+                egui::pos2(frame.left() - 3.0, y),
+                egui::Align2::RIGHT_CENTER,
+                decade_label(decade),
+                font.clone(),
+                weak,
+            );
+            decade += 1;
+        }
+        if few_decades {
+            for end in [log_min, log_max] {
+                painter.text(
+                    egui::pos2(frame.left() - 3.0, y_of(end)),
+                    egui::Align2::RIGHT_CENTER,
+                    format!("{:.2}", 10f64.powf(end)),
+                    font.clone(),
+                    weak,
+                );
+            }
+        }
+        let step = nice_step(t_max / 6.0);
+        let mut t = 0.0;
+        while t <= t_max + 1e-9 {
+            let x = x_of(t);
+            painter.vline(x, frame.y_range(), egui::Stroke::new(1.0, grid));
+            painter.text(
+                egui::pos2(x, frame.bottom() + 2.0),
+                egui::Align2::CENTER_TOP,
+                super::num(t, 0),
+                font.clone(),
+                weak,
+            );
+            t += step;
+        }
+        painter.text(
+            egui::pos2(frame.center().x, rect.bottom()),
+            egui::Align2::CENTER_BOTTOM,
+            "‖e1‖ of every run, log axis [m] · t [s]",
+            font.clone(),
+            visuals.text_color(),
+        );
+        let clipped = painter.with_clip_rect(frame);
+        for (points, color, name, k) in [
+            (&self.median, MEDIAN_COLOR, "median", 0.0),
+            (&self.worst, WORST_COLOR, "worst run", 1.0),
+        ] {
+            let line: Vec<egui::Pos2> = points
+                .iter()
+                .map(|[t, e1]| egui::pos2(x_of(*t), y_of(e1.log10())))
+                .collect();
+            if line.len() >= 2 {
+                clipped.add(Shape::line(line, egui::Stroke::new(2.0, color)));
+            }
+            painter.text(
+                egui::pos2(frame.right() - 4.0, frame.top() + 4.0 + k * row),
+                egui::Align2::RIGHT_TOP,
+                format!("{name} ━"),
+                font.clone(),
+                color,
+            );
+        }
+        if let Some(p) = response.hover_pos().filter(|p| frame.contains(*p)) {
+            let t = f64::from((p.x - frame.left()) / frame.width()) * t_max;
+            let log_e1 =
+                log_min + f64::from((frame.bottom() - p.y) / frame.height()) * (log_max - log_min);
+            response.clone().on_hover_text_at_pointer(format!(
+                "t = {t:.2} s\n‖e1‖ = {:.3e} m",
+                10f64.powf(log_e1)
+            ));
+        }
+        response
     }
+}
+
+/// A step of 1, 2 or 5 × 10ⁿ near `raw` (the time axis's ticks).
+fn nice_step(raw: f64) -> f64 {
+    if !(raw.is_finite() && raw > 0.0) {
+        return 1.0;
+    }
+    let decade = 10f64.powf(raw.log10().floor());
+    let m = raw / decade;
+    decade
+        * if m < 1.5 {
+            1.0
+        } else if m < 3.5 {
+            2.0
+        } else if m < 7.5 {
+            5.0
+        } else {
+            10.0
+        }
 }
 
 /// Cut the segment (u0, v0)–(u1, v1) to u in [0, `w`]; `None` if none of it is there.
@@ -545,10 +604,9 @@ pub fn bin_counts(values_secs: &[f64], t_max_secs: f64, bins: usize) -> Vec<usiz
 /// Histogram of `convergence_secs` (one per run that has converged, s) on [0, `t_max_secs`]
 /// in `bins` bins ([`bin_counts`]: outside values in the end bins, non-finite ones ignored);
 /// its title says "n of `total` converged" (n the values counted), and an empty list draws
-/// the empty axes with a note. `id` is the plot's egui id within `ui`'s; `size` in points.
+/// the empty axes with a note; `size` in points.
 pub fn histogram(
     ui: &mut Ui,
-    id: &str,
     convergence_secs: &[f64],
     total: usize,
     t_max_secs: f64,
@@ -562,50 +620,73 @@ pub fn histogram(
     } else {
         1.0
     };
-    let width = t_max / bins.max(1) as f64;
-    let highest = counts.iter().copied().max().unwrap_or(0);
-    let bars: Vec<Bar> = counts
-        .iter()
-        .enumerate()
-        .filter(|(_, n)| **n > 0)
-        .map(|(k, &n)| {
-            Bar::new((k as f64 + 0.5) * width, n as f64)
-                .width(width)
-                .fill(BAR_COLOR.gamma_multiply(0.7))
-                .stroke(egui::Stroke::new(1.0, BAR_COLOR))
-        })
-        .collect();
-    let plot = Plot::new(id.to_owned())
-        .width(size.x)
-        .height(size.y)
-        .allow_drag(false)
-        .allow_zoom(false)
-        .allow_scroll(false)
-        .allow_boxed_zoom(false)
-        .allow_double_click_reset(false)
-        .x_axis_label(format!(
-            "{converged} of {total} converged · convergence time [s]"
-        ))
-        .y_axis_label("runs");
-    let y_max = (highest.max(1) as f64) * 1.1;
-    let shown = plot.show(ui, move |p| {
-        p.set_plot_bounds_x(0.0..=t_max);
-        p.set_plot_bounds_y(0.0..=y_max);
-        if !bars.is_empty() {
-            p.bar_chart(BarChart::new("converged", bars).color(BAR_COLOR));
-        }
-    });
+    let highest = counts.iter().copied().max().unwrap_or(0).max(1);
+    // Painted directly (a frame, the bars, three ticks): a plot widget's axes and layout cost
+    // more than the bars in the page's frame budget.
+    let (rect, response) = ui.allocate_exact_size(size, egui::Sense::hover());
+    let painter = ui.painter_at(rect);
+    let visuals = ui.visuals();
+    let font = egui::TextStyle::Small.resolve(ui.style());
+    let row = ui.fonts_mut(|f| f.row_height(&font));
+    let plot = egui::Rect::from_min_max(
+        rect.min + egui::vec2(4.0, 4.0),
+        rect.max - egui::vec2(4.0, 2.0 * row + 6.0),
+    );
+    painter.rect_stroke(
+        plot,
+        0.0,
+        visuals.widgets.noninteractive.bg_stroke,
+        egui::StrokeKind::Inside,
+    );
+    let bar_w = plot.width() / bins.max(1) as f32;
+    for (k, &n) in counts.iter().enumerate().filter(|(_, n)| **n > 0) {
+        let h = plot.height() * (n as f32 / (highest as f32 * 1.1));
+        let x0 = plot.left() + k as f32 * bar_w;
+        let bar = egui::Rect::from_min_max(
+            egui::pos2(x0 + 0.5, plot.bottom() - h),
+            egui::pos2(x0 + bar_w - 0.5, plot.bottom()),
+        );
+        painter.rect_filled(bar, 0.0, BAR_COLOR.gamma_multiply(0.7));
+    }
+    let weak = visuals.weak_text_color();
+    for (u, align) in [
+        (0.0, egui::Align2::LEFT_TOP),
+        (0.5, egui::Align2::CENTER_TOP),
+        (1.0, egui::Align2::RIGHT_TOP),
+    ] {
+        let x = plot.left() + u * plot.width();
+        painter.text(
+            egui::pos2(x, plot.bottom() + 2.0),
+            align,
+            format!("{} s", super::num(f64::from(u) * t_max, 0)),
+            font.clone(),
+            weak,
+        );
+    }
+    painter.text(
+        egui::pos2(plot.left(), plot.top() + 2.0),
+        egui::Align2::LEFT_TOP,
+        format!("{highest} runs"),
+        font.clone(),
+        weak,
+    );
+    painter.text(
+        egui::pos2(rect.center().x, rect.bottom()),
+        egui::Align2::CENTER_BOTTOM,
+        format!("{converged} of {total} converged · convergence time [s]"),
+        font,
+        visuals.text_color(),
+    );
     if converged == 0 {
-        let frame = *shown.transform.frame();
-        ui.painter().with_clip_rect(frame).text(
-            frame.center(),
+        painter.text(
+            plot.center(),
             egui::Align2::CENTER_CENTER,
             "no run has converged yet",
             egui::TextStyle::Body.resolve(ui.style()),
-            ui.visuals().weak_text_color(),
+            weak,
         );
     }
-    shown.response
+    response
 }
 
 #[cfg(test)]
@@ -846,7 +927,7 @@ mod tests {
             };
             let mut out = ctx.run_ui(input, |ui| {
                 r.show(ui, egui::vec2(400.0, 200.0));
-                super::histogram(ui, "h", values, 64, 20.0, 20, egui::vec2(400.0, 150.0));
+                super::histogram(ui, values, 64, 20.0, 20, egui::vec2(400.0, 150.0));
             });
             assert!(!out.shapes.is_empty());
             let id = r.texture.as_ref().expect("uploaded").id();

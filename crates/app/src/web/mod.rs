@@ -151,7 +151,7 @@ impl WebHandle {
             for ms in app.stats.sections_ms {
                 sections.push(&number(ms));
             }
-            // [status, controls, plots, scene] of the last frame, ms.
+            // [status, controls, plots, scene, windows] of the last frame, ms.
             set_field(&obj, "last_sections_ms", &sections);
             set_field(&obj, "steps", &JsValue::from_f64(st.steps as f64));
             set_field(&obj, "frames", &JsValue::from_f64(app.stats.frames as f64));
