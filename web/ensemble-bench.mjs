@@ -24,8 +24,9 @@ import { ORIGIN, OUT, ROOT, startServer } from "./e2e/common.mjs";
 import { waitReady } from "./e2e/share.mjs";
 
 const CASES = [
-  { n: 256, playback: 1 },
-  { n: 1024, playback: 0.25 },
+  { n: 256, playback: 1, plots: 1 },
+  { n: 256, playback: 1, plots: 0 },
+  { n: 1024, playback: 0.25, plots: 1 },
 ];
 const TIME_LIMIT = 60;
 
@@ -122,18 +123,43 @@ await page.evaluate((t) => {
   window.rotorpath.pause();
 }, toml);
 const cores = await page.evaluate(() => navigator.hardwareConcurrency);
-const baseline = await frames(page, 4);
+// The page without an ensemble, painting every frame: the paper's flight playing.
+const base = await page.evaluate(async () => {
+  const r = window.rotorpath;
+  r.play();
+  const ui = [];
+  const iv = [];
+  let last = performance.now();
+  const end = last + 6000;
+  await new Promise((resolve) => {
+    const tick = () => {
+      const now = performance.now();
+      iv.push(now - last);
+      last = now;
+      ui.push(r.state().last_frame_ms);
+      if (now < end) requestAnimationFrame(tick);
+      else resolve();
+    };
+    requestAnimationFrame(tick);
+  });
+  r.pause();
+  return { ui: ui.slice(2), iv: iv.slice(2) };
+});
+const baseline = base.iv;
+console.log(`baseline (the flight playing, no ensemble): UI p50 ${pct(base.ui, 50).toFixed(1)} ms, frame interval p50 ${pct(base.iv, 50).toFixed(0)} ms, longest ${Math.max(...base.iv).toFixed(0)} ms`);
 const rows = [];
 for (const c of CASES) {
   const options = { n: c.n, seed: 1, time_limit: TIME_LIMIT, scenario: toml };
+  await page.evaluate((on) => window.rotorpath.set("plots", on), c.plots);
   const live = await fly(page, { ...options, playback: c.playback }, 40);
-  const most = await fly(page, { ...options, playback: 16 }, 25);
-  const nat = native(c.n);
+  const most = c.plots ? await fly(page, { ...options, playback: 16 }, 25) : null;
+  const nat = c.plots ? native(c.n) : null;
   const row = {
     n: c.n,
     playback: c.playback,
+    plots: c.plots,
     pace: paceOf(live.pace),
-    pace_at_16: paceOf(most.pace),
+    pace_at_16: most ? paceOf(most.pace) : NaN,
     ui_ms_p50: pct(live.ui, 50),
     ui_ms_p95: pct(live.ui, 95),
     frame_gap_ms_max: Math.max(...live.iv),
@@ -141,9 +167,9 @@ for (const c of CASES) {
     main_thread_ms_per_sec: live.main.main_ms / (live.pace.length ? (live.pace[live.pace.length - 1][0] - live.pace[0][0]) / 1000 : NaN),
     frame_interval_ms_p50: pct(live.iv, 50),
     baseline_frame_gap_ms_max: Math.max(...baseline),
-    wasm_us_per_vehicle_sec: most.e.cost_us_per_vehicle_sec,
-    native_us_per_vehicle_sec: nat?.us_per_vehicle_sec ?? null,
-    ratio: nat ? most.e.cost_us_per_vehicle_sec / nat.us_per_vehicle_sec : null,
+    wasm_us_per_vehicle_sec: most?.e.cost_us_per_vehicle_sec ?? NaN,
+    native_us_per_vehicle_sec: nat?.us_per_vehicle_sec ?? NaN,
+    ratio: nat && most ? most.e.cost_us_per_vehicle_sec / nat.us_per_vehicle_sec : NaN,
     converged_at_end: live.e.converged,
     sim_secs_reached: live.e.time_secs,
   };
@@ -152,13 +178,17 @@ for (const c of CASES) {
 }
 await close();
 server.kill();
-fs.writeFileSync(path.join(OUT, "ensemble-bench.json"), JSON.stringify({ cores, rows }, null, 2));
+fs.writeFileSync(
+  path.join(OUT, "ensemble-bench.json"),
+  JSON.stringify({ cores, baseline: { ui_ms_p50: pct(base.ui, 50), frame_interval_ms_p50: pct(base.iv, 50), frame_gap_ms_max: Math.max(...base.iv) }, rows }, null, 2),
+);
 const f = (x, d = 2) => (Number.isFinite(x) ? x.toFixed(d) : "—");
 console.log(`\n${cores} cores (${Math.max(1, cores - 1)} worker), Chromium WebGL2 on SwiftShader\n`);
-console.log("| vehicles | playback | pace got | most at 16× | UI frame p50 / p95 | longest frame gap (without) | longest tick on the main thread | wasm µs/vehicle-s | native | wasm/native |");
-console.log("|---|---|---|---|---|---|---|---|---|---|");
+console.log(`The page without an ensemble (the flight playing): UI frame p50 ${f(pct(base.ui, 50), 1)} ms, frame interval p50 ${f(pct(base.iv, 50), 0)} ms, longest ${f(Math.max(...base.iv), 0)} ms.\n`);
+console.log("| vehicles | playback | plots | pace got | most at 16× | UI frame p50 / p95 | longest frame gap (without) | longest tick on the main thread | wasm µs/vehicle-s | native | wasm/native |");
+console.log("|---|---|---|---|---|---|---|---|---|---|---|");
 for (const r of rows) {
   console.log(
-    `| ${r.n} | ${r.playback}× | ${f(r.pace)}× | ${f(r.pace_at_16)}× | ${f(r.ui_ms_p50, 1)} / ${f(r.ui_ms_p95, 1)} ms | ${f(r.frame_gap_ms_max, 0)} ms (${f(r.baseline_frame_gap_ms_max, 0)}) | ${f(r.main_thread_ms_per_tick_max, 1)} ms | ${f(r.wasm_us_per_vehicle_sec, 0)} | ${f(r.native_us_per_vehicle_sec, 0)} | ${f(r.ratio)} |`,
+    `| ${r.n} | ${r.playback}× | ${r.plots ? "on" : "off"} | ${f(r.pace)}× | ${f(r.pace_at_16)}× | ${f(r.ui_ms_p50, 1)} / ${f(r.ui_ms_p95, 1)} ms | ${f(r.frame_gap_ms_max, 0)} ms (${f(r.baseline_frame_gap_ms_max, 0)}) | ${f(r.main_thread_ms_per_tick_max, 1)} ms | ${f(r.wasm_us_per_vehicle_sec, 0)} | ${f(r.native_us_per_vehicle_sec, 0)} | ${f(r.ratio)} |`,
   );
 }

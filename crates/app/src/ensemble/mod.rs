@@ -27,13 +27,14 @@ pub const TICK_WALL_SECS: f64 = 1.0 / 30.0;
 
 /// How far ahead of the wall clock a worker may fly (times the playback), s: its horizon. The
 /// app answers each tick with a new horizon, so a worker never waits for the page's main
-/// thread while that is busy painting (a software-rendered frame takes 0.2 s here).
-pub const HORIZON_WALL_SECS: f64 = 0.4;
+/// thread while that is busy painting (a software-rendered frame takes 0.1–0.7 s here with a
+/// worker busy on the other core).
+pub const HORIZON_WALL_SECS: f64 = 1.0;
 
 /// A worker this far behind the wall clock (times the playback), s, lets the clock go: the
 /// ensemble then runs slower than asked rather than catching up in a burst. The workers also
 /// keep within this of the slowest one.
-pub const MAX_LAG_WALL_SECS: f64 = 0.5;
+pub const MAX_LAG_WALL_SECS: f64 = 1.0;
 
 /// The histories' spacing, simulated s.
 pub const HISTORY_SECS: f64 = 0.1;

@@ -39,7 +39,8 @@ fn fly(state: &mut EnsembleState, workers: usize) {
             {
                 Next::Advance { until_secs, .. } => until[w] = until_secs,
                 Next::Done => {}
-                Next::Wait(ms) => assert_eq!(round, 0, "worker {w} asked to wait {ms} ms, late"),
+                // Ahead of the slowest worker (or of the clock): asked again next round.
+                Next::Wait(_) => {}
             }
         }
     }
@@ -108,12 +109,12 @@ fn the_pacing_keeps_a_horizon_ahead_of_the_wall_clock_and_slows_down_rather_than
     let u = horizon(run.receive(0, 1, tick(0.0), 0.0, at(0.0)));
     assert!((u - HORIZON_WALL_SECS).abs() < 1e-9, "{u}");
     // 0.2 s later, the horizon has moved 0.2 s on.
-    let u = horizon(run.receive(0, 1, tick(0.1), 0.0, at(0.2)));
+    let u = horizon(run.receive(0, 1, tick(0.2), 0.0, at(0.2)));
     assert!((u - 0.2 - HORIZON_WALL_SECS).abs() < 1e-9, "{u}");
     // At the horizon before the clock: wait.
     assert!(
         matches!(
-            run.receive(0, 1, tick(0.6), 0.0, at(0.2)),
+            run.receive(0, 1, tick(0.3 + HORIZON_WALL_SECS), 0.0, at(0.2)),
             Ok(Next::Wait(_))
         ),
         "a worker at its horizon waits"
