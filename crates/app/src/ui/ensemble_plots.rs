@@ -413,10 +413,7 @@ impl E1Raster {
             (&self.median, MEDIAN_COLOR, "median", 0.0),
             (&self.worst, WORST_COLOR, "worst run", 1.0),
         ] {
-            let line: Vec<egui::Pos2> = points
-                .iter()
-                .map(|[t, e1]| egui::pos2(x_of(*t), y_of(e1.log10())))
-                .collect();
+            let line = screen_points(points, frame, t_max, (log_min, log_max));
             if line.len() >= 2 {
                 clipped.add(Shape::line(line, egui::Stroke::new(2.0, color)));
             }
@@ -439,6 +436,25 @@ impl E1Raster {
         }
         response
     }
+}
+
+/// Overlay points `(t s, log10 ‖e1‖)` (as [`E1Raster::set_overlays`] keeps them) on the screen:
+/// `frame` spans `[0, t_max]` across and the log10 range `log_range` up.
+fn screen_points(
+    points: &[[f64; 2]],
+    frame: Rect,
+    t_max: f64,
+    (log_min, log_max): (f64, f64),
+) -> Vec<egui::Pos2> {
+    points
+        .iter()
+        .map(|[t, log_e1]| {
+            egui::pos2(
+                frame.left() + (t / t_max) as f32 * frame.width(),
+                frame.bottom() - ((log_e1 - log_min) / (log_max - log_min)) as f32 * frame.height(),
+            )
+        })
+        .collect()
 }
 
 /// A step of 1, 2 or 5 × 10ⁿ near `raw` (the time axis's ticks).
@@ -694,7 +710,7 @@ mod tests {
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
-    use super::{E1Raster, bin_counts, median_and_worst};
+    use super::{E1Raster, bin_counts, median_and_worst, screen_points};
     use egui::Color32;
 
     #[test]
@@ -1005,5 +1021,20 @@ mod tests {
             elapsed.as_secs_f64() * 1e3 / f64::from(ticks)
         );
         assert!(!lit(&r).is_empty());
+    }
+
+    #[test]
+    fn the_overlays_land_where_their_e1_is_on_the_log_axis() {
+        let mut r = E1Raster::new(20.0, 1e-3, 100.0, 100, 50);
+        r.set_overlays(vec![[0.0, 10.0], [10.0, 0.01]], vec![]);
+        let frame = egui::Rect::from_min_size(egui::pos2(0.0, 0.0), egui::vec2(200.0, 100.0));
+        let p = screen_points(&r.median, frame, 20.0, (r.log_min, r.log_max));
+        // 10 m is 4 of the 5 decades up; 1 cm one of them; t = 10 s half across.
+        assert!((p[0].y - 20.0).abs() < 1e-3, "10 m at y {}", p[0].y);
+        assert!(
+            (p[1].y - 80.0).abs() < 1e-3 && (p[1].x - 100.0).abs() < 1e-3,
+            "{:?}",
+            p[1]
+        );
     }
 }
