@@ -6,14 +6,17 @@
 //
 // Messages in:  {kind: "init", module}                          instantiate the module
 //               {kind: "job", id, scenario, settings, w, workers}  build this run's share; tick at t = 0
-//               {kind: "advance", id, until, chunk}             the horizon, s, and the step between ticks
+//               {kind: "advance", id, until, chunk, clock, playback, lead}
+//                                                               the horizon, s, the step between ticks, and
+//                                                               the app's clock now: the worker keeps it
+//                                                               running and stays within `lead` s (wall) of it
 //               {kind: "drop"}                                  forget the run
 // Messages out: {kind: "ready"} | {kind: "tick", id, w, tick, busy_ms}
 //               | {kind: "error", id, message, fatal} (fatal: this worker is gone)
 import init, { EnsembleWorker } from "./pkg/rotorpath_app.js";
 
 let ready = null;
-let job = null; // {id, w, part, t, until, chunk, flying}
+let job = null; // {id, w, part, t, until, chunk, clock: {sim, wall, playback, lead}, flying}
 
 // The next chunk runs as a new task (after pending messages: a new horizon, a new job),
 // without setTimeout's 4 ms clamp.
@@ -37,11 +40,26 @@ function fly(until) {
   self.postMessage({ kind: "tick", id: job.id, w: job.w, tick, busy_ms }, [tick.poses.buffer]);
 }
 
-// One chunk toward the horizon, then the next as a new task while there is more to fly.
+// The app's clock as this worker keeps it running, simulated s.
+function clock() {
+  const c = job.clock;
+  return c ? c.sim + ((performance.now() - c.wall) / 1000) * c.playback : Infinity;
+}
+
+// One chunk toward the horizon, then the next as a new task while there is more to fly; a
+// chunk that would take the worker more than `lead` ahead of the clock waits until it would
+// not (the work spread over the frames, not flown to the horizon in a burst).
 function step() {
   if (!job) return;
   job.flying = false;
   if (job.t >= job.until) return;
+  const target = Math.min(job.until, job.t + job.chunk);
+  const early = target - (clock() + job.clock.lead * job.clock.playback);
+  if (early > 0) {
+    job.flying = true;
+    setTimeout(step, Math.min(1000, (early / job.clock.playback) * 1000));
+    return;
+  }
   try {
     fly(Math.min(job.until, job.t + job.chunk));
   } catch (e) {
@@ -75,7 +93,7 @@ self.onmessage = async (event) => {
   try {
     if (m.kind === "job") {
       if (job) job.part.free();
-      job = { id: m.id, w: m.w, part: new EnsembleWorker(m.scenario, m.settings, m.w, m.workers), t: 0, until: 0, chunk: 0, flying: false };
+      job = { id: m.id, w: m.w, part: new EnsembleWorker(m.scenario, m.settings, m.w, m.workers), t: 0, until: 0, chunk: 0, clock: null, flying: false };
       const error = job.part.error();
       if (error) fail(m.id, error);
       else fly(0);
@@ -83,6 +101,7 @@ self.onmessage = async (event) => {
       if (!job || job.id !== m.id) return;
       job.until = m.until;
       job.chunk = m.chunk;
+      job.clock = { sim: m.clock, wall: performance.now(), playback: m.playback, lead: m.lead };
       if (!job.flying) step();
     } else if (m.kind === "drop") {
       if (job) job.part.free();

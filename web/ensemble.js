@@ -91,7 +91,7 @@ export function ensembleRunner(handle, module) {
       return;
     }
     if (next.advance !== undefined) {
-      r.slots[w].w.postMessage({ kind: "advance", id: r.id, until: next.advance, chunk: next.chunk });
+      r.slots[w].w.postMessage({ kind: "advance", id: r.id, until: next.advance, chunk: next.chunk, clock: next.clock, playback: next.playback, lead: next.lead });
     } else if (next.wait !== undefined) {
       setTimeout(() => {
         if (run !== r) return;

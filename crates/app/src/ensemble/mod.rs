@@ -31,6 +31,12 @@ pub const TICK_WALL_SECS: f64 = 1.0 / 30.0;
 /// worker busy on the other core).
 pub const HORIZON_WALL_SECS: f64 = 1.0;
 
+/// How far ahead of the clock a worker flies on its own (times the playback), s: it keeps the
+/// clock the app last sent running and waits while it is this far ahead, so that its work is
+/// spread over the frames instead of flying to the horizon in a burst (which starved the
+/// software rasteriser sharing the cores); the horizon stays the hard bound.
+pub const SELF_LEAD_WALL_SECS: f64 = 0.1;
+
 /// A worker this far behind the wall clock (times the playback), s, lets the clock go: the
 /// ensemble then runs slower than asked rather than catching up in a burst. The workers also
 /// keep within this of the slowest one.
@@ -117,6 +123,10 @@ pub enum Next {
         until_secs: f64,
         /// Simulated time between ticks, s.
         chunk_secs: f64,
+        /// The clock now, simulated s (the worker keeps to it: [`SELF_LEAD_WALL_SECS`]).
+        clock_secs: f64,
+        /// Simulated seconds per second.
+        playback: f64,
     },
     /// Ahead of the clock: ask again after this many milliseconds.
     Wait(f64),
@@ -395,6 +405,8 @@ impl EnsembleRun {
             Next::Advance {
                 until_secs: until,
                 chunk_secs: TICK_WALL_SECS * playback,
+                clock_secs: paced,
+                playback,
             }
         } else {
             let ahead_secs = (reached - paced).max(0.0) / playback - HORIZON_WALL_SECS;

@@ -9,10 +9,19 @@ use std::thread::JoinHandle;
 use web_time::Instant;
 
 use super::worker::{Part, Tick};
-use super::{EnsembleState, Next, Plan};
+use super::{EnsembleState, Next, Plan, SELF_LEAD_WALL_SECS};
+
+/// What a thread is told after each tick: [`Next::Advance`]'s fields.
+#[derive(Clone, Copy, Debug)]
+struct Horizon {
+    until_secs: f64,
+    chunk_secs: f64,
+    clock_secs: f64,
+    playback: f64,
+}
 
 struct WorkerThread {
-    to: Sender<(f64, f64)>,
+    to: Sender<Horizon>,
     from: Receiver<Result<(Tick, f64), String>>,
     /// Asked to wait: ask the app again at this time.
     wake: Option<Instant>,
@@ -54,7 +63,7 @@ impl NativeRunner {
             .min(plan.vehicles.max(1));
         let threads = (0..workers)
             .map(|w| {
-                let (to, inbox) = channel::<(f64, f64)>();
+                let (to, inbox) = channel::<Horizon>();
                 let (outbox, from) = channel();
                 let (toml, text) = (plan.scenario_toml.clone(), plan.settings_text.clone());
                 let thread = std::thread::spawn(move || {
@@ -66,9 +75,10 @@ impl NativeRunner {
                         }
                     };
                     // Fly toward the horizon a chunk at a time, sending a tick after each,
-                    // taking a new horizon whenever one has come; block only with nothing to
-                    // fly.
-                    let (mut t, mut until, mut chunk) = (0.0, 0.0, 0.0);
+                    // taking a new horizon whenever one has come; keep to the app's clock
+                    // (SELF_LEAD_WALL_SECS ahead at most); block only with nothing to fly.
+                    let mut t = 0.0;
+                    let mut h: Option<(Horizon, Instant)> = None;
                     let mut target = 0.0;
                     loop {
                         let started = Instant::now();
@@ -79,25 +89,48 @@ impl NativeRunner {
                             return;
                         }
                         loop {
-                            let message = if t < until {
-                                match inbox.try_recv() {
+                            let wait = match h {
+                                Some((ref horizon, at)) if t < horizon.until_secs => {
+                                    let next = (t + horizon.chunk_secs).min(horizon.until_secs);
+                                    let clock = horizon.clock_secs
+                                        + at.elapsed().as_secs_f64() * horizon.playback;
+                                    let early =
+                                        next - (clock + SELF_LEAD_WALL_SECS * horizon.playback);
+                                    (early > 0.0).then(|| {
+                                        std::time::Duration::from_secs_f64(
+                                            (early / horizon.playback).min(1.0),
+                                        )
+                                    })
+                                }
+                                _ => None,
+                            };
+                            let flying = h.as_ref().is_some_and(|(x, _)| t < x.until_secs);
+                            let message = match (flying, wait) {
+                                (true, None) => match inbox.try_recv() {
                                     Ok(m) => Some(m),
                                     Err(TryRecvError::Empty) => None,
                                     Err(TryRecvError::Disconnected) => return,
-                                }
-                            } else {
+                                },
+                                (true, Some(d)) => match inbox.recv_timeout(d) {
+                                    Ok(m) => Some(m),
+                                    Err(std::sync::mpsc::RecvTimeoutError::Timeout) => None,
+                                    Err(_) => return,
+                                },
                                 // Nothing to fly: wait for a horizon (or the run's end).
-                                match inbox.recv() {
+                                (false, _) => match inbox.recv() {
                                     Ok(m) => Some(m),
                                     Err(_) => return,
-                                }
+                                },
                             };
                             match message {
-                                Some((u, c)) => (until, chunk) = (u, c),
-                                None => break,
+                                Some(m) => h = Some((m, Instant::now())),
+                                None if wait.is_none() => break,
+                                None => {}
                             }
                         }
-                        target = (t + chunk).min(until);
+                        let horizon = h.as_ref().map_or(0.0, |(x, _)| x.until_secs);
+                        let chunk = h.as_ref().map_or(0.0, |(x, _)| x.chunk_secs);
+                        target = (t + chunk).min(horizon);
                     }
                 });
                 WorkerThread {
@@ -147,9 +180,16 @@ impl NativeRunner {
                 Ok(Next::Advance {
                     until_secs,
                     chunk_secs,
+                    clock_secs,
+                    playback,
                 }) => {
                     alive = true;
-                    let _ = thread.to.send((until_secs, chunk_secs));
+                    let _ = thread.to.send(Horizon {
+                        until_secs,
+                        chunk_secs,
+                        clock_secs,
+                        playback,
+                    });
                 }
                 Ok(Next::Wait(ms)) => {
                     alive = true;

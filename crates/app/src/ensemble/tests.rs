@@ -96,6 +96,7 @@ fn the_pacing_keeps_a_horizon_ahead_of_the_wall_clock_and_slows_down_rather_than
         Ok(Next::Advance {
             until_secs,
             chunk_secs,
+            ..
         }) => {
             assert!(
                 (chunk_secs - TICK_WALL_SECS).abs() < 1e-12,

@@ -11,6 +11,17 @@ pub fn render_from_ned(v: DVec3) -> Vec3 {
     if v.is_finite() { v } else { Vec3::ZERO }
 }
 
+/// Body axes of a sample (`world_from_body`, NED world) in render space: the main vehicle's,
+/// the comparison's and the ensemble's.
+#[must_use]
+pub fn world_from_body(r: glam::DMat3) -> glam::Mat3 {
+    glam::Mat3::from_cols(
+        render_from_ned(r.x_axis),
+        render_from_ned(r.y_axis),
+        render_from_ned(r.z_axis),
+    )
+}
+
 /// A camera that turns around a target point.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OrbitCamera {

@@ -5,8 +5,7 @@
 
 use glam::{DQuat, DVec3, Mat3, Mat4, Vec3};
 
-use super::camera::render_from_ned;
-use super::frame::world_from_body;
+use super::camera::{render_from_ned, world_from_body};
 use super::mesh::quad_instance;
 use super::uniforms::EnsembleInstance;
 

@@ -11,7 +11,7 @@ use std::sync::Arc;
 use glam::{DVec3, Mat3, Vec3};
 use rotorpath_core::PathSpec;
 
-use super::camera::{OrbitCamera, render_from_ned};
+use super::camera::{OrbitCamera, render_from_ned, world_from_body};
 use super::ensemble::{EnsembleVehicle, ensemble_instances};
 use super::mesh::{self, Geometry, colors, quad_instance};
 use super::scene::{
@@ -304,15 +304,6 @@ pub fn uniforms(
             rgba.a(),
         ],
     }
-}
-
-/// Body axes of a sample in render space (also the ensemble's, `super::ensemble`).
-pub(super) fn world_from_body(r: glam::DMat3) -> Mat3 {
-    Mat3::from_cols(
-        render_from_ned(r.x_axis),
-        render_from_ned(r.y_axis),
-        render_from_ned(r.z_axis),
-    )
 }
 
 /// The thrust's sign and size as the scene shows it.

@@ -10,9 +10,9 @@ use egui::{Color32, Mesh, Rect, Shape, TextureHandle, TextureOptions, Ui, pos2};
 
 /// The median run's line over the raster.
 pub const MEDIAN_COLOR: Color32 = Color32::from_rgb(235, 235, 235);
-/// The worst run's line over the raster (the plots' Td amber: not the scene's rotor orange
-/// or path yellow, which the end-to-end test counts).
-pub const WORST_COLOR: Color32 = Color32::from_rgb(255, 170, 0);
+/// The worst run's line over the raster: violet, apart from the runs' own amber, green, grey
+/// and red, and from the scene's colours the end-to-end test counts.
+pub const WORST_COLOR: Color32 = Color32::from_rgb(190, 120, 255);
 /// The histogram's bars.
 const BAR_COLOR: Color32 = Color32::from_rgb(90, 150, 255);
 

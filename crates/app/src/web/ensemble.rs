@@ -111,9 +111,18 @@ fn next_object(next: Result<Next, String>) -> JsValue {
         Ok(Next::Advance {
             until_secs,
             chunk_secs,
+            clock_secs,
+            playback,
         }) => {
             set_field(&obj, "advance", &JsValue::from_f64(until_secs));
             set_field(&obj, "chunk", &JsValue::from_f64(chunk_secs));
+            set_field(&obj, "clock", &JsValue::from_f64(clock_secs));
+            set_field(&obj, "playback", &JsValue::from_f64(playback));
+            set_field(
+                &obj,
+                "lead",
+                &JsValue::from_f64(crate::ensemble::SELF_LEAD_WALL_SECS),
+            );
         }
         Ok(Next::Wait(ms)) => set_field(&obj, "wait", &JsValue::from_f64(ms)),
         Ok(Next::Done) => set_field(&obj, "done", &JsValue::TRUE),
