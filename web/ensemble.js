@@ -11,6 +11,12 @@
 // How often the runner looks for a plan the app made without it (the panel's buttons).
 const PLAN_POLL_MS = 100;
 
+// A worker that has sent nothing for this long while it had vehicles to fly is taken for dead
+// (a worker the browser terminated sends no error event): the run fails with a message. A
+// worker flying sends a tick every 1/30 s of wall time, or after a chunk however long that
+// took (1,024 vehicles on one worker: well under a second here).
+const STALL_MS = 20000;
+
 export function ensembleRunner(handle, module) {
   const cores = Math.max(1, Math.floor(Number(navigator.hardwareConcurrency)) || 1);
   const defaultSize = Math.max(1, cores - 1);
@@ -20,10 +26,11 @@ export function ensembleRunner(handle, module) {
   // The main thread's share of the simulation: how long handing each tick to the app took (the
   // frame gaps the ensemble itself can cause), for the current or last run.
   let stats = { ticks: 0, main_ms: 0, max_tick_ms: 0 };
+  let stallMs = STALL_MS;
 
   function spawn() {
     const w = new Worker(new URL("./ensemble-worker.js", import.meta.url), { type: "module" });
-    const slot = { w, dead: false };
+    const slot = { w, dead: false, heard: performance.now() };
     w.onmessage = (e) => onMessage(slot, e.data);
     w.onerror = (e) => {
       e.preventDefault();
@@ -63,19 +70,19 @@ export function ensembleRunner(handle, module) {
   function start(plan) {
     if (run) {
       // Superseded: the old run's workers get the new job; their late ticks are dropped.
-      const old = run;
       run = null;
       settle((w) => w.reject(new Error("ensemble: superseded by a new ensemble")));
-      void old;
     }
     const size = Math.max(1, Math.min(plan.workers ?? defaultSize, plan.vehicles));
     while (pool.length < size) pool.push(spawn());
     const slots = pool.slice(0, size);
     run = { id: plan.id, size, slots, done: new Set() };
     stats = { ticks: 0, main_ms: 0, max_tick_ms: 0 };
-    slots.forEach((slot, w) =>
-      slot.w.postMessage({ kind: "job", id: plan.id, scenario: plan.scenario, settings: plan.settings, w, workers: size }),
-    );
+    const now = performance.now();
+    slots.forEach((slot, w) => {
+      slot.heard = now;
+      slot.w.postMessage({ kind: "job", id: plan.id, scenario: plan.scenario, settings: plan.settings, w, workers: size });
+    });
     for (const slot of pool.slice(size)) slot.w.postMessage({ kind: "drop" });
   }
 
@@ -93,6 +100,8 @@ export function ensembleRunner(handle, module) {
     if (next.advance !== undefined) {
       r.slots[w].w.postMessage({ kind: "advance", id: r.id, until: next.advance, chunk: next.chunk, clock: next.clock, playback: next.playback, lead: next.lead });
     } else if (next.wait !== undefined) {
+      // Waiting is the runner's doing, not the worker's silence.
+      r.slots[w].heard = performance.now() + next.wait;
       setTimeout(() => {
         if (run !== r) return;
         let n;
@@ -119,6 +128,7 @@ export function ensembleRunner(handle, module) {
   }
 
   function onMessage(slot, m) {
+    slot.heard = performance.now();
     if (m.kind === "ready") return;
     const r = run;
     if (m.kind === "error") {
@@ -152,6 +162,18 @@ export function ensembleRunner(handle, module) {
     if (plan) start(plan);
   }
   setInterval(poll, PLAN_POLL_MS);
+
+  // Every second while a run goes on: a worker with vehicles to fly and no word past the bound.
+  setInterval(() => {
+    const r = run;
+    if (!r) return;
+    const now = performance.now();
+    r.slots.forEach((slot, w) => {
+      if (!slot.dead && !r.done.has(w) && now - slot.heard > stallMs) {
+        die(slot, `ensemble: a worker stopped answering (nothing for ${((now - slot.heard) / 1000).toFixed(1)} s: terminated or hung)`);
+      }
+    });
+  }, 1000);
 
   function ensemble(options) {
     return new Promise((resolve, reject) => {
@@ -189,5 +211,16 @@ export function ensembleRunner(handle, module) {
   };
   // {ticks, main_ms, max_tick_ms} of the current (or last) run.
   ensemble.stats = () => ({ ...stats });
+  // Test-only (web/loader.js exposes these with ?test): terminate a worker of the running
+  // ensemble as the browser would, without a word, and shorten the stall bound (ms).
+  ensemble.testKill = () => {
+    const slot = run?.slots.find((s) => !s.dead);
+    if (!slot) return "no ensemble is running";
+    slot.w.terminate();
+    return null;
+  };
+  ensemble.testStallMs = (ms) => {
+    stallMs = Number.isFinite(ms) && ms > 0 ? ms : STALL_MS;
+  };
   return ensemble;
 }

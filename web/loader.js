@@ -134,6 +134,8 @@ function expose(handle, module) {
       panic: (message) => handle.test_panic(message),
       atlas_kill_worker: (how) => atlas.testKill(how),
       atlas_stall_ms: (ms) => atlas.testStallMs(ms),
+      ensemble_kill_worker: () => ensemble.testKill(),
+      ensemble_stall_ms: (ms) => ensemble.testStallMs(ms),
     };
   }
 }

@@ -190,6 +190,32 @@ export async function ensembleChecks(page, backend, results) {
     bad.same && !bad.panicked && bad.out.every((m) => /^ensemble: /.test(m) && !m.includes("\n")),
     bad.out.map((m) => m.replace(/^ensemble: /, "").slice(0, 48)).join(" | "),
   );
+
+  // A worker the browser terminates (no error event): the run fails with one line once it has
+  // been silent past the stall bound (shortened here), shows why, writes no file, and the next
+  // ensemble flies (a fresh worker replaces the dead one).
+  const killed = await page.evaluate(async () => {
+    const r = window.rotorpath;
+    const p = r.ensemble({ n: 64, seed: 5, playback: 0.5 }).then(
+      () => "resolved",
+      (e) => (e instanceof Error ? e.message : "not an Error"),
+    );
+    const t0 = performance.now();
+    while ((r.state().ensemble?.time_secs ?? 0) <= 0 && performance.now() - t0 < 20000) await new Promise((res) => setTimeout(res, 20));
+    r.test.ensemble_stall_ms(1500);
+    const kill = r.test.ensemble_kill_worker();
+    const error = await p;
+    const e = r.state().ensemble;
+    r.test.ensemble_stall_ms(0);
+    const again = await r.ensemble({ n: 4, seed: 1, time_limit: 5, playback: 16 }).then((s) => s.complete, (x) => String(x));
+    return { kill, error, state: e && { error: e.error, running: e.running }, csv: r.ensemble_csv(), again };
+  });
+  check(
+    `${backend}: an ensemble worker terminated stops the run with one line, no file, and the next ensemble flies`,
+    killed.kill === null && /stopped answering/.test(killed.error) && !killed.error.includes("\n") &&
+      killed.state?.error === killed.error && killed.again === true,
+    `${killed.error}; next: ${killed.again}`,
+  );
   await page.evaluate(() => {
     window.rotorpath.set("plots", 1);
     window.rotorpath.play();
