@@ -894,3 +894,88 @@ fn the_scene_and_every_plot_keep_their_backgrounds() {
         "the scene's backdrop should fill the 3D view: {scene_bg} px"
     );
 }
+
+/// The ensemble in the native window: the Ensemble button opens its window, Start flies its
+/// vehicles on the native threads (the same `Part` the page's workers run) to the end, they
+/// are drawn in the scene (converged: green), the file is the sweep's, and a vehicle flown as
+/// the main flight becomes the flight.
+#[test]
+fn the_ensemble_window_flies_its_vehicles_natively_and_draws_them() {
+    use rotorpath_app::ensemble::EnsembleSettings;
+    let mut h = harness();
+    h.run_steps(2);
+    h.get_by_label("Pause").click();
+    h.get_by_label("Ensemble").click();
+    h.run_steps(2);
+    assert!(
+        h.state().ensemble.open,
+        "the Ensemble button opens the window"
+    );
+    h.state_mut().ensemble.settings = EnsembleSettings {
+        sweep: rotorpath_core::sweep::Options {
+            runs: 24,
+            seed: 3,
+            time_limit_secs: 20.0,
+            ..rotorpath_core::sweep::Options::default()
+        },
+        playback: 16.0,
+        ..EnsembleSettings::default()
+    };
+    h.get_by_label("Start").click();
+    let started = std::time::Instant::now();
+    while !h
+        .state()
+        .ensemble
+        .run
+        .as_ref()
+        .is_some_and(rotorpath_app::ensemble::EnsembleRun::is_complete)
+    {
+        h.run_steps(1);
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        assert!(
+            started.elapsed().as_secs() < 120,
+            "the native ensemble never completed: {:?}",
+            h.state()
+                .ensemble
+                .run
+                .as_ref()
+                .map(|r| (r.tally(), r.error.clone()))
+        );
+    }
+    let run = h.state().ensemble.run.as_ref().expect("a run");
+    assert_eq!(run.tally().converged, 24, "{:?}", run.tally());
+    let sweep = rotorpath_core::sweep::Sweep::new(
+        h.state().flight.scenario().clone(),
+        run.settings.sweep.clone(),
+    )
+    .expect("the sweep");
+    let outcomes: Vec<_> = (0..24).map(|i| sweep.run(i).expect("run").1).collect();
+    assert_eq!(
+        run.csv().as_deref(),
+        Some(sweep.file(None, &outcomes).as_str()),
+        "the native ensemble's file is the sweep's"
+    );
+    h.run_steps(2);
+    let image = h.render().expect("renders");
+    let green = count(&image, |r, g, b| {
+        let (r, g, b) = (f32::from(r), f32::from(g), f32::from(b));
+        g > 60.0 && r > 0.2 * g && r < 0.45 * g && b > 0.4 * g && b < 0.62 * g
+    });
+    assert!(
+        green > 100,
+        "the converged vehicles should be drawn green: {green} px"
+    );
+    h.state_mut()
+        .fly_ensemble_vehicle(7)
+        .expect("vehicle 7 flies");
+    h.run_steps(1);
+    assert!(
+        h.state().flight.scenario().name.contains("sweep run 7 "),
+        "{}",
+        h.state().flight.scenario().name
+    );
+    assert!(
+        h.state_mut().fly_ensemble_vehicle(99).is_err(),
+        "no vehicle 99"
+    );
+}

@@ -95,14 +95,14 @@ impl RotorApp {
         let who = format!("vehicle {k} ({})", run.ensemble.controller(k).as_str());
         let e1 = num(f64::from(v.pose[7]), 3);
         Some(match &v.end {
-            None => format!("{who}: flying, ‖e1‖ = {e1} m — click to fly it"),
+            None => format!("{who}: flying, |e1| = {e1} m — click to fly it"),
             Some(end) => match (&end.row, end.convergence_secs) {
                 (Err(e), _) => format!("{who}: could not fly: {e}"),
                 (Ok(_), Some(t)) => {
                     format!("{who}: converged at {} s — click to fly it", num(t, 2))
                 }
                 (Ok(_), None) => format!(
-                    "{who}: {} (‖e1‖ = {e1} m) — click to fly it",
+                    "{who}: {} (|e1| = {e1} m) — click to fly it",
                     end.stop.replace('_', " ")
                 ),
             },

@@ -306,7 +306,7 @@ fn plots(run: &mut EnsembleRun, panel: &mut EnsemblePanel, ui: &mut Ui) {
         panel.overlays_at = Some((Instant::now(), run.version));
     }
     let width = ui.available_width().max(200.0);
-    ui.label("‖e1‖ of every run, m (median and worst highlighted)");
+    ui.label("|e1| of every run, m (median and worst highlighted)");
     raster.show(ui, egui::vec2(width, 180.0));
     let times = run.convergence_secs();
     histogram(

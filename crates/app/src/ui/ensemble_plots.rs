@@ -88,7 +88,7 @@ impl E1Raster {
         );
         assert!(
             e1_min_m > 0.0 && e1_max_m.is_finite() && e1_min_m < e1_max_m,
-            "‖e1‖ range [{e1_min_m}, {e1_max_m}] m"
+            "|e1| range [{e1_min_m}, {e1_max_m}] m"
         );
         assert!(width > 0 && height > 0, "{width} × {height} pixels");
         let tiles_x = width.div_ceil(TILE);
@@ -404,7 +404,7 @@ impl E1Raster {
         painter.text(
             egui::pos2(frame.center().x, rect.bottom()),
             egui::Align2::CENTER_BOTTOM,
-            "‖e1‖ of every run, log axis [m] · t [s]",
+            "|e1| of every run, log axis [m] · t [s]",
             font.clone(),
             visuals.text_color(),
         );
@@ -420,7 +420,7 @@ impl E1Raster {
             painter.text(
                 egui::pos2(frame.right() - 4.0, frame.top() + 4.0 + k * row),
                 egui::Align2::RIGHT_TOP,
-                format!("{name} ━"),
+                name,
                 font.clone(),
                 color,
             );
@@ -430,7 +430,7 @@ impl E1Raster {
             let log_e1 =
                 log_min + f64::from((frame.bottom() - p.y) / frame.height()) * (log_max - log_min);
             response.clone().on_hover_text_at_pointer(format!(
-                "t = {t:.2} s\n‖e1‖ = {:.3e} m",
+                "t = {t:.2} s\n|e1| = {:.3e} m",
                 10f64.powf(log_e1)
             ));
         }
