@@ -955,15 +955,21 @@ fn the_ensemble_window_flies_its_vehicles_natively_and_draws_them() {
         Some(sweep.file(None, &outcomes).as_str()),
         "the native ensemble's file is the sweep's"
     );
-    h.run_steps(2);
-    let image = h.render().expect("renders");
-    let green = count(&image, |r, g, b| {
-        let (r, g, b) = (f32::from(r), f32::from(g), f32::from(b));
-        g > 60.0 && r > 0.2 * g && r < 0.45 * g && b > 0.4 * g && b < 0.62 * g
-    });
+    let green = |h: &mut Harness<'static, RotorApp>| {
+        h.run_steps(2);
+        let image = h.render().expect("renders");
+        count(&image, |r, g, b| {
+            let (r, g, b) = (f32::from(r), f32::from(g), f32::from(b));
+            g > 60.0 && r > 0.2 * g && r < 0.45 * g && b > 0.4 * g && b < 0.62 * g
+        })
+    };
+    let shown = green(&mut h);
+    h.state_mut().ensemble.show = false;
+    let hidden = green(&mut h);
+    h.state_mut().ensemble.show = true;
     assert!(
-        green > 100,
-        "the converged vehicles should be drawn green: {green} px"
+        shown > hidden + 100,
+        "the converged vehicles should be drawn green: {shown} px shown, {hidden} hidden"
     );
     h.state_mut()
         .fly_ensemble_vehicle(7)
