@@ -262,6 +262,14 @@ impl EnsembleRun {
             .collect()
     }
 
+    /// Whether [`Self::csv`] has a file to give (cheap: the window asks every frame).
+    #[must_use]
+    pub fn has_file(&self) -> bool {
+        self.vehicles
+            .iter()
+            .all(|v| v.end.as_ref().is_some_and(|e| e.row.is_ok()))
+    }
+
     /// The per-run file (the sweep's, in sweep mode without a comparison), once every run
     /// has ended without error; `None` before, or when a vehicle could not be flown (no
     /// made-up rows).
@@ -500,7 +508,9 @@ impl EnsembleState {
         self.message = None;
         self.open = true;
         self.settings = settings.clone();
-        self.seen = Some(base);
+        // The flight as the next frame finds it is what later changes are judged against (a
+        // script may have flown another scenario than the flight's).
+        self.seen = None;
         self.flown_member = None;
         self.flown_vehicle = None;
         self.run = Some(EnsembleRun::new(id, settings, ensemble, scenario_toml));
@@ -583,8 +593,13 @@ impl EnsembleState {
     pub fn follow(&mut self, flight: &Scenario) -> Option<String> {
         let run = self.run.as_ref()?;
         // Every frame: compared first, cloned only when it changed.
-        if self.seen.as_ref()? == flight {
-            return None;
+        match &self.seen {
+            None => {
+                self.seen = Some(flight.clone());
+                return None;
+            }
+            Some(seen) if seen == flight => return None,
+            Some(_) => {}
         }
         let previous = self.seen.replace(flight.clone())?;
         if self.flown_member.as_ref() == Some(flight) {

@@ -193,6 +193,11 @@ fn a_slider_change_restarts_from_the_same_starts_and_a_clicked_vehicle_does_not(
     state.begin(small(4), paper.clone()).expect("begins");
     state.take_plan();
     let id = state.run.as_ref().map(|r| r.id);
+    assert_eq!(
+        state.follow(&paper),
+        None,
+        "the first frame sees the flight"
+    );
     assert_eq!(state.follow(&paper), None, "nothing changed");
     let mut longer = paper.clone();
     longer.duration_secs += 10.0;
@@ -230,6 +235,11 @@ fn a_slider_change_restarts_from_the_same_starts_and_a_clicked_vehicle_does_not(
 fn another_scenario_loaded_restarts_around_it() {
     let mut state = EnsembleState::default();
     state.begin(small(2), Scenario::paper()).expect("begins");
+    assert_eq!(
+        state.follow(&Scenario::paper()),
+        None,
+        "the first frame sees the flight"
+    );
     let mut other = Scenario::paper();
     other.initial.position = [5.0, 0.0, -3.0];
     state.follow(&other).expect("restarted");
@@ -243,6 +253,26 @@ fn another_scenario_loaded_restarts_around_it() {
             .initial
             .position,
         [5.0, 0.0, -3.0]
+    );
+}
+
+#[test]
+fn an_ensemble_of_another_scenario_than_the_flights_is_not_replaced_by_it() {
+    let mut state = EnsembleState::default();
+    let mut own = Scenario::paper();
+    own.initial.position = [1.0, 2.0, -3.0];
+    state.begin(small(2), own.clone()).expect("begins");
+    let flight = Scenario::paper();
+    assert_eq!(
+        state.follow(&flight),
+        None,
+        "the flight as it was at the start"
+    );
+    assert_eq!(state.follow(&flight), None);
+    assert_eq!(
+        state.run.as_ref().expect("run").ensemble.base().initial,
+        own.initial,
+        "still the script's scenario"
     );
 }
 

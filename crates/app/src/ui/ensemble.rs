@@ -98,15 +98,16 @@ pub fn window(
                     st.stop();
                 }
                 ui.checkbox(&mut st.show, "show vehicles");
-                let csv = st.run.as_ref().and_then(EnsembleRun::csv);
+                let has_file = st.run.as_ref().is_some_and(EnsembleRun::has_file);
                 let export = ui
-                    .add_enabled(csv.is_some(), egui::Button::new("CSV"))
+                    .add_enabled(has_file, egui::Button::new("CSV"))
                     .on_hover_text("The per-run file: the sweep's columns (and, in sweep mode without a comparison, `rotorpath sweep`'s bytes)")
                     .on_disabled_hover_text("once every run has ended");
                 if export.clicked()
-                    && let Some(csv) = csv
+                    && let Some(csv) = st.run.as_ref().and_then(EnsembleRun::csv)
                 {
-                    st.message = crate::page::download("ensemble.csv", "text/csv", csv.as_bytes()).err();
+                    st.message =
+                        crate::page::download("ensemble.csv", "text/csv", csv.as_bytes()).err();
                 }
             });
             ui.label(
