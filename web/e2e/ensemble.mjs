@@ -174,6 +174,8 @@ export async function ensembleChecks(page, backend, results) {
       { mode: "grid", x: "tilt:180:0:4" },
       { mode: "perturbed", mass: 2 },
       { nn: 3 },
+      { scenario: 7 },
+      { scenario: "not = [toml" },
       42,
     ]) {
       try {

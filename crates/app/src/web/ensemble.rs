@@ -251,10 +251,18 @@ impl WebHandle {
             let arg = to_arg(&options);
             let settings = EnsembleSettings::from_arg(&arg)
                 .inspect_err(|e| app.ensemble.message = Some(e.clone()))?;
-            let base = match arg.get("scenario").as_str() {
-                Some(toml) => rotorpath_core::Scenario::from_toml_str(toml)
+            let base = match arg.get("scenario") {
+                crate::args::Arg::Undefined | crate::args::Arg::Null => {
+                    app.flight.scenario().clone()
+                }
+                crate::args::Arg::Text(toml) => rotorpath_core::Scenario::from_toml_str(toml)
                     .map_err(|e| format!("scenario: {e}"))?,
-                None => app.flight.scenario().clone(),
+                other => {
+                    return Err(format!(
+                        "scenario: must be the scenario's TOML text (got {})",
+                        other.describe()
+                    ));
+                }
             };
             app.ensemble.begin(settings, base).map(|_| ())
         });
