@@ -368,7 +368,7 @@ impl EnsembleRun {
             v.pose = pose;
         }
         for end in tick.ended {
-            if !ks.contains(&end.k) {
+            if end.k >= n || end.k % workers != w {
                 return Err(format!(
                     "worker {w}: an end of vehicle {} is another worker's",
                     end.k
