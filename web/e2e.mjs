@@ -38,7 +38,7 @@ import { atlasChecks, atlasKillChecks } from "./e2e/atlas.mjs";
 import { launch, startXvfb } from "./e2e/browsers.mjs";
 import { BACKENDS, BACKEND_KINDS, CSV, ORIGIN, OUT, ROOT, TRIM, TRIM_REASON, check, failed, isFirefox, measureFrames, passed, pixelCounts, readCsv, skip, skipped, sleep, startServer } from "./e2e/common.mjs";
 import { drawingChecks } from "./e2e/drawing.mjs";
-import { ensembleChecks } from "./e2e/ensemble.mjs";
+import { ensembleChecks, ensembleKillCheck } from "./e2e/ensemble.mjs";
 import { replayChecks, shareExportChecks } from "./e2e/share.mjs";
 
 async function runBackend(backend, display) {
@@ -294,8 +294,8 @@ async function runBackend(backend, display) {
     lap("share, export, step(n), panic, dist");
     await replayChecks(context, page, backend, results);
     lap("replays from links after a reload");
-    await atlasKillChecks(context, backend, results);
-    lap("atlas workers killed");
+    await atlasKillChecks(context, backend, results, (c) => ensembleKillCheck(c, backend));
+    lap("atlas and ensemble workers killed");
 
     check(`${backend}: no panic`, !(await page.evaluate(() => window.rotorpath.has_panicked())));
     check(`${backend}: no GPU validation error`, gpuErrors.length === 0, gpuErrors.slice(0, 2).join(" | "));

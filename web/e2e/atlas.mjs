@@ -261,7 +261,8 @@ export async function atlasChecks(page, backend, results) {
 // A worker of a running atlas killed (terminated without a word, as a browser may, or dying
 // of an uncaught error): the run stops with one line, atlas_csv() stays null, the PNG says it
 // is incomplete, and the next atlas runs whole (on a new worker).
-export async function atlasKillChecks(context, backend, results) {
+// `more(page)`: further checks that need the test hooks, on the same page (no extra load).
+export async function atlasKillChecks(context, backend, results, more = async () => {}) {
   const started = Date.now();
   const c = await context.newPage();
   results.atlas_kill = {};
@@ -309,6 +310,7 @@ export async function atlasKillChecks(context, backend, results) {
         `${e.slice(0, 140)}; PNG: ${String(got.comment).slice(0, 50)}; next atlas: ${got.again} rows; ${got.secs.toFixed(1)} s`,
       );
     }
+    await more(c);
   } finally {
     await c.close();
   }

@@ -193,9 +193,16 @@ export async function ensembleChecks(page, backend, results) {
     bad.out.map((m) => m.replace(/^ensemble: /, "").slice(0, 48)).join(" | "),
   );
 
-  // A worker the browser terminates (no error event): the run fails with one line once it has
-  // been silent past the stall bound (shortened here), shows why, writes no file, and the next
-  // ensemble flies (a fresh worker replaces the dead one).
+  await page.evaluate(() => {
+    window.rotorpath.set("plots", 1);
+    window.rotorpath.play();
+  });
+}
+
+// A worker the browser terminates (no error event): the run fails with one line once it has
+// been silent past the stall bound (shortened here), shows why, writes no file, and the next
+// ensemble flies (a fresh worker replaces the dead one). `page` has the test hooks (`?test`).
+export async function ensembleKillCheck(page, backend) {
   const killed = await page.evaluate(async () => {
     const r = window.rotorpath;
     const p = r.ensemble({ n: 64, seed: 5, playback: 0.5 }).then(
@@ -218,8 +225,4 @@ export async function ensembleChecks(page, backend, results) {
       killed.state?.error === killed.error && killed.again === true,
     `${killed.error}; next: ${killed.again}`,
   );
-  await page.evaluate(() => {
-    window.rotorpath.set("plots", 1);
-    window.rotorpath.play();
-  });
 }
