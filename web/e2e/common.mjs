@@ -128,7 +128,7 @@ export async function pixelCounts(page, png) {
     const g = c.getContext("2d");
     g.drawImage(img, 0, 0);
     const d = g.getImageData(0, 0, c.width, c.height).data;
-    let rotor = 0, pathPx = 0, v4 = 0, compare = 0, lit = 0, thrustNeg = 0, thrustPos = 0;
+    let rotor = 0, pathPx = 0, v4 = 0, compare = 0, lit = 0, thrustNeg = 0, thrustPos = 0, converged = 0;
     for (let i = 0; i < d.length; i += 4) {
       const r = d[i], gg = d[i + 1], b = d[i + 2];
       // Front rotors (255,110,20), shaded 45–100 %.
@@ -142,9 +142,11 @@ export async function pixelCounts(page, png) {
       // Thrust arrow, T < 0 (255,0,60) and T ≥ 0 (120,255,160), shaded 45–100 %.
       if (r > 100 && gg < 0.06 * r && b > 0.15 * r && b < 0.33 * r) thrustNeg++;
       if (gg > 100 && r > 0.38 * gg && r < 0.56 * gg && b > 0.53 * gg && b < 0.72 * gg) thrustPos++;
+      // A converged ensemble vehicle (70,210,110), shaded.
+      if (gg > 60 && r > 0.2 * gg && r < 0.45 * gg && b > 0.4 * gg && b < 0.62 * gg) converged++;
       if (r + gg + b > 60) lit++;
     }
-    return { rotor, path: pathPx, v4, compare, lit, thrustNeg, thrustPos, total: d.length / 4 };
+    return { rotor, path: pathPx, v4, compare, lit, thrustNeg, thrustPos, converged, total: d.length / 4 };
   }, png.toString("base64"));
 }
 

@@ -4,29 +4,7 @@
 // grid and perturbed modes with a comparison, and bad options refused with one line.
 import fs from "node:fs";
 import path from "node:path";
-import { ENSEMBLE, ENSEMBLE_CSV, OUT, ROOT, check, sleep } from "./common.mjs";
-
-// Greenish pixels (a converged vehicle, (70,210,110) shaded): the scene's only green besides
-// the thrust arrow (paused here, the same in both shots) and the plots (turned off).
-async function greenPixels(page, png) {
-  return page.evaluate(async (b64) => {
-    const img = new Image();
-    img.src = "data:image/png;base64," + b64;
-    await img.decode();
-    const c = document.createElement("canvas");
-    c.width = img.width;
-    c.height = img.height;
-    const g = c.getContext("2d");
-    g.drawImage(img, 0, 0);
-    const d = g.getImageData(0, 0, c.width, c.height).data;
-    let n = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      const r = d[i], gg = d[i + 1], b = d[i + 2];
-      if (gg > 60 && r > 0.2 * gg && r < 0.45 * gg && b > 0.4 * gg && b < 0.62 * gg) n++;
-    }
-    return n;
-  }, png.toString("base64"));
-}
+import { ENSEMBLE, ENSEMBLE_CSV, OUT, ROOT, check, pixelCounts, sleep } from "./common.mjs";
 
 // Run `options` to the end in the page, sampling the tally every 50 ms: {s, error, secs, csv,
 // converged} (the converged counts seen along the way).
@@ -61,7 +39,9 @@ export async function ensembleChecks(page, backend, results) {
     r.pause();
   }, toml);
   await sleep(800);
-  const before = await greenPixels(page, await page.screenshot());
+  // Greenish pixels (a converged vehicle): the scene's only green besides the thrust arrow
+  // (paused here, the same in both shots) and the plots (turned off).
+  const before = (await pixelCounts(page, await page.screenshot())).converged;
 
   // Sweep mode against the CLI's file (web/test.sh: `rotorpath sweep paper.toml` with ENSEMBLE's
   // options).
@@ -93,7 +73,7 @@ export async function ensembleChecks(page, backend, results) {
     `converged counts seen: ${[...new Set(run.converged)].slice(0, 12).join(",")} (${run.converged.length} samples)`,
   );
   await sleep(800);
-  const after = await greenPixels(page, await page.screenshot({ path: path.join(OUT, `screenshot-${backend}-ensemble.png`) }));
+  const after = (await pixelCounts(page, await page.screenshot({ path: path.join(OUT, `screenshot-${backend}-ensemble.png`) }))).converged;
   check(`${backend}: the converged vehicles are drawn (green on the canvas)`, after > before + 200, `${before} px before, ${after} px with the ensemble`);
 
   // A vehicle flown as the main flight; the link carries the ensemble and that vehicle.

@@ -345,7 +345,7 @@ impl E1Raster {
             frame.bottom() - ((log_e1 - log_min) / (log_max - log_min)) as f32 * frame.height()
         };
         let background = ui.painter().add(Shape::Noop);
-        paint_background(ui, background, frame, self.gpu_fill);
+        super::plots::paint_background(ui, background, frame, self.gpu_fill);
         let painter = ui.painter_at(rect);
         if let Some(texture) = &self.texture {
             painter
@@ -509,33 +509,6 @@ fn decade_label(exponent: i32) -> String {
     } else {
         format!("1e{exponent}")
     }
-}
-
-/// egui's plot background (its frame's fill and outline) in the `slot` reserved under a
-/// plot; the fill by the page's pipeline with `gpu_fill` (as the other plots paint theirs).
-fn paint_background(ui: &Ui, slot: egui::layers::ShapeIdx, frame: Rect, gpu_fill: bool) {
-    let visuals = ui.visuals();
-    let (fill, stroke) = (
-        visuals.extreme_bg_color,
-        visuals.widgets.noninteractive.bg_stroke,
-    );
-    let outline = egui::epaint::RectShape::new(
-        frame,
-        2,
-        Color32::TRANSPARENT,
-        stroke,
-        egui::StrokeKind::Inside,
-    );
-    let shape = if gpu_fill {
-        let inner = frame.shrink(stroke.width.max(1.0));
-        Shape::Vec(vec![
-            crate::render::fill::fill(inner, crate::render::fill::FillSlot::PlotBackground, fill),
-            outline.into(),
-        ])
-    } else {
-        egui::epaint::RectShape::new(frame, 2, fill, stroke, egui::StrokeKind::Inside).into()
-    };
-    ui.painter().with_clip_rect(frame).set(slot, shape);
 }
 
 /// The median and the worst run of `histories`, each run's (t s, ‖e1‖ m) samples at common

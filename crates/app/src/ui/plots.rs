@@ -204,8 +204,9 @@ fn show_plot(
 }
 
 /// egui_plot's background (its frame's fill and outline) in the `slot` reserved under the
-/// plot: the fill by the page's pipeline with `gpu_fill`.
-fn paint_background(ui: &Ui, slot: egui::layers::ShapeIdx, frame: Rect, gpu_fill: bool) {
+/// plot: the fill by the page's pipeline with `gpu_fill`. The ensemble's ‖e1‖ plot paints its
+/// frame with it too.
+pub(super) fn paint_background(ui: &Ui, slot: egui::layers::ShapeIdx, frame: Rect, gpu_fill: bool) {
     let visuals = ui.visuals();
     let (fill, stroke) = (
         visuals.extreme_bg_color,
