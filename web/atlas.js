@@ -7,6 +7,8 @@
 // thread only relays messages; the Promise resolves with every row, in the CSV's order
 // (controller, ix, iy), or rejects with an Error whose message is one line naming the problem.
 
+import { spawnWorker } from "./workers.js";
+
 // Cells handed to each worker ahead of its answers, so that it never waits for the main
 // thread: there a painted frame can hold up message handling for a long time (a
 // software-rendered frame on a busy machine, measured: with 2 ahead, 32 cells that take 2 s of
@@ -33,16 +35,7 @@ export function atlasRunner(handle, module) {
   let watchdog = null;
 
   function spawn() {
-    const w = new Worker(new URL("./atlas-worker.js", import.meta.url), { type: "module" });
-    const slot = { w, job: null, pending: new Set(), dead: false, ready: false, heard: performance.now() };
-    w.onmessage = (e) => onMessage(slot, e.data);
-    w.onerror = (e) => {
-      e.preventDefault();
-      die(slot, "atlas: an atlas worker died: " + (e.message || "script error"));
-    };
-    w.onmessageerror = () => die(slot, "atlas: an atlas worker sent a message that cannot be read");
-    w.postMessage({ kind: "init", module });
-    return slot;
+    return spawnWorker("./atlas-worker.js", module, "an atlas worker", "atlas", { job: null, pending: new Set(), ready: false }, onMessage, die);
   }
 
   function die(slot, message) {

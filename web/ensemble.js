@@ -8,6 +8,8 @@
 // `state().ensemble` once every run has ended, or rejects with a one-line Error (bad options,
 // a worker died, superseded by a new run, stopped).
 
+import { spawnWorker } from "./workers.js";
+
 // How often the runner looks for a plan the app made without it (the panel's buttons).
 const PLAN_POLL_MS = 100;
 
@@ -29,16 +31,7 @@ export function ensembleRunner(handle, module) {
   let stallMs = STALL_MS;
 
   function spawn() {
-    const w = new Worker(new URL("./ensemble-worker.js", import.meta.url), { type: "module" });
-    const slot = { w, dead: false, heard: performance.now() };
-    w.onmessage = (e) => onMessage(slot, e.data);
-    w.onerror = (e) => {
-      e.preventDefault();
-      die(slot, "ensemble: a worker died: " + (e.message || "script error"));
-    };
-    w.onmessageerror = () => die(slot, "ensemble: a worker sent a message that cannot be read");
-    w.postMessage({ kind: "init", module });
-    return slot;
+    return spawnWorker("./ensemble-worker.js", module, "a worker", "ensemble", {}, onMessage, die);
   }
 
   function die(slot, message) {
